@@ -1,0 +1,275 @@
+//! Forward-mode automatic differentiation over any [`Scalar`].
+//!
+//! - [`Dual<S, K>`]: a value and its `K` first partial derivatives.
+//! - [`Jet2<S>`]: a univariate Taylor polynomial of degree 2, `v + d1·h + d2·h²`
+//!   (`d2` is half the second derivative).
+//!
+//! Over [`crate::Interval`] each coefficient is an enclosure of the corresponding derivative
+//! over the whole argument box, because every coefficient is computed by interval
+//! evaluation of a closed-form expression of the base values.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use crate::scalar::Scalar;
+
+/// A value with `K` first partial derivatives.
+#[derive(Clone, Copy, Debug)]
+pub struct Dual<S, const K: usize> {
+    /// Value.
+    pub v: S,
+    /// Partial derivatives.
+    pub d: [S; K],
+}
+
+impl<S: Scalar, const K: usize> Dual<S, K> {
+    /// A constant (zero derivatives).
+    pub fn constant(v: S) -> Self {
+        Dual {
+            v,
+            d: [S::cst(0.0); K],
+        }
+    }
+    /// The `i`-th independent variable with value `v`.
+    pub fn var(v: S, i: usize) -> Self {
+        let mut d = [S::cst(0.0); K];
+        d[i] = S::cst(1.0);
+        Dual { v, d }
+    }
+    #[inline]
+    fn chain(self, v: S, dv: S) -> Self {
+        let mut d = self.d;
+        for x in d.iter_mut() {
+            *x = *x * dv;
+        }
+        Dual { v, d }
+    }
+}
+
+impl<S: Scalar, const K: usize> Add for Dual<S, K> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        let mut d = self.d;
+        for (x, y) in d.iter_mut().zip(o.d) {
+            *x = *x + y;
+        }
+        Dual { v: self.v + o.v, d }
+    }
+}
+impl<S: Scalar, const K: usize> Sub for Dual<S, K> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        let mut d = self.d;
+        for (x, y) in d.iter_mut().zip(o.d) {
+            *x = *x - y;
+        }
+        Dual { v: self.v - o.v, d }
+    }
+}
+impl<S: Scalar, const K: usize> Mul for Dual<S, K> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        let mut d = self.d;
+        for (x, y) in d.iter_mut().zip(o.d) {
+            *x = *x * o.v + self.v * y;
+        }
+        Dual { v: self.v * o.v, d }
+    }
+}
+impl<S: Scalar, const K: usize> Div for Dual<S, K> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        let r = o.v.recip();
+        let q = self.v * r;
+        let mut d = self.d;
+        for (x, y) in d.iter_mut().zip(o.d) {
+            *x = (*x - q * y) * r;
+        }
+        Dual { v: q, d }
+    }
+}
+impl<S: Scalar, const K: usize> Neg for Dual<S, K> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        let mut d = self.d;
+        for x in d.iter_mut() {
+            *x = -*x;
+        }
+        Dual { v: -self.v, d }
+    }
+}
+
+impl<S: Scalar, const K: usize> Scalar for Dual<S, K> {
+    type Base = S::Base;
+    fn lift(b: S::Base) -> Self {
+        Dual::constant(S::lift(b))
+    }
+    fn cst(x: f64) -> Self {
+        Dual::constant(S::cst(x))
+    }
+    fn sqr(self) -> Self {
+        let two_v = S::cst(2.0) * self.v;
+        self.chain(self.v.sqr(), two_v)
+    }
+    fn sqrt(self) -> Self {
+        let r = self.v.sqrt();
+        let dv = (S::cst(2.0) * r).recip();
+        self.chain(r, dv)
+    }
+    fn sin_vers_small(self) -> (Self, Self) {
+        let (s, v) = self.v.sin_vers_small();
+        let c = v + S::cst(1.0);
+        (self.chain(s, c), self.chain(v, -s))
+    }
+    fn value(self) -> S::Base {
+        self.v.value()
+    }
+}
+
+/// A degree-2 Taylor polynomial in one variable `h`: `v + d1·h + d2·h²`.
+#[derive(Clone, Copy, Debug)]
+pub struct Jet2<S> {
+    /// Value.
+    pub v: S,
+    /// First derivative.
+    pub d1: S,
+    /// Half the second derivative.
+    pub d2: S,
+}
+
+impl<S: Scalar> Jet2<S> {
+    /// The jet `v + d1·h + d2·h²`.
+    pub fn new(v: S, d1: S, d2: S) -> Self {
+        Jet2 { v, d1, d2 }
+    }
+    /// A constant.
+    pub fn constant(v: S) -> Self {
+        Jet2 {
+            v,
+            d1: S::cst(0.0),
+            d2: S::cst(0.0),
+        }
+    }
+}
+
+impl<S: Scalar> Add for Jet2<S> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Jet2::new(self.v + o.v, self.d1 + o.d1, self.d2 + o.d2)
+    }
+}
+impl<S: Scalar> Sub for Jet2<S> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Jet2::new(self.v - o.v, self.d1 - o.d1, self.d2 - o.d2)
+    }
+}
+impl<S: Scalar> Mul for Jet2<S> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Jet2::new(
+            self.v * o.v,
+            self.v * o.d1 + self.d1 * o.v,
+            self.v * o.d2 + self.d1 * o.d1 + self.d2 * o.v,
+        )
+    }
+}
+impl<S: Scalar> Div for Jet2<S> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        self * o.recip()
+    }
+}
+impl<S: Scalar> Neg for Jet2<S> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Jet2::new(-self.v, -self.d1, -self.d2)
+    }
+}
+
+impl<S: Scalar> Scalar for Jet2<S> {
+    type Base = S::Base;
+    fn lift(b: S::Base) -> Self {
+        Jet2::constant(S::lift(b))
+    }
+    fn cst(x: f64) -> Self {
+        Jet2::constant(S::cst(x))
+    }
+    fn sqr(self) -> Self {
+        Jet2::new(
+            self.v.sqr(),
+            S::cst(2.0) * self.v * self.d1,
+            S::cst(2.0) * self.v * self.d2 + self.d1.sqr(),
+        )
+    }
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        let inv2s = (S::cst(2.0) * s).recip();
+        let s1 = self.d1 * inv2s;
+        let s2 = (self.d2 - s1.sqr()) * inv2s;
+        Jet2::new(s, s1, s2)
+    }
+    fn recip(self) -> Self {
+        let r = self.v.recip();
+        let r2 = r.sqr();
+        Jet2::new(r, -self.d1 * r2, self.d1.sqr() * r2 * r - self.d2 * r2)
+    }
+    fn sin_vers_small(self) -> (Self, Self) {
+        let (s, v) = self.v.sin_vers_small();
+        let c = v + S::cst(1.0);
+        let half = S::cst(0.5);
+        let d1sq = self.d1.sqr();
+        (
+            Jet2::new(s, c * self.d1, c * self.d2 - half * s * d1sq),
+            Jet2::new(v, -s * self.d1, -s * self.d2 - half * c * d1sq),
+        )
+    }
+    fn value(self) -> S::Base {
+        self.v.value()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interval::Interval;
+
+    fn f<S: Scalar>(x: S, y: S) -> S {
+        let (s, v) = x.sin_vers_small();
+        (x * y + s.sqr()) / (S::cst(1.0) + y.sqr()).sqrt() + v * y
+    }
+
+    #[test]
+    fn dual_matches_finite_differences() {
+        let (x, y) = (0.3, -0.7);
+        let d = f(Dual::<f64, 2>::var(x, 0), Dual::<f64, 2>::var(y, 1));
+        let h = 1e-6;
+        let fx = (f(x + h, y) - f(x - h, y)) / (2.0 * h);
+        let fy = (f(x, y + h) - f(x, y - h)) / (2.0 * h);
+        assert!((d.d[0] - fx).abs() < 1e-8 && (d.d[1] - fy).abs() < 1e-8);
+    }
+
+    #[test]
+    fn jet_matches_finite_differences_and_encloses() {
+        // Along the line (x, y) = (0.3 + h, -0.7 + 2h).
+        let g = |h: f64| f(0.3 + h, -0.7 + 2.0 * h);
+        let j = f(Jet2::new(0.3, 1.0, 0.0), Jet2::new(-0.7, 2.0, 0.0));
+        let h = 1e-4;
+        let d2 = (g(h) - 2.0 * g(0.0) + g(-h)) / (h * h);
+        assert!((2.0 * j.d2 - d2).abs() < 1e-5, "{} vs {}", 2.0 * j.d2, d2);
+        let ji = f(
+            Jet2::new(Interval::point(0.3), Interval::ONE, Interval::ZERO),
+            Jet2::new(Interval::point(-0.7), Interval::point(2.0), Interval::ZERO),
+        );
+        assert!(ji.d2.inflate(1e-12).contains(j.d2) && ji.d1.inflate(1e-12).contains(j.d1));
+    }
+}

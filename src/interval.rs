@@ -1,0 +1,245 @@
+//! Outward-rounded interval arithmetic: the only module that uses `inari`.
+//!
+//! [`Interval`] is a thin newtype over [`inari::Interval`]. Every operation returns an
+//! interval that contains every exact result obtainable from points of the operands
+//! (inari rounds each bound outward). Nothing here ever returns a value that is only an
+//! estimate, except the explicitly named [`Interval::mid`].
+
+use std::fmt;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use inari::Interval as Ia;
+
+/// A closed interval of real numbers `[inf, sup]`, possibly empty, with outward rounding.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Interval(Ia);
+
+impl Interval {
+    /// The empty set.
+    pub const EMPTY: Interval = Interval(Ia::EMPTY);
+    /// The whole real line.
+    pub const ENTIRE: Interval = Interval(Ia::ENTIRE);
+    /// An enclosure of π.
+    pub const PI: Interval = Interval(Ia::PI);
+    /// `[0, 0]`.
+    pub const ZERO: Interval = Interval(inari::const_interval!(0.0, 0.0));
+    /// `[1, 1]`.
+    pub const ONE: Interval = Interval(inari::const_interval!(1.0, 1.0));
+    /// `[-1, 1]`.
+    pub const UNIT: Interval = Interval(inari::const_interval!(-1.0, 1.0));
+
+    /// The degenerate interval `[x, x]` holding exactly the double `x`.
+    /// Returns the empty set for NaN and infinities (they are not real numbers).
+    pub fn point(x: f64) -> Interval {
+        if x.is_finite() {
+            Interval(Ia::try_from((x, x)).unwrap_or(Ia::EMPTY))
+        } else {
+            Interval::EMPTY
+        }
+    }
+
+    /// `[lo, hi]`, or `None` when `lo > hi` or either bound is NaN.
+    pub fn new(lo: f64, hi: f64) -> Option<Interval> {
+        Ia::try_from((lo, hi)).ok().map(Interval)
+    }
+
+    /// The tightest enclosure of a decimal number written as text (`"0.35"`, `"2e-4"`),
+    /// or `None` if the text is not a finite decimal number.
+    pub fn from_decimal(text: &str) -> Option<Interval> {
+        let t = text.trim();
+        if t.is_empty()
+            || !t
+                .chars()
+                .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-'))
+            || !t.chars().any(|c| c.is_ascii_digit())
+        {
+            return None;
+        }
+        let x: Ia = format!("[{t}]").parse().ok()?;
+        if x.is_empty() || !x.inf().is_finite() || !x.sup().is_finite() {
+            return None;
+        }
+        Some(Interval(x))
+    }
+
+    /// Lower bound (rounded down). `+∞` for the empty set.
+    pub fn inf(self) -> f64 {
+        self.0.inf()
+    }
+    /// Upper bound (rounded up). `-∞` for the empty set.
+    pub fn sup(self) -> f64 {
+        self.0.sup()
+    }
+    /// A double inside the interval near its midpoint: an estimate, not a bound.
+    pub fn mid(self) -> f64 {
+        self.0.mid()
+    }
+    /// An upper bound of the width `sup − inf`.
+    pub fn wid(self) -> f64 {
+        self.0.wid()
+    }
+    /// An upper bound of the radius (half-width).
+    pub fn rad(self) -> f64 {
+        self.0.rad()
+    }
+    /// `max |x|` over the interval (exact: it is one of the bounds).
+    pub fn mag(self) -> f64 {
+        self.0.mag()
+    }
+    /// `min |x|` over the interval (exact).
+    pub fn mig(self) -> f64 {
+        self.0.mig()
+    }
+    /// Whether the interval is empty.
+    pub fn is_empty(self) -> bool {
+        self.0.is_empty()
+    }
+    /// Whether both bounds are finite and the interval is non-empty.
+    pub fn is_bounded_nonempty(self) -> bool {
+        !self.is_empty() && self.inf().is_finite() && self.sup().is_finite()
+    }
+    /// Whether `x` lies in the interval.
+    pub fn contains(self, x: f64) -> bool {
+        self.0.contains(x)
+    }
+    /// Whether `self ⊆ other`.
+    pub fn subset(self, other: Interval) -> bool {
+        self.0.subset(other.0)
+    }
+    /// Whether `self` lies in the interior of `other`.
+    pub fn interior(self, other: Interval) -> bool {
+        self.0.interior(other.0)
+    }
+    /// Smallest interval containing both.
+    pub fn hull(self, other: Interval) -> Interval {
+        Interval(self.0.convex_hull(other.0))
+    }
+    /// Intersection (possibly empty).
+    pub fn intersect(self, other: Interval) -> Interval {
+        Interval(self.0.intersection(other.0))
+    }
+    /// Enclosure of `x²` (tighter than `x * x` when the interval contains 0).
+    pub fn sqr(self) -> Interval {
+        Interval(self.0.sqr())
+    }
+    /// Enclosure of `√x` over the non-negative part.
+    pub fn sqrt(self) -> Interval {
+        Interval(self.0.sqrt())
+    }
+    /// Enclosure of `1/x`.
+    pub fn recip(self) -> Interval {
+        Interval(self.0.recip())
+    }
+    /// Enclosure of `|x|`.
+    pub fn abs(self) -> Interval {
+        Interval(self.0.abs())
+    }
+    /// Enclosure of `max(x, y)`.
+    pub fn max(self, other: Interval) -> Interval {
+        Interval(self.0.max(other.0))
+    }
+    /// Enclosure of `min(x, y)`.
+    pub fn min(self, other: Interval) -> Interval {
+        Interval(self.0.min(other.0))
+    }
+    /// Enclosure of `sin x` (MPFR: about a microsecond; keep out of hot loops).
+    pub fn sin(self) -> Interval {
+        Interval(self.0.sin())
+    }
+    /// Enclosure of `cos x` (MPFR).
+    pub fn cos(self) -> Interval {
+        Interval(self.0.cos())
+    }
+    /// Enclosure of `atan x` (MPFR).
+    pub fn atan(self) -> Interval {
+        Interval(self.0.atan())
+    }
+    /// Enclosure of `asin x` (MPFR).
+    pub fn asin(self) -> Interval {
+        Interval(self.0.asin())
+    }
+    /// Enclosure of `atan2(self, x)` (MPFR), the angle of the point `(x, self)`.
+    pub fn atan2(self, x: Interval) -> Interval {
+        Interval(self.0.atan2(x.0))
+    }
+    /// The interval widened by `r ≥ 0` on both sides (outward rounded).
+    pub fn inflate(self, r: f64) -> Interval {
+        self + Interval::new(-r, r).unwrap_or(Interval::ENTIRE)
+    }
+}
+
+impl Default for Interval {
+    fn default() -> Self {
+        Interval::ZERO
+    }
+}
+
+macro_rules! binop {
+    ($tr:ident, $m:ident) => {
+        impl $tr for Interval {
+            type Output = Interval;
+            #[inline]
+            fn $m(self, rhs: Interval) -> Interval {
+                Interval(self.0.$m(rhs.0))
+            }
+        }
+    };
+}
+binop!(Add, add);
+binop!(Sub, sub);
+binop!(Mul, mul);
+binop!(Div, div);
+
+impl Neg for Interval {
+    type Output = Interval;
+    #[inline]
+    fn neg(self) -> Interval {
+        Interval(-self.0)
+    }
+}
+
+impl fmt::Display for Interval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_empty() {
+            write!(f, "[empty]")
+        } else {
+            write!(f, "[{:e}, {:e}]", self.inf(), self.sup())
+        }
+    }
+}
+
+impl fmt::Debug for Interval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimal_enclosure_contains_the_decimal() {
+        let x = Interval::from_decimal("0.35").unwrap();
+        assert!(x.inf() < x.sup(), "0.35 is not a double, so the enclosure has width");
+        assert!(x.contains(0.35));
+        assert!(Interval::from_decimal("0.25").unwrap().wid() == 0.0);
+        assert!(Interval::from_decimal("abc").is_none());
+        assert!(Interval::from_decimal("nan").is_none());
+        assert!(Interval::from_decimal("1e400").is_none());
+        assert!(Interval::from_decimal("").is_none());
+    }
+
+    #[test]
+    fn arithmetic_encloses() {
+        let a = Interval::new(1.0, 2.0).unwrap();
+        let b = Interval::new(-1.0, 3.0).unwrap();
+        let p = a * b;
+        assert_eq!((p.inf(), p.sup()), (-2.0, 6.0));
+        assert_eq!(b.sqr().inf(), 0.0);
+        let third = Interval::ONE / Interval::point(3.0);
+        assert!(third.inf() < 1.0 / 3.0 + 1e-17 && third.sup() > 1.0 / 3.0 - 1e-17);
+        assert!(third.inf() < third.sup());
+        assert!(Interval::point(f64::NAN).is_empty());
+    }
+}

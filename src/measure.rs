@@ -1,0 +1,191 @@
+//! Error measures, as smooth functions of the pose increment `δ`.
+//!
+//! The solver maximises a smooth *merit* `s(δ)`; the measure is a strictly increasing
+//! function of it, `m = g(s)`, so the maximiser is the same and bounds on `s` map to bounds
+//! on `m` by outward-rounded evaluation of `g`:
+//!
+//! | measure | δ layout | merit `s` | `m = g(s)` |
+//! |---|---|---|---|
+//! | position ΔX | `(dx, dy, …)` | `dx² + dy²` | `√s` |
+//! | orientation Δφ | `τ = tan(Δφ/2)` at `offset` | `τ²` | `2·atan(√s)` |
+//! | tilt α | Gibbs vector `g` of `r = R0ᵀR1` | `(g1²+g2²)/(1+|g|²) = sin²(α/2)` | `2·asin(√s)` |
+//! | torsion β | Gibbs vector `g` | `g3² = tan²(β/2)` | `2·atan(√s)` |
+//!
+//! For tilt and torsion: the unit quaternion of `r` is `(1, g)/√(1+|g|²)`, so
+//! `r33 = 1 − 2(x²+y²)` gives `sin²(α/2) = (g1²+g2²)/(1+|g|²)`, and
+//! `r21 − r12 = 4wz`, `r11 + r22 = 2(w² − z²)` give
+//! `atan2(r21 − r12, r11 + r22) = 2·atan2(z, w) = 2·atan(g3)`: exactly the torsion of
+//! `../shared/MODELS.md`, with no division by `sin α`.
+
+use serde::Serialize;
+
+use crate::interval::Interval;
+use crate::scalar::Scalar;
+
+/// Which physical quantity a measure is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MeasureKind {
+    /// Planar position error ΔX [m].
+    Position,
+    /// Planar orientation error Δφ [rad].
+    Orientation,
+    /// Tilt α of the symmetry axis [rad].
+    Tilt,
+    /// Torsion β about the symmetry axis [rad].
+    Torsion,
+}
+
+/// Physical unit of a measure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unit {
+    /// metres
+    Length,
+    /// radians
+    Angle,
+}
+
+/// An error measure over the pose increment: a kind and where its coordinates start in δ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Measure {
+    /// The quantity.
+    pub kind: MeasureKind,
+    /// Index in δ of its first coordinate.
+    pub offset: usize,
+    /// Number of position coordinates (position only: 2 planar, 3 spatial).
+    pub dim: usize,
+}
+
+impl Measure {
+    /// Planar position error from `δ[0..2]`.
+    pub const PLANAR_POSITION: Measure = Measure {
+        kind: MeasureKind::Position,
+        offset: 0,
+        dim: 2,
+    };
+    /// Planar orientation error from `δ[2] = tan(Δφ/2)`.
+    pub const PLANAR_ORIENTATION: Measure = Measure {
+        kind: MeasureKind::Orientation,
+        offset: 2,
+        dim: 1,
+    };
+    /// Tilt from the Gibbs vector `δ[0..3]`.
+    pub const TILT: Measure = Measure {
+        kind: MeasureKind::Tilt,
+        offset: 0,
+        dim: 3,
+    };
+    /// Torsion from the Gibbs vector `δ[0..3]`.
+    pub const TORSION: Measure = Measure {
+        kind: MeasureKind::Torsion,
+        offset: 0,
+        dim: 3,
+    };
+
+    /// The JSON key of the measure (`position`, `orientation`, `tilt`, `torsion`).
+    pub fn key(&self) -> &'static str {
+        match self.kind {
+            MeasureKind::Position => "position",
+            MeasureKind::Orientation => "orientation",
+            MeasureKind::Tilt => "tilt",
+            MeasureKind::Torsion => "torsion",
+        }
+    }
+
+    /// The unit of [`Measure::value`].
+    pub fn unit(&self) -> Unit {
+        match self.kind {
+            MeasureKind::Position => Unit::Length,
+            _ => Unit::Angle,
+        }
+    }
+
+    /// The smooth merit `s(δ)` that the solver maximises.
+    #[inline]
+    pub fn merit<S: Scalar, const N: usize>(&self, d: &[S; N]) -> S {
+        let o = self.offset;
+        match self.kind {
+            MeasureKind::Position => {
+                let mut s = d[o].sqr();
+                for k in 1..self.dim {
+                    s = s + d[o + k].sqr();
+                }
+                s
+            }
+            MeasureKind::Orientation => d[o].sqr(),
+            MeasureKind::Tilt => {
+                let a = d[o].sqr() + d[o + 1].sqr();
+                a / (S::cst(1.0) + a + d[o + 2].sqr())
+            }
+            MeasureKind::Torsion => d[o + 2].sqr(),
+        }
+    }
+
+    /// Enclosure of the measure `g(s)` for merits `s` in the given interval (clamped to
+    /// the merit's range; `g` is increasing, so bounds map to bounds).
+    pub fn value(&self, s: Interval) -> Interval {
+        let s = s.intersect(Interval::new(0.0, f64::INFINITY).unwrap_or(Interval::ENTIRE));
+        if s.is_empty() {
+            return Interval::EMPTY;
+        }
+        let r = s.sqrt();
+        let two = Interval::point(2.0);
+        match self.kind {
+            MeasureKind::Position => r,
+            MeasureKind::Orientation | MeasureKind::Torsion => two * r.atan(),
+            MeasureKind::Tilt => {
+                let r = r.intersect(Interval::UNIT);
+                two * r.asin()
+            }
+        }
+    }
+
+    /// Float estimate of the measure for a merit value.
+    pub fn value_f64(&self, s: f64) -> f64 {
+        let r = s.max(0.0).sqrt();
+        match self.kind {
+            MeasureKind::Position => r,
+            MeasureKind::Orientation | MeasureKind::Torsion => 2.0 * r.atan(),
+            MeasureKind::Tilt => 2.0 * r.min(1.0).asin(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Quaternion-free check of the tilt/torsion formulas against MODELS.md's definitions on
+    /// the rotation matrix of a Gibbs vector.
+    #[test]
+    fn tilt_and_torsion_match_matrix_definitions() {
+        for g in [[1e-4, -2e-4, 3e-4], [0.3, 0.1, -0.2], [-0.05, 0.4, 0.7]] {
+            let n2: f64 = g.iter().map(|x| x * x).sum();
+            // Cayley: R = I + 2([g]x + [g]x^2)/(1+|g|^2)
+            let gx = [[0.0, -g[2], g[1]], [g[2], 0.0, -g[0]], [-g[1], g[0], 0.0]];
+            let mut r = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let gx2: f64 = (0..3).map(|k| gx[i][k] * gx[k][j]).sum();
+                    r[i][j] = f64::from(u8::from(i == j)) + 2.0 * (gx[i][j] + gx2) / (1.0 + n2);
+                }
+            }
+            let alpha = r[2][2].acos();
+            let beta = (r[1][0] - r[0][1]).atan2(r[0][0] + r[1][1]).abs();
+            let t = Measure::TILT;
+            let b = Measure::TORSION;
+            assert!((t.value_f64(t.merit(&g)) - alpha).abs() < 1e-12);
+            assert!((b.value_f64(b.merit(&g)) - beta).abs() < 1e-12);
+            let ti = t.value(Interval::point(t.merit(&g)).inflate(1e-18));
+            assert!(ti.inflate(1e-12).contains(alpha));
+        }
+    }
+
+    #[test]
+    fn orientation_is_twice_atan() {
+        let d = [0.0, 0.0, (0.25f64).tan()];
+        let m = Measure::PLANAR_ORIENTATION;
+        assert!((m.value_f64(m.merit(&d)) - 0.5).abs() < 1e-15);
+        assert!(m.value(Interval::point(m.merit(&d))).inflate(1e-15).contains(0.5));
+    }
+}

@@ -1,0 +1,302 @@
+//! The Agile Eye (3-RRR spherical wrist, all adjacent axes orthogonal) — `agile-eye` — as in
+//! `../shared/MODELS.md`.
+//!
+//! Frame A: base axes `u_i = e_i`; intermediate axes
+//! `w_i = cos q_i u_(i−1) − sin q_i u_(i+1)`; platform axes `v_i = R_A v_i'` with
+//! `v_1' = e2, v_2' = e3, v_3' = e1`; constraints `w_i · v_i = 0`. User-facing orientation:
+//! Tilt-and-Torsion angles `(φ, θ, σ)` of the symmetric frame S,
+//! `R_S = Rz(φ) Ry(θ) Rz(σ − φ)`, `R_A = Q R_S Rz(−60°) Qᵀ`.
+//!
+//! Pose increment: the Gibbs vector `g` of the relative rotation `r = R_S0ᵀ R_S1`
+//! (`r = I + 2([g]× + [g]×²)/(1 + |g|²)`, rational: no transcendental in the hot loop).
+//! With `M0 = Q R_S0` and `v_i'' = Rz(−60°) Qᵀ v_i'`, the actual platform axis is
+//! `v_i = M0 r v_i''` and the residual is `G_i = (M0ᵀ w_i) · (r v_i'')`, written as
+//! `a_i0 · Δv_i + (M0ᵀ Δw_i) · (v_i'' + Δv_i)` using `a_i0 · v_i'' = w_i0 · v_i0 = 0`.
+
+use crate::measure::Measure;
+use crate::model::{Model, PoseError};
+use crate::scalar::{Base, Real, Scalar};
+
+/// Sign of one leg's working mode.
+pub type LegMode = i8;
+
+/// The Agile Eye in one of its 8 working modes.
+#[derive(Clone, Debug)]
+pub struct AgileEye {
+    /// Working mode signs per leg (`+1` or `−1`); `(+,+,+)` is the default.
+    pub mode: [LegMode; 3],
+}
+
+impl Default for AgileEye {
+    fn default() -> Self {
+        AgileEye { mode: [1; 3] }
+    }
+}
+
+impl AgileEye {
+    /// Parses a working mode written `+,+,+`, `+,-,+`, … (also without commas: `+-+`).
+    pub fn parse_mode(text: &str) -> Option<[LegMode; 3]> {
+        let signs: Vec<LegMode> = text
+            .chars()
+            .filter(|c| !c.is_whitespace() && *c != ',' && *c != '(' && *c != ')')
+            .map(|c| match c {
+                '+' => Some(1),
+                '-' | '−' => Some(-1),
+                _ => None,
+            })
+            .collect::<Option<Vec<_>>>()?;
+        if signs.len() == 3 {
+            Some([signs[0], signs[1], signs[2]])
+        } else {
+            None
+        }
+    }
+}
+
+/// Nominal data of the Agile Eye.
+#[derive(Clone, Debug)]
+pub struct AgileEyeNominal<B> {
+    /// `v_i''`, the platform axes in the nominal S frame.
+    vpp: [[B; 3]; 3],
+    /// `M0ᵀ u_(i−1)` and `M0ᵀ u_(i+1)` per leg.
+    prev: [[B; 3]; 3],
+    next: [[B; 3]; 3],
+    /// `(cos q_i0, sin q_i0)`.
+    cs0: [[B; 2]; 3],
+    /// `a_i0 = M0ᵀ w_i0`.
+    a0: [[B; 3]; 3],
+    sign: [B; 3],
+    /// Nominal `R_S0` (estimate, for reports).
+    rs0: [[f64; 3]; 3],
+    q0: [f64; 3],
+}
+
+fn mat_mul<B: Base>(a: &[[B; 3]; 3], b: &[[B; 3]; 3]) -> [[B; 3]; 3] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+    })
+}
+
+fn transpose<S: Copy>(a: &[[S; 3]; 3]) -> [[S; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
+}
+
+fn rz<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
+    let (o, l) = (B::cst(0.0), B::cst(1.0));
+    [[c, -s, o], [s, c, o], [o, o, l]]
+}
+
+fn ry<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
+    let (o, l) = (B::cst(0.0), B::cst(1.0));
+    [[c, o, s], [o, l, o], [-s, o, c]]
+}
+
+/// `Q = [x_S y_S z_S]` (columns), exactly enclosed.
+fn q_matrix<B: Base>() -> [[B; 3]; 3] {
+    let i2 = B::cst(2.0).sqrt().recip();
+    let i6 = B::cst(6.0).sqrt().recip();
+    let i3 = B::cst(3.0).sqrt().recip();
+    let o = B::cst(0.0);
+    let two = B::cst(2.0);
+    [[o, two * i6, -i3], [i2, -i6, -i3], [-i2, -i6, -i3]]
+}
+
+/// `R_S = Rz(φ) Ry(θ) Rz(σ − φ)` from Tilt-and-Torsion angles.
+pub fn tt_rotation<B: Base>(pose: &[Real; 3]) -> [[B; 3]; 3] {
+    let (sp, cp) = B::real(pose[0]).sin_cos();
+    let (st, ct) = B::real(pose[1]).sin_cos();
+    let psi = Real {
+        iv: pose[2].iv - pose[0].iv,
+        f: pose[2].f - pose[0].f,
+    };
+    let (ss, cs) = B::real(psi).sin_cos();
+    mat_mul(&mat_mul(&rz(sp, cp), &ry(st, ct)), &rz(ss, cs))
+}
+
+/// Tilt-and-Torsion angles `(φ, θ, σ)` of a rotation `R_S` (φ = 0 when θ = 0).
+pub fn tt_angles(r: &[[f64; 3]; 3]) -> [f64; 3] {
+    let st = r[0][2].hypot(r[1][2]);
+    let theta = st.atan2(r[2][2]);
+    if st < 1e-15 {
+        // θ = 0: R = Rz(σ); θ = π: only σ − 2φ is defined, take φ = 0.
+        return [0.0, theta, r[1][0].atan2(r[0][0])];
+    }
+    let phi = r[1][2].atan2(r[0][2]);
+    let psi = r[2][1].atan2(-r[2][0]);
+    [phi, theta, phi + psi]
+}
+
+/// `R_A = Q R_S Rz(−60°) Qᵀ`.
+pub fn frame_a_rotation<B: Base>(rs: &[[B; 3]; 3]) -> [[B; 3]; 3] {
+    let q = q_matrix::<B>();
+    mat_mul(&mat_mul(&q, rs), &rz_m60_qt::<B>())
+}
+
+/// `Rz(−60°) Qᵀ`.
+fn rz_m60_qt<B: Base>() -> [[B; 3]; 3] {
+    let h = B::cst(0.5);
+    let r3h = B::cst(3.0).sqrt() * h;
+    mat_mul(&rz(-r3h, h), &transpose(&q_matrix::<B>()))
+}
+
+/// Rotates `v` by the Gibbs vector `g`, returning `r v − v`.
+#[inline]
+fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
+    let cross = |a: &[S; 3], b: &[S; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let gv = cross(g, v);
+    let ggv = cross(g, &gv);
+    let k = S::cst(2.0) / (S::cst(1.0) + g[0].sqr() + g[1].sqr() + g[2].sqr());
+    std::array::from_fn(|i| k * (gv[i] + ggv[i]))
+}
+
+#[inline]
+fn dot<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> S {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline]
+fn lift3<S: Scalar>(v: &[S::Base; 3]) -> [S; 3] {
+    [S::lift(v[0]), S::lift(v[1]), S::lift(v[2])]
+}
+
+impl Model<3> for AgileEye {
+    type Nominal<B: Base> = AgileEyeNominal<B>;
+
+    fn name(&self) -> &'static str {
+        "agile-eye"
+    }
+    fn pose_labels(&self) -> [&'static str; 3] {
+        ["phi", "theta", "sigma"]
+    }
+    fn pose_is_angle(&self) -> [bool; 3] {
+        [true; 3]
+    }
+    fn joint_is_angle(&self) -> [bool; 3] {
+        [true; 3]
+    }
+    fn measures(&self) -> &'static [Measure] {
+        &[Measure::TILT, Measure::TORSION]
+    }
+    fn reference_eps(&self) -> Real {
+        Real::decimal("0.01").expect("literal").scaled(Real::deg())
+    }
+
+    fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<AgileEyeNominal<B>, PoseError> {
+        for (index, p) in pose.iter().enumerate() {
+            if !p.f.is_finite() {
+                return Err(PoseError::NotFinite { index });
+            }
+        }
+        let rs0 = tt_rotation::<B>(pose);
+        let m0 = mat_mul(&q_matrix::<B>(), &rs0);
+        let p = rz_m60_qt::<B>();
+        let col = |j: usize| [p[0][j], p[1][j], p[2][j]];
+        let vpp = [col(1), col(2), col(0)];
+        let zero = B::cst(0.0);
+        let mut nom = AgileEyeNominal {
+            vpp,
+            prev: [[zero; 3]; 3],
+            next: [[zero; 3]; 3],
+            cs0: [[zero; 2]; 3],
+            a0: [[zero; 3]; 3],
+            sign: [zero; 3],
+            rs0: std::array::from_fn(|i| std::array::from_fn(|j| rs0[i][j].estimate())),
+            q0: [0.0; 3],
+        };
+        for k in 0..3 {
+            let (ip, inx) = ((k + 2) % 3, (k + 1) % 3);
+            // M0ᵀ e_j is row j of M0.
+            nom.prev[k] = m0[ip];
+            nom.next[k] = m0[inx];
+            let sign = B::cst(f64::from(self.mode[k].signum()));
+            let a = sign * dot(&vpp[k], &m0[ip]);
+            let b = sign * dot(&vpp[k], &m0[inx]);
+            let n = (a.sqr() + b.sqr()).sqrt();
+            if n.maybe_zero(1e-12) {
+                return Err(PoseError::Singular(format!(
+                    "platform axis v{} is aligned with base axis u{} (singularity curve)",
+                    k + 1,
+                    k + 1
+                )));
+            }
+            let (s0, c0) = (a / n, b / n);
+            nom.cs0[k] = [c0, s0];
+            nom.a0[k] = std::array::from_fn(|j| c0 * nom.prev[k][j] - s0 * nom.next[k][j]);
+            nom.sign[k] = sign;
+            nom.q0[k] = a.estimate().atan2(b.estimate());
+        }
+        Ok(nom)
+    }
+
+    fn nominal_joints(&self, nom: &AgileEyeNominal<f64>) -> [f64; 3] {
+        nom.q0
+    }
+
+    #[inline]
+    fn residual<S: Scalar>(&self, nom: &AgileEyeNominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> [S; 3] {
+        std::array::from_fn(|k| {
+            let vpp = lift3::<S>(&nom.vpp[k]);
+            let dv = gibbs_increment(d, &vpp);
+            let (c0, s0) = (S::lift(nom.cs0[k][0]), S::lift(nom.cs0[k][1]));
+            let (st, vt) = t[k].sin_vers_small();
+            let dc = c0 * vt - s0 * st;
+            let ds = s0 * vt + c0 * st;
+            let prev = lift3::<S>(&nom.prev[k]);
+            let next = lift3::<S>(&nom.next[k]);
+            let da: [S; 3] = std::array::from_fn(|j| dc * prev[j] - ds * next[j]);
+            let v: [S; 3] = std::array::from_fn(|j| vpp[j] + dv[j]);
+            dot(&lift3::<S>(&nom.a0[k]), &dv) + dot(&da, &v)
+        })
+    }
+
+    fn conditions<S: Scalar>(
+        &self,
+        nom: &AgileEyeNominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+    ) -> Vec<S> {
+        (0..3)
+            .map(|k| {
+                let vpp = lift3::<S>(&nom.vpp[k]);
+                let dv = gibbs_increment(d, &vpp);
+                let v: [S; 3] = std::array::from_fn(|j| vpp[j] + dv[j]);
+                let (c0, s0) = (S::lift(nom.cs0[k][0]), S::lift(nom.cs0[k][1]));
+                let (st, vt) = t[k].sin_vers_small();
+                let c = c0 + c0 * vt - s0 * st;
+                let s = s0 + s0 * vt + c0 * st;
+                let a = dot(&v, &lift3::<S>(&nom.prev[k]));
+                let b = dot(&v, &lift3::<S>(&nom.next[k]));
+                S::lift(nom.sign[k]) * (s * a + c * b)
+            })
+            .collect()
+    }
+
+    fn condition_name(&self, k: usize) -> String {
+        format!(
+            "leg {} stays in its working mode (v{} = ±u{}, a singularity curve, excluded)",
+            k + 1,
+            k + 1,
+            k + 1
+        )
+    }
+
+    fn actual_pose(&self, nom: &AgileEyeNominal<f64>, d: &[f64; 3]) -> [f64; 3] {
+        let mut r = [[0.0; 3]; 3];
+        for j in 0..3 {
+            let mut e = [0.0; 3];
+            e[j] = 1.0;
+            let de = gibbs_increment(d, &e);
+            for i in 0..3 {
+                r[i][j] = e[i] + de[i];
+            }
+        }
+        let rs1 = mat_mul(&nom.rs0, &r);
+        tt_angles(&rs1)
+    }
+}

@@ -1,0 +1,91 @@
+//! Robot models: the kinematic constraints, written once over [`Scalar`].
+//!
+//! A model describes a robot with `N` actuated joints and an `N`-dimensional pose by
+//! - its *nominal data* at a nominal pose (inverse kinematics, computed in `f64` for
+//!   estimates and in intervals for certificates);
+//! - the constraint residual `G(δ, t) = 0` in terms of the pose increment `δ` (relative to
+//!   the nominal pose, in the parameterisation the measures expect) and the joint offsets
+//!   `t = q − q0`; `G(0, 0) = 0` exactly;
+//! - *validity conditions*, functions that must stay positive on the branch (working mode,
+//!   no Type 1 singularity, stroke limits).
+//!
+//! The solver knows robots only through this trait: adding a robot is adding a file here
+//! and a line in [`crate::robots`].
+
+use std::fmt::Debug;
+
+use thiserror::Error;
+
+use crate::measure::Measure;
+use crate::scalar::{Base, Real, Scalar};
+
+pub mod agile_eye;
+pub mod prr3;
+pub mod rpr3;
+
+/// Why a nominal pose cannot be used.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum PoseError {
+    /// A pose coordinate is not a finite number.
+    #[error("pose coordinate {index} is not a finite number")]
+    NotFinite {
+        /// Index of the coordinate.
+        index: usize,
+    },
+    /// The inverse kinematics has no solution in the working mode.
+    #[error("pose is not reachable: {0}")]
+    Unreachable(String),
+    /// The pose is (or may be, within rounding) on a singularity.
+    #[error("pose is on a singularity: {0}")]
+    Singular(String),
+}
+
+/// A robot model with `N` active joints and `N` pose coordinates.
+pub trait Model<const N: usize>: Send + Sync {
+    /// Data computed once per nominal pose (inverse kinematics and derived constants).
+    type Nominal<B: Base>: Clone + Debug + Send + Sync;
+
+    /// Short name used on the command line (`3rpr`, `3prr`, `agile-eye`).
+    fn name(&self) -> &'static str;
+    /// Names of the user-facing pose coordinates (e.g. `x`, `y`, `phi`).
+    fn pose_labels(&self) -> [&'static str; N];
+    /// Whether each pose coordinate is an angle (radians) or a length (metres).
+    fn pose_is_angle(&self) -> [bool; N];
+    /// Whether each joint is revolute (radians) or prismatic (metres).
+    fn joint_is_angle(&self) -> [bool; N];
+    /// The error measures of this robot, in report order.
+    fn measures(&self) -> &'static [Measure];
+    /// The reference input error bound ε of the robot (SI units).
+    fn reference_eps(&self) -> Real;
+
+    /// Inverse kinematics and constants at a nominal pose (user-facing coordinates).
+    fn nominal<B: Base>(&self, pose: &[Real; N]) -> Result<Self::Nominal<B>, PoseError>;
+    /// Nominal joint values `q0` (estimates, for reports).
+    fn nominal_joints(&self, nom: &Self::Nominal<f64>) -> [f64; N];
+    /// The constraint residual `G(δ, t)`.
+    fn residual<S: Scalar>(&self, nom: &Self::Nominal<S::Base>, d: &[S; N], t: &[S; N]) -> [S; N];
+    /// Validity conditions: each must be positive on the certified branch.
+    fn conditions<S: Scalar>(&self, nom: &Self::Nominal<S::Base>, d: &[S; N], t: &[S; N])
+        -> Vec<S>;
+    /// Human description of condition `k` (what it means when it may fail).
+    fn condition_name(&self, k: usize) -> String;
+    /// The actual user-facing pose for an increment `δ` (estimate).
+    fn actual_pose(&self, nom: &Self::Nominal<f64>, d: &[f64; N]) -> [f64; N];
+}
+
+/// Exact constants shared by the planar models: the polar angles 90°, 210°, 330° as
+/// `(cos, sin)` pairs, enclosed exactly (`±√3/2`, `±1/2`).
+pub(crate) fn planar_directions<B: Base>() -> [[B; 2]; 3] {
+    let h = B::cst(0.5);
+    let r3 = B::cst(3.0).sqrt() * h;
+    [[B::cst(0.0), B::cst(1.0)], [-r3, -h], [r3, -h]]
+}
+
+/// `Rot(τ) − I` for the half-angle tangent `τ = tan(Δφ/2)`: returns `(cos Δφ − 1, sin Δφ)`
+/// as rational functions, with no cancellation for small `τ`.
+#[inline]
+pub(crate) fn half_angle_rotation<S: Scalar>(tau: S) -> (S, S) {
+    let t2 = tau.sqr();
+    let den = S::cst(1.0) + t2;
+    (-(S::cst(2.0) * t2) / den, S::cst(2.0) * tau / den)
+}

@@ -1,0 +1,286 @@
+//! The number types the models are written over.
+//!
+//! Every robot model is written once, generic over [`Scalar`], and evaluated with
+//! - `f64`: fast float path (corner values, Newton centres, witnesses' search);
+//! - [`Interval`]: certificates (every bound comes from here);
+//! - [`crate::ad::Dual`] and [`crate::ad::Jet2`] over either: derivatives by forward-mode
+//!   automatic differentiation, so Jacobians and second derivatives are enclosed too.
+
+use std::fmt::Debug;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use crate::interval::Interval;
+
+/// An exact real number, known through an enclosure and a nearby double.
+///
+/// `iv` always contains the exact value; `f` is the best double estimate (used only by
+/// float computations). Geometry constants, nominal poses and ε are carried as `Real`s so
+/// that certificates are true for the exact decimal values the user wrote.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Real {
+    /// An enclosure of the exact value.
+    pub iv: Interval,
+    /// A double near the exact value (an estimate).
+    pub f: f64,
+}
+
+impl Real {
+    /// The exact double `x`.
+    pub fn from_f64(x: f64) -> Real {
+        Real {
+            iv: Interval::point(x),
+            f: x,
+        }
+    }
+    /// A real known through an enclosure; the estimate is its midpoint.
+    pub fn from_interval(iv: Interval) -> Real {
+        Real { iv, f: iv.mid() }
+    }
+    /// The exact value of a decimal literal such as `"0.35"`.
+    pub fn decimal(text: &str) -> Option<Real> {
+        let iv = Interval::from_decimal(text)?;
+        let f: f64 = text.trim().parse().ok()?;
+        Some(Real { iv, f })
+    }
+    /// Exact product by an enclosed constant (for unit conversions).
+    pub fn scaled(self, factor: Real) -> Real {
+        Real {
+            iv: self.iv * factor.iv,
+            f: self.f * factor.f,
+        }
+    }
+    /// Exact negation.
+    pub fn neg(self) -> Real {
+        Real {
+            iv: -self.iv,
+            f: -self.f,
+        }
+    }
+    /// π/180, for degrees.
+    pub fn deg() -> Real {
+        Real {
+            iv: Interval::PI / Interval::point(180.0),
+            f: std::f64::consts::PI / 180.0,
+        }
+    }
+    /// The angle `deg` degrees, exactly (in radians).
+    pub fn degrees(deg: f64) -> Real {
+        Real::from_f64(deg).scaled(Real::deg())
+    }
+}
+
+/// Arithmetic every model needs. Implemented by `f64`, [`Interval`], and the
+/// automatic-differentiation types over them.
+pub trait Scalar:
+    Copy
+    + Debug
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// The plain number type underneath (`f64` or [`Interval`]).
+    type Base: Base;
+    /// A constant of the base type, with zero derivatives.
+    fn lift(b: Self::Base) -> Self;
+    /// The exact double `x` as a constant.
+    fn cst(x: f64) -> Self {
+        Self::lift(Self::Base::from_real(Real::from_f64(x)))
+    }
+    /// An exact real constant.
+    fn real(r: Real) -> Self {
+        Self::lift(Self::Base::from_real(r))
+    }
+    /// `x²`.
+    fn sqr(self) -> Self;
+    /// `√x`.
+    fn sqrt(self) -> Self;
+    /// `1/x`.
+    fn recip(self) -> Self {
+        Self::cst(1.0) / self
+    }
+    /// `(sin x, cos x − 1)` for a small offset angle `x` (|x| well below 1): enclosures use
+    /// Taylor polynomials with a rigorous remainder, no transcendental call.
+    fn sin_vers_small(self) -> (Self, Self);
+    /// The value part (drops derivatives).
+    fn value(self) -> Self::Base;
+}
+
+/// The plain number types: `f64` (estimates) and [`Interval`] (enclosures).
+pub trait Base: Scalar<Base = Self> {
+    /// `true` for enclosures; `false` for floats.
+    const RIGOROUS: bool;
+    /// The double estimate for `f64`, the enclosure for [`Interval`].
+    fn from_real(r: Real) -> Self;
+    /// `(sin x, cos x)` for any `x` (intervals call MPFR: setup only, not hot loops).
+    fn sin_cos(self) -> (Self, Self);
+    /// `atan2(self, x)`.
+    fn atan2(self, x: Self) -> Self;
+    /// Whether the number is certainly positive (`inf > 0`; for floats, `> 0`).
+    fn certainly_positive(self) -> bool;
+    /// Whether zero is possibly inside (for floats: `|x| <= tiny`).
+    fn maybe_zero(self, tiny: f64) -> bool;
+    /// A double estimate (the midpoint for intervals).
+    fn estimate(self) -> f64;
+}
+
+impl Scalar for f64 {
+    type Base = f64;
+    #[inline]
+    fn lift(b: f64) -> f64 {
+        b
+    }
+    #[inline]
+    fn cst(x: f64) -> f64 {
+        x
+    }
+    #[inline]
+    fn sqr(self) -> f64 {
+        self * self
+    }
+    #[inline]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline]
+    fn sin_vers_small(self) -> (f64, f64) {
+        let h = (0.5 * self).sin();
+        (self.sin(), -2.0 * h * h)
+    }
+    #[inline]
+    fn value(self) -> f64 {
+        self
+    }
+}
+
+impl Base for f64 {
+    const RIGOROUS: bool = false;
+    #[inline]
+    fn from_real(r: Real) -> f64 {
+        r.f
+    }
+    fn sin_cos(self) -> (f64, f64) {
+        f64::sin_cos(self)
+    }
+    fn atan2(self, x: f64) -> f64 {
+        f64::atan2(self, x)
+    }
+    fn certainly_positive(self) -> bool {
+        self > 0.0
+    }
+    fn maybe_zero(self, tiny: f64) -> bool {
+        self.abs() <= tiny || self.is_nan()
+    }
+    fn estimate(self) -> f64 {
+        self
+    }
+}
+
+impl Scalar for Interval {
+    type Base = Interval;
+    #[inline]
+    fn lift(b: Interval) -> Interval {
+        b
+    }
+    #[inline]
+    fn cst(x: f64) -> Interval {
+        Interval::point(x)
+    }
+    #[inline]
+    fn sqr(self) -> Interval {
+        Interval::sqr(self)
+    }
+    #[inline]
+    fn sqrt(self) -> Interval {
+        Interval::sqrt(self)
+    }
+    #[inline]
+    fn recip(self) -> Interval {
+        Interval::recip(self)
+    }
+    /// Taylor polynomials with Lagrange remainders, valid for every real `x`:
+    /// `sin x ∈ x − x³/6 + x⁵/120 + [−1,1]·|x|⁷/5040` and
+    /// `cos x − 1 ∈ −x²/2 + x⁴/24 + [−1,1]·x⁶/720`. For |x| > 0.5 it falls back to MPFR.
+    fn sin_vers_small(self) -> (Interval, Interval) {
+        if !(self.mag() <= 0.5) {
+            return (self.sin(), self.cos() - Interval::ONE);
+        }
+        let x2 = self.sqr();
+        let x3 = x2 * self;
+        let x4 = x2.sqr();
+        let x5 = x4 * self;
+        let m = self.mag();
+        let r7 = Interval::point(m.powi(7)).hull(Interval::ZERO);
+        let r7 = Interval::new(-r7.sup(), r7.sup()).unwrap_or(Interval::ENTIRE)
+            / Interval::point(5040.0);
+        let x6 = x4 * x2;
+        let r6 = Interval::new(-x6.sup(), x6.sup()).unwrap_or(Interval::ENTIRE)
+            / Interval::point(720.0);
+        let sin = self - x3 / Interval::point(6.0) + x5 / Interval::point(120.0) + r7;
+        let vers = -(x2 / Interval::point(2.0)) + x4 / Interval::point(24.0) + r6;
+        (sin, vers)
+    }
+    #[inline]
+    fn value(self) -> Interval {
+        self
+    }
+}
+
+impl Base for Interval {
+    const RIGOROUS: bool = true;
+    #[inline]
+    fn from_real(r: Real) -> Interval {
+        r.iv
+    }
+    fn sin_cos(self) -> (Interval, Interval) {
+        (self.sin(), self.cos())
+    }
+    fn atan2(self, x: Interval) -> Interval {
+        Interval::atan2(self, x)
+    }
+    fn certainly_positive(self) -> bool {
+        self.inf() > 0.0
+    }
+    fn maybe_zero(self, _tiny: f64) -> bool {
+        self.is_empty() || self.contains(0.0) || !self.is_bounded_nonempty()
+    }
+    fn estimate(self) -> f64 {
+        self.mid()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_angle_enclosures_contain_libm_values() {
+        for &x in &[0.0, 1e-9, -3e-4, 2e-4, 0.01, -0.3, 0.49] {
+            let (s, v) = Interval::point(x).sin_vers_small();
+            // libm is accurate to ~1 ulp; the enclosures are at most a few ulps wide.
+            let (sf, vf) = x.sin_vers_small();
+            assert!(s.inf() - 4.0 * f64::EPSILON * x.abs() <= sf, "{x}: {s}");
+            assert!(s.sup() + 4.0 * f64::EPSILON * x.abs() >= sf, "{x}: {s}");
+            assert!(v.inf() - 4.0 * f64::EPSILON * vf.abs() <= vf, "{x}: {v}");
+            assert!(v.sup() + 4.0 * f64::EPSILON * vf.abs() >= vf, "{x}: {v}");
+            assert!(s.wid() <= 1e-15 * x.abs().max(1e-300) + 1e-300 || s.wid() < 1e-16);
+        }
+        // Over a whole interval the enclosure contains the values at both ends.
+        let x = Interval::new(-2e-4, 3e-4).unwrap();
+        let (s, v) = x.sin_vers_small();
+        assert!(s.contains((-2e-4f64).sin()) && s.contains((3e-4f64).sin()));
+        assert!(v.contains(0.0) && v.inf() <= (3e-4f64).cos() - 1.0);
+    }
+
+    #[test]
+    fn real_decimal_and_degrees() {
+        let r = Real::decimal("0.1").unwrap();
+        assert!(r.iv.contains(0.1) && r.iv.wid() > 0.0);
+        let d = Real::degrees(180.0);
+        assert!(d.iv.subset(Interval::PI.inflate(1e-15)));
+    }
+}
