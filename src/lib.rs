@@ -3,12 +3,17 @@
 
 pub mod ad;
 pub mod bnb;
+pub mod certify;
+pub mod corners;
 pub mod interval;
 pub mod kin;
 pub mod linalg;
 pub mod measure;
 pub mod model;
 pub mod problem;
+pub mod quantity;
+pub mod report;
+pub mod robots;
 pub mod scalar;
 
 pub use interval::Interval;

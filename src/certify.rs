@@ -1,0 +1,260 @@
+//! Certifying one nominal pose: both measures, the float corner value beside each, and the
+//! cross-check between them. Returns a [`PoseReport`] (serialisable; the binary prints it).
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::bnb::{maximise, Options, Stats, Status};
+use crate::corners::{FloatKinematics, SampleMax};
+use crate::interval::Interval;
+use crate::model::Model;
+use crate::problem::{Problem, SetupError};
+use crate::scalar::Real;
+
+/// Which computations to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Float corner values only (with the fast-path proof when available).
+    Corners,
+    /// Branch-and-bound certificate only.
+    Certify,
+    /// Both, cross-checked (default).
+    #[default]
+    Both,
+}
+
+/// What to certify and how.
+#[derive(Clone, Debug)]
+pub struct Request<const N: usize> {
+    /// Nominal pose, user-facing coordinates, exact values.
+    pub pose: [Real; N],
+    /// Input error bound per joint, exact values.
+    pub eps: [Real; N],
+    /// Branch-and-bound options.
+    pub options: Options,
+    /// Which computations to run.
+    pub method: Method,
+    /// Also sample this many interior points on every edge of the box (paper's method).
+    pub edges: Option<usize>,
+}
+
+/// A point of the input-error box and the verified value there.
+#[derive(Clone, Debug, Serialize)]
+pub struct Witness {
+    /// Joint values `q = q0 + offset` (estimates of the exact values).
+    pub q: Vec<f64>,
+    /// Joint offsets from the nominal joints, inside the exact box.
+    pub offset: Vec<f64>,
+    /// Guaranteed lower bound of the measure at this point (SI).
+    pub value: f64,
+}
+
+/// How the corner value compares with the certificate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Agreement {
+    /// The corner value is within the tolerance of the certified maximum.
+    CornersAgree,
+    /// The certified lower bound exceeds the corner value by more than the tolerance:
+    /// the maximum is not at a corner and the corner method underestimates it.
+    CornersUnderestimate,
+    /// No certificate to compare with.
+    Unknown,
+}
+
+/// The report of one measure.
+#[derive(Clone, Debug, Serialize)]
+pub struct MeasureReport {
+    /// Measure key (`position`, `orientation`, `tilt`, `torsion`).
+    #[serde(skip)]
+    pub key: &'static str,
+    /// Guaranteed lower bound of the maximum (SI), `None` when not computed.
+    pub lower: Option<f64>,
+    /// Guaranteed upper bound of the maximum (SI), `None` when none is proved.
+    pub upper: Option<f64>,
+    /// Status of the bound.
+    pub status: Status,
+    /// Why it is not certified, or which budget ran out.
+    pub reason: Option<String>,
+    /// Where the lower bound is attained.
+    pub witness: Option<Witness>,
+    /// The float corner maximum (the paper's method), with its corner.
+    pub corner: Option<SampleMax>,
+    /// The float maximum over edge samples, when requested.
+    pub edges: Option<SampleMax>,
+    /// Corner value against certificate.
+    pub cross_check: Agreement,
+    /// By how much the certified lower bound exceeds the corner value (SI, ≥ 0), when it does.
+    pub corner_shortfall: Option<f64>,
+    /// Branch-and-bound counters.
+    pub stats: Stats,
+}
+
+/// The report of one pose.
+#[derive(Clone, Debug, Serialize)]
+pub struct PoseReport {
+    /// Robot name.
+    pub robot: String,
+    /// Working mode, for robots that have several.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub working_mode: Option<String>,
+    /// Names of the pose coordinates.
+    #[serde(skip)]
+    pub pose_labels: Vec<&'static str>,
+    /// Which pose coordinates are angles.
+    #[serde(skip)]
+    pub pose_is_angle: Vec<bool>,
+    /// Which joints are revolute.
+    #[serde(skip)]
+    pub joint_is_angle: Vec<bool>,
+    /// Nominal pose (SI), by coordinate name.
+    pub pose: serde_json::Map<String, serde_json::Value>,
+    /// Input error bound (SI) of the first joint (all joints, unless `eps_per_joint` differ).
+    pub eps: f64,
+    /// Input error bound per joint (SI).
+    pub eps_per_joint: Vec<f64>,
+    /// Nominal joint values (SI, estimates).
+    pub q0: Vec<f64>,
+    /// Relative tolerance used.
+    pub rel_tol: f64,
+    /// Absolute tolerance used.
+    pub abs_tol: f64,
+    /// Method used.
+    pub method: Method,
+    /// Whether the solution branch was proved, and if not why.
+    pub branch_proved: bool,
+    /// Why the branch could not be proved.
+    pub branch_reason: Option<String>,
+    /// Per measure, in report order.
+    #[serde(serialize_with = "ser_measures")]
+    pub measures: Vec<MeasureReport>,
+    /// Worst status over the measures.
+    pub status: Status,
+    /// Wall time of the whole pose [s].
+    pub elapsed_s: f64,
+}
+
+fn ser_measures<S: serde::Serializer>(m: &[MeasureReport], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeMap;
+    let mut map = s.serialize_map(Some(m.len()))?;
+    for r in m {
+        map.serialize_entry(r.key, r)?;
+    }
+    map.end()
+}
+
+impl PoseReport {
+    /// The report of a measure by key.
+    pub fn measure(&self, key: &str) -> Option<&MeasureReport> {
+        self.measures.iter().find(|m| m.key == key)
+    }
+}
+
+/// Certifies the measures of `model` at one nominal pose.
+pub fn certify_pose<M: Model<N>, const N: usize>(
+    model: &M,
+    req: &Request<N>,
+) -> Result<PoseReport, SetupError> {
+    let start = Instant::now();
+    let measures = model.measures();
+    let p = Problem::new(model, &req.pose, &req.eps)?;
+    let fk = FloatKinematics::new(model, &req.pose, &req.eps).ok();
+    let corners = fk
+        .as_ref()
+        .map(|f| f.corners(measures))
+        .unwrap_or_else(|| vec![None; measures.len()]);
+    let edges = match (req.edges, fk.as_ref()) {
+        (Some(m), Some(f)) if m > 0 => f.edges(measures, m),
+        _ => vec![None; measures.len()],
+    };
+    let q0 = p.q0();
+    let mut reports = Vec::with_capacity(measures.len());
+    for (i, m) in measures.iter().enumerate() {
+        let corner = corners[i].clone();
+        let edge = edges[i].clone();
+        let mut r = MeasureReport {
+            key: m.key(),
+            lower: None,
+            upper: None,
+            status: Status::NotCertified,
+            reason: Some("not computed (method: corners)".into()),
+            witness: None,
+            corner,
+            edges: edge,
+            cross_check: Agreement::Unknown,
+            corner_shortfall: None,
+            stats: Stats::default(),
+        };
+        if req.method != Method::Corners {
+            let b = maximise(&p, *m, &req.options);
+            r.status = b.status;
+            r.reason = b.reason.clone();
+            r.stats = b.stats;
+            if b.status != Status::NotCertified {
+                r.lower = Some(b.lower);
+                r.upper = b.upper.is_finite().then_some(b.upper);
+                r.witness = b.witness.map(|t| Witness {
+                    q: (0..N).map(|k| q0[k] + t[k]).collect(),
+                    offset: t.to_vec(),
+                    value: b.lower,
+                });
+                if let Some(c) = &r.corner {
+                    let tol = (req.options.rel_tol * b.upper).max(req.options.abs_tol);
+                    if b.lower > c.value + tol {
+                        r.cross_check = Agreement::CornersUnderestimate;
+                        r.corner_shortfall = Some(b.lower - c.value);
+                    } else {
+                        r.cross_check = Agreement::CornersAgree;
+                    }
+                }
+            }
+        }
+        reports.push(r);
+    }
+    let status = if reports.iter().any(|r| r.status == Status::NotCertified) {
+        Status::NotCertified
+    } else if reports.iter().any(|r| r.status == Status::BudgetExhausted) {
+        Status::BudgetExhausted
+    } else {
+        Status::Certified
+    };
+    let labels = model.pose_labels();
+    let mut pose = serde_json::Map::new();
+    for k in 0..N {
+        pose.insert(labels[k].to_string(), serde_json::json!(req.pose[k].f));
+    }
+    Ok(PoseReport {
+        robot: model.name().to_string(),
+        working_mode: None,
+        pose_labels: labels.to_vec(),
+        pose_is_angle: model.pose_is_angle().to_vec(),
+        joint_is_angle: model.joint_is_angle().to_vec(),
+        pose,
+        eps: req.eps[0].f,
+        eps_per_joint: req.eps.iter().map(|e| e.f).collect(),
+        q0: q0.to_vec(),
+        rel_tol: req.options.rel_tol,
+        abs_tol: req.options.abs_tol,
+        method: req.method,
+        branch_proved: p.root.is_ok(),
+        branch_reason: p.root.as_ref().err().cloned(),
+        measures: reports,
+        status,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Convenience: an exact enclosure-based real from a double.
+pub fn exact(x: f64) -> Real {
+    Real::from_f64(x)
+}
+
+/// The value `x` is inside the certified interval of a report (for tests and gates).
+pub fn contains(r: &MeasureReport, x: f64) -> bool {
+    match (r.lower, r.upper) {
+        (Some(l), Some(u)) => Interval::new(l, u).is_some_and(|i| i.contains(x)),
+        _ => false,
+    }
+}

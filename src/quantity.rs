@@ -1,0 +1,1 @@
+//! Parsing of physical quantities with units (stub; to be written).

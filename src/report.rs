@@ -1,0 +1,1 @@
+//! Human-readable reports (stub; to be written).
