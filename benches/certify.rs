@@ -1,1 +1,246 @@
-fn main() {}
+//! Phase-by-phase timing of the certification of one pose, against the paper's plain float
+//! corner method as the baseline.
+//!
+//! Groups (one benchmark per robot × pose in each, ids `<robot>/<pose>`):
+//! - `corners_float`: [`FloatKinematics::new`] + [`FloatKinematics::corners`] (the baseline);
+//! - `certify_both_1e-6`: [`Robot::certify`] with [`Method::Both`] at `rel_tol = 1e-6`;
+//! - `certify_bnb_1e-6`, `certify_bnb_1e-9`: [`Method::Certify`] (branch and bound only);
+//! - `setup`: [`Problem::new`] alone (nominal data and branch proof).
+//!
+//! All inputs are fixed: the poses are exact decimals and ε is the robot's reference ε.
+//! Before timing, every certify configuration is run once and its status printed to
+//! stderr, so that a fast time cannot hide a failed certificate.
+//!
+//! Run with `cargo bench --bench certify`; `cargo bench --bench certify -- corners_float`
+//! selects a group.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion};
+
+use criterion::measurement::WallTime;
+use robacc_verify::bnb::Options;
+use robacc_verify::certify::{Method, Request};
+use robacc_verify::corners::FloatKinematics;
+use robacc_verify::model::Model;
+use robacc_verify::problem::Problem;
+use robacc_verify::robots::Robot;
+use robacc_verify::Real;
+
+/// One benchmark case: a robot at a nominal pose.
+struct Case {
+    robot: &'static str,
+    /// Short label of the pose for the benchmark id (user units: m and degrees).
+    label: &'static str,
+    pose: [Real; 3],
+}
+
+fn d(s: &str) -> Real {
+    Real::decimal(s).expect("decimal literal")
+}
+
+fn deg(s: &str) -> Real {
+    d(s).scaled(Real::deg())
+}
+
+fn cases() -> Vec<Case> {
+    vec![
+        Case {
+            robot: "3rpr",
+            label: "0.05,0.02,0deg",
+            pose: [d("0.05"), d("0.02"), deg("0")],
+        },
+        Case {
+            robot: "3rpr",
+            label: "-0.1,-0.1,10deg",
+            pose: [d("-0.1"), d("-0.1"), deg("10")],
+        },
+        Case {
+            robot: "3rpr",
+            label: "0.2,0.05,0deg",
+            pose: [d("0.2"), d("0.05"), deg("0")],
+        },
+        Case {
+            robot: "3prr",
+            label: "0.1,0,0deg",
+            pose: [d("0.1"), d("0"), deg("0")],
+        },
+        Case {
+            robot: "3prr",
+            label: "-0.05,0.15,10deg",
+            pose: [d("-0.05"), d("0.15"), deg("10")],
+        },
+        Case {
+            robot: "3prr",
+            label: "0,0,0deg",
+            pose: [d("0"), d("0"), deg("0")],
+        },
+        Case {
+            robot: "agile-eye",
+            label: "60,25,45deg",
+            pose: [deg("60"), deg("25"), deg("45")],
+        },
+        Case {
+            robot: "agile-eye",
+            label: "200,45,110deg",
+            pose: [deg("200"), deg("45"), deg("110")],
+        },
+        Case {
+            robot: "agile-eye",
+            label: "0,0,60deg",
+            pose: [deg("0"), deg("0"), deg("60")],
+        },
+    ]
+}
+
+fn robot(c: &Case) -> Robot {
+    Robot::by_name(c.robot, None).expect("built-in robot")
+}
+
+fn request(r: &Robot, c: &Case, method: Method, rel_tol: f64) -> Request<3> {
+    Request {
+        pose: c.pose,
+        eps: [r.reference_eps(); 3],
+        options: Options {
+            rel_tol,
+            ..Options::default()
+        },
+        method,
+        edges: None,
+    }
+}
+
+fn id(c: &Case) -> BenchmarkId {
+    BenchmarkId::new(c.robot, c.label)
+}
+
+fn configure(g: &mut BenchmarkGroup<'_, WallTime>) {
+    g.sample_size(30)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+}
+
+/// The certify configurations timed below, with their group names.
+const CERTIFY: [(&str, Method, f64); 3] = [
+    ("certify_both_1e-6", Method::Both, 1e-6),
+    ("certify_bnb_1e-6", Method::Certify, 1e-6),
+    ("certify_bnb_1e-9", Method::Certify, 1e-9),
+];
+
+/// Runs every certify configuration once and prints what it proved (not timed).
+fn sanity(cases: &[Case]) {
+    for c in cases {
+        let r = robot(c);
+        for (name, method, tol) in CERTIFY {
+            match r.certify(&request(&r, c, method, tol)) {
+                Ok(rep) => {
+                    let ms: Vec<String> = rep
+                        .measures
+                        .iter()
+                        .map(|m| {
+                            format!(
+                                "{}={:?}/{}/boxes={}",
+                                m.key,
+                                m.status,
+                                m.fast_path.verdict.as_str(),
+                                m.stats.boxes
+                            )
+                        })
+                        .collect();
+                    eprintln!(
+                        "[sanity] {}/{} {name}: {:?} branch_proved={} {}",
+                        c.robot,
+                        c.label,
+                        rep.status,
+                        rep.branch_proved,
+                        ms.join(" ")
+                    );
+                }
+                Err(e) => eprintln!("[sanity] {}/{} {name}: setup error: {e}", c.robot, c.label),
+            }
+        }
+    }
+}
+
+fn benches(cr: &mut Criterion) {
+    let cases = cases();
+    sanity(&cases);
+
+    // Phase groups are created one at a time (criterion borrows `cr` mutably per group);
+    // the baseline and setup groups share one pass over the cases.
+    {
+        let mut corners = cr.benchmark_group("corners_float");
+        configure(&mut corners);
+        for c in &cases {
+            match robot(c) {
+                Robot::Rpr3(m) => {
+                    corners.bench_with_input(id(c), &c.pose, |b, pose| corners_iter(b, &m, pose))
+                }
+                Robot::Prr3(m) => {
+                    corners.bench_with_input(id(c), &c.pose, |b, pose| corners_iter(b, &m, pose))
+                }
+                Robot::AgileEye(m) => {
+                    corners.bench_with_input(id(c), &c.pose, |b, pose| corners_iter(b, &m, pose))
+                }
+            };
+        }
+        corners.finish();
+    }
+    for (name, method, tol) in CERTIFY {
+        let mut g = cr.benchmark_group(name);
+        configure(&mut g);
+        for c in &cases {
+            let r = robot(c);
+            let req = request(&r, c, method, tol);
+            g.bench_with_input(id(c), &req, |b, req| {
+                b.iter(|| black_box(r.certify(black_box(req))))
+            });
+        }
+        g.finish();
+    }
+    {
+        let mut setup = cr.benchmark_group("setup");
+        configure(&mut setup);
+        for c in &cases {
+            match robot(c) {
+                Robot::Rpr3(m) => {
+                    setup.bench_with_input(id(c), &c.pose, |b, pose| setup_iter(b, &m, pose))
+                }
+                Robot::Prr3(m) => {
+                    setup.bench_with_input(id(c), &c.pose, |b, pose| setup_iter(b, &m, pose))
+                }
+                Robot::AgileEye(m) => {
+                    setup.bench_with_input(id(c), &c.pose, |b, pose| setup_iter(b, &m, pose))
+                }
+            };
+        }
+        setup.finish();
+    }
+}
+
+/// The baseline: float nominal data and the `2ⁿ` corner solves, all measures.
+fn corners_iter<M: Model<3>>(b: &mut criterion::Bencher<'_>, model: &M, pose: &[Real; 3]) {
+    let eps = [model.reference_eps(); 3];
+    let measures = model.measures();
+    b.iter(|| {
+        let fk = FloatKinematics::new(black_box(model), black_box(pose), black_box(&eps))
+            .expect("float kinematics");
+        black_box(fk.corners(black_box(measures)))
+    })
+}
+
+/// Interval setup: nominal data in floats and intervals, and the branch proof.
+fn setup_iter<M: Model<3>>(b: &mut criterion::Bencher<'_>, model: &M, pose: &[Real; 3]) {
+    let eps = [model.reference_eps(); 3];
+    b.iter(|| {
+        black_box(Problem::new(
+            black_box(model),
+            black_box(pose),
+            black_box(&eps),
+        ))
+    })
+}
+
+criterion_group!(certify, benches);
+criterion_main!(certify);

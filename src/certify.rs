@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use crate::bnb::{maximise, Options, Stats, Status};
 use crate::corners::{FloatKinematics, SampleMax};
+use crate::fastpath::{analyse, Condition};
 use crate::interval::Interval;
 use crate::model::Model;
 use crate::problem::{Problem, SetupError};
@@ -51,17 +52,53 @@ pub struct Witness {
     pub value: f64,
 }
 
-/// How the corner value compares with the certificate.
+/// How the corner method compares with the certificate (the fast-path verdict).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Agreement {
-    /// The corner value is within the tolerance of the certified maximum.
+    /// Proved by interval tests over the whole box: the maximum is at a corner, and the
+    /// verified corner value is the certificate.
+    CornersExact,
+    /// Not proved, but the certified maximum is within the tolerance of the corner value.
     CornersAgree,
     /// The certified lower bound exceeds the corner value by more than the tolerance:
     /// the maximum is not at a corner and the corner method underestimates it.
     CornersUnderestimate,
-    /// No certificate to compare with.
-    Unknown,
+    /// Not proved and no certificate to compare with (`--method corners`).
+    Unverified,
+}
+
+impl Agreement {
+    /// The JSON spelling.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Agreement::CornersExact => "corners_exact",
+            Agreement::CornersAgree => "corners_agree",
+            Agreement::CornersUnderestimate => "corners_underestimate",
+            Agreement::Unverified => "unverified",
+        }
+    }
+}
+
+/// The corner fast path of one measure, as reported.
+#[derive(Clone, Debug, Serialize)]
+pub struct FastPathReport {
+    /// The float corner maximum (the paper's method).
+    pub corner: Option<SampleMax>,
+    /// The float maximum over edge samples (`--edges N`).
+    pub edges: Option<SampleMax>,
+    /// The verdict.
+    pub verdict: Agreement,
+    /// The interval tests behind `corners_exact`.
+    pub conditions: Vec<Condition>,
+    /// Certified upper bounds of the variation of the direction of `∂X/∂q_k` over the box
+    /// [deg], per joint (position and tilt).
+    pub direction_variation_deg: Option<Vec<Option<f64>>>,
+    /// When the certified maximum exceeds the corner value: by how much (SI, a guaranteed
+    /// lower bound of the excess, from the certified lower bound).
+    pub shortfall: Option<f64>,
+    /// When the corners underestimate: the interior point where the larger value is attained.
+    pub interior_witness: Option<Witness>,
 }
 
 /// The report of one measure.
@@ -82,12 +119,8 @@ pub struct MeasureReport {
     pub witness: Option<Witness>,
     /// The float corner maximum (the paper's method), with its corner.
     pub corner: Option<SampleMax>,
-    /// The float maximum over edge samples, when requested.
-    pub edges: Option<SampleMax>,
-    /// Corner value against certificate.
-    pub cross_check: Agreement,
-    /// By how much the certified lower bound exceeds the corner value (SI, ≥ 0), when it does.
-    pub corner_shortfall: Option<f64>,
+    /// The corner fast path and its cross-check with the certificate.
+    pub fast_path: FastPathReport,
     /// Branch-and-bound counters.
     pub stats: Stats,
 }
@@ -170,24 +203,63 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         _ => vec![None; measures.len()],
     };
     let q0 = p.q0();
+    let fast = if req.method == Method::Certify {
+        None
+    } else {
+        analyse(&p, measures)
+    };
+    let witness_of = |t: [f64; N], value: f64| Witness {
+        q: (0..N).map(|k| q0[k] + t[k]).collect(),
+        offset: t.to_vec(),
+        value,
+    };
     let mut reports = Vec::with_capacity(measures.len());
     for (i, m) in measures.iter().enumerate() {
-        let corner = corners[i].clone();
-        let edge = edges[i].clone();
+        let fp = fast.as_ref().map(|f| f[i].clone());
         let mut r = MeasureReport {
             key: m.key(),
             lower: None,
             upper: None,
             status: Status::NotCertified,
-            reason: Some("not computed (method: corners)".into()),
+            reason: None,
             witness: None,
-            corner,
-            edges: edge,
-            cross_check: Agreement::Unknown,
-            corner_shortfall: None,
+            corner: corners[i].clone(),
+            fast_path: FastPathReport {
+                corner: corners[i].clone(),
+                edges: edges[i].clone(),
+                verdict: Agreement::Unverified,
+                conditions: fp.as_ref().map(|f| f.conditions.clone()).unwrap_or_default(),
+                direction_variation_deg: fp.as_ref().and_then(|f| f.direction_variation_deg.clone()),
+                shortfall: None,
+                interior_witness: None,
+            },
             stats: Stats::default(),
         };
-        if req.method != Method::Corners {
+        // The fast path's certificate, when the corners are proved exact and tight enough.
+        let tol_ok = |l: f64, u: f64| u - l <= (req.options.rel_tol * u).max(req.options.abs_tol);
+        let fast_cert = fp.as_ref().and_then(|f| {
+            let [l, u] = f.certified?;
+            let corner = f.certified_corner.clone()?;
+            tol_ok(l, u).then_some((l, u, corner))
+        });
+        if let Some((l, u, corner)) = fast_cert.filter(|_| req.method != Method::Certify) {
+            let t: [f64; N] = std::array::from_fn(|k| {
+                let e = p.eps_inner[k];
+                if corner.as_bytes()[k] == b'+' { e } else { -e }
+            });
+            r.lower = Some(l);
+            r.upper = Some(u);
+            r.status = Status::Certified;
+            r.witness = Some(witness_of(t, l));
+            r.fast_path.verdict = Agreement::CornersExact;
+        } else if req.method == Method::Corners {
+            r.reason = Some(match &p.root {
+                Err(why) => why.clone(),
+                Ok(_) => "the corner method could not prove that the maximum is at a corner \
+                          (run with --method both to certify it by branch and bound)"
+                    .into(),
+            });
+        } else {
             let b = maximise(&p, *m, &req.options);
             r.status = b.status;
             r.reason = b.reason.clone();
@@ -195,18 +267,17 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
             if b.status != Status::NotCertified {
                 r.lower = Some(b.lower);
                 r.upper = b.upper.is_finite().then_some(b.upper);
-                r.witness = b.witness.map(|t| Witness {
-                    q: (0..N).map(|k| q0[k] + t[k]).collect(),
-                    offset: t.to_vec(),
-                    value: b.lower,
-                });
+                r.witness = b.witness.map(|t| witness_of(t, b.lower));
                 if let Some(c) = &r.corner {
                     let tol = (req.options.rel_tol * b.upper).max(req.options.abs_tol);
                     if b.lower > c.value + tol {
-                        r.cross_check = Agreement::CornersUnderestimate;
-                        r.corner_shortfall = Some(b.lower - c.value);
+                        r.fast_path.verdict = Agreement::CornersUnderestimate;
+                        r.fast_path.shortfall = Some(b.lower - c.value);
+                        r.fast_path.interior_witness = r.witness.clone();
+                    } else if fp.as_ref().is_some_and(|f| f.corners_exact) {
+                        r.fast_path.verdict = Agreement::CornersExact;
                     } else {
-                        r.cross_check = Agreement::CornersAgree;
+                        r.fast_path.verdict = Agreement::CornersAgree;
                     }
                 }
             }

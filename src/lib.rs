@@ -5,6 +5,7 @@ pub mod ad;
 pub mod bnb;
 pub mod certify;
 pub mod corners;
+pub mod fastpath;
 pub mod interval;
 pub mod kin;
 pub mod linalg;

@@ -1,0 +1,275 @@
+//! The corner fast path of the papers, *proved* with interval enclosures over the whole box.
+//!
+//! # The argument
+//! Let `s(t)` be a measure's merit over the input-error box `T` (see [`crate::measure`]).
+//! **Coordinate lemma.** If for every joint `k` either `∂s/∂t_k` has a constant sign on `T`
+//! (`s` monotone in `t_k`) or `∂²s/∂t_k² ≥ 0` on `T` (`s` convex in `t_k`), then the maximum
+//! of `s` over `T` is attained at a corner. *Proof:* from any point, move the coordinates one
+//! at a time to an end of their interval where `s` does not decrease (the upper end for a
+//! non-decreasing coordinate, the lower end for a non-increasing one, the better of the two
+//! ends for a convex one); after `n` moves the point is a corner and `s` has not decreased. ∎
+//!
+//! **Signed lemma** (orientation, torsion: `s = u²` with a signed `u`). If every `∂u/∂t_k`
+//! has a constant sign on `T`, `u` is monotone in each coordinate, so both its maximum and its
+//! minimum are at corners, and so is the maximum of `u²`. This is the paper's condition
+//! "no two leg wrenches parallel" (`∂φ/∂q_k ≠ 0`).
+//!
+//! For the position (and the tilt), `s = |X − X0|²` and
+//! `∂²s/∂t_k² = 2|∂X/∂t_k|² + 2(X − X0)·∂²X/∂t_k²`: it is positive as soon as `∂X/∂q_k` stays
+//! away from zero (the paper's "no two wrenches meet at the platform centre"), because
+//! `|X − X0|` is of the order of ε. This is the paper's edge condition (b), proved over the box
+//! instead of argued from the direction of `∂X/∂q_k`; that direction's variation over the box is
+//! still reported as a certified enclosure (the paper's diagnostic, Figs. 9 and 14).
+//!
+//! All derivatives are enclosed over `X × T` (the proved branch enclosure times the box) with
+//! the implicit-function theorem and Taylor jets (see [`crate::problem`]). Where the conditions
+//! are proved, the maximum is at a corner and the verified enclosures of the pose at the `2ⁿ`
+//! corners give the certificate directly: no branch and bound.
+
+use serde::Serialize;
+
+use crate::interval::Interval;
+use crate::measure::{Measure, MeasureKind};
+use crate::model::Model;
+use crate::problem::{IBox, Problem};
+
+/// Outcome of one interval test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Check {
+    /// Proved over the whole box.
+    Proved,
+    /// Not proved: the enclosure allows a violation somewhere in the box.
+    NotProved,
+}
+
+impl Check {
+    fn of(b: bool) -> Check {
+        if b {
+            Check::Proved
+        } else {
+            Check::NotProved
+        }
+    }
+}
+
+/// One named condition, per joint.
+#[derive(Clone, Debug, Serialize)]
+pub struct Condition {
+    /// Machine name (`monotone`, `convex`, `no_parallel_wrenches`, …).
+    pub name: &'static str,
+    /// What it means.
+    pub description: &'static str,
+    /// Per joint.
+    pub per_joint: Vec<Check>,
+}
+
+impl Condition {
+    /// Whether it holds for every joint.
+    pub fn all(&self) -> bool {
+        self.per_joint.iter().all(|c| *c == Check::Proved)
+    }
+}
+
+/// The fast-path analysis of one measure.
+#[derive(Clone, Debug, Serialize)]
+pub struct FastPath {
+    /// Whether the maximum is proved to be at a corner.
+    pub corners_exact: bool,
+    /// The interval tests.
+    pub conditions: Vec<Condition>,
+    /// Certified upper bound of the variation of the direction of `∂X/∂q_k` over the box [deg]
+    /// (position and tilt only; `None` where the enclosure contains zero).
+    pub direction_variation_deg: Option<Vec<Option<f64>>>,
+    /// When `corners_exact`: certified `[lower, upper]` of the maximum (SI) from the verified
+    /// corner enclosures.
+    pub certified: Option<[f64; 2]>,
+    /// The corner of the certified maximum, as signs (`"+-+"`).
+    pub certified_corner: Option<String>,
+}
+
+/// Runs the fast path for every measure; `None` if the branch is not proved.
+pub fn analyse<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    measures: &[Measure],
+) -> Option<Vec<FastPath>> {
+    let root = *p.root.as_ref().ok()?;
+    let t = p.t_outer;
+    let jac = p.jacobian(&root, &t)?;
+    let mut corner_boxes: Option<Vec<IBox<N>>> = None;
+    let mut out = Vec::with_capacity(measures.len());
+    for m in measures {
+        let g = p.merit_gradient(m, &root, &jac);
+        let monotone: Vec<Check> = g
+            .iter()
+            .map(|gk| Check::of(gk.inf() >= 0.0 || gk.sup() <= 0.0))
+            .collect();
+        let convex: Vec<Check> = (0..N)
+            .map(|k| {
+                Check::of(
+                    p.merit_second_derivative(m, &root, &t, &jac, k)
+                        .is_some_and(|v| v.inf() >= 0.0),
+                )
+            })
+            .collect();
+        let coord = Condition {
+            name: "monotone_or_convex",
+            description: "for each joint, the merit is monotone or convex along it over the box \
+                          (coordinate lemma: the maximum is at a corner)",
+            per_joint: monotone
+                .iter()
+                .zip(&convex)
+                .map(|(a, b)| Check::of(*a == Check::Proved || *b == Check::Proved))
+                .collect(),
+        };
+        let mut conditions = vec![
+            Condition {
+                name: "monotone",
+                description: "the merit's derivative along the joint has one sign over the box",
+                per_joint: monotone,
+            },
+            Condition {
+                name: "convex",
+                description: "the merit's second derivative along the joint is >= 0 over the box \
+                              (no maximum inside an edge)",
+                per_joint: convex,
+            },
+        ];
+        let mut exact = coord.all();
+        conditions.push(coord);
+        let mut variation = None;
+        match m.kind {
+            MeasureKind::Orientation | MeasureKind::Torsion => {
+                let idx = if m.kind == MeasureKind::Torsion {
+                    m.offset + 2
+                } else {
+                    m.offset
+                };
+                let signed = Condition {
+                    name: if m.kind == MeasureKind::Orientation {
+                        "no_parallel_wrenches"
+                    } else {
+                        "torsion_monotone"
+                    },
+                    description: if m.kind == MeasureKind::Orientation {
+                        "d(phi)/dq_k != 0 over the box: no two leg wrenches parallel \
+                         (signed lemma: the orientation is monotone in every joint)"
+                    } else {
+                        "d(torsion)/dq_k != 0 over the box (signed lemma)"
+                    },
+                    per_joint: (0..N)
+                        .map(|k| Check::of(!jac.j[idx][k].contains(0.0)))
+                        .collect(),
+                };
+                exact |= signed.all();
+                conditions.push(signed);
+            }
+            MeasureKind::Position | MeasureKind::Tilt => {
+                let o = m.offset;
+                conditions.push(Condition {
+                    name: if m.kind == MeasureKind::Position {
+                        "no_wrenches_meeting_at_centre"
+                    } else {
+                        "tilt_rate_nonzero"
+                    },
+                    description: if m.kind == MeasureKind::Position {
+                        "dX/dq_k != 0 over the box: no two leg wrenches intersect at the platform \
+                         centre"
+                    } else {
+                        "d(axis)/dq_k != 0 over the box"
+                    },
+                    per_joint: (0..N)
+                        .map(|k| {
+                            Check::of(!jac.j[o][k].contains(0.0) || !jac.j[o + 1][k].contains(0.0))
+                        })
+                        .collect(),
+                });
+                variation = Some(
+                    (0..N)
+                        .map(|k| direction_variation(p.jf[o][k], p.jf[o + 1][k], jac.j[o][k], jac.j[o + 1][k]))
+                        .collect(),
+                );
+            }
+        }
+        let mut certified = None;
+        let mut certified_corner = None;
+        if exact {
+            let boxes = corner_boxes.get_or_insert_with(|| corner_enclosures(p, &root));
+            if boxes.len() == 1 << N {
+                let mut lo = 0.0f64;
+                let mut hi = 0.0f64;
+                let mut arg = 0usize;
+                for (mask, x) in boxes.iter().enumerate() {
+                    let s = m.merit(x);
+                    if s.inf() > lo {
+                        lo = s.inf();
+                        arg = mask;
+                    }
+                    hi = hi.max(s.sup());
+                }
+                certified = Some([
+                    m.value(Interval::point(lo)).inf().max(0.0),
+                    m.value(Interval::point(hi)).sup(),
+                ]);
+                certified_corner =
+                    Some((0..N).map(|k| if arg >> k & 1 == 1 { '+' } else { '-' }).collect());
+            } else {
+                exact = false;
+            }
+        }
+        out.push(FastPath {
+            corners_exact: exact,
+            conditions,
+            direction_variation_deg: variation,
+            certified,
+            certified_corner,
+        });
+    }
+    Some(out)
+}
+
+/// Verified pose enclosures at the `2ⁿ` corners of the exact box (each over the tiny
+/// interval `[ε_inf, ε_sup]` of the ε enclosure, so that it covers the exact corner).
+pub fn corner_enclosures<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    root: &IBox<N>,
+) -> Vec<IBox<N>> {
+    let mut out = Vec::with_capacity(1 << N);
+    for mask in 0..1usize << N {
+        let t: IBox<N> = std::array::from_fn(|k| {
+            let (lo, hi) = (p.eps_inner[k], p.t_outer[k].sup());
+            let iv = Interval::new(lo, hi).unwrap_or(Interval::point(hi));
+            if mask >> k & 1 == 1 {
+                iv
+            } else {
+                -iv
+            }
+        });
+        let tc: [f64; N] = t.map(|v| v.mid());
+        let Some(c) = p.solve_f(&tc) else { return Vec::new() };
+        match p.enclose(&t, &c, root) {
+            Some(x) => out.push(x),
+            None => return Vec::new(),
+        }
+    }
+    out
+}
+
+/// Upper bound (degrees) of the angle range of the vectors in the box `(a, b)`, measured from
+/// the nominal direction `(a0, b0)`; `None` if the box may contain the zero vector.
+fn direction_variation(a0: f64, b0: f64, a: Interval, b: Interval) -> Option<f64> {
+    let n = a0.hypot(b0);
+    if !(n > 0.0) {
+        return None;
+    }
+    let (c, s) = (Interval::point(a0 / n), Interval::point(b0 / n));
+    // Rotate by −angle(a0, b0) (any rotation keeps angle ranges): the result is near +x.
+    let x = c * a + s * b;
+    let y = c * b - s * a;
+    if !(x.inf() > 0.0) {
+        return None;
+    }
+    let ang = y.atan2(x);
+    let w = Interval::point(ang.sup()) - Interval::point(ang.inf());
+    Some((w * Interval::point(180.0) / Interval::PI).sup())
+}
