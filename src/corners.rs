@@ -8,7 +8,7 @@ use serde::Serialize;
 use crate::linalg::{inverse, mat_vec, Mat};
 use crate::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::problem::{jac_f, newton_f};
+use crate::problem::{chord_f, jac_f, newton_f};
 use crate::scalar::Real;
 
 /// The largest float value of a measure over a set of sample points of the box.
@@ -30,6 +30,7 @@ pub struct SampleMax {
 pub struct FloatKinematics<'m, M: Model<N>, const N: usize> {
     model: &'m M,
     nom: M::Nominal<f64>,
+    c: Mat<f64, N>,
     jf: Mat<f64, N>,
     eps: [f64; N],
     q0: [f64; N],
@@ -52,15 +53,19 @@ impl<'m, M: Model<N>, const N: usize> FloatKinematics<'m, M, N> {
         Ok(FloatKinematics {
             model,
             nom,
+            c,
             jf,
             eps: eps.map(|e| e.f),
             q0,
         })
     }
 
-    /// Pose increment at joint offsets `t` by Newton from the linear prediction.
+    /// Pose increment at joint offsets `t`: chord iterations with the nominal inverse
+    /// Jacobian from the linear prediction (Newton if they stall).
     pub fn solve(&self, t: &[f64; N]) -> Option<[f64; N]> {
-        newton_f(self.model, &self.nom, t, mat_vec(&self.jf, t))
+        let start = mat_vec(&self.jf, t);
+        chord_f(self.model, &self.nom, &self.c, start, t)
+            .or_else(|| newton_f(self.model, &self.nom, t, start))
     }
 
     /// Float value of a measure at joint offsets `t`.

@@ -31,7 +31,7 @@ use serde::Serialize;
 use crate::interval::Interval;
 use crate::measure::{Measure, MeasureKind};
 use crate::model::Model;
-use crate::problem::{IBox, Problem};
+use crate::problem::{merit_second_along, IBox, Problem};
 
 /// Outcome of one interval test.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -97,6 +97,10 @@ pub fn analyse<M: Model<N>, const N: usize>(
     let t = p.t_outer;
     let jac = p.jacobian(&root, &t)?;
     let mut corner_boxes: Option<Vec<IBox<N>>> = None;
+    // ½·∂²δ/∂t_k² over the box: shared by all measures.
+    let w: Vec<Option<IBox<N>>> = (0..N)
+        .map(|k| p.delta_second_derivative(&root, &t, &jac, k))
+        .collect();
     let mut out = Vec::with_capacity(measures.len());
     for m in measures {
         let g = p.merit_gradient(m, &root, &jac);
@@ -106,10 +110,9 @@ pub fn analyse<M: Model<N>, const N: usize>(
             .collect();
         let convex: Vec<Check> = (0..N)
             .map(|k| {
-                Check::of(
-                    p.merit_second_derivative(m, &root, &t, &jac, k)
-                        .is_some_and(|v| v.inf() >= 0.0),
-                )
+                Check::of(w[k].as_ref().is_some_and(|w| {
+                    merit_second_along(m, &root, &jac, k, w).is_some_and(|v| v.inf() >= 0.0)
+                }))
             })
             .collect();
         let coord = Condition {
@@ -269,7 +272,15 @@ fn direction_variation(a0: f64, b0: f64, a: Interval, b: Interval) -> Option<f64
     if !(x.inf() > 0.0) {
         return None;
     }
-    let ang = y.atan2(x);
-    let w = Interval::point(ang.sup()) - Interval::point(ang.inf());
+    // The angle is atan(z) with z = y/x, and atan(z) ∈ z + [−1, 1]·|z|³/3: no MPFR call.
+    let z = y / x;
+    let m = z.mag();
+    if !(m < 0.5) {
+        let ang = y.atan2(x);
+        let w = Interval::point(ang.sup()) - Interval::point(ang.inf());
+        return Some((w * Interval::point(180.0) / Interval::PI).sup());
+    }
+    let r = (Interval::point(m).sqr() * Interval::point(m) / Interval::point(3.0)).sup();
+    let w = Interval::point(z.sup()) - Interval::point(z.inf()) + Interval::point(2.0 * r);
     Some((w * Interval::point(180.0) / Interval::PI).sup())
 }

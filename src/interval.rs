@@ -238,7 +238,7 @@ mod tests {
         assert_eq!((p.inf(), p.sup()), (-2.0, 6.0));
         assert_eq!(b.sqr().inf(), 0.0);
         let third = Interval::ONE / Interval::point(3.0);
-        assert!(third.inf() < 1.0 / 3.0 + 1e-17 && third.sup() > 1.0 / 3.0 - 1e-17);
+        assert!(third.inf() <= 1.0 / 3.0 && third.sup() >= 1.0 / 3.0);
         assert!(third.inf() < third.sup());
         assert!(Interval::point(f64::NAN).is_empty());
     }

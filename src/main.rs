@@ -1,1 +1,495 @@
-fn main() {}
+//! `robacc-verify`: the command line over the `robacc_verify` library.
+//!
+//! Arguments are handled in two stages: [`PoseArgs`] mirrors the flags as written, and
+//! [`PoseConfig::from_args`] validates them into a library [`Request`] (every problem is an
+//! [`InputError`] naming its argument). [`run`] certifies and prints; `main` maps the outcome
+//! to the exit code in one `match`.
+
+use std::fmt;
+use std::io::{self, Write};
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::{Method, PoseReport, Request};
+use robacc_verify::model::PoseError;
+use robacc_verify::problem::SetupError;
+use robacc_verify::quantity::{parse_list, parse_quantity, Kind, ListError};
+use robacc_verify::report;
+use robacc_verify::robots::{Robot, RobotError};
+use robacc_verify::Real;
+
+/// The exit codes, shown by `--help` (keep in step with the README).
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  every measure certified
+  3  some measure not certified (e.g. the pose is on a singularity or one may be within
+     reach) or budget exhausted (bounds proved, tolerance not met); the report is still
+     printed when there is one, and one line on stderr says why. With --method corners the
+     same rule applies: 0 only where the corner fast path certifies every measure.
+  2  invalid input (malformed number or unit, NaN, eps <= 0, unknown robot, unreachable
+     pose, bad option); one line on stderr names the argument
+  1  internal error (a bug)";
+
+const POSE_ABOUT: &str = "\
+Certify the worst-case accuracy of a robot at one nominal pose: guaranteed bounds
+[lower, upper] on the maximum position/orientation error (planar robots) or tilt/torsion
+error (agile-eye) over every actuator error |q_i - q0_i| <= eps_i.
+
+Quantities take unit suffixes: lengths m, mm, um (or µm); angles rad, mrad, deg (or °),
+arcsec. Bare numbers are SI (metres, radians). Values are used exactly as written in decimal
+(0.05 is not rounded to a double). The table shows positions in µm and angles in degrees and
+arcsec; JSON (--format json) keeps SI units.";
+
+/// Certified worst-case accuracy of parallel robots under bounded actuator errors.
+#[derive(Parser, Debug)]
+#[command(name = "robacc-verify", version, after_help = EXIT_CODES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Certify the worst-case accuracy at one nominal pose.
+    #[command(long_about = POSE_ABOUT, after_help = EXIT_CODES)]
+    Pose(PoseArgs),
+}
+
+/// The flags of `pose`, as written (validated by [`PoseConfig::from_args`]).
+#[derive(Args, Debug)]
+struct PoseArgs {
+    /// Robot: 3rpr, 3prr or agile-eye.
+    #[arg(long, value_name = "NAME")]
+    robot: String,
+
+    /// Nominal pose: x,y,phi for 3rpr and 3prr (e.g. 0.05,-0.03,10deg); Tilt-and-Torsion
+    /// angles phi,theta,sigma for agile-eye (e.g. 30deg,20deg,60deg).
+    #[arg(long, value_name = "P1,P2,P3", allow_hyphen_values = true)]
+    pose: String,
+
+    /// Actuator error bound: one value for every joint, or three comma-separated values. A
+    /// length for prismatic joints (3prr), an angle for revolute ones. [default: the robot's
+    /// reference value: 3rpr 2e-4 rad, 3prr 10um, agile-eye 0.01deg]
+    #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
+    eps: Option<String>,
+
+    /// Relative tolerance: certified when upper - lower <= tol * upper (0 < tol < 1).
+    #[arg(
+        long,
+        value_name = "REL",
+        default_value = "1e-6",
+        allow_hyphen_values = true
+    )]
+    tol: String,
+
+    /// Absolute tolerance on upper - lower, a plain number in SI units (m or rad), >= 0.
+    #[arg(
+        long = "abs-tol",
+        value_name = "X",
+        default_value = "0",
+        allow_hyphen_values = true
+    )]
+    abs_tol: String,
+
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+
+    /// What to compute.
+    #[arg(long, value_enum, default_value_t = MethodArg::Both)]
+    method: MethodArg,
+
+    /// Also sample N interior points on every edge of the input-error box (the papers'
+    /// float fallback; reported beside the certificate).
+    #[arg(long, value_name = "N")]
+    edges: Option<String>,
+
+    /// Working mode of agile-eye: three signs such as +,+,+ or +,-,+. [default: +,+,+]
+    #[arg(
+        long = "working-mode",
+        value_name = "SIGNS",
+        allow_hyphen_values = true
+    )]
+    working_mode: Option<String>,
+
+    /// Branch-and-bound budget: maximum number of boxes per measure. [default: 200000]
+    #[arg(long = "max-boxes", value_name = "N")]
+    max_boxes: Option<String>,
+
+    /// Branch-and-bound budget: maximum time per measure, e.g. 30s, 500ms, 2min (a bare
+    /// number is in seconds). [default: 30s]
+    #[arg(long = "max-time", value_name = "TIME")]
+    max_time: Option<String>,
+}
+
+/// Output formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// Human-readable table (µm, degrees, arcsec).
+    Table,
+    /// The full report as JSON (SI units).
+    Json,
+}
+
+/// `--method` values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum MethodArg {
+    /// Corner fast path only: certified where the interval tests prove the maximum is at a
+    /// corner, otherwise just the float corner values.
+    Corners,
+    /// Branch and bound only.
+    Certify,
+    /// Fast path, then branch and bound where it does not prove the corners exact, and the
+    /// cross-check between them.
+    Both,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Corners => Method::Corners,
+            MethodArg::Certify => Method::Certify,
+            MethodArg::Both => Method::Both,
+        }
+    }
+}
+
+/// Invalid input: which argument and what is wrong.
+#[derive(Debug)]
+struct InputError {
+    arg: &'static str,
+    message: String,
+}
+
+impl InputError {
+    fn new(arg: &'static str, message: impl fmt::Display) -> InputError {
+        InputError {
+            arg,
+            message: message.to_string(),
+        }
+    }
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.arg, self.message)
+    }
+}
+
+/// Validated `pose` arguments.
+struct PoseConfig {
+    robot: Robot,
+    request: Request<3>,
+    format: Format,
+}
+
+impl PoseConfig {
+    fn from_args(a: &PoseArgs) -> Result<PoseConfig, InputError> {
+        let robot = Robot::by_name(a.robot.trim(), a.working_mode.as_deref()).map_err(|e| {
+            let arg = match e {
+                RobotError::Unknown(_) => "--robot",
+                RobotError::WorkingMode(_) | RobotError::NoWorkingModes(_) => "--working-mode",
+            };
+            InputError::new(arg, e)
+        })?;
+        let pose = parse_pose(&robot, &a.pose)?;
+        let eps = match &a.eps {
+            Some(text) => parse_eps(&robot, text)?,
+            None => [robot.reference_eps(); 3],
+        };
+        let defaults = Options::default();
+        let rel_tol = parse_number(&a.tol, "--tol", "a finite number in (0, 1)", |x| {
+            x > 0.0 && x < 1.0
+        })?;
+        let abs_tol = parse_number(
+            &a.abs_tol,
+            "--abs-tol",
+            "a finite number >= 0 (SI: m or rad)",
+            |x| x >= 0.0,
+        )?;
+        let max_boxes = match &a.max_boxes {
+            Some(t) => parse_count(t, "--max-boxes", usize::MAX)?,
+            None => defaults.max_boxes,
+        };
+        let max_time = match &a.max_time {
+            Some(t) => parse_duration(t)?,
+            None => defaults.max_time,
+        };
+        let edges = a
+            .edges
+            .as_deref()
+            .map(|t| parse_count(t, "--edges", MAX_EDGES))
+            .transpose()?;
+        Ok(PoseConfig {
+            robot,
+            request: Request {
+                pose,
+                eps,
+                options: Options {
+                    rel_tol,
+                    abs_tol,
+                    max_boxes,
+                    max_time,
+                    ..defaults
+                },
+                method: a.method.into(),
+                edges,
+            },
+            format: a.format,
+        })
+    }
+}
+
+/// Largest accepted `--edges` (12 edges × N float solves).
+const MAX_EDGES: usize = 100_000;
+
+fn parse_pose(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
+    let labels = robot.pose_labels();
+    let kinds = robot.pose_is_angle().map(Kind::of);
+    let names = labels.join(",");
+    let v = parse_list(text, &kinds).map_err(|e| {
+        InputError::new(
+            "--pose",
+            match e {
+                ListError::Empty => format!("empty value; expected {names}"),
+                ListError::Count { expected, found } => {
+                    format!("expected {expected} comma-separated values ({names}), got {found}")
+                }
+                ListError::Item { position, source } => {
+                    format!("coordinate {position} ({}): {source}", labels[position - 1])
+                }
+            },
+        )
+    })?;
+    Ok([v[0], v[1], v[2]])
+}
+
+/// ε: one value for every joint or one per joint, each positive.
+fn parse_eps(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
+    let kinds = robot.joint_is_angle().map(Kind::of);
+    let items: Vec<&str> = text.split(',').collect();
+    let positive = |r: Real, item: &str| {
+        if r.iv.sup() <= 0.0 {
+            Err(format!("must be positive, got {}", item.trim()))
+        } else if !(r.iv.inf() > 0.0 && r.f > 0.0) {
+            Err(format!("is too small, got {}", item.trim()))
+        } else {
+            Ok(r)
+        }
+    };
+    let err = |m: String| InputError::new("--eps", m);
+    if items.len() == 1 && kinds.iter().all(|k| *k == kinds[0]) {
+        let r = parse_quantity(text, kinds[0]).map_err(|e| err(e.to_string()))?;
+        let r = positive(r, text).map_err(err)?;
+        return Ok([r; 3]);
+    }
+    let v = parse_list(text, &kinds).map_err(|e| {
+        err(match e {
+            ListError::Count { found, .. } => {
+                format!("expected 1 or 3 comma-separated values, got {found}")
+            }
+            ListError::Item { position, source } => format!("joint {position}: {source}"),
+            ListError::Empty => "empty value".to_string(),
+        })
+    })?;
+    let mut out = [v[0]; 3];
+    for k in 0..3 {
+        out[k] = positive(v[k], items[k]).map_err(|m| err(format!("joint {}: {m}", k + 1)))?;
+    }
+    Ok(out)
+}
+
+/// A plain finite number satisfying `ok`.
+fn parse_number(
+    text: &str,
+    arg: &'static str,
+    what: &str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<f64, InputError> {
+    let t = text.trim();
+    match t.parse::<f64>() {
+        Ok(x) if x.is_finite() && ok(x) => Ok(x),
+        _ => Err(InputError::new(arg, format!("must be {what}, got {t:?}"))),
+    }
+}
+
+/// A positive integer at most `max`.
+fn parse_count(text: &str, arg: &'static str, max: usize) -> Result<usize, InputError> {
+    let t = text.trim();
+    match t.parse::<usize>() {
+        Ok(n) if n >= 1 && n <= max => Ok(n),
+        Ok(n) if n > max => Err(InputError::new(
+            arg,
+            format!("must be at most {max}, got {n}"),
+        )),
+        _ => Err(InputError::new(
+            arg,
+            format!("must be a positive integer, got {t:?}"),
+        )),
+    }
+}
+
+/// A positive duration: `30s`, `500ms`, `2min`, `1h`, or a bare number of seconds.
+fn parse_duration(text: &str) -> Result<Duration, InputError> {
+    let t = text.trim();
+    let bad = || {
+        InputError::new(
+            "--max-time",
+            format!("must be a positive duration such as 30s, 500ms or 2min, got {t:?}"),
+        )
+    };
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')))
+        .unwrap_or(t.len());
+    let (num, unit) = (&t[..split], t[split..].trim());
+    let scale = match unit {
+        "" | "s" => 1.0,
+        "ms" => 1e-3,
+        "min" => 60.0,
+        "h" => 3600.0,
+        _ => return Err(bad()),
+    };
+    let x: f64 = num.parse().map_err(|_| bad())?;
+    let secs = x * scale;
+    if !(secs.is_finite() && secs > 0.0) {
+        return Err(bad());
+    }
+    Duration::try_from_secs_f64(secs).map_err(|_| bad())
+}
+
+/// What a run established.
+enum Outcome {
+    /// Every measure certified.
+    Certified,
+    /// Something is not certified (or a budget ran out): why, in one line.
+    NotCertified(String),
+}
+
+/// Why a run failed.
+enum Failure {
+    /// Invalid input.
+    Input(InputError),
+    /// A bug or an I/O failure other than a closed pipe.
+    Internal(String),
+}
+
+impl From<InputError> for Failure {
+    fn from(e: InputError) -> Failure {
+        Failure::Input(e)
+    }
+}
+
+fn run(cli: Cli) -> Result<Outcome, Failure> {
+    match cli.command {
+        Command::Pose(args) => run_pose(&args),
+    }
+}
+
+fn run_pose(args: &PoseArgs) -> Result<Outcome, Failure> {
+    let cfg = PoseConfig::from_args(args)?;
+    let report = match cfg.robot.certify(&cfg.request) {
+        Ok(r) => r,
+        // A singular pose is a fact about the robot, not a typing error: not certified.
+        Err(SetupError::Pose(e @ PoseError::Singular(_))) => {
+            return Ok(Outcome::NotCertified(format!("--pose: {e}")));
+        }
+        Err(e @ SetupError::Pose(_)) => return Err(InputError::new("--pose", e).into()),
+        Err(e @ SetupError::Eps { .. }) => return Err(InputError::new("--eps", e).into()),
+    };
+    let text = match cfg.format {
+        Format::Table => report::table(&report),
+        Format::Json => {
+            let mut s = serde_json::to_string_pretty(&report)
+                .map_err(|e| Failure::Internal(format!("cannot serialise the report: {e}")))?;
+            s.push('\n');
+            s
+        }
+    };
+    write_stdout(&text)?;
+    Ok(outcome_of(&report))
+}
+
+/// Writes the report; a closed pipe (`| head`) is not an error.
+fn write_stdout(text: &str) -> Result<(), Failure> {
+    let mut out = io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != io::ErrorKind::BrokenPipe => Err(Failure::Internal(format!(
+            "cannot write the report to stdout: {e}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Certified, or a one-line explanation of what is not.
+fn outcome_of(r: &PoseReport) -> Outcome {
+    if r.status == Status::Certified {
+        return Outcome::Certified;
+    }
+    let why = if !r.branch_proved {
+        format!(
+            "the solution branch is not proved: {}",
+            r.branch_reason.as_deref().unwrap_or("no reason given")
+        )
+    } else {
+        let v: Vec<String> = r
+            .measures
+            .iter()
+            .filter(|m| m.status != Status::Certified)
+            .map(|m| {
+                format!(
+                    "{} {}: {}",
+                    m.key,
+                    m.status.as_str(),
+                    m.reason.as_deref().unwrap_or("no reason given")
+                )
+            })
+            .collect();
+        v.join("; ")
+    };
+    Outcome::NotCertified(why.replace('\n', " "))
+}
+
+/// One line on stderr, prefixed with the program name (a failing stderr is ignored).
+fn say(line: &str) {
+    let _ = writeln!(io::stderr(), "robacc-verify: {}", line.replace('\n', " "));
+}
+
+fn main() -> ExitCode {
+    // A panic is a bug: report it in one line and exit 1 (no backtrace noise for users).
+    std::panic::set_hook(Box::new(|info| {
+        let payload = info.payload();
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".to_string());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        say(&format!(
+            "internal error (a bug, please report it): {msg}{at}"
+        ));
+    }));
+    let cli = Cli::parse();
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli)));
+    match result {
+        Ok(Ok(Outcome::Certified)) => ExitCode::SUCCESS,
+        Ok(Ok(Outcome::NotCertified(why))) => {
+            say(&format!("not certified: {why}"));
+            ExitCode::from(3)
+        }
+        Ok(Err(Failure::Input(e))) => {
+            say(&format!("error: {e}"));
+            ExitCode::from(2)
+        }
+        Ok(Err(Failure::Internal(e))) => {
+            say(&format!("internal error: {e}"));
+            ExitCode::from(1)
+        }
+        Err(_) => ExitCode::from(1),
+    }
+}

@@ -132,11 +132,8 @@ impl Measure {
         let two = Interval::point(2.0);
         match self.kind {
             MeasureKind::Position => r,
-            MeasureKind::Orientation | MeasureKind::Torsion => two * r.atan(),
-            MeasureKind::Tilt => {
-                let r = r.intersect(Interval::UNIT);
-                two * r.asin()
-            }
+            MeasureKind::Orientation | MeasureKind::Torsion => two * atan_nonneg(r),
+            MeasureKind::Tilt => two * asin_nonneg(r.intersect(Interval::UNIT)),
         }
     }
 
@@ -151,8 +148,75 @@ impl Measure {
     }
 }
 
+/// Enclosure of `atan z` for `z ≥ 0`. For small `z` the alternating Taylor series gives
+/// `p(z) − z⁷/7 ≤ atan z ≤ p(z)` with `p(z) = z − z³/3 + z⁵/5` (no MPFR call); where that
+/// enclosure would be wider than a few ulps, MPFR.
+fn atan_nonneg(z: Interval) -> Interval {
+    if !(z.sup() <= 0.01) {
+        return z.atan();
+    }
+    let p = |x: Interval| {
+        let x2 = x.sqr();
+        x - x2 * x / Interval::point(3.0) + x2.sqr() * x / Interval::point(5.0)
+    };
+    let (lo, hi) = (Interval::point(z.inf()), Interval::point(z.sup()));
+    let r7 = lo.sqr().sqr() * lo.sqr() * lo / Interval::point(7.0);
+    let lower = (p(lo) - r7).inf().max(0.0);
+    // Both bounds are increasing in z on [0, 1].
+    let out = Interval::new(lower, p(hi).sup()).unwrap_or(Interval::ENTIRE);
+    if out.wid() <= z.wid() + 1e-15 * z.sup() {
+        out
+    } else {
+        z.atan()
+    }
+}
+
+/// Enclosure of `asin z` for `0 ≤ z ≤ 1`. The Taylor coefficients of `asin` are positive and
+/// decreasing (1, 1/6, 3/40, 5/112, …), so with `p(z) = z + z³/6 + 3z⁵/40`,
+/// `p(z) ≤ asin z ≤ p(z) + (5/112)·z⁷/(1 − z²)` (no MPFR call); where that enclosure would be
+/// wider than a few ulps, MPFR.
+fn asin_nonneg(z: Interval) -> Interval {
+    if !(z.sup() <= 0.01) {
+        return z.asin();
+    }
+    let p = |x: Interval| {
+        let x2 = x.sqr();
+        x + x2 * x / Interval::point(6.0)
+            + Interval::point(3.0) * x2.sqr() * x / Interval::point(40.0)
+    };
+    let (lo, hi) = (Interval::point(z.inf()), Interval::point(z.sup()));
+    let h2 = hi.sqr();
+    let tail = Interval::point(5.0) * h2.sqr() * h2 * hi
+        / (Interval::point(112.0) * (Interval::ONE - h2));
+    let out = Interval::new(p(lo).inf().max(0.0), (p(hi) + tail).sup())
+        .unwrap_or(Interval::ENTIRE);
+    if out.wid() <= z.wid() * 1.01 + 1e-15 * z.sup() {
+        out
+    } else {
+        z.asin()
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn series_enclosures_contain_mpfr_values() {
+        use super::{asin_nonneg, atan_nonneg};
+        for z in [0.0, 1e-9, 3e-4, 2e-3, 0.0099, 0.2, 0.7] {
+            let iz = Interval::point(z);
+            let (a, b) = (atan_nonneg(iz), iz.atan());
+            assert!(b.subset(a.inflate(0.0)) || (a.inf() <= b.sup() && b.inf() <= a.sup()));
+            assert!(a.inf() <= z.atan() && z.atan() <= a.sup(), "atan {z}: {a}");
+            let (c, d) = (asin_nonneg(iz), iz.asin());
+            assert!(c.inf() <= d.sup() && d.inf() <= c.sup(), "asin {z}: {c} vs {d}");
+            assert!(c.inf() <= z.asin() && z.asin() <= c.sup(), "asin {z}: {c}");
+            assert!(a.wid() <= 1.1e-15 * z + 1e-300, "atan {z}: {a}");
+            assert!(c.wid() <= 1.1e-15 * z + 1e-300, "asin {z}: {c}");
+        }
+        let z = Interval::new(1e-4, 2e-4).unwrap();
+        assert!(atan_nonneg(z).contains((1e-4f64).atan()) && atan_nonneg(z).contains((2e-4f64).atan()));
+    }
+
     use super::*;
 
     /// Quaternion-free check of the tilt/torsion formulas against MODELS.md's definitions on

@@ -288,9 +288,14 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
 
     /// Enclosure of `dδ/dt = −(∂G/∂δ)⁻¹ ∂G/∂t` over `x × t`, valid where `x ⊇ δ(t)`.
     pub fn jacobian(&self, x: &IBox<N>, t: &IBox<N>) -> Option<JacobianEnclosure<N>> {
-        let a = self.jac_delta(x, t);
-        let e = identity_minus(&self.c, &a);
-        let e_norm = inf_norm_upper(&e);
+        let is_root = self.root.as_ref().is_ok_and(|r| r == x) && *t == self.t_outer;
+        let (e, e_norm) = if is_root {
+            (self.e_root, self.e_root_norm)
+        } else {
+            let e = identity_minus(&self.c, &self.jac_delta(x, t));
+            let n = inf_norm_upper(&e);
+            (e, n)
+        };
         if !(e_norm < 1.0) {
             return None;
         }
@@ -328,54 +333,56 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         jac: &JacobianEnclosure<N>,
         k: usize,
     ) -> Option<Interval> {
+        let w = self.delta_second_derivative(x, t, jac, k)?;
+        merit_second_along(m, x, jac, k, &w)
+    }
+
+    /// Enclosure of `½·∂²δ/∂t_k²` over `x × t`: along `t(h) = t + h·e_k` the branch is
+    /// `δ(h) = δ + δ_k h + w h² + …`, and the `h²` coefficient of `G(δ(h), t(h))` vanishes:
+    /// `∂G/∂δ · w = −q` where `q` is that coefficient computed with `w = 0` (Taylor jets).
+    pub fn delta_second_derivative(
+        &self,
+        x: &IBox<N>,
+        t: &IBox<N>,
+        jac: &JacobianEnclosure<N>,
+        k: usize,
+    ) -> Option<IBox<N>> {
         use crate::ad::Jet2;
-        let col: IBox<N> = std::array::from_fn(|i| jac.j[i][k]);
         let d: [Jet2<Interval>; N] =
-            std::array::from_fn(|i| Jet2::new(x[i], col[i], Interval::ZERO));
+            std::array::from_fn(|i| Jet2::new(x[i], jac.j[i][k], Interval::ZERO));
         let tt: [Jet2<Interval>; N] = std::array::from_fn(|j| {
             Jet2::new(t[j], Interval::point(if j == k { 1.0 } else { 0.0 }), Interval::ZERO)
         });
         let r = self.model.residual(&self.nom_i, &d, &tt);
         let q: IBox<N> = std::array::from_fn(|i| -r[i].d2);
-        // δ(h) = δ + δ_k h + w h², with ∂G/∂δ · w = −q2: w = −(∂G/∂δ)⁻¹ q2.
-        let w = solve_near_identity(&jac.e, jac.e_norm, &fmat_ivec(&self.c, &q))?;
-        let dj: [Jet2<Interval>; N] = std::array::from_fn(|i| Jet2::new(x[i], col[i], w[i]));
-        let s = m.merit(&dj);
-        let v = Interval::point(2.0) * s.d2;
-        if v.is_bounded_nonempty() {
-            Some(v)
-        } else {
-            None
-        }
+        solve_near_identity(&jac.e, jac.e_norm, &fmat_ivec(&self.c, &q))
     }
 
     /// Float solution `δ(t)` by chord iterations from the linear prediction (an estimate).
     pub fn solve_f(&self, t: &[f64; N]) -> Option<[f64; N]> {
-        let mut d = mat_vec(&self.jf, t);
-        for _ in 0..40 {
-            let g = self.model.residual(&self.nom_f, &d, t);
-            let step = mat_vec(&self.c, &g);
-            let mut sn = 0.0f64;
-            let mut dn = 0.0f64;
-            for i in 0..N {
-                d[i] -= step[i];
-                sn = sn.max(step[i].abs());
-                dn = dn.max(d[i].abs());
-            }
-            if !sn.is_finite() {
-                break;
-            }
-            if sn <= 1e-17 * dn || sn == 0.0 {
-                return Some(d);
-            }
-        }
-        newton_f(self.model, &self.nom_f, t, mat_vec(&self.jf, t))
+        chord_f(self.model, &self.nom_f, &self.c, mat_vec(&self.jf, t), t)
+            .or_else(|| newton_f(self.model, &self.nom_f, t, mat_vec(&self.jf, t)))
     }
 
     /// Nominal joint values (estimates).
     pub fn q0(&self) -> [f64; N] {
         self.model.nominal_joints(&self.nom_f)
     }
+}
+
+/// Enclosure of `∂²s/∂t_k²` from the enclosures of `δ`, `∂δ/∂t_k` (column `k` of `jac`)
+/// and `½·∂²δ/∂t_k²` (`w`), by a Taylor jet of the merit.
+pub fn merit_second_along<const N: usize>(
+    m: &Measure,
+    x: &IBox<N>,
+    jac: &JacobianEnclosure<N>,
+    k: usize,
+    w: &IBox<N>,
+) -> Option<Interval> {
+    use crate::ad::Jet2;
+    let dj: [Jet2<Interval>; N] = std::array::from_fn(|i| Jet2::new(x[i], jac.j[i][k], w[i]));
+    let v = Interval::point(2.0) * m.merit(&dj).d2;
+    v.is_bounded_nonempty().then_some(v)
 }
 
 /// Float Jacobian of the residual with respect to `δ` (`wrt_delta`) or `t`.
@@ -399,6 +406,42 @@ pub fn jac_f<M: Model<N>, const N: usize>(
     };
     let r = model.residual(nom, &dd, &tt);
     std::array::from_fn(|i| r[i].d)
+}
+
+/// Float chord iterations `δ ← δ − C·G(δ, t)` with a fixed preconditioner `C` (an estimate;
+/// converges fast when `C` is the inverse Jacobian near the solution). Stops when the step no
+/// longer decreases; `None` if it diverges.
+pub fn chord_f<M: Model<N>, const N: usize>(
+    model: &M,
+    nom: &M::Nominal<f64>,
+    c: &Mat<f64, N>,
+    start: [f64; N],
+    t: &[f64; N],
+) -> Option<[f64; N]> {
+    let mut d = start;
+    let mut last = f64::INFINITY;
+    for _ in 0..30 {
+        let g = model.residual(nom, &d, t);
+        let step = mat_vec(c, &g);
+        let mut sn = 0.0f64;
+        let mut dn = 0.0f64;
+        for i in 0..N {
+            sn = sn.max(step[i].abs());
+            dn = dn.max(d[i].abs());
+        }
+        if !sn.is_finite() || sn > 0.9 * last {
+            // Not contracting any more: converged to rounding level if the step is tiny.
+            return (sn <= 1e-12 * dn.max(1e-300) || sn == 0.0).then_some(d);
+        }
+        for i in 0..N {
+            d[i] -= step[i];
+        }
+        if sn <= 1e-16 * dn || sn == 0.0 {
+            return Some(d);
+        }
+        last = sn;
+    }
+    None
 }
 
 /// Float Newton–Raphson for `G(δ, t) = 0` from `start` (an estimate; `None` if it fails).

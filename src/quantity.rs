@@ -321,13 +321,22 @@ mod tests {
     #[test]
     fn kinds_are_checked() {
         let e = parse_quantity("10mm", Kind::Angle).unwrap_err();
-        assert!(matches!(e, QuantityError::WrongKind { found: Kind::Length, .. }));
+        assert!(matches!(
+            e,
+            QuantityError::WrongKind {
+                found: Kind::Length,
+                ..
+            }
+        ));
         assert_eq!(
             e.to_string(),
             "expected an angle (rad, mrad, deg, arcsec), got a length \"10mm\""
         );
         let e = parse_quantity("10deg", Kind::Length).unwrap_err();
-        assert!(e.to_string().starts_with("expected a length (m, mm, um)"), "{e}");
+        assert!(
+            e.to_string().starts_with("expected a length (m, mm, um)"),
+            "{e}"
+        );
         let e = parse_quantity("10mmm", Kind::Length).unwrap_err();
         assert!(matches!(e, QuantityError::UnknownUnit { .. }), "{e}");
         assert!(e.to_string().contains("\"mmm\""), "{e}");
@@ -377,7 +386,10 @@ mod tests {
         ));
         let e = parse_list("0.05,-0.03,10mm", &k).unwrap_err();
         assert!(matches!(e, ListError::Item { position: 3, .. }), "{e}");
-        assert!(e.to_string().starts_with("value 3: expected an angle"), "{e}");
+        assert!(
+            e.to_string().starts_with("value 3: expected an angle"),
+            "{e}"
+        );
         assert!(matches!(
             parse_list("0.05,,0", &k).unwrap_err(),
             ListError::Item {

@@ -1,1 +1,683 @@
-//! Human-readable reports (stub; to be written).
+//! Human-readable reports of a [`PoseReport`]. Library code never prints: every function
+//! here returns a `String`, and the binary decides where it goes.
+//!
+//! Units: positions in µm, angles in degrees and seconds of arc, pose lengths in mm. Certified
+//! bounds are converted with outward-rounded interval arithmetic and printed with directed
+//! decimal rounding (a printed lower bound is never above the proved one, a printed upper bound
+//! never below), to [`BOUND_DIGITS`] significant digits. Corner values are float estimates
+//! and are printed to the nearest digit.
+
+use std::fmt::Write as _;
+use std::time::Duration;
+
+use crate::bnb::Status;
+use crate::certify::{Agreement, MeasureReport, Method, PoseReport};
+use crate::interval::Interval;
+
+/// Significant digits of printed bounds and corner values: enough that a relative gap of
+/// 1e-9 shows in the digits.
+pub const BOUND_DIGITS: usize = 12;
+
+/// Significant digits of pose, ε and joint values in the header.
+const INPUT_DIGITS: usize = 10;
+
+/// Which way a printed decimal may differ from the double it shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Round {
+    /// The printed decimal is `≤` the value (for lower bounds).
+    Down,
+    /// The printed decimal is `≥` the value (for upper bounds).
+    Up,
+    /// The nearest decimal (for estimates).
+    Nearest,
+}
+
+/// `x` to `digits` significant digits (trailing zeros dropped), rounded as `round` says.
+/// Plain notation for magnitudes in `[1e-5, 1e10)`, scientific notation otherwise.
+pub fn format_sig(x: f64, digits: usize, round: Round) -> String {
+    if x.is_nan() {
+        return "NaN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf" } else { "-inf" }.into();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let digits = digits.clamp(1, 17);
+    let s = format!("{:.*e}", digits - 1, x);
+    let (mant, exp) = s.split_once('e').expect("`{:e}` has an exponent");
+    let neg = mant.starts_with('-');
+    let mut m: u64 = mant
+        .chars()
+        .filter(char::is_ascii_digit)
+        .collect::<String>()
+        .parse()
+        .expect("at most 17 digits");
+    let e10 = exp.parse::<i32>().expect("integer exponent") - (digits as i32 - 1);
+    // The printed decimal is ±m·10^e10; compare it with x exactly through its enclosure.
+    let decimal =
+        |m: u64| Interval::from_decimal(&format!("{}{m}e{e10}", if neg { "-" } else { "" }));
+    match round {
+        Round::Down if decimal(m).is_none_or(|d| d.sup() > x) => {
+            if neg {
+                m += 1
+            } else {
+                m -= 1
+            }
+        }
+        Round::Up if decimal(m).is_none_or(|d| d.inf() < x) => {
+            if neg {
+                m -= 1
+            } else {
+                m += 1
+            }
+        }
+        _ => {}
+    }
+    decimal_text(neg, m, e10)
+}
+
+/// The text of `±m·10^e10`.
+fn decimal_text(neg: bool, m: u64, e10: i32) -> String {
+    if m == 0 {
+        return "0".into();
+    }
+    let d = m.to_string();
+    let n = d.len() as i32;
+    let lead = e10 + n - 1;
+    let body = if (-5..10).contains(&lead) {
+        if e10 >= 0 {
+            format!("{d}{}", "0".repeat(e10 as usize))
+        } else {
+            let point = n + e10;
+            let s = if point > 0 {
+                format!("{}.{}", &d[..point as usize], &d[point as usize..])
+            } else {
+                format!("0.{}{d}", "0".repeat((-point) as usize))
+            };
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        }
+    } else {
+        let (h, t) = d.split_at(1);
+        let t = t.trim_end_matches('0');
+        if t.is_empty() {
+            format!("{h}e{lead}")
+        } else {
+            format!("{h}.{t}e{lead}")
+        }
+    };
+    if neg {
+        format!("-{body}")
+    } else {
+        body
+    }
+}
+
+/// A display unit: name and the enclosure of its factor from SI.
+#[derive(Clone, Copy)]
+struct DisplayUnit {
+    name: &'static str,
+    per_si: Interval,
+}
+
+fn micrometres() -> DisplayUnit {
+    DisplayUnit {
+        name: "µm",
+        per_si: Interval::point(1e6),
+    }
+}
+fn millimetres() -> DisplayUnit {
+    DisplayUnit {
+        name: "mm",
+        per_si: Interval::point(1e3),
+    }
+}
+fn degrees() -> DisplayUnit {
+    DisplayUnit {
+        name: "deg",
+        per_si: Interval::point(180.0) / Interval::PI,
+    }
+}
+fn arcseconds() -> DisplayUnit {
+    DisplayUnit {
+        name: "arcsec",
+        per_si: Interval::point(648_000.0) / Interval::PI,
+    }
+}
+
+impl DisplayUnit {
+    /// An SI value in this unit, printed rounded as `round` says (the conversion is
+    /// outward rounded, so directed rounding holds for the exact converted value).
+    fn show(self, si: f64, digits: usize, round: Round) -> String {
+        let v = Interval::point(si) * self.per_si;
+        let x = match round {
+            Round::Down => v.inf(),
+            Round::Up => v.sup(),
+            Round::Nearest => si * self.per_si.mid(),
+        };
+        format_sig(x, digits, round)
+    }
+}
+
+/// The display units of a measure: µm for positions, degrees then arcsec for angles.
+fn units_of(m: &MeasureReport) -> Vec<DisplayUnit> {
+    if m.key == "position" {
+        vec![micrometres()]
+    } else {
+        vec![degrees(), arcseconds()]
+    }
+}
+
+/// `+-0` corner signs as `(+,-,0)`.
+fn signs_text(signs: &str) -> String {
+    let v: Vec<String> = signs.chars().map(String::from).collect();
+    format!("({})", v.join(","))
+}
+
+/// Joint offsets in units of ε: `(+1,-1,+0.37)`.
+fn offsets_in_eps(offset: &[f64], eps: &[f64]) -> String {
+    let v: Vec<String> = offset
+        .iter()
+        .zip(eps)
+        .map(|(t, e)| {
+            let r = t / e;
+            if (r - r.round()).abs() <= 1e-9 {
+                let k = r.round();
+                if k == 0.0 {
+                    "0".to_string()
+                } else {
+                    format!("{k:+}")
+                }
+            } else {
+                let s = format!("{r:+.3}");
+                s.trim_end_matches('0').to_string()
+            }
+        })
+        .collect();
+    format!("({})", v.join(","))
+}
+
+fn duration_text(d: Duration) -> String {
+    let s = d.as_secs_f64();
+    if s < 1.0 {
+        format!("{:.3} ms", s * 1e3)
+    } else {
+        format!("{s:.2} s")
+    }
+}
+
+fn status_text(s: Status) -> &'static str {
+    match s {
+        Status::Certified => "certified",
+        Status::NotCertified => "NOT certified",
+        Status::BudgetExhausted => "budget exhausted",
+    }
+}
+
+/// Left-aligned columns separated by two spaces (widths in characters, so `µ` counts one).
+fn grid(rows: &[Vec<String>]) -> String {
+    let cols = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let width: Vec<usize> = (0..cols)
+        .map(|c| {
+            rows.iter()
+                .filter_map(|r| r.get(c))
+                .map(|s| s.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut out = String::new();
+    for r in rows {
+        let mut line = String::new();
+        for (c, cell) in r.iter().enumerate() {
+            line.push_str(cell);
+            line.extend(std::iter::repeat_n(
+                ' ',
+                width[c] - cell.chars().count() + 2,
+            ));
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+/// A value of the pose or of a joint in user units: mm or degrees.
+fn user_value(si: f64, is_angle: bool) -> String {
+    if is_angle {
+        format!("{}°", degrees().show(si, INPUT_DIGITS, Round::Nearest))
+    } else {
+        format!(
+            "{} mm",
+            millimetres().show(si, INPUT_DIGITS, Round::Nearest)
+        )
+    }
+}
+
+/// ε of one joint: µm for prismatic joints; rad, degrees and arcsec for revolute ones.
+fn eps_text(si: f64, is_angle: bool) -> String {
+    if is_angle {
+        format!(
+            "{} rad = {}° = {} arcsec",
+            format_sig(si, INPUT_DIGITS, Round::Nearest),
+            degrees().show(si, INPUT_DIGITS, Round::Nearest),
+            arcseconds().show(si, INPUT_DIGITS, Round::Nearest)
+        )
+    } else {
+        format!(
+            "{} µm",
+            micrometres().show(si, INPUT_DIGITS, Round::Nearest)
+        )
+    }
+}
+
+/// The rows of one measure: one per display unit (the first carries everything, the next
+/// ones repeat the numbers in the other unit).
+fn measure_rows(r: &PoseReport, m: &MeasureReport) -> Vec<Vec<String>> {
+    let dash = || "–".to_string();
+    let mut rows = Vec::new();
+    for (i, u) in units_of(m).into_iter().enumerate() {
+        let lower = m
+            .lower
+            .map_or_else(dash, |l| u.show(l, BOUND_DIGITS, Round::Down));
+        let upper = m
+            .upper
+            .map_or_else(dash, |v| u.show(v, BOUND_DIGITS, Round::Up));
+        let gap = match (m.lower, m.upper) {
+            (Some(l), Some(v)) => {
+                let g = (Interval::point(v) - Interval::point(l)).sup();
+                u.show(g, 2, Round::Up)
+            }
+            _ => dash(),
+        };
+        let rel_gap = match (m.lower, m.upper) {
+            (Some(l), Some(v)) if v > 0.0 && i == 0 => {
+                let g = (Interval::point(v) - Interval::point(l)) / Interval::point(v);
+                format_sig(g.sup(), 2, Round::Up)
+            }
+            _ if i == 0 => dash(),
+            _ => String::new(),
+        };
+        let corner = m
+            .corner
+            .as_ref()
+            .map_or_else(dash, |c| u.show(c.value, BOUND_DIGITS, Round::Nearest));
+        let shortfall = m
+            .fast_path
+            .shortfall
+            .map(|s| format!("{} {}", u.show(s, 3, Round::Nearest), u.name));
+        let check = match (m.fast_path.verdict, shortfall) {
+            (Agreement::CornersUnderestimate, Some(s)) if i == 0 => {
+                format!("CORNERS UNDERESTIMATE by {s}")
+            }
+            (Agreement::CornersUnderestimate, None) if i == 0 => {
+                "CORNERS UNDERESTIMATE".to_string()
+            }
+            (Agreement::CornersUnderestimate, Some(s)) => format!("(by {s})"),
+            (Agreement::CornersAgree, _) if i == 0 => "corners agree".to_string(),
+            (Agreement::CornersExact, _) if i == 0 => "corners exact (proved)".to_string(),
+            (Agreement::Unverified, _) if i == 0 => "unverified".to_string(),
+            _ => String::new(),
+        };
+        if i == 0 {
+            let fast = m.stats.boxes == 0 && m.fast_path.verdict == Agreement::CornersExact;
+            rows.push(vec![
+                m.key.to_string(),
+                u.name.to_string(),
+                lower,
+                upper,
+                gap,
+                rel_gap,
+                status_text(m.status).to_string(),
+                corner,
+                m.corner
+                    .as_ref()
+                    .map_or_else(dash, |c| signs_text(&c.signs)),
+                check,
+                m.witness
+                    .as_ref()
+                    .map_or_else(dash, |w| offsets_in_eps(&w.offset, &r.eps_per_joint)),
+                if fast {
+                    "fast path".to_string()
+                } else {
+                    m.stats.boxes.to_string()
+                },
+                if fast {
+                    dash()
+                } else {
+                    duration_text(m.stats.elapsed)
+                },
+            ]);
+        } else {
+            rows.push(vec![
+                String::new(),
+                u.name.to_string(),
+                lower,
+                upper,
+                gap,
+                rel_gap,
+                String::new(),
+                corner,
+                String::new(),
+                check,
+            ]);
+        }
+    }
+    rows
+}
+
+/// The human-readable table of one pose: a header with the robot, working mode, pose (mm and
+/// degrees), ε and nominal joints; one row per measure (per display unit) with the certified
+/// bounds, status, gap, the corner value and its corner, the cross-check, the witness in units
+/// of ε, boxes and time; then a line for every measure that is not certified and for an
+/// unproved solution branch.
+pub fn table(report: &PoseReport) -> String {
+    let r = report;
+    let mut out = String::new();
+    let mut head: Vec<Vec<String>> = vec![vec!["robot".into(), r.robot.clone()]];
+    if let Some(w) = &r.working_mode {
+        head.push(vec!["working mode".into(), format!("({w})")]);
+    }
+    let pose: Vec<String> = r
+        .pose_labels
+        .iter()
+        .zip(&r.pose_is_angle)
+        .map(|(label, is_angle)| {
+            let si = r
+                .pose
+                .get(*label)
+                .and_then(|v| v.as_f64())
+                .unwrap_or(f64::NAN);
+            format!("{label} = {}", user_value(si, *is_angle))
+        })
+        .collect();
+    head.push(vec!["pose".into(), pose.join(", ")]);
+    let joint_angle = |k: usize| r.joint_is_angle.get(k).copied().unwrap_or(true);
+    let same_eps = r.eps_per_joint.iter().all(|e| *e == r.eps);
+    let same_kind = r.joint_is_angle.iter().all(|a| *a == joint_angle(0));
+    let eps = if same_eps && same_kind {
+        format!("{} (every joint)", eps_text(r.eps, joint_angle(0)))
+    } else {
+        let v: Vec<String> = r
+            .eps_per_joint
+            .iter()
+            .enumerate()
+            .map(|(k, e)| format!("joint {}: {}", k + 1, eps_text(*e, joint_angle(k))))
+            .collect();
+        v.join("; ")
+    };
+    head.push(vec!["ε".into(), eps]);
+    let q0: Vec<String> =
+        r.q0.iter()
+            .enumerate()
+            .map(|(k, q)| user_value(*q, joint_angle(k)))
+            .collect();
+    head.push(vec!["q0".into(), format!("({})", q0.join(", "))]);
+    head.push(vec![
+        "tolerance".into(),
+        format!(
+            "relative {}, absolute {} (SI)",
+            format_sig(r.rel_tol, 6, Round::Nearest),
+            format_sig(r.abs_tol, 6, Round::Nearest)
+        ),
+    ]);
+    let method = match r.method {
+        Method::Corners => "corners (fast path only: certified where the corner proof succeeds)",
+        Method::Certify => "certify (branch and bound only)",
+        Method::Both => "both (certificate and corner values, cross-checked)",
+    };
+    head.push(vec!["method".into(), method.into()]);
+    let branch = if r.branch_proved {
+        "proved (unique solution branch through the nominal pose)".to_string()
+    } else {
+        format!(
+            "NOT proved: {}",
+            r.branch_reason.as_deref().unwrap_or("no reason given")
+        )
+    };
+    head.push(vec!["branch".into(), branch]);
+    out.push_str(&grid(&head));
+    out.push('\n');
+
+    let mut rows = vec![[
+        "measure",
+        "unit",
+        "lower",
+        "upper",
+        "gap",
+        "rel gap",
+        "status",
+        "corner",
+        "at",
+        "cross-check",
+        "witness/ε",
+        "boxes",
+        "time",
+    ]
+    .map(String::from)
+    .to_vec()];
+    for m in &r.measures {
+        rows.extend(measure_rows(r, m));
+    }
+    out.push_str(&grid(&rows));
+    out.push('\n');
+
+    // Notes: every measure that is not certified, an unproved branch, edge samples.
+    let mut notes = Vec::new();
+    if !r.branch_proved {
+        notes.push(format!(
+            "solution branch NOT proved: {}; no bound is claimed",
+            r.branch_reason.as_deref().unwrap_or("no reason given")
+        ));
+    }
+    {
+        for m in r.measures.iter().filter(|m| m.status != Status::Certified) {
+            let why = match (&m.reason, &r.branch_reason) {
+                (Some(a), Some(b)) if a == b => "the solution branch is not proved".to_string(),
+                (Some(a), _) => a.clone(),
+                (None, _) => "no reason given".to_string(),
+            };
+            let tail = if m.status == Status::BudgetExhausted {
+                " (the bounds shown are proved, but their gap exceeds the tolerance)"
+            } else {
+                ""
+            };
+            notes.push(format!("{}: {}: {why}{tail}", m.key, status_text(m.status)));
+        }
+    }
+    for m in &r.measures {
+        if let Some(e) = &m.fast_path.edges {
+            let units: Vec<String> = units_of(m)
+                .iter()
+                .map(|u| {
+                    format!(
+                        "{} {}",
+                        u.show(e.value, BOUND_DIGITS, Round::Nearest),
+                        u.name
+                    )
+                })
+                .collect();
+            notes.push(format!(
+                "{}: edge samples ({} points): max {} at {}",
+                m.key,
+                e.points,
+                units.join(" = "),
+                offsets_in_eps(&e.offset, &r.eps_per_joint)
+            ));
+        }
+    }
+    for n in &notes {
+        let _ = writeln!(out, "{n}");
+    }
+    let overall = match r.status {
+        Status::Certified => "certified (every measure)",
+        Status::BudgetExhausted => "budget exhausted (bounds proved, tolerance not met)",
+        Status::NotCertified => "NOT certified",
+    };
+    let _ = writeln!(
+        out,
+        "status: {overall}; {}",
+        duration_text(Duration::from_secs_f64(r.elapsed_s.max(0.0)))
+    );
+    let _ = writeln!(
+        out,
+        "lower/upper: certified bounds (rounded outward); corner: float estimate at the worst \
+         corner; witness: q − q0 of the lower bound, in units of ε"
+    );
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bnb::Options;
+    use crate::certify::Request;
+    use crate::robots::Robot;
+    use crate::scalar::Real;
+
+    fn d(s: &str) -> Real {
+        Real::decimal(s).unwrap()
+    }
+
+    fn report(robot: &str, pose: [Real; 3], eps: Real, method: Method) -> PoseReport {
+        let robot = Robot::by_name(robot, None).unwrap();
+        let req = Request {
+            pose,
+            eps: [eps; 3],
+            options: Options::default(),
+            method,
+            edges: None,
+        };
+        robot.certify(&req).unwrap()
+    }
+
+    #[test]
+    fn directed_rounding_brackets_the_value() {
+        assert_eq!(format_sig(1.0 / 3.0, 3, Round::Down), "0.333");
+        assert_eq!(format_sig(1.0 / 3.0, 3, Round::Up), "0.334");
+        assert_eq!(format_sig(-1.0 / 3.0, 3, Round::Down), "-0.334");
+        assert_eq!(format_sig(-1.0 / 3.0, 3, Round::Up), "-0.333");
+        assert_eq!(format_sig(2.0 / 3.0, 3, Round::Nearest), "0.667");
+        // The double 0.1 is a little above the decimal 0.1.
+        assert_eq!(format_sig(0.1, 12, Round::Down), "0.1");
+        assert_eq!(format_sig(0.1, 12, Round::Up), "0.100000000001");
+        assert_eq!(format_sig(0.25, 12, Round::Up), "0.25");
+        assert_eq!(format_sig(1e-6, 6, Round::Nearest), "1e-6");
+        assert_eq!(format_sig(1.5e-12, 2, Round::Nearest), "1.5e-12");
+        assert_eq!(format_sig(1.25, 3, Round::Up), "1.25");
+        assert_eq!(format_sig(1.25, 3, Round::Down), "1.25");
+        assert_eq!(format_sig(123456.0, 3, Round::Up), "124000");
+        assert_eq!(format_sig(9.9996, 4, Round::Up), "10");
+        assert_eq!(format_sig(0.0, 4, Round::Up), "0");
+        let mut x = 0.123_456_789_f64;
+        for _ in 0..2000 {
+            x = (x * 7.77 + 0.1).fract() * 10f64.powi((x * 40.0) as i32 - 20);
+            for digits in [1, 2, 5, 12, 17] {
+                let lo: f64 = format_sig(x, digits, Round::Down).parse().unwrap();
+                let hi: f64 = format_sig(x, digits, Round::Up).parse().unwrap();
+                assert!(lo <= x && x <= hi, "{x:e} {digits}: {lo:e} {hi:e}");
+                let ulp = 10f64.powi(x.abs().log10().floor() as i32 - digits as i32 + 1);
+                assert!(hi - lo <= 1.0001 * ulp, "{x:e} {digits}: {lo:e} {hi:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn offsets_in_units_of_eps() {
+        assert_eq!(
+            offsets_in_eps(&[2e-4, -2e-4, 0.74e-4], &[2e-4; 3]),
+            "(+1,-1,+0.37)"
+        );
+        assert_eq!(
+            offsets_in_eps(&[0.0, -1e-4, 2e-4], &[2e-4; 3]),
+            "(0,-0.5,+1)"
+        );
+        assert_eq!(signs_text("+-+"), "(+,-,+)");
+    }
+
+    #[test]
+    fn planar_table_shows_units_status_and_corners() {
+        let deg = |s: &str| d(s).scaled(Real::deg());
+        let r = report(
+            "3rpr",
+            [d("0.05"), d("0.02"), deg("0")],
+            d("2e-4"),
+            Method::Both,
+        );
+        let t = table(&r);
+        for want in [
+            "robot",
+            "3rpr",
+            "x = 50 mm",
+            "y = 20 mm",
+            "phi = 0°",
+            "rad",
+            "arcsec",
+            "µm",
+            "certified",
+            "position",
+            "orientation",
+            "(+,-,+)",
+            "corners exact",
+            "(+1,-1,+1)",
+            "deg",
+            "status: certified",
+        ] {
+            assert!(t.contains(want), "missing {want:?} in\n{t}");
+        }
+        assert!(!t.contains("NOT"), "{t}");
+        // Position 8.12693516563e-05 m = 81.2693516563 µm: enough digits to see 1e-9.
+        assert!(t.contains("81.269351656"), "{t}");
+        // Orientation 5.000000525e-4 rad in degrees and arcsec.
+        assert!(t.contains("0.028647892"), "{t}");
+        assert!(t.contains("103.1324139"), "{t}");
+    }
+
+    #[test]
+    fn prismatic_eps_in_micrometres_and_corners_only() {
+        let r = report(
+            "3prr",
+            [d("0.1"), d("0"), d("0")],
+            d("1e-5"),
+            Method::Corners,
+        );
+        let t = table(&r);
+        for want in [
+            "3prr",
+            "10 µm (every joint)",
+            "corners (fast path only",
+            "100 mm",
+        ] {
+            assert!(t.contains(want), "missing {want:?} in\n{t}");
+        }
+        assert!(t.contains("(+,+,-)"), "{t}");
+    }
+
+    #[test]
+    fn agile_eye_table_has_working_mode_and_degrees() {
+        let deg = |s: &str| d(s).scaled(Real::deg());
+        let r = report(
+            "agile-eye",
+            [deg("60"), deg("25"), deg("45")],
+            deg("0.01"),
+            Method::Both,
+        );
+        let t = table(&r);
+        for want in [
+            "working mode",
+            "(+,+,+)",
+            "phi = 60°",
+            "theta = 25°",
+            "sigma = 45°",
+            "0.01°",
+            "36 arcsec",
+            "tilt",
+            "torsion",
+            "(+,-,+)",
+            "(-,-,-)",
+        ] {
+            assert!(t.contains(want), "missing {want:?} in\n{t}");
+        }
+    }
+}

@@ -213,8 +213,9 @@ pub fn refine_max(
     for _sweep in 0..12 {
         let before = (best, t);
         for k in 0..3 {
+            let base = t;
             let line = |x: f64| {
-                let mut s = t;
+                let mut s = base;
                 s[k] = x;
                 val(&s)
             };
