@@ -167,8 +167,8 @@ pub fn maximise<M: Model<N>, const N: usize>(
     opts: &Options,
 ) -> Bound<N> {
     let start = Instant::now();
-    let root = match &p.root {
-        Ok(r) => *r,
+    match &p.root {
+        Ok(_) => {}
         Err(why) => {
             return Bound {
                 measure,
@@ -191,13 +191,15 @@ pub fn maximise<M: Model<N>, const N: usize>(
         settled_ub: f64::NEG_INFINITY,
         stats: Stats::default(),
     };
-    s.heap.push(Node {
-        t: p.t_outer,
-        fixed: [false; N],
-        x: root,
-        ub: f64::INFINITY,
-        evaluated: false,
-    });
+    for pc in &p.pieces {
+        s.heap.push(Node {
+            t: pc.t,
+            fixed: [false; N],
+            x: pc.x,
+            ub: f64::INFINITY,
+            evaluated: false,
+        });
+    }
     let mut status = Status::Certified;
     let mut reason = None;
     let upper_merit = loop {

@@ -31,7 +31,7 @@ use serde::Serialize;
 use crate::interval::Interval;
 use crate::measure::{Measure, MeasureKind};
 use crate::model::Model;
-use crate::problem::{merit_second_along, IBox, Problem};
+use crate::problem::{merit_second_along, IBox, JacobianEnclosure, Problem};
 
 /// Outcome of one interval test.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -88,30 +88,50 @@ pub struct FastPath {
     pub certified_corner: Option<String>,
 }
 
-/// Runs the fast path for every measure; `None` if the branch is not proved.
+/// Runs the fast path for every measure; `None` if the branch is not proved. Every test is
+/// made on every piece of the branch proof (see [`Problem::pieces`]): a derivative that has
+/// one sign on every piece has it on the whole box.
 pub fn analyse<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     measures: &[Measure],
 ) -> Option<Vec<FastPath>> {
     let root = *p.root.as_ref().ok()?;
-    let t = p.t_outer;
-    let jac = p.jacobian(&root, &t)?;
+    struct PieceData<const N: usize> {
+        x: IBox<N>,
+        jac: JacobianEnclosure<N>,
+        w: Vec<Option<IBox<N>>>,
+    }
+    let mut data = Vec::with_capacity(p.pieces.len());
+    for pc in &p.pieces {
+        let jac = p.jacobian(&pc.x, &pc.t)?;
+        // ½·∂²δ/∂t_k² over the piece: shared by all measures.
+        let w = (0..N)
+            .map(|k| p.delta_second_derivative(&pc.x, &pc.t, &jac, k))
+            .collect();
+        data.push(PieceData { x: pc.x, jac, w });
+    }
+    let all_pieces = |f: &dyn Fn(&PieceData<N>) -> bool| data.iter().all(f);
     let mut corner_boxes: Option<Vec<IBox<N>>> = None;
-    // ½·∂²δ/∂t_k² over the box: shared by all measures.
-    let w: Vec<Option<IBox<N>>> = (0..N)
-        .map(|k| p.delta_second_derivative(&root, &t, &jac, k))
-        .collect();
     let mut out = Vec::with_capacity(measures.len());
     for m in measures {
-        let g = p.merit_gradient(m, &root, &jac);
-        let monotone: Vec<Check> = g
+        let grads: Vec<IBox<N>> = data
             .iter()
-            .map(|gk| Check::of(gk.inf() >= 0.0 || gk.sup() <= 0.0))
+            .map(|d| p.merit_gradient(m, &d.x, &d.jac))
+            .collect();
+        let monotone: Vec<Check> = (0..N)
+            .map(|k| {
+                Check::of(
+                    grads.iter().all(|g| g[k].inf() >= 0.0)
+                        || grads.iter().all(|g| g[k].sup() <= 0.0),
+                )
+            })
             .collect();
         let convex: Vec<Check> = (0..N)
             .map(|k| {
-                Check::of(w[k].as_ref().is_some_and(|w| {
-                    merit_second_along(m, &root, &jac, k, w).is_some_and(|v| v.inf() >= 0.0)
+                Check::of(all_pieces(&|d| {
+                    d.w[k].as_ref().is_some_and(|w| {
+                        merit_second_along(m, &d.x, &d.jac, k, w).is_some_and(|v| v.inf() >= 0.0)
+                    })
                 }))
             })
             .collect();
@@ -161,7 +181,12 @@ pub fn analyse<M: Model<N>, const N: usize>(
                         "d(torsion)/dq_k != 0 over the box (signed lemma)"
                     },
                     per_joint: (0..N)
-                        .map(|k| Check::of(!jac.j[idx][k].contains(0.0)))
+                        .map(|k| {
+                            Check::of(
+                                all_pieces(&|d| d.jac.j[idx][k].inf() > 0.0)
+                                    || all_pieces(&|d| d.jac.j[idx][k].sup() < 0.0),
+                            )
+                        })
                         .collect(),
                 };
                 exact |= signed.all();
@@ -183,13 +208,29 @@ pub fn analyse<M: Model<N>, const N: usize>(
                     },
                     per_joint: (0..N)
                         .map(|k| {
-                            Check::of(!jac.j[o][k].contains(0.0) || !jac.j[o + 1][k].contains(0.0))
+                            Check::of(all_pieces(&|d| {
+                                !d.jac.j[o][k].contains(0.0) || !d.jac.j[o + 1][k].contains(0.0)
+                            }))
                         })
                         .collect(),
                 });
                 variation = Some(
                     (0..N)
-                        .map(|k| direction_variation(p.jf[o][k], p.jf[o + 1][k], jac.j[o][k], jac.j[o + 1][k]))
+                        .map(|k| {
+                            let mut hull: Option<Interval> = None;
+                            for d in &data {
+                                let a = direction_angle(
+                                    p.jf[o][k],
+                                    p.jf[o + 1][k],
+                                    d.jac.j[o][k],
+                                    d.jac.j[o + 1][k],
+                                )?;
+                                hull = Some(hull.map_or(a, |h| h.hull(a)));
+                            }
+                            let h = hull?;
+                            let w = Interval::point(h.sup()) - Interval::point(h.inf());
+                            Some((w * Interval::point(180.0) / Interval::PI).sup())
+                        })
                         .collect(),
                 );
             }
@@ -258,15 +299,16 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
     out
 }
 
-/// Upper bound (degrees) of the angle range of the vectors in the box `(a, b)`, measured from
-/// the nominal direction `(a0, b0)`; `None` if the box may contain the zero vector.
-fn direction_variation(a0: f64, b0: f64, a: Interval, b: Interval) -> Option<f64> {
+/// Enclosure of the angles (radians) of the vectors in the box `(a, b)`, measured from the
+/// nominal direction `(a0, b0)`; `None` if the box may contain the zero vector or spans too
+/// wide an angle.
+fn direction_angle(a0: f64, b0: f64, a: Interval, b: Interval) -> Option<Interval> {
     let n = a0.hypot(b0);
     if !(n > 0.0) {
         return None;
     }
     let (c, s) = (Interval::point(a0 / n), Interval::point(b0 / n));
-    // Rotate by −angle(a0, b0) (any rotation keeps angle ranges): the result is near +x.
+    // Rotate by −angle(a0, b0) (it shifts all angles by the same amount): near +x.
     let x = c * a + s * b;
     let y = c * b - s * a;
     if !(x.inf() > 0.0) {
@@ -276,11 +318,8 @@ fn direction_variation(a0: f64, b0: f64, a: Interval, b: Interval) -> Option<f64
     let z = y / x;
     let m = z.mag();
     if !(m < 0.5) {
-        let ang = y.atan2(x);
-        let w = Interval::point(ang.sup()) - Interval::point(ang.inf());
-        return Some((w * Interval::point(180.0) / Interval::PI).sup());
+        return Some(y.atan2(x));
     }
     let r = (Interval::point(m).sqr() * Interval::point(m) / Interval::point(3.0)).sup();
-    let w = Interval::point(z.sup()) - Interval::point(z.inf()) + Interval::point(2.0 * r);
-    Some((w * Interval::point(180.0) / Interval::PI).sup())
+    Some(z.inflate(r))
 }

@@ -59,6 +59,25 @@ pub struct JacobianEnclosure<const N: usize> {
     pub e: Mat<Interval, N>,
     /// Upper bound of `‖e‖∞` (< 1).
     pub e_norm: f64,
+    /// The float preconditioner `C` behind `e`.
+    pub c: Mat<f64, N>,
+}
+
+/// One piece of the proved branch: a sub-box of the joint box, a pose enclosure in which the
+/// constraints have exactly one solution for every `t` of the sub-box, and the data to
+/// contract enclosures inside it.
+#[derive(Clone, Debug)]
+pub struct Piece<const N: usize> {
+    /// The joint-offset sub-box.
+    pub t: IBox<N>,
+    /// The proved enclosure of the branch over `t`.
+    pub x: IBox<N>,
+    /// Float preconditioner used in the piece.
+    pub c: Mat<f64, N>,
+    /// `I − C·∂G/∂δ(x, t)`.
+    pub e: Mat<Interval, N>,
+    /// Upper bound of `‖e‖∞` (< 1).
+    pub e_norm: f64,
 }
 
 /// A prepared problem: everything that depends on the pose and ε but not on the measure.
@@ -79,12 +98,11 @@ pub struct Problem<'m, M: Model<N>, const N: usize> {
     pub c: Mat<f64, N>,
     /// Float Jacobian `dδ/dt` at the nominal pose (predictions only).
     pub jf: Mat<f64, N>,
-    /// The proved enclosure of the branch over `t_outer`, or why it could not be proved.
+    /// The hull of the proved branch enclosure over `t_outer`, or why it could not be proved.
     pub root: Result<IBox<N>, String>,
-    /// `I − C·∂G/∂δ(root, t_outer)`: valid for every sub-box and point.
-    e_root: Mat<Interval, N>,
-    /// Upper bound of `‖e_root‖∞` (< 1 once the root is proved).
-    e_root_norm: f64,
+    /// The pieces of the proof (one when the whole box is proved at once); they tile
+    /// `t_outer`.
+    pub pieces: Vec<Piece<N>>,
 }
 
 impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
@@ -116,8 +134,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             c: [[0.0; N]; N],
             jf: [[0.0; N]; N],
             root: Err(String::new()),
-            e_root: [[Interval::ENTIRE; N]; N],
-            e_root_norm: f64::INFINITY,
+            pieces: Vec::new(),
         };
         let Some(c) = inverse(&gd) else {
             p.root = Err("the nominal pose is a Type 2 (parallel) singularity: the constraint \
@@ -129,18 +146,18 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         p.jf = std::array::from_fn(|i| {
             std::array::from_fn(|k| -(0..N).map(|j| c[i][j] * gt[j][k]).sum::<f64>())
         });
-        p.root = p.prove_root();
-        if let Ok(root) = &p.root {
-            let e = identity_minus(&p.c, &p.jac_delta(root, &p.t_outer));
-            let n = inf_norm_upper(&e);
-            if n < 1.0 {
-                p.e_root = e;
-                p.e_root_norm = n;
-            } else {
-                p.root = Err("could not bound the pose Jacobian over the branch enclosure: \
-                              a Type 2 singularity may be within reach"
-                    .into());
+        match p.prove_branch() {
+            Ok(pieces) => {
+                let mut hull = pieces[0].x;
+                for pc in &pieces[1..] {
+                    for i in 0..N {
+                        hull[i] = hull[i].hull(pc.x[i]);
+                    }
+                }
+                p.root = Ok(hull);
+                p.pieces = pieces;
             }
+            Err(why) => p.root = Err(why),
         }
         Ok(p)
     }
@@ -150,118 +167,190 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         self.root.is_ok()
     }
 
-    fn prove_root(&self) -> Result<IBox<N>, String> {
-        let fail = |why: &str| {
-            Err(format!(
-                "could not prove a unique solution branch over the input-error box ({why}): \
-                 a Type 2 singularity or another assembly mode may be within reach"
-            ))
+    /// The branch proof: the whole box at once, or else a uniform grid of `m^N` sub-boxes
+    /// (`m = 2, 4, 8`), each proved by Krawczyk, glued along shared faces (the enclosure of
+    /// one piece's solutions over a shared face lies in the neighbour's enclosure, so the two
+    /// unique solutions coincide there) and anchored at the nominal pose (`δ = 0` lies in the
+    /// enclosure of a piece containing `t = 0`). The glued solutions form one continuous map
+    /// on the box through the nominal pose: the branch.
+    fn prove_branch(&self) -> Result<Vec<Piece<N>>, String> {
+        let mut why = String::new();
+        for m in [1usize, 2, 4, 8] {
+            if N > 3 && m > 4 {
+                break;
+            }
+            match self.prove_grid(m) {
+                Ok(p) => return self.check_conditions(p),
+                Err(w) => why = w,
+            }
+        }
+        Err(format!(
+            "could not prove a unique solution branch over the input-error box ({why}): \
+             a Type 2 singularity or another assembly mode may be within reach"
+        ))
+    }
+
+    fn check_conditions(&self, pieces: Vec<Piece<N>>) -> Result<Vec<Piece<N>>, String> {
+        for pc in &pieces {
+            let conds = self.model.conditions(&self.nom_i, &pc.x, &pc.t);
+            for (k, v) in conds.iter().enumerate() {
+                if !(v.inf() > 0.0) {
+                    return Err(format!(
+                        "could not prove that {} over the input-error box",
+                        self.model.condition_name(k)
+                    ));
+                }
+            }
+        }
+        Ok(pieces)
+    }
+
+    fn prove_grid(&self, m: usize) -> Result<Vec<Piece<N>>, String> {
+        let count = m.pow(N as u32);
+        let mut pieces = Vec::with_capacity(count);
+        for idx in 0..count {
+            let t: IBox<N> = std::array::from_fn(|k| {
+                let j = (idx / m.pow(k as u32)) % m;
+                grid_cell(self.t_outer[k], j, m)
+            });
+            pieces.push(self.prove_piece(&t, m == 1)?);
+        }
+        if m > 1 {
+            // Anchor: δ = 0 must lie in a piece containing t = 0.
+            let anchored = pieces.iter().any(|pc| {
+                (0..N).all(|k| pc.t[k].contains(0.0) && pc.x[k].contains(0.0))
+            });
+            if !anchored {
+                return Err("the nominal pose is not in the enclosure of its piece".into());
+            }
+            // Glue along shared faces.
+            for a in 0..count {
+                for k in 0..N {
+                    let ja = (a / m.pow(k as u32)) % m;
+                    if ja + 1 == m {
+                        continue;
+                    }
+                    let b = a + m.pow(k as u32);
+                    let mut face = pieces[a].t;
+                    face[k] = Interval::point(pieces[a].t[k].sup());
+                    let (pa, pb) = (&pieces[a], &pieces[b]);
+                    let fc: [f64; N] = face.map(|v| v.mid());
+                    let center = self.solve_f(&fc).unwrap_or(pa.x.map(|v| v.mid()));
+                    let ok = self
+                        .enclose_in(pa, &face, &center, &pa.x)
+                        .is_some_and(|x| (0..N).all(|i| x[i].subset(pb.x[i])));
+                    if !ok {
+                        return Err("neighbouring pieces could not be glued".into());
+                    }
+                }
+            }
+        }
+        Ok(pieces)
+    }
+
+    /// Krawczyk with ε-inflation on one sub-box, centred at the float solution at its centre.
+    fn prove_piece(&self, t: &IBox<N>, whole: bool) -> Result<Piece<N>, String> {
+        let tc: [f64; N] = if whole { [0.0; N] } else { t.map(|v| v.mid()) };
+        let (center, c, jl) = if whole {
+            ([0.0; N], self.c, self.jf)
+        } else {
+            let d = self.solve_f(&tc).ok_or("no float solution at a piece centre")?;
+            let gd = jac_f(self.model, &self.nom_f, &d, &tc, true);
+            let gt = jac_f(self.model, &self.nom_f, &d, &tc, false);
+            let c = inverse(&gd).ok_or("singular Jacobian at a piece centre")?;
+            let jl: Mat<f64, N> = std::array::from_fn(|i| {
+                std::array::from_fn(|k| -(0..N).map(|j| c[i][j] * gt[j][k]).sum::<f64>())
+            });
+            (d, c, jl)
         };
-        // Linearised image of the box, inflated.
         let mut x: IBox<N> = std::array::from_fn(|i| {
-            let r: f64 = (0..N).map(|k| self.jf[i][k].abs() * self.t_outer[k].sup()).sum();
+            let r: f64 = (0..N).map(|k| jl[i][k].abs() * t[k].rad()).sum();
             let r = 1.5 * r + 1e-300;
-            Interval::new(-r, r).unwrap_or(Interval::ENTIRE)
+            Interval::point(center[i]).inflate(r)
         });
-        let scale0: f64 = x.iter().map(|v| v.mag()).fold(0.0, f64::max);
-        let zero = [0.0; N];
-        let mut proved = None;
+        let scale0: f64 = x.iter().map(|v| v.wid()).fold(0.0, f64::max);
         for _ in 0..25 {
-            let Some(k) = self.krawczyk(&x, &self.t_outer, &zero) else {
-                return fail("the Jacobian enclosure is unbounded");
+            let Some(k) = krawczyk_with(self, &c, &x, t, &center) else {
+                return Err("the Jacobian enclosure is unbounded".into());
             };
             if (0..N).all(|i| k[i].interior(x[i])) {
-                proved = Some(k);
-                break;
+                // Proved; one contraction step more for tightness.
+                let mut xk = k;
+                if let Some(k2) = krawczyk_with(self, &c, &xk, t, &center) {
+                    let nx: IBox<N> = std::array::from_fn(|i| k2[i].intersect(xk[i]));
+                    if nx.iter().all(|v| !v.is_empty()) {
+                        xk = nx;
+                    }
+                }
+                let e = identity_minus(&c, &self.jac_delta(&xk, t));
+                let e_norm = inf_norm_upper(&e);
+                if !(e_norm < 1.0) {
+                    return Err("the pose Jacobian could not be bounded".into());
+                }
+                return Ok(Piece {
+                    t: *t,
+                    x: xk,
+                    c,
+                    e,
+                    e_norm,
+                });
             }
             x = std::array::from_fn(|i| {
                 let h = k[i].hull(x[i]);
                 h.inflate(0.1 * h.wid() + 1e-300)
             });
-            let scale: f64 = x.iter().map(|v| v.mag()).fold(0.0, f64::max);
+            let scale: f64 = x.iter().map(|v| v.wid()).fold(0.0, f64::max);
             if !(scale <= 1e3 * scale0.max(1e-300)) || !scale.is_finite() {
-                return fail("the pose enclosure kept growing");
+                return Err("the pose enclosure kept growing".into());
             }
         }
-        let Some(mut root) = proved else {
-            return fail("Krawczyk test did not succeed");
-        };
-        if let Some(c) = self.contract(&root, &self.t_outer, &zero) {
-            root = c;
-        }
-        let conds = self.model.conditions(&self.nom_i, &root, &self.t_outer);
-        for (k, v) in conds.iter().enumerate() {
-            if !(v.inf() > 0.0) {
-                return Err(format!(
-                    "could not prove that {} over the input-error box",
-                    self.model.condition_name(k)
-                ));
-            }
-        }
-        Ok(root)
+        Err("Krawczyk test did not succeed".into())
     }
 
-    /// `K(X, T) = δ̃ − C·G(δ̃, T) + (I − C·∂G/∂δ(X, T))·(X − δ̃)`; `None` if not finite.
+    /// `K(X, T) = δ̃ − C·G(δ̃, T) + (I − C·∂G/∂δ(X, T))·(X − δ̃)` with the nominal
+    /// preconditioner; `None` if not finite.
     pub fn krawczyk(&self, x: &IBox<N>, t: &IBox<N>, center: &[f64; N]) -> Option<IBox<N>> {
-        let ci: IBox<N> = center.map(Interval::point);
-        let g = self.model.residual(&self.nom_i, &ci, t);
-        let a = self.jac_delta(x, t);
-        let e = identity_minus(&self.c, &a);
-        let dx: IBox<N> = std::array::from_fn(|i| x[i] - ci[i]);
-        let cg = fmat_ivec(&self.c, &g);
-        let ed = mat_vec(&e, &dx);
-        let k: IBox<N> = std::array::from_fn(|i| ci[i] - cg[i] + ed[i]);
-        if k.iter().all(|v| v.is_bounded_nonempty()) {
-            Some(k)
-        } else {
-            None
-        }
+        krawczyk_with(self, &self.c, x, t, center)
     }
 
-    /// Contracts an enclosure `x ⊇ δ(t)` with Krawczyk steps centred at `center`
-    /// (clamped into `x`). `None` only if the result would be empty, which would mean
-    /// `x` did not contain the branch (an internal error).
-    pub fn contract(&self, x: &IBox<N>, t: &IBox<N>, center: &[f64; N]) -> Option<IBox<N>> {
-        let mut x = *x;
-        let mut c: [f64; N] = std::array::from_fn(|i| center[i].clamp(x[i].inf(), x[i].sup()));
-        for _ in 0..5 {
-            let w0: f64 = x.iter().map(|v| v.wid()).sum();
-            let Some(k) = self.krawczyk(&x, t, &c) else {
-                return Some(x);
-            };
-            let nx: IBox<N> = std::array::from_fn(|i| k[i].intersect(x[i]));
-            if nx.iter().any(|v| v.is_empty()) {
-                return None;
-            }
-            x = nx;
-            let w1: f64 = x.iter().map(|v| v.wid()).sum();
-            if !(w1 < 0.5 * w0) {
-                break;
-            }
-            c = std::array::from_fn(|i| c[i].clamp(x[i].inf(), x[i].sup()));
-        }
-        Some(x)
+    /// The index of the piece containing the box `t` (`None` if it straddles pieces).
+    pub fn piece_of(&self, t: &IBox<N>) -> Option<usize> {
+        self.pieces
+            .iter()
+            .position(|pc| (0..N).all(|k| t[k].subset(pc.t[k])))
     }
 
-    /// Encloses the branch `δ(t)` for every `t` in the box `t ⊂ t_outer`, given any
-    /// `parent ⊇ δ(t)` inside the root enclosure and a float estimate `center`.
-    ///
-    /// For the branch solution `δ*` and `δ̃ = center` (clamped into the root), the mean-value
-    /// theorem over the convex root enclosure gives
-    /// `δ* − δ̃ = −C·G(δ̃, t) + E'(δ* − δ̃)` with `E' ∈ e_root`, hence
-    /// `|δ* − δ̃|∞ ≤ ‖C·G(δ̃, t)‖∞ / (1 − ‖e_root‖∞)` and
-    /// `δ* ∈ δ̃ − C·G(δ̃, t) + e_root·[−ρ, ρ]ⁿ`: one interval evaluation of the residual.
+    /// Encloses the branch `δ(t)` for every `t` in the box `t` (inside one piece), given any
+    /// `parent ⊇ δ(t)` and a float estimate `center`. See [`Problem::enclose_in`].
     pub fn enclose(&self, t: &IBox<N>, center: &[f64; N], parent: &IBox<N>) -> Option<IBox<N>> {
-        let root = self.root.as_ref().ok()?;
+        let pc = &self.pieces[self.piece_of(t)?];
+        self.enclose_in(pc, t, center, parent)
+    }
+
+    /// Encloses the branch `δ(t)` for every `t` in the box `t ⊂ piece.t`, given any
+    /// `parent ⊇ δ(t)` and a float estimate `center`.
+    ///
+    /// For the branch solution `δ*` and `δ̃ = center` (clamped into the piece enclosure), the
+    /// mean-value theorem over the convex piece enclosure gives
+    /// `δ* − δ̃ = −C·G(δ̃, t) + E'(δ* − δ̃)` with `E' ∈ piece.e`, hence
+    /// `|δ* − δ̃|∞ ≤ ‖C·G(δ̃, t)‖∞ / (1 − ‖piece.e‖∞)` and
+    /// `δ* ∈ δ̃ − C·G(δ̃, t) + piece.e·[−ρ, ρ]ⁿ`: one interval evaluation of the residual.
+    pub fn enclose_in(
+        &self,
+        piece: &Piece<N>,
+        t: &IBox<N>,
+        center: &[f64; N],
+        parent: &IBox<N>,
+    ) -> Option<IBox<N>> {
         let c: [f64; N] = std::array::from_fn(|i| {
             let v = if center[i].is_finite() { center[i] } else { parent[i].mid() };
-            v.clamp(root[i].inf(), root[i].sup())
+            v.clamp(piece.x[i].inf(), piece.x[i].sup())
         });
         let ci: IBox<N> = c.map(Interval::point);
         let g = self.model.residual(&self.nom_i, &ci, t);
-        let cg = fmat_ivec(&self.c, &g);
+        let cg = fmat_ivec(&piece.c, &g);
         let neg: IBox<N> = cg.map(|v| -v);
-        let dx = solve_near_identity(&self.e_root, self.e_root_norm, &neg)?;
+        let dx = solve_near_identity(&piece.e, piece.e_norm, &neg)?;
         let x: IBox<N> = std::array::from_fn(|i| (ci[i] + dx[i]).intersect(parent[i]));
         if x.iter().all(|v| v.is_bounded_nonempty()) {
             Some(x)
@@ -288,18 +377,22 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
 
     /// Enclosure of `dδ/dt = −(∂G/∂δ)⁻¹ ∂G/∂t` over `x × t`, valid where `x ⊇ δ(t)`.
     pub fn jacobian(&self, x: &IBox<N>, t: &IBox<N>) -> Option<JacobianEnclosure<N>> {
-        let is_root = self.root.as_ref().is_ok_and(|r| r == x) && *t == self.t_outer;
-        let (e, e_norm) = if is_root {
-            (self.e_root, self.e_root_norm)
-        } else {
-            let e = identity_minus(&self.c, &self.jac_delta(x, t));
-            let n = inf_norm_upper(&e);
-            (e, n)
+        let pc = self.pieces.iter().find(|pc| pc.t == *t && pc.x == *x);
+        let c = self
+            .piece_of(t)
+            .map_or(&self.c, |i| &self.pieces[i].c);
+        let (e, e_norm) = match pc {
+            Some(pc) => (pc.e, pc.e_norm),
+            None => {
+                let e = identity_minus(c, &self.jac_delta(x, t));
+                let n = inf_norm_upper(&e);
+                (e, n)
+            }
         };
         if !(e_norm < 1.0) {
             return None;
         }
-        let b = fmat_imat(&self.c, &self.jac_t(x, t));
+        let b = fmat_imat(c, &self.jac_t(x, t));
         let mut j = [[Interval::ZERO; N]; N];
         for k in 0..N {
             let col: IBox<N> = std::array::from_fn(|i| -b[i][k]);
@@ -308,7 +401,12 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 j[i][k] = s[i];
             }
         }
-        Some(JacobianEnclosure { j, e, e_norm })
+        Some(JacobianEnclosure {
+            j,
+            e,
+            e_norm,
+            c: *c,
+        })
     }
 
     /// Enclosure of the gradient `∂s/∂t` of a measure's merit over `x × t`.
@@ -355,7 +453,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         });
         let r = self.model.residual(&self.nom_i, &d, &tt);
         let q: IBox<N> = std::array::from_fn(|i| -r[i].d2);
-        solve_near_identity(&jac.e, jac.e_norm, &fmat_ivec(&self.c, &q))
+        solve_near_identity(&jac.e, jac.e_norm, &fmat_ivec(&jac.c, &q))
     }
 
     /// Float solution `δ(t)` by chord iterations from the linear prediction (an estimate).
@@ -383,6 +481,43 @@ pub fn merit_second_along<const N: usize>(
     let dj: [Jet2<Interval>; N] = std::array::from_fn(|i| Jet2::new(x[i], jac.j[i][k], w[i]));
     let v = Interval::point(2.0) * m.merit(&dj).d2;
     v.is_bounded_nonempty().then_some(v)
+}
+
+/// The `j`-th of `m` equal cells of an interval (outward: cells overlap by rounding only).
+fn grid_cell(t: Interval, j: usize, m: usize) -> Interval {
+    if m == 1 {
+        return t;
+    }
+    let (lo, hi) = (t.inf(), t.sup());
+    let at = |k: usize| {
+        if k == 0 {
+            lo
+        } else if k == m {
+            hi
+        } else {
+            lo + (hi - lo) * (k as f64) / (m as f64)
+        }
+    };
+    Interval::new(at(j), at(j + 1)).unwrap_or(t)
+}
+
+/// `K(X, T) = δ̃ − C·G(δ̃, T) + (I − C·∂G/∂δ(X, T))·(X − δ̃)`; `None` if not finite.
+fn krawczyk_with<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    c: &Mat<f64, N>,
+    x: &IBox<N>,
+    t: &IBox<N>,
+    center: &[f64; N],
+) -> Option<IBox<N>> {
+    let ci: IBox<N> = center.map(Interval::point);
+    let g = p.model.residual(&p.nom_i, &ci, t);
+    let a = p.jac_delta(x, t);
+    let e = identity_minus(c, &a);
+    let dx: IBox<N> = std::array::from_fn(|i| x[i] - ci[i]);
+    let cg = fmat_ivec(c, &g);
+    let ed = mat_vec(&e, &dx);
+    let k: IBox<N> = std::array::from_fn(|i| ci[i] - cg[i] + ed[i]);
+    k.iter().all(|v| v.is_bounded_nonempty()).then_some(k)
 }
 
 /// Float Jacobian of the residual with respect to `δ` (`wrt_delta`) or `t`.
