@@ -96,24 +96,92 @@ pub fn analyse<M: Model<N>, const N: usize>(
     measures: &[Measure],
 ) -> Option<Vec<FastPath>> {
     let root = *p.root.as_ref().ok()?;
-    struct PieceData<const N: usize> {
-        x: IBox<N>,
-        jac: JacobianEnclosure<N>,
-        w: Vec<Option<IBox<N>>>,
-    }
-    let mut data = Vec::with_capacity(p.pieces.len());
-    for pc in &p.pieces {
-        let jac = p.jacobian(&pc.x, &pc.t)?;
-        // ½·∂²δ/∂t_k² over the piece: shared by all measures.
-        let w = (0..N)
-            .map(|k| p.delta_second_derivative(&pc.x, &pc.t, &jac, k))
-            .collect();
-        data.push(PieceData { x: pc.x, jac, w });
-    }
-    let all_pieces = |f: &dyn Fn(&PieceData<N>) -> bool| data.iter().all(f);
+    // Cells: the pieces first; where a measure is not proved, every cell is split in 2ⁿ
+    // (twice at most) and the tests are repeated on the finer cells (still over the whole box).
+    let mut cells: Vec<(usize, IBox<N>, IBox<N>)> = p
+        .pieces
+        .iter()
+        .enumerate()
+        .map(|(i, pc)| (i, pc.t, pc.x))
+        .collect();
+    let mut out: Vec<Option<FastPath>> = vec![None; measures.len()];
     let mut corner_boxes: Option<Vec<IBox<N>>> = None;
-    let mut out = Vec::with_capacity(measures.len());
-    for m in measures {
+    for level in 0..3 {
+        let data = cell_data(p, &cells)?;
+        for (i, m) in measures.iter().enumerate() {
+            if out[i].as_ref().is_some_and(|f| f.corners_exact) {
+                continue;
+            }
+            let fp = analyse_measure(p, m, &data, &root, &mut corner_boxes);
+            out[i] = Some(fp);
+        }
+        if level == 2 || out.iter().all(|f| f.as_ref().is_some_and(|f| f.corners_exact)) {
+            break;
+        }
+        cells = refine(p, &cells);
+    }
+    out.into_iter().collect()
+}
+
+struct CellData<const N: usize> {
+    x: IBox<N>,
+    jac: JacobianEnclosure<N>,
+    w: Vec<Option<IBox<N>>>,
+}
+
+fn cell_data<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    cells: &[(usize, IBox<N>, IBox<N>)],
+) -> Option<Vec<CellData<N>>> {
+    cells
+        .iter()
+        .map(|(_, t, x)| {
+            let jac = p.jacobian(x, t)?;
+            // ½·∂²δ/∂t_k² over the cell: shared by all measures.
+            let w = (0..N)
+                .map(|k| p.delta_second_derivative(x, t, &jac, k))
+                .collect();
+            Some(CellData { x: *x, jac, w })
+        })
+        .collect()
+}
+
+/// Splits every cell in `2ⁿ` and encloses the branch on each half-size cell.
+fn refine<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    cells: &[(usize, IBox<N>, IBox<N>)],
+) -> Vec<(usize, IBox<N>, IBox<N>)> {
+    let mut out = Vec::with_capacity(cells.len() << N);
+    for (piece, t, x) in cells {
+        for mask in 0..1usize << N {
+            let st: IBox<N> = std::array::from_fn(|k| {
+                let m = t[k].mid();
+                let h = if mask >> k & 1 == 1 {
+                    Interval::new(m, t[k].sup())
+                } else {
+                    Interval::new(t[k].inf(), m)
+                };
+                h.unwrap_or(t[k])
+            });
+            let c = p
+                .solve_f(&st.map(|v| v.mid()))
+                .unwrap_or_else(|| x.map(|v| v.mid()));
+            let sx = p.enclose_in(&p.pieces[*piece], &st, &c, x).unwrap_or(*x);
+            out.push((*piece, st, sx));
+        }
+    }
+    out
+}
+
+fn analyse_measure<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    m: &Measure,
+    data: &[CellData<N>],
+    root: &IBox<N>,
+    corner_boxes: &mut Option<Vec<IBox<N>>>,
+) -> FastPath {
+    let all_pieces = |f: &dyn Fn(&CellData<N>) -> bool| data.iter().all(f);
+    {
         let grads: Vec<IBox<N>> = data
             .iter()
             .map(|d| p.merit_gradient(m, &d.x, &d.jac))
@@ -218,7 +286,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
                     (0..N)
                         .map(|k| {
                             let mut hull: Option<Interval> = None;
-                            for d in &data {
+                            for d in data {
                                 let a = direction_angle(
                                     p.jf[o][k],
                                     p.jf[o + 1][k],
@@ -238,7 +306,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
         let mut certified = None;
         let mut certified_corner = None;
         if exact {
-            let boxes = corner_boxes.get_or_insert_with(|| corner_enclosures(p, &root));
+            let boxes = corner_boxes.get_or_insert_with(|| corner_enclosures(p, root));
             if boxes.len() == 1 << N {
                 let mut lo = 0.0f64;
                 let mut hi = 0.0f64;
@@ -261,15 +329,14 @@ pub fn analyse<M: Model<N>, const N: usize>(
                 exact = false;
             }
         }
-        out.push(FastPath {
+        FastPath {
             corners_exact: exact,
             conditions,
             direction_variation_deg: variation,
             certified,
             certified_corner,
-        });
+        }
     }
-    Some(out)
 }
 
 /// Verified pose enclosures at the `2ⁿ` corners of the exact box (each over the tiny
