@@ -115,7 +115,10 @@ pub fn analyse<M: Model<N>, const N: usize>(
             let fp = analyse_measure(p, m, &data, &root, &mut corner_boxes);
             out[i] = Some(fp);
         }
-        if level == 2 || out.iter().all(|f| f.as_ref().is_some_and(|f| f.corners_exact)) {
+        if level == 2
+            || cells.len() << N > 512
+            || out.iter().all(|f| f.as_ref().is_some_and(|f| f.corners_exact))
+        {
             break;
         }
         cells = refine(p, &cells);
@@ -124,6 +127,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
 }
 
 struct CellData<const N: usize> {
+    t: IBox<N>,
     x: IBox<N>,
     jac: JacobianEnclosure<N>,
     w: Vec<Option<IBox<N>>>,
@@ -141,7 +145,12 @@ fn cell_data<M: Model<N>, const N: usize>(
             let w = (0..N)
                 .map(|k| p.delta_second_derivative(x, t, &jac, k))
                 .collect();
-            Some(CellData { x: *x, jac, w })
+            Some(CellData {
+                t: *t,
+                x: *x,
+                jac,
+                w,
+            })
         })
         .collect()
 }
@@ -287,12 +296,11 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                         .map(|k| {
                             let mut hull: Option<Interval> = None;
                             for d in data {
-                                let a = direction_angle(
-                                    p.jf[o][k],
-                                    p.jf[o + 1][k],
+                                let col = column_mean_value(p, d, k).unwrap_or([
                                     d.jac.j[o][k],
                                     d.jac.j[o + 1][k],
-                                )?;
+                                ]);
+                                let a = direction_angle(p.jf[o][k], p.jf[o + 1][k], col[0], col[1])?;
                                 hull = Some(hull.map_or(a, |h| h.hull(a)));
                             }
                             let h = hull?;
@@ -364,6 +372,42 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
         }
     }
     out
+}
+
+/// Mean-value enclosure of `(∂δ_o/∂t_k, ∂δ_(o+1)/∂t_k)` over a cell (for the direction
+/// diagnostic): `J_k(t) ∈ J_k(t_c) + Σ_j ∂²δ/∂t_k∂t_j(cell)·(t_j − t_c,j)`, with the mixed
+/// derivatives from Taylor jets. Much tighter than the plain enclosure of `J` (its width is of
+/// second order in the cell size). `o` is 0 (planar position and tilt both start at 0).
+fn column_mean_value<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    d: &CellData<N>,
+    k: usize,
+) -> Option<[Interval; 2]> {
+    let tc: [f64; N] = d.t.map(|v| v.mid());
+    let tcb: IBox<N> = tc.map(Interval::point);
+    let center = p.solve_f(&tc)?;
+    let xc = p.enclose(&tcb, &center, &d.x)?;
+    let jc = p.jacobian(&xc, &tcb)?;
+    let wk = d.w[k].as_ref()?;
+    let mut out = [jc.j[0][k], jc.j[1][k]];
+    for j in 0..N {
+        // ∂²δ/∂t_k∂t_j: 2·w_kk for j = k, else w(e_k + e_j) − w(e_k) − w(e_j).
+        let mixed: IBox<N> = if j == k {
+            wk.map(|v| Interval::point(2.0) * v)
+        } else {
+            let mut u = [0.0; N];
+            u[k] = 1.0;
+            u[j] = 1.0;
+            let wkj = p.delta_second_along(&d.x, &d.t, &d.jac, &u)?;
+            let wj = d.w[j].as_ref()?;
+            std::array::from_fn(|i| wkj[i] - wk[i] - wj[i])
+        };
+        let dt = d.t[j] - tcb[j];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = *o + mixed[i] * dt;
+        }
+    }
+    Some([out[0].intersect(d.jac.j[0][k]), out[1].intersect(d.jac.j[1][k])])
 }
 
 /// Enclosure of the angles (radians) of the vectors in the box `(a, b)`, measured from the

@@ -445,12 +445,33 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         jac: &JacobianEnclosure<N>,
         k: usize,
     ) -> Option<IBox<N>> {
+        let mut u = [0.0; N];
+        u[k] = 1.0;
+        self.delta_second_along(x, t, jac, &u)
+    }
+
+    /// Enclosure of `½·d²δ/dh²` along the line `t(h) = t + h·u` over `x × t` (see
+    /// [`Problem::delta_second_derivative`]). With `u = e_k + e_j` it gives the mixed
+    /// derivative `∂²δ/∂t_k∂t_j = w(e_k + e_j) − w(e_k) − w(e_j)`.
+    pub fn delta_second_along(
+        &self,
+        x: &IBox<N>,
+        t: &IBox<N>,
+        jac: &JacobianEnclosure<N>,
+        u: &[f64; N],
+    ) -> Option<IBox<N>> {
         use crate::ad::Jet2;
-        let d: [Jet2<Interval>; N] =
-            std::array::from_fn(|i| Jet2::new(x[i], jac.j[i][k], Interval::ZERO));
-        let tt: [Jet2<Interval>; N] = std::array::from_fn(|j| {
-            Jet2::new(t[j], Interval::point(if j == k { 1.0 } else { 0.0 }), Interval::ZERO)
+        let d: [Jet2<Interval>; N] = std::array::from_fn(|i| {
+            let mut d1 = Interval::ZERO;
+            for (k, uk) in u.iter().enumerate() {
+                if *uk != 0.0 {
+                    d1 = d1 + Interval::point(*uk) * jac.j[i][k];
+                }
+            }
+            Jet2::new(x[i], d1, Interval::ZERO)
         });
+        let tt: [Jet2<Interval>; N] =
+            std::array::from_fn(|j| Jet2::new(t[j], Interval::point(u[j]), Interval::ZERO));
         let r = self.model.residual(&self.nom_i, &d, &tt);
         let q: IBox<N> = std::array::from_fn(|i| -r[i].d2);
         solve_near_identity(&jac.e, jac.e_norm, &fmat_ivec(&jac.c, &q))
