@@ -106,7 +106,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
         .collect();
     let mut out: Vec<Option<FastPath>> = vec![None; measures.len()];
     let mut corner_boxes: Option<Vec<IBox<N>>> = None;
-    for level in 0..3 {
+    for level in 0..4 {
         let data = cell_data(p, &cells)?;
         for (i, m) in measures.iter().enumerate() {
             if out[i].as_ref().is_some_and(|f| f.corners_exact) {
@@ -115,7 +115,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
             let fp = analyse_measure(p, m, &data, &root, &mut corner_boxes);
             out[i] = Some(fp);
         }
-        if level == 2
+        if level == 3
             || cells.len() << N > 512
             || out.iter().all(|f| f.as_ref().is_some_and(|f| f.corners_exact))
         {
@@ -203,23 +203,72 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                 )
             })
             .collect();
-        let convex: Vec<Check> = (0..N)
-            .map(|k| {
-                Check::of(all_pieces(&|d| {
+        // Per cell and joint: the merit is convex along the joint on the cell.
+        let conv: Vec<[bool; N]> = data
+            .iter()
+            .map(|d| {
+                std::array::from_fn(|k| {
                     d.w[k].as_ref().is_some_and(|w| {
                         merit_second_along(m, &d.x, &d.jac, k, w).is_some_and(|v| v.inf() >= 0.0)
                     })
-                }))
+                })
             })
             .collect();
+        let convex: Vec<Check> = (0..N)
+            .map(|k| Check::of(conv.iter().all(|c| c[k])))
+            .collect();
+        // Cells whose merit is certainly below a verified corner value cannot hold a maximum
+        // point: the cell-by-cell arguments below need not hold there (the corner lemma is
+        // applied from a global maximum point, moving one joint at a time along lines whose
+        // maximum is the global one).
+        let corner_lower = {
+            let boxes = corner_boxes.get_or_insert_with(|| corner_enclosures(p, root));
+            boxes
+                .iter()
+                .map(|x| m.merit(x).inf())
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let irrelevant: Vec<bool> = data
+            .iter()
+            .map(|d| m.merit(&d.x).sup() < corner_lower)
+            .collect();
+        // Signed measures (s = u²): on a cell where ∂u/∂t_k has one sign, s has no interior
+        // critical point along t_k except where u = 0 (its minimum); on a cell where s is
+        // convex along t_k it has no strict interior maximum. If every cell is one or the
+        // other, every line along t_k has its maximum at an end (a plateau would need
+        // ∂s/∂t_k = 0 at a boundary point of a sign-definite cell, where s > 0: impossible).
+        let signed_idx = match m.kind {
+            MeasureKind::Orientation => Some(m.offset),
+            MeasureKind::Torsion => Some(m.offset + 2),
+            _ => None,
+        };
+        let convex_or_low: Vec<Check> = (0..N)
+            .map(|k| Check::of(conv.iter().zip(&irrelevant).all(|(c, irr)| *irr || c[k])))
+            .collect();
+        let ends: Option<Vec<Check>> = signed_idx.map(|idx| {
+            (0..N)
+                .map(|k| {
+                    Check::of(data.iter().zip(&conv).zip(&irrelevant).all(|((d, c), irr)| {
+                        let u = d.jac.j[idx][k];
+                        *irr || c[k] || u.inf() > 0.0 || u.sup() < 0.0
+                    }))
+                })
+                .collect()
+        });
         let coord = Condition {
             name: "monotone_or_convex",
             description: "for each joint, the merit is monotone or convex along it over the box \
-                          (coordinate lemma: the maximum is at a corner)",
-            per_joint: monotone
-                .iter()
-                .zip(&convex)
-                .map(|(a, b)| Check::of(*a == Check::Proved || *b == Check::Proved))
+                          (or, for orientation and torsion, convex or of monotone sign cell by \
+                          cell): every line along the joint has its maximum at an end, so the \
+                          maximum is at a corner",
+            per_joint: (0..N)
+                .map(|k| {
+                    Check::of(
+                        monotone[k] == Check::Proved
+                            || convex_or_low[k] == Check::Proved
+                            || ends.as_ref().is_some_and(|e| e[k] == Check::Proved),
+                    )
+                })
                 .collect(),
         };
         let mut conditions = vec![
@@ -235,6 +284,15 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                 per_joint: convex,
             },
         ];
+        if let Some(e) = ends {
+            conditions.push(Condition {
+                name: "no_interior_max_along_joint",
+                description: "cell by cell, the signed error is monotone along the joint or the \
+                              merit is convex along it (a parallel-wrench configuration inside \
+                              the box is then a minimum, as the paper argues for the 3-RPR)",
+                per_joint: e,
+            });
+        }
         let mut exact = coord.all();
         conditions.push(coord);
         let mut variation = None;
