@@ -45,7 +45,9 @@ fn main() {
                 };
                 let Ok(rep) = robot.certify(&req) else {
                     for m in ["tilt", "torsion"] {
-                        *summary.entry((sigma as i64, m, "refused (singular)")).or_default() += 1;
+                        *summary
+                            .entry((sigma as i64, m, "refused (singular)"))
+                            .or_default() += 1;
                     }
                     continue;
                 };
@@ -65,8 +67,12 @@ fn main() {
                         class,
                         m.lower.map_or(String::new(), |v| format!("{v:.12e}")),
                         m.upper.map_or(String::new(), |v| format!("{v:.12e}")),
-                        m.corner.as_ref().map_or(String::new(), |c| format!("{:.12e}", c.value)),
-                        m.fast_path.shortfall.map_or(String::new(), |v| format!("{v:.3e}")),
+                        m.corner
+                            .as_ref()
+                            .map_or(String::new(), |c| format!("{:.12e}", c.value)),
+                        m.fast_path
+                            .shortfall
+                            .map_or(String::new(), |v| format!("{v:.3e}")),
                     ));
                 }
             }
@@ -77,11 +83,18 @@ fn main() {
     for ((s, m, c), n) in &summary {
         println!("| {s}° | {m} | {c} | {n} |");
     }
-    println!("\n{} measure certificates in {:.2?}", rows.len(), start.elapsed());
+    println!(
+        "\n{} measure certificates in {:.2?}",
+        rows.len(),
+        start.elapsed()
+    );
     if let Some(path) = csv_path {
         let mut f = std::fs::File::create(&path).expect("create csv");
-        writeln!(f, "sigma_deg,phi_deg,theta_deg,measure,class,lower,upper,corner,shortfall")
-            .expect("write");
+        writeln!(
+            f,
+            "sigma_deg,phi_deg,theta_deg,measure,class,lower,upper,corner,shortfall"
+        )
+        .expect("write");
         for r in rows {
             writeln!(f, "{r}").expect("write");
         }

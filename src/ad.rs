@@ -181,6 +181,7 @@ impl<S: Scalar> Mul for Jet2<S> {
         )
     }
 }
+#[allow(clippy::suspicious_arithmetic_impl)]
 impl<S: Scalar> Div for Jet2<S> {
     type Output = Self;
     #[inline]

@@ -92,7 +92,7 @@ pub struct FastPathReport {
     /// The interval tests behind `corners_exact`.
     pub conditions: Vec<Condition>,
     /// Certified upper bounds of the variation of the direction of `∂X/∂q_k` over the box
-    /// [deg], per joint (position and tilt).
+    /// (deg), per joint (position and tilt).
     pub direction_variation_deg: Option<Vec<Option<f64>>>,
     /// When the certified maximum exceeds the corner value: by how much (SI, a guaranteed
     /// lower bound of the excess, from the certified lower bound).
@@ -107,6 +107,8 @@ pub struct MeasureReport {
     /// Measure key (`position`, `orientation`, `tilt`, `torsion`).
     #[serde(skip)]
     pub key: &'static str,
+    /// SI unit of the values: `m` or `rad`.
+    pub unit: &'static str,
     /// Guaranteed lower bound of the maximum (SI), `None` when not computed.
     pub lower: Option<f64>,
     /// Guaranteed upper bound of the maximum (SI), `None` when none is proved.
@@ -165,7 +167,7 @@ pub struct PoseReport {
     pub measures: Vec<MeasureReport>,
     /// Worst status over the measures.
     pub status: Status,
-    /// Wall time of the whole pose [s].
+    /// Wall time of the whole pose (s).
     pub elapsed_s: f64,
 }
 
@@ -218,6 +220,10 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         let fp = fast.as_ref().map(|f| f[i].clone());
         let mut r = MeasureReport {
             key: m.key(),
+            unit: match m.unit() {
+                crate::measure::Unit::Length => "m",
+                crate::measure::Unit::Angle => "rad",
+            },
             lower: None,
             upper: None,
             status: Status::NotCertified,
@@ -228,8 +234,13 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
                 corner: corners[i].clone(),
                 edges: edges[i].clone(),
                 verdict: Agreement::Unverified,
-                conditions: fp.as_ref().map(|f| f.conditions.clone()).unwrap_or_default(),
-                direction_variation_deg: fp.as_ref().and_then(|f| f.direction_variation_deg.clone()),
+                conditions: fp
+                    .as_ref()
+                    .map(|f| f.conditions.clone())
+                    .unwrap_or_default(),
+                direction_variation_deg: fp
+                    .as_ref()
+                    .and_then(|f| f.direction_variation_deg.clone()),
                 shortfall: None,
                 interior_witness: None,
             },
@@ -245,7 +256,11 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         if let Some((l, u, corner)) = fast_cert.filter(|_| req.method != Method::Certify) {
             let t: [f64; N] = std::array::from_fn(|k| {
                 let e = p.eps_inner[k];
-                if corner.as_bytes()[k] == b'+' { e } else { -e }
+                if corner.as_bytes()[k] == b'+' {
+                    e
+                } else {
+                    -e
+                }
             });
             r.lower = Some(l);
             r.upper = Some(u);

@@ -78,7 +78,7 @@ pub struct FastPath {
     pub corners_exact: bool,
     /// The interval tests.
     pub conditions: Vec<Condition>,
-    /// Certified upper bound of the variation of the direction of `∂X/∂q_k` over the box [deg]
+    /// Certified upper bound of the variation of the direction of `∂X/∂q_k` over the box (deg)
     /// (position and tilt only; `None` where the enclosure contains zero).
     pub direction_variation_deg: Option<Vec<Option<f64>>>,
     /// When `corners_exact`: certified `[lower, upper]` of the maximum (SI) from the verified
@@ -117,7 +117,9 @@ pub fn analyse<M: Model<N>, const N: usize>(
         }
         if level == 3
             || cells.len() << N > 512
-            || out.iter().all(|f| f.as_ref().is_some_and(|f| f.corners_exact))
+            || out
+                .iter()
+                .all(|f| f.as_ref().is_some_and(|f| f.corners_exact))
         {
             break;
         }
@@ -248,10 +250,15 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         let ends: Option<Vec<Check>> = signed_idx.map(|idx| {
             (0..N)
                 .map(|k| {
-                    Check::of(data.iter().zip(&conv).zip(&irrelevant).all(|((d, c), irr)| {
-                        let u = d.jac.j[idx][k];
-                        *irr || c[k] || u.inf() > 0.0 || u.sup() < 0.0
-                    }))
+                    Check::of(
+                        data.iter()
+                            .zip(&conv)
+                            .zip(&irrelevant)
+                            .all(|((d, c), irr)| {
+                                let u = d.jac.j[idx][k];
+                                *irr || c[k] || u.inf() > 0.0 || u.sup() < 0.0
+                            }),
+                    )
                 })
                 .collect()
         });
@@ -354,11 +361,10 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                         .map(|k| {
                             let mut hull: Option<Interval> = None;
                             for d in data {
-                                let col = column_mean_value(p, d, k).unwrap_or([
-                                    d.jac.j[o][k],
-                                    d.jac.j[o + 1][k],
-                                ]);
-                                let a = direction_angle(p.jf[o][k], p.jf[o + 1][k], col[0], col[1])?;
+                                let col = column_mean_value(p, d, k)
+                                    .unwrap_or([d.jac.j[o][k], d.jac.j[o + 1][k]]);
+                                let a =
+                                    direction_angle(p.jf[o][k], p.jf[o + 1][k], col[0], col[1])?;
                                 hull = Some(hull.map_or(a, |h| h.hull(a)));
                             }
                             let h = hull?;
@@ -389,8 +395,11 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                     m.value(Interval::point(lo)).inf().max(0.0),
                     m.value(Interval::point(hi)).sup(),
                 ]);
-                certified_corner =
-                    Some((0..N).map(|k| if arg >> k & 1 == 1 { '+' } else { '-' }).collect());
+                certified_corner = Some(
+                    (0..N)
+                        .map(|k| if arg >> k & 1 == 1 { '+' } else { '-' })
+                        .collect(),
+                );
             } else {
                 exact = false;
             }
@@ -423,7 +432,9 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
             }
         });
         let tc: [f64; N] = t.map(|v| v.mid());
-        let Some(c) = p.solve_f(&tc) else { return Vec::new() };
+        let Some(c) = p.solve_f(&tc) else {
+            return Vec::new();
+        };
         match p.enclose(&t, &c, root) {
             Some(x) => out.push(x),
             None => return Vec::new(),
@@ -465,7 +476,10 @@ fn column_mean_value<M: Model<N>, const N: usize>(
             *o = *o + mixed[i] * dt;
         }
     }
-    Some([out[0].intersect(d.jac.j[0][k]), out[1].intersect(d.jac.j[1][k])])
+    Some([
+        out[0].intersect(d.jac.j[0][k]),
+        out[1].intersect(d.jac.j[1][k]),
+    ])
 }
 
 /// Enclosure of the angles (radians) of the vectors in the box `(a, b)`, measured from the

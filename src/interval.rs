@@ -221,7 +221,10 @@ mod tests {
     #[test]
     fn decimal_enclosure_contains_the_decimal() {
         let x = Interval::from_decimal("0.35").unwrap();
-        assert!(x.inf() < x.sup(), "0.35 is not a double, so the enclosure has width");
+        assert!(
+            x.inf() < x.sup(),
+            "0.35 is not a double, so the enclosure has width"
+        );
         assert!(x.contains(0.35));
         assert!(Interval::from_decimal("0.25").unwrap().wid() == 0.0);
         assert!(Interval::from_decimal("abc").is_none());

@@ -1,5 +1,7 @@
 //! robacc-verify: certified worst-case accuracy of parallel robots.
 #![warn(missing_docs)]
+// Library code never prints: the binary owns stdout and stderr.
+#![deny(clippy::print_stdout, clippy::print_stderr)]
 
 pub mod ad;
 pub mod bnb;

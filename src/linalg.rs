@@ -108,7 +108,8 @@ pub fn solve_near_identity<const N: usize>(
 /// as a preconditioner, never as a bound.)
 pub fn inverse<const N: usize>(m: &Mat<f64, N>) -> Option<Mat<f64, N>> {
     let mut a = *m;
-    let mut inv: Mat<f64, N> = std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
+    let mut inv: Mat<f64, N> =
+        std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
     for col in 0..N {
         let mut piv = col;
         for r in col + 1..N {
@@ -152,7 +153,9 @@ pub fn fmat_mul<const N: usize>(a: &Mat<f64, N>, b: &Mat<f64, N>) -> Mat<f64, N>
 
 /// Infinity norm of a float matrix.
 pub fn fnorm_inf<const N: usize>(a: &Mat<f64, N>) -> f64 {
-    a.iter().map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
+    a.iter()
+        .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }
 
 #[cfg(test)]

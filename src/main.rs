@@ -104,7 +104,7 @@ struct PoseArgs {
 
     /// Also sample N interior points on every edge of the input-error box (the papers'
     /// float fallback; reported beside the certificate).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     edges: Option<String>,
 
     /// Working mode of agile-eye: three signs such as +,+,+ or +,-,+. [default: +,+,+]
@@ -116,12 +116,12 @@ struct PoseArgs {
     working_mode: Option<String>,
 
     /// Branch-and-bound budget: maximum number of boxes per measure. [default: 200000]
-    #[arg(long = "max-boxes", value_name = "N")]
+    #[arg(long = "max-boxes", value_name = "N", allow_hyphen_values = true)]
     max_boxes: Option<String>,
 
     /// Branch-and-bound budget: maximum time per measure, e.g. 30s, 500ms, 2min (a bare
     /// number is in seconds). [default: 30s]
-    #[arg(long = "max-time", value_name = "TIME")]
+    #[arg(long = "max-time", value_name = "TIME", allow_hyphen_values = true)]
     max_time: Option<String>,
 }
 
@@ -491,5 +491,44 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
         Err(_) => ExitCode::from(1),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations() {
+        assert_eq!(parse_duration("30s").unwrap(), Duration::from_secs(30));
+        assert_eq!(parse_duration("500ms").unwrap(), Duration::from_millis(500));
+        assert_eq!(parse_duration("2min").unwrap(), Duration::from_secs(120));
+        assert_eq!(parse_duration("1.5").unwrap(), Duration::from_millis(1500));
+        for bad in ["", "0", "-1s", "nan", "inf", "1e400s", "5 parsecs", "s"] {
+            let e = parse_duration(bad).unwrap_err();
+            assert_eq!(e.arg, "--max-time", "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn counts_and_numbers() {
+        assert_eq!(parse_count("12", "--edges", 100).unwrap(), 12);
+        assert!(parse_count("0", "--edges", 100).is_err());
+        assert!(parse_count("101", "--edges", 100).is_err());
+        assert!(parse_count("-3", "--edges", 100).is_err());
+        let tol = |t: &str| parse_number(t, "--tol", "in (0, 1)", |x| x > 0.0 && x < 1.0);
+        assert_eq!(tol("1e-9").unwrap(), 1e-9);
+        for bad in ["0", "1", "NaN", "inf", "-1e-6", "x"] {
+            assert_eq!(
+                tol(bad).unwrap_err().to_string(),
+                format!("--tol: must be in (0, 1), got {bad:?}")
+            );
+        }
+    }
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
     }
 }

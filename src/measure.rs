@@ -26,13 +26,13 @@ use crate::scalar::Scalar;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MeasureKind {
-    /// Planar position error ΔX [m].
+    /// Planar position error ΔX (m).
     Position,
-    /// Planar orientation error Δφ [rad].
+    /// Planar orientation error Δφ (rad).
     Orientation,
-    /// Tilt α of the symmetry axis [rad].
+    /// Tilt α of the symmetry axis (rad).
     Tilt,
-    /// Torsion β about the symmetry axis [rad].
+    /// Torsion β about the symmetry axis (rad).
     Torsion,
 }
 
@@ -186,10 +186,9 @@ fn asin_nonneg(z: Interval) -> Interval {
     };
     let (lo, hi) = (Interval::point(z.inf()), Interval::point(z.sup()));
     let h2 = hi.sqr();
-    let tail = Interval::point(5.0) * h2.sqr() * h2 * hi
-        / (Interval::point(112.0) * (Interval::ONE - h2));
-    let out = Interval::new(p(lo).inf().max(0.0), (p(hi) + tail).sup())
-        .unwrap_or(Interval::ENTIRE);
+    let tail =
+        Interval::point(5.0) * h2.sqr() * h2 * hi / (Interval::point(112.0) * (Interval::ONE - h2));
+    let out = Interval::new(p(lo).inf().max(0.0), (p(hi) + tail).sup()).unwrap_or(Interval::ENTIRE);
     if out.wid() <= z.wid() * 1.01 + 1e-15 * z.sup() {
         out
     } else {
@@ -208,13 +207,18 @@ mod tests {
             assert!(b.subset(a.inflate(0.0)) || (a.inf() <= b.sup() && b.inf() <= a.sup()));
             assert!(a.inf() <= z.atan() && z.atan() <= a.sup(), "atan {z}: {a}");
             let (c, d) = (asin_nonneg(iz), iz.asin());
-            assert!(c.inf() <= d.sup() && d.inf() <= c.sup(), "asin {z}: {c} vs {d}");
+            assert!(
+                c.inf() <= d.sup() && d.inf() <= c.sup(),
+                "asin {z}: {c} vs {d}"
+            );
             assert!(c.inf() <= z.asin() && z.asin() <= c.sup(), "asin {z}: {c}");
             assert!(a.wid() <= 1.1e-15 * z + 1e-300, "atan {z}: {a}");
             assert!(c.wid() <= 1.1e-15 * z + 1e-300, "asin {z}: {c}");
         }
         let z = Interval::new(1e-4, 2e-4).unwrap();
-        assert!(atan_nonneg(z).contains((1e-4f64).atan()) && atan_nonneg(z).contains((2e-4f64).atan()));
+        assert!(
+            atan_nonneg(z).contains((1e-4f64).atan()) && atan_nonneg(z).contains((2e-4f64).atan())
+        );
     }
 
     use super::*;
@@ -250,6 +254,9 @@ mod tests {
         let d = [0.0, 0.0, (0.25f64).tan()];
         let m = Measure::PLANAR_ORIENTATION;
         assert!((m.value_f64(m.merit(&d)) - 0.5).abs() < 1e-15);
-        assert!(m.value(Interval::point(m.merit(&d))).inflate(1e-15).contains(0.5));
+        assert!(m
+            .value(Interval::point(m.merit(&d)))
+            .inflate(1e-15)
+            .contains(0.5));
     }
 }

@@ -110,10 +110,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
     pub fn new(model: &'m M, pose: &[Real; N], eps: &[Real; N]) -> Result<Self, SetupError> {
         for (joint, e) in eps.iter().enumerate() {
             if !(e.f > 0.0 && e.f.is_finite() && e.iv.inf() > 0.0 && e.iv.sup().is_finite()) {
-                return Err(SetupError::Eps {
-                    joint,
-                    value: e.f,
-                });
+                return Err(SetupError::Eps { joint, value: e.f });
             }
         }
         let nom_f = model.nominal::<f64>(pose)?;
@@ -137,9 +134,11 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             pieces: Vec::new(),
         };
         let Some(c) = inverse(&gd) else {
-            p.root = Err("the nominal pose is a Type 2 (parallel) singularity: the constraint \
+            p.root = Err(
+                "the nominal pose is a Type 2 (parallel) singularity: the constraint \
                           Jacobian with respect to the pose is singular"
-                .into());
+                    .into(),
+            );
             return Ok(p);
         };
         p.c = c;
@@ -217,9 +216,9 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         }
         if m > 1 {
             // Anchor: δ = 0 must lie in a piece containing t = 0.
-            let anchored = pieces.iter().any(|pc| {
-                (0..N).all(|k| pc.t[k].contains(0.0) && pc.x[k].contains(0.0))
-            });
+            let anchored = pieces
+                .iter()
+                .any(|pc| (0..N).all(|k| pc.t[k].contains(0.0) && pc.x[k].contains(0.0)));
             if !anchored {
                 return Err("the nominal pose is not in the enclosure of its piece".into());
             }
@@ -254,7 +253,9 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         let (center, c, jl) = if whole {
             ([0.0; N], self.c, self.jf)
         } else {
-            let d = self.solve_f(&tc).ok_or("no float solution at a piece centre")?;
+            let d = self
+                .solve_f(&tc)
+                .ok_or("no float solution at a piece centre")?;
             let gd = jac_f(self.model, &self.nom_f, &d, &tc, true);
             let gt = jac_f(self.model, &self.nom_f, &d, &tc, false);
             let c = inverse(&gd).ok_or("singular Jacobian at a piece centre")?;
@@ -343,7 +344,11 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         parent: &IBox<N>,
     ) -> Option<IBox<N>> {
         let c: [f64; N] = std::array::from_fn(|i| {
-            let v = if center[i].is_finite() { center[i] } else { parent[i].mid() };
+            let v = if center[i].is_finite() {
+                center[i]
+            } else {
+                parent[i].mid()
+            };
             v.clamp(piece.x[i].inf(), piece.x[i].sup())
         });
         let ci: IBox<N> = c.map(Interval::point);
@@ -378,9 +383,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
     /// Enclosure of `dδ/dt = −(∂G/∂δ)⁻¹ ∂G/∂t` over `x × t`, valid where `x ⊇ δ(t)`.
     pub fn jacobian(&self, x: &IBox<N>, t: &IBox<N>) -> Option<JacobianEnclosure<N>> {
         let pc = self.pieces.iter().find(|pc| pc.t == *t && pc.x == *x);
-        let c = self
-            .piece_of(t)
-            .map_or(&self.c, |i| &self.pieces[i].c);
+        let c = self.piece_of(t).map_or(&self.c, |i| &self.pieces[i].c);
         let (e, e_norm) = match pc {
             Some(pc) => (pc.e, pc.e_norm),
             None => {

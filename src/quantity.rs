@@ -2,13 +2,15 @@
 //! exact reals.
 //!
 //! The numeric part is enclosed exactly as the decimal the user wrote
-//! ([`Interval::from_decimal`]: `"0.05"` is not rounded to the nearest double), then scaled by
-//! the enclosure of the unit's factor ([`Real::scaled`]). Bare numbers are SI (metres or
+//! ([`Interval::from_decimal`]: `"0.05"` is not rounded to the nearest double). Units that
+//! are powers of ten of the SI unit shift the decimal exponent before enclosing (`50mm` is
+//! the decimal `50e-3`, enclosed exactly like `0.05`); degrees and seconds of arc multiply by
+//! the enclosure of π/180 or π/648000 ([`Real::scaled`]). Bare numbers are SI (metres or
 //! radians). Accepted units:
 //!
 //! | kind | units | factor to SI |
 //! |---|---|---|
-//! | length | `m`, `mm`, `um` (also `µm`) | 1, 10⁻³, 10⁻⁶ (exact decimals) |
+//! | length | `m`, `mm`, `um` (also `µm`) | 1, 10⁻³, 10⁻⁶ (decimal exponent shift) |
 //! | angle | `rad`, `mrad`, `deg` (also `°`), `arcsec` | 1, 10⁻³, π/180, π/648000 |
 
 use std::fmt;
@@ -103,14 +105,24 @@ impl Unit {
         }
     }
 
-    /// The factor to the SI unit, as an enclosure of its exact value (`None` for the SI
-    /// units themselves, whose factor is exactly 1).
-    pub fn factor(self) -> Option<Real> {
-        let dec = |s: &str| Real::decimal(s).expect("unit factor literal");
+    /// For units that are a power of ten of the SI unit, that power (`mm`: −3). Such values
+    /// are converted by shifting the decimal exponent of the text, so `50mm` is enclosed
+    /// exactly like `0.05` (the tightest enclosure of the same decimal).
+    pub fn decimal_exponent(self) -> Option<i64> {
         match self {
-            Unit::M | Unit::Rad => None,
-            Unit::Mm | Unit::Mrad => Some(dec("1e-3")),
-            Unit::Um => Some(dec("1e-6")),
+            Unit::M | Unit::Rad => Some(0),
+            Unit::Mm | Unit::Mrad => Some(-3),
+            Unit::Um => Some(-6),
+            Unit::Deg | Unit::Arcsec => None,
+        }
+    }
+
+    /// The factor to the SI unit, as an enclosure of its exact value, for the units that are
+    /// not a power of ten of it (`deg`: π/180, `arcsec`: π/648000); `None` for the others
+    /// (see [`Unit::decimal_exponent`]).
+    pub fn factor(self) -> Option<Real> {
+        match self {
+            Unit::M | Unit::Rad | Unit::Mm | Unit::Mrad | Unit::Um => None,
             Unit::Deg => Some(Real::deg()),
             Unit::Arcsec => Some(Real {
                 iv: Interval::PI / Interval::point(648_000.0),
@@ -186,6 +198,21 @@ fn is_numeric_char(c: char) -> bool {
     c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')
 }
 
+/// `num·10^k` as decimal text, by adding `k` to the exponent of `num` (`None` if `num` has a
+/// malformed exponent).
+fn shift_exponent(num: &str, k: i64) -> Option<String> {
+    if k == 0 {
+        return Some(num.to_string());
+    }
+    match num.find(['e', 'E']) {
+        Some(i) => {
+            let e: i64 = num[i + 1..].parse().ok()?;
+            Some(format!("{}e{}", &num[..i], e.checked_add(k)?))
+        }
+        None => Some(format!("{num}e{k}")),
+    }
+}
+
 /// Parses a quantity of the given kind into SI units (metres or radians), exactly.
 ///
 /// The result's `iv` encloses the exact value of the written decimal times the unit's exact
@@ -204,33 +231,35 @@ pub fn parse_quantity(text: &str, kind: Kind) -> Result<Real, QuantityError> {
     if num.is_empty() {
         return Err(QuantityError::NotANumber(t.to_string()));
     }
-    let value = match Real::decimal(num) {
+    let unit = if suffix.is_empty() {
+        None
+    } else {
+        let unit = Unit::parse(suffix).ok_or_else(|| QuantityError::UnknownUnit {
+            text: t.to_string(),
+            unit: suffix.to_string(),
+            expected: kind,
+        })?;
+        if unit.kind() != kind {
+            return Err(QuantityError::WrongKind {
+                text: t.to_string(),
+                expected: kind,
+                found: unit.kind(),
+            });
+        }
+        Some(unit)
+    };
+    let shift = unit.map_or(Some(0), Unit::decimal_exponent).unwrap_or(0);
+    let decimal = shift_exponent(num, shift);
+    let value = match decimal.as_deref().and_then(Real::decimal) {
         Some(v) if v.f.is_finite() => v,
         _ => {
-            return Err(match num.parse::<f64>() {
-                Ok(x) if x.is_infinite() => QuantityError::OutOfRange(t.to_string()),
+            return Err(match decimal.map(|d| d.parse::<f64>()) {
+                Some(Ok(x)) if x.is_infinite() => QuantityError::OutOfRange(t.to_string()),
                 _ => QuantityError::NotANumber(t.to_string()),
             })
         }
     };
-    if suffix.is_empty() {
-        return Ok(value);
-    }
-    let Some(unit) = Unit::parse(suffix) else {
-        return Err(QuantityError::UnknownUnit {
-            text: t.to_string(),
-            unit: suffix.to_string(),
-            expected: kind,
-        });
-    };
-    if unit.kind() != kind {
-        return Err(QuantityError::WrongKind {
-            text: t.to_string(),
-            expected: kind,
-            found: unit.kind(),
-        });
-    }
-    let scaled = match unit.factor() {
+    let scaled = match unit.and_then(Unit::factor) {
         Some(f) => value.scaled(f),
         None => value,
     };
@@ -304,8 +333,12 @@ mod tests {
         assert!(u.iv.contains(1e-5), "{}", u.iv);
         assert!((u.f - 1e-5).abs() < 1e-20);
         assert_eq!(q("10µm", Kind::Length).iv, u.iv);
-        let mm = q("50mm", Kind::Length);
-        assert!(mm.iv.contains(0.05) && mm.iv.wid() < 1e-16);
+        // Powers of ten shift the decimal: exactly the enclosure of the SI decimal.
+        assert_eq!(q("50mm", Kind::Length), q("0.05", Kind::Length));
+        assert_eq!(q("5e1mm", Kind::Length), q("0.05", Kind::Length));
+        assert_eq!(q("20000um", Kind::Length), q("0.02", Kind::Length));
+        assert_eq!(q("0.2mrad", Kind::Angle), q("2e-4", Kind::Angle));
+        assert_eq!(q("1e310mm", Kind::Length).f, 1e307);
         assert!(q("2mrad", Kind::Angle).iv.contains(0.002));
         assert_eq!(q("3rad", Kind::Angle).f, 3.0);
         assert_eq!(q("3m", Kind::Length).f, 3.0);
@@ -353,6 +386,8 @@ mod tests {
         assert!(matches!(err("-Infinity"), NotFinite(_)));
         assert!(matches!(err("1e999"), OutOfRange(_)));
         assert!(matches!(err("1e999mm"), OutOfRange(_)));
+        assert!(matches!(err("1e5e3mm"), NotANumber(_)));
+        assert!(matches!(err("1emm"), NotANumber(_)));
         assert!(matches!(err("abc"), NotANumber(_)));
         assert!(matches!(err("1.2.3"), NotANumber(_)));
         assert!(matches!(err("--1"), NotANumber(_)));

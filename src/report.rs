@@ -340,10 +340,12 @@ fn measure_rows(r: &PoseReport, m: &MeasureReport) -> Vec<Vec<String>> {
                     .map_or_else(dash, |w| offsets_in_eps(&w.offset, &r.eps_per_joint)),
                 if fast {
                     "fast path".to_string()
+                } else if m.stats.boxes == 0 {
+                    dash()
                 } else {
                     m.stats.boxes.to_string()
                 },
-                if fast {
+                if m.stats.boxes == 0 {
                     dash()
                 } else {
                     duration_text(m.stats.elapsed)
@@ -431,10 +433,7 @@ pub fn table(report: &PoseReport) -> String {
     let branch = if r.branch_proved {
         "proved (unique solution branch through the nominal pose)".to_string()
     } else {
-        format!(
-            "NOT proved: {}",
-            r.branch_reason.as_deref().unwrap_or("no reason given")
-        )
+        "NOT proved (see below): no bound is claimed".to_string()
     };
     head.push(vec!["branch".into(), branch]);
     out.push_str(&grid(&head));
@@ -467,7 +466,7 @@ pub fn table(report: &PoseReport) -> String {
     let mut notes = Vec::new();
     if !r.branch_proved {
         notes.push(format!(
-            "solution branch NOT proved: {}; no bound is claimed",
+            "solution branch NOT proved: {}",
             r.branch_reason.as_deref().unwrap_or("no reason given")
         ));
     }

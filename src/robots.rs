@@ -54,8 +54,8 @@ impl Robot {
         };
         match (r, working_mode) {
             (Robot::AgileEye(_), Some(w)) => {
-                let mode =
-                    AgileEye::parse_mode(w).ok_or_else(|| RobotError::WorkingMode(w.to_string()))?;
+                let mode = AgileEye::parse_mode(w)
+                    .ok_or_else(|| RobotError::WorkingMode(w.to_string()))?;
                 Ok(Robot::AgileEye(AgileEye { mode }))
             }
             (_, Some(_)) => Err(RobotError::NoWorkingModes(name.to_string())),

@@ -50,7 +50,7 @@ impl Real {
         }
     }
     /// Exact negation.
-    pub fn neg(self) -> Real {
+    pub fn negated(self) -> Real {
         Real {
             iv: -self.iv,
             f: -self.f,

@@ -63,7 +63,11 @@ fn conditions_hold_where_the_paper_says() {
             let mut exact = [0usize; 2];
             for p in &pts {
                 let Ok(rep) = Robot::by_name(robot, None).unwrap().certify(&Request {
-                    pose: [Real::from_f64(p[0]), Real::from_f64(p[1]), Real::degrees(phi)],
+                    pose: [
+                        Real::from_f64(p[0]),
+                        Real::from_f64(p[1]),
+                        Real::degrees(phi),
+                    ],
                     eps: [Robot::by_name(robot, None).unwrap().reference_eps(); 3],
                     options: Options::default(),
                     method: Method::Corners,
@@ -78,7 +82,10 @@ fn conditions_hold_where_the_paper_says() {
                         assert_eq!(m.status, Status::Certified);
                         let (l, u) = (m.lower.unwrap(), m.upper.unwrap());
                         let c = m.corner.as_ref().unwrap().value;
-                        assert!(l <= c * (1.0 + 1e-12) && c <= u * (1.0 + 1e-12), "{robot} {p:?}");
+                        assert!(
+                            l <= c * (1.0 + 1e-12) && c <= u * (1.0 + 1e-12),
+                            "{robot} {p:?}"
+                        );
                     }
                 }
             }
@@ -107,9 +114,17 @@ fn unproved_paper_poses_still_agree_with_the_corners() {
         let rep = certify("3rpr", [x, -0.125, 0.0], None, Method::Both, 1e-9);
         let m = rep.measure("orientation").unwrap();
         assert_eq!(m.status, Status::Certified);
-        assert_ne!(m.fast_path.verdict, Agreement::CornersUnderestimate, "x = {x}");
+        assert_ne!(
+            m.fast_path.verdict,
+            Agreement::CornersUnderestimate,
+            "x = {x}"
+        );
         let c = m.corner.as_ref().unwrap().value;
-        assert!(m.upper.unwrap() <= c * (1.0 + 2e-9), "x = {x}: {:?} vs {c}", m.upper);
+        assert!(
+            m.upper.unwrap() <= c * (1.0 + 2e-9),
+            "x = {x}: {:?} vs {c}",
+            m.upper
+        );
     }
 }
 
@@ -154,7 +169,13 @@ fn direction_variation_is_sound_and_of_the_papers_size() {
     ];
     for (robot, pose) in cases {
         let rep = certify(robot, pose, None, Method::Corners, 1e-6);
-        let cert = rep.measure("position").unwrap().fast_path.direction_variation_deg.clone().unwrap();
+        let cert = rep
+            .measure("position")
+            .unwrap()
+            .fast_path
+            .direction_variation_deg
+            .clone()
+            .unwrap();
         let sampled = if robot == "3rpr" {
             sampled_variation(&Rpr3::default(), pose, 2e-4)
         } else {
@@ -162,13 +183,25 @@ fn direction_variation_is_sound_and_of_the_papers_size() {
         };
         for k in 0..3 {
             let c = cert[k].expect("the direction is enclosed");
-            assert!(c >= sampled[k], "{robot} {pose:?} joint {k}: certified {c} < sampled {}", sampled[k]);
+            assert!(
+                c >= sampled[k],
+                "{robot} {pose:?} joint {k}: certified {c} < sampled {}",
+                sampled[k]
+            );
             // The paper: under 0.6° (3-RPR) and under 0.01° (3-PRR) in their workspaces; the
             // sampled values agree, the certified enclosures are within a few times them.
             if robot == "3rpr" {
-                assert!(sampled[k] < 0.6 && c < 0.6, "{pose:?} {k}: {c} / {}", sampled[k]);
+                assert!(
+                    sampled[k] < 0.6 && c < 0.6,
+                    "{pose:?} {k}: {c} / {}",
+                    sampled[k]
+                );
             } else {
-                assert!(sampled[k] < 0.01 && c < 0.06, "{pose:?} {k}: {c} / {}", sampled[k]);
+                assert!(
+                    sampled[k] < 0.01 && c < 0.06,
+                    "{pose:?} {k}: {c} / {}",
+                    sampled[k]
+                );
             }
         }
     }
@@ -190,7 +223,11 @@ fn constructed_case_where_corners_underestimate() {
     let shortfall = m.fast_path.shortfall.unwrap();
     assert!(shortfall > 1e-5, "{shortfall}");
     let w = m.fast_path.interior_witness.as_ref().unwrap();
-    assert!(w.offset.iter().any(|t| t.abs() < 0.99 * eps), "witness not interior: {:?}", w.offset);
+    assert!(
+        w.offset.iter().any(|t| t.abs() < 0.99 * eps),
+        "witness not interior: {:?}",
+        w.offset
+    );
 
     // Independent check with kin::agile_eye: tilt along the witness's edge.
     let rs0 = ae::tt_to_rs(pose[0], pose[1], pose[2]);
@@ -203,7 +240,8 @@ fn constructed_case_where_corners_underestimate() {
     };
     let mut corner_max: f64 = 0.0;
     for mask in 0..8 {
-        let q: [f64; 3] = std::array::from_fn(|k| q0[k] + if mask >> k & 1 == 1 { eps } else { -eps });
+        let q: [f64; 3] =
+            std::array::from_fn(|k| q0[k] + if mask >> k & 1 == 1 { eps } else { -eps });
         corner_max = corner_max.max(tilt(q));
     }
     let free = (0..3).find(|&k| w.offset[k].abs() < 0.99 * eps).unwrap();
@@ -220,8 +258,14 @@ fn constructed_case_where_corners_underestimate() {
             at = x;
         }
     }
-    assert!(best > corner_max * (1.0 + 1e-4), "sampled {best} vs corners {corner_max}");
-    assert!(best <= u * (1.0 + 1e-12), "sampled {best} above the upper bound {u}");
+    assert!(
+        best > corner_max * (1.0 + 1e-4),
+        "sampled {best} vs corners {corner_max}"
+    );
+    assert!(
+        best <= u * (1.0 + 1e-12),
+        "sampled {best} above the upper bound {u}"
+    );
     // Golden-section refinement of the sampled maximum: the certified lower bound is attained.
     let (mut a, mut b) = (at - 2.0 * eps / 400.0, at + 2.0 * eps / 400.0);
     let g = (5f64.sqrt() - 1.0) / 2.0;
@@ -234,7 +278,10 @@ fn constructed_case_where_corners_underestimate() {
         }
     }
     let refined = along(0.5 * (a + b));
-    assert!(l <= refined * (1.0 + 1e-9) && refined <= u * (1.0 + 1e-12), "[{l}, {u}] vs {refined}");
+    assert!(
+        l <= refined * (1.0 + 1e-9) && refined <= u * (1.0 + 1e-12),
+        "[{l}, {u}] vs {refined}"
+    );
     assert!((m.corner.as_ref().unwrap().value - corner_max).abs() < 1e-9 * corner_max);
 }
 
@@ -247,7 +294,7 @@ proptest! {
         robot in 0usize..3, a in 0.0f64..1.0, b in 0.0f64..1.0, c in 0.0f64..1.0, f in 0.3f64..3.0
     ) {
         let (name, pose) = match robot {
-            0 => { let r = 0.24 * a.sqrt(); let th = 6.283 * b; ("3rpr", [r * th.cos(), r * th.sin(), deg(20.0 * c - 10.0)]) }
+            0 => { let r = 0.24 * a.sqrt(); let th = std::f64::consts::TAU * b; ("3rpr", [r * th.cos(), r * th.sin(), deg(20.0 * c - 10.0)]) }
             1 => { let x = 0.2 * (2.0 * a - 1.0); let y = -0.12 + 0.3 * b * (1.0 - x.abs() / 0.2); ("3prr", [x, y, deg(20.0 * c - 10.0)]) }
             _ => ("agile-eye", [deg(360.0 * a), deg(70.0 * b), deg(120.0 * c)]),
         };

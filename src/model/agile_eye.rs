@@ -14,7 +14,7 @@
 //! `a_i0 · Δv_i + (M0ᵀ Δw_i) · (v_i'' + Δv_i)` using `a_i0 · v_i'' = w_i0 · v_i0 = 0`.
 
 use crate::measure::Measure;
-use crate::model::{Model, PoseError};
+use crate::model::{check_pose, Model, PoseError};
 use crate::scalar::{Base, Real, Scalar};
 
 /// Sign of one leg's working mode.
@@ -188,11 +188,7 @@ impl Model<3> for AgileEye {
     }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<AgileEyeNominal<B>, PoseError> {
-        for (index, p) in pose.iter().enumerate() {
-            if !p.f.is_finite() {
-                return Err(PoseError::NotFinite { index });
-            }
-        }
+        check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
         let rs0 = tt_rotation::<B>(pose);
         let m0 = mat_mul(&q_matrix::<B>(), &rs0);
         let p = rz_m60_qt::<B>();
@@ -239,7 +235,12 @@ impl Model<3> for AgileEye {
     }
 
     #[inline]
-    fn residual<S: Scalar>(&self, nom: &AgileEyeNominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> [S; 3] {
+    fn residual<S: Scalar>(
+        &self,
+        nom: &AgileEyeNominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+    ) -> [S; 3] {
         std::array::from_fn(|k| {
             let vpp = lift3::<S>(&nom.vpp[k]);
             let dv = gibbs_increment(d, &vpp);

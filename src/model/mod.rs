@@ -73,6 +73,31 @@ pub trait Model<const N: usize>: Send + Sync {
     fn actual_pose(&self, nom: &Self::Nominal<f64>, d: &[f64; N]) -> [f64; N];
 }
 
+/// Rejects pose coordinates that are not finite or absurdly large (|x| > 1e3 m, |angle| > 1e3
+/// rad), before any kinematics: such inputs would otherwise overflow into misleading
+/// singularity reports.
+pub(crate) fn check_pose<const N: usize>(
+    pose: &[Real; N],
+    labels: [&str; N],
+    is_angle: [bool; N],
+) -> Result<(), PoseError> {
+    for (index, p) in pose.iter().enumerate() {
+        if !p.f.is_finite() || !p.iv.is_bounded_nonempty() {
+            return Err(PoseError::NotFinite { index });
+        }
+        if p.f.abs() > 1e3 {
+            let unit = if is_angle[index] { "rad" } else { "m" };
+            return Err(PoseError::Unreachable(format!(
+                "coordinate {} ({}) = {:e} {unit} is far outside any workspace",
+                index + 1,
+                labels[index],
+                p.f
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Exact constants shared by the planar models: the polar angles 90°, 210°, 330° as
 /// `(cos, sin)` pairs, enclosed exactly (`±√3/2`, `±1/2`).
 pub(crate) fn planar_directions<B: Base>() -> [[B; 2]; 3] {

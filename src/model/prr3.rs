@@ -9,19 +9,19 @@
 //! `|D_i|² − 0.40²` is written `Δ_i · (2 D_i0 + Δ_i)`: no cancellation.
 
 use crate::measure::Measure;
-use crate::model::{half_angle_rotation, planar_directions, Model, PoseError};
+use crate::model::{check_pose, half_angle_rotation, planar_directions, Model, PoseError};
 use crate::scalar::{Base, Real, Scalar};
 
 /// The 3-PRR robot of the planar accuracy paper.
 #[derive(Clone, Debug)]
 pub struct Prr3 {
-    /// `|OA_i|` [m].
+    /// `|OA_i|` (m).
     pub base_radius: Real,
-    /// `|PC_i|` [m].
+    /// `|PC_i|` (m).
     pub platform_radius: Real,
-    /// `|B_i C_i|` [m].
+    /// `|B_i C_i|` (m).
     pub link: Real,
-    /// Stroke limits of every slider `[min, max]` [m].
+    /// Stroke limits of every slider `[min, max]` (m).
     pub stroke: [Real; 2],
 }
 
@@ -75,11 +75,7 @@ impl Model<3> for Prr3 {
     }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Prr3Nominal<B>, PoseError> {
-        for (index, p) in pose.iter().enumerate() {
-            if !p.f.is_finite() {
-                return Err(PoseError::NotFinite { index });
-            }
-        }
+        check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
         let dirs = planar_directions::<B>();
         let ra = B::real(self.base_radius);
         let rp = B::real(self.platform_radius);
@@ -152,12 +148,7 @@ impl Model<3> for Prr3 {
         })
     }
 
-    fn conditions<S: Scalar>(
-        &self,
-        nom: &Prr3Nominal<S::Base>,
-        d: &[S; 3],
-        t: &[S; 3],
-    ) -> Vec<S> {
+    fn conditions<S: Scalar>(&self, nom: &Prr3Nominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> Vec<S> {
         let (cm1, sn) = half_angle_rotation(d[2]);
         let mut out = Vec::with_capacity(9);
         for i in 0..3 {
@@ -183,7 +174,7 @@ impl Model<3> for Prr3 {
             ),
             _ => {
                 let leg = (k - 3) / 2 + 1;
-                let which = if (k - 3) % 2 == 0 { "lower" } else { "upper" };
+                let which = if (k - 3).is_multiple_of(2) { "lower" } else { "upper" };
                 format!("slider {leg} stays above its {which} stroke limit")
                     .replace("above its upper", "below its upper")
             }

@@ -9,15 +9,15 @@
 //! cancellation at the tiny increments of accuracy analysis.
 
 use crate::measure::Measure;
-use crate::model::{half_angle_rotation, planar_directions, Model, PoseError};
+use crate::model::{check_pose, half_angle_rotation, planar_directions, Model, PoseError};
 use crate::scalar::{Base, Real, Scalar};
 
 /// The 3-RPR robot of the planar accuracy paper.
 #[derive(Clone, Debug)]
 pub struct Rpr3 {
-    /// Base radius `|OA_i|` [m].
+    /// Base radius `|OA_i|` (m).
     pub base_radius: Real,
-    /// Platform radius `|PB_i|` [m].
+    /// Platform radius `|PB_i|` (m).
     pub platform_radius: Real,
 }
 
@@ -68,11 +68,7 @@ impl Model<3> for Rpr3 {
     }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Rpr3Nominal<B>, PoseError> {
-        for (index, p) in pose.iter().enumerate() {
-            if !p.f.is_finite() {
-                return Err(PoseError::NotFinite { index });
-            }
-        }
+        check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
         let dirs = planar_directions::<B>();
         let ra = B::real(self.base_radius);
         let rp = B::real(self.platform_radius);
@@ -131,12 +127,7 @@ impl Model<3> for Rpr3 {
         })
     }
 
-    fn conditions<S: Scalar>(
-        &self,
-        nom: &Rpr3Nominal<S::Base>,
-        d: &[S; 3],
-        t: &[S; 3],
-    ) -> Vec<S> {
+    fn conditions<S: Scalar>(&self, nom: &Rpr3Nominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> Vec<S> {
         let (cm1, sn) = half_angle_rotation(d[2]);
         (0..3)
             .map(|i| {
