@@ -311,3 +311,48 @@ proptest! {
         }
     }
 }
+
+/// The rotational-error paper's claim (§3.1) that the Agile Eye's maximal tilt and torsion
+/// errors are "most of the time" inside the input-error box, checked with certificates on a
+/// coarse version of the README's grid: the certified maxima are at corners at every pose.
+#[test]
+fn agile_eye_maxima_are_at_corners() {
+    let mut total = 0;
+    let mut proved = 0;
+    for sigma in [0.0, 30.0, 60.0, 90.0, 120.0] {
+        for i in 0..8 {
+            for theta in [15.0, 35.0, 55.0, 75.0] {
+                let pose = [deg(45.0 * i as f64 + 10.0), deg(theta), deg(sigma)];
+                let Ok(rep) = Robot::by_name("agile-eye", None).unwrap().certify(&Request {
+                    pose: pose.map(Real::from_f64),
+                    eps: [Real::decimal("0.01").unwrap().scaled(Real::deg()); 3],
+                    options: Options {
+                        rel_tol: 1e-9,
+                        ..Default::default()
+                    },
+                    method: Method::Both,
+                    edges: None,
+                }) else {
+                    continue;
+                };
+                for m in &rep.measures {
+                    if m.status != Status::Certified {
+                        continue;
+                    }
+                    total += 1;
+                    assert_ne!(
+                        m.fast_path.verdict,
+                        Agreement::CornersUnderestimate,
+                        "{pose:?} {}",
+                        m.key
+                    );
+                    let c = m.corner.as_ref().unwrap().value;
+                    assert!(m.upper.unwrap() <= c * (1.0 + 2e-9), "{pose:?} {}", m.key);
+                    proved += usize::from(m.fast_path.verdict == Agreement::CornersExact);
+                }
+            }
+        }
+    }
+    assert!(total >= 300, "only {total} certified measures");
+    assert!(proved * 100 >= total * 95, "{proved}/{total} proved at corners");
+}

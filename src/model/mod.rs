@@ -114,3 +114,60 @@ pub(crate) fn half_angle_rotation<S: Scalar>(tau: S) -> (S, S) {
     let den = S::cst(1.0) + t2;
     (-(S::cst(2.0) * t2) / den, S::cst(2.0) * tau / den)
 }
+
+#[cfg(test)]
+mod tests {
+    //! The check values of `../shared/MODELS.md`, through the generic models (float estimates
+    //! and interval enclosures), independently of `crate::kin`.
+    use super::agile_eye::AgileEye;
+    use super::prr3::Prr3;
+    use super::rpr3::Rpr3;
+    use super::Model;
+    use crate::interval::Interval;
+    use crate::scalar::Real;
+
+    fn deg(x: &str) -> Real {
+        Real::decimal(x).unwrap().scaled(Real::deg())
+    }
+
+    #[test]
+    fn rpr3_check_value() {
+        let m = Rpr3::default();
+        let pose = [Real::decimal("0.05").unwrap(), Real::decimal("-0.03").unwrap(), deg("10")];
+        let q = m.nominal_joints(&m.nominal::<f64>(&pose).unwrap());
+        for (qi, want) in q.iter().zip([-83.3875, 16.2744, 145.1532]) {
+            assert!((qi.to_degrees() - want).abs() < 1e-4, "{} vs {want}", qi.to_degrees());
+        }
+        // The residual vanishes at the nominal pose, in intervals.
+        let nom = m.nominal::<Interval>(&pose).unwrap();
+        let g = m.residual(&nom, &[Interval::ZERO; 3], &[Interval::ZERO; 3]);
+        assert!(g.iter().all(|v| v.contains(0.0) && v.mag() < 1e-15));
+    }
+
+    #[test]
+    fn prr3_check_value_and_unreachable() {
+        let m = Prr3::default();
+        let zero = Real::decimal("0").unwrap();
+        let q = m.nominal_joints(&m.nominal::<f64>(&[zero; 3]).unwrap());
+        // 0.31225 m = t·d + sqrt(0.4² − (n·d)²) with d = −0.25 n: 0 + sqrt(0.16 − 0.0625).
+        for qi in q {
+            assert!((qi - 0.0975f64.sqrt()).abs() < 1e-15 && (qi - 0.31225).abs() < 1e-5);
+        }
+        let far = [Real::decimal("0.3").unwrap(), Real::decimal("0.3").unwrap(), zero];
+        assert!(m.nominal::<f64>(&far).is_err());
+    }
+
+    #[test]
+    fn agile_eye_check_value_and_reference_configuration() {
+        let m = AgileEye::default();
+        let q = m.nominal_joints(&m.nominal::<f64>(&[deg("30"), deg("20"), deg("60")]).unwrap());
+        for (qi, want) in q.iter().zip([14.0019, -14.4328, -1.7808]) {
+            assert!((qi.to_degrees() - want).abs() < 1e-4, "{} vs {want}", qi.to_degrees());
+        }
+        let q = m.nominal_joints(&m.nominal::<f64>(&[deg("0"), deg("0"), deg("60")]).unwrap());
+        assert!(q.iter().all(|x| x.abs() < 1e-12), "{q:?}");
+        let nom = m.nominal::<Interval>(&[deg("30"), deg("20"), deg("60")]).unwrap();
+        let g = m.residual(&nom, &[Interval::ZERO; 3], &[Interval::ZERO; 3]);
+        assert!(g.iter().all(|v| v.contains(0.0) && v.mag() < 1e-14));
+    }
+}
