@@ -11,15 +11,20 @@
 //! Before timing, every certify configuration is run once and its status printed to
 //! stderr, so that a fast time cannot hide a failed certificate.
 //!
+//! Clock: per-thread CPU time (`CLOCK_THREAD_CPUTIME_ID`) on 64-bit Linux, so that other
+//! processes on a shared machine do not inflate the numbers (everything timed here is
+//! single-threaded); `ROBACC_BENCH_CLOCK=wall` selects criterion's wall clock instead (the
+//! only clock on other platforms). Criterion's reports store values in ns either way.
+//!
 //! Run with `cargo bench --bench certify`; `cargo bench --bench certify -- corners_float`
 //! selects a group.
 
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion};
+use criterion::measurement::Measurement;
+use criterion::{BenchmarkGroup, BenchmarkId, Criterion};
 
-use criterion::measurement::WallTime;
 use robacc_verify::bnb::Options;
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::corners::FloatKinematics;
@@ -115,7 +120,7 @@ fn id(c: &Case) -> BenchmarkId {
     BenchmarkId::new(c.robot, c.label)
 }
 
-fn configure(g: &mut BenchmarkGroup<'_, WallTime>) {
+fn configure<T: Measurement>(g: &mut BenchmarkGroup<'_, T>) {
     g.sample_size(30)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
@@ -163,12 +168,12 @@ fn sanity(cases: &[Case]) {
     }
 }
 
-fn benches(cr: &mut Criterion) {
+fn benches<T: Measurement + 'static>(cr: &mut Criterion<T>) {
     let cases = cases();
     sanity(&cases);
 
-    // Phase groups are created one at a time (criterion borrows `cr` mutably per group);
-    // the baseline and setup groups share one pass over the cases.
+    // One group per phase, in the order of the module docs. The model-generic phases
+    // dispatch on the robot to call the generic `FloatKinematics` and `Problem` directly.
     {
         let mut corners = cr.benchmark_group("corners_float");
         configure(&mut corners);
@@ -220,7 +225,11 @@ fn benches(cr: &mut Criterion) {
 }
 
 /// The baseline: float nominal data and the `2ⁿ` corner solves, all measures.
-fn corners_iter<M: Model<3>>(b: &mut criterion::Bencher<'_>, model: &M, pose: &[Real; 3]) {
+fn corners_iter<M: Model<3>, T: Measurement>(
+    b: &mut criterion::Bencher<'_, T>,
+    model: &M,
+    pose: &[Real; 3],
+) {
     let eps = [model.reference_eps(); 3];
     let measures = model.measures();
     b.iter(|| {
@@ -231,7 +240,11 @@ fn corners_iter<M: Model<3>>(b: &mut criterion::Bencher<'_>, model: &M, pose: &[
 }
 
 /// Interval setup: nominal data in floats and intervals, and the branch proof.
-fn setup_iter<M: Model<3>>(b: &mut criterion::Bencher<'_>, model: &M, pose: &[Real; 3]) {
+fn setup_iter<M: Model<3>, T: Measurement>(
+    b: &mut criterion::Bencher<'_, T>,
+    model: &M,
+    pose: &[Real; 3],
+) {
     let eps = [model.reference_eps(); 3];
     b.iter(|| {
         black_box(Problem::new(
@@ -242,5 +255,79 @@ fn setup_iter<M: Model<3>>(b: &mut criterion::Bencher<'_>, model: &M, pose: &[Re
     })
 }
 
-criterion_group!(certify, benches);
-criterion_main!(certify);
+/// Per-thread CPU time as a criterion measurement (64-bit Linux).
+#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+mod thread_cpu {
+    use std::time::Duration;
+
+    use criterion::measurement::{Measurement, ValueFormatter, WallTime};
+
+    /// `struct timespec` of 64-bit Linux (`time_t` and `long` are 64 bits).
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+
+    extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+
+    /// CPU time consumed so far by the calling thread.
+    fn now() -> Duration {
+        let mut ts = Timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `ts` is a valid, writable `struct timespec` for this target.
+        let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+        assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+        Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+    }
+
+    /// CPU time of the benchmark thread (the timed routines are single-threaded).
+    pub struct ThreadCpu;
+
+    impl Measurement for ThreadCpu {
+        type Intermediate = Duration;
+        type Value = Duration;
+
+        fn start(&self) -> Duration {
+            now()
+        }
+        fn end(&self, start: Duration) -> Duration {
+            now().saturating_sub(start)
+        }
+        fn add(&self, a: &Duration, b: &Duration) -> Duration {
+            *a + *b
+        }
+        fn zero(&self) -> Duration {
+            Duration::ZERO
+        }
+        fn to_f64(&self, v: &Duration) -> f64 {
+            v.as_nanos() as f64
+        }
+        fn formatter(&self) -> &dyn ValueFormatter {
+            // Same unit (ns) as the wall clock, so the same formatting applies.
+            WallTime.formatter()
+        }
+    }
+}
+
+fn run<T: Measurement + 'static>(c: Criterion<T>) {
+    let mut c = c.configure_from_args();
+    benches(&mut c);
+    c.final_summary();
+}
+
+fn main() {
+    #[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+    if !std::env::var("ROBACC_BENCH_CLOCK").is_ok_and(|v| v == "wall") {
+        eprintln!("[clock] per-thread CPU time (ROBACC_BENCH_CLOCK=wall for wall time)");
+        return run(Criterion::default().with_measurement(thread_cpu::ThreadCpu));
+    }
+    eprintln!("[clock] wall time");
+    run(Criterion::default());
+}
