@@ -4,6 +4,7 @@
 //! Groups (one benchmark per robot × pose in each, ids `<robot>/<pose>`):
 //! - `corners_float`: [`FloatKinematics::new`] + [`FloatKinematics::corners`] (the baseline);
 //! - `certify_both_1e-6`: [`Robot::certify`] with [`Method::Both`] at `rel_tol = 1e-6`;
+//! - `certify_both_nodiag_1e-6`: the same without the direction diagnostic;
 //! - `certify_bnb_1e-6`, `certify_bnb_1e-9`: [`Method::Certify`] (branch and bound only);
 //! - `setup`: [`Problem::new`] alone (nominal data and branch proof).
 //!
@@ -103,12 +104,13 @@ fn robot(c: &Case) -> Robot {
     Robot::by_name(c.robot, None).expect("built-in robot")
 }
 
-fn request(r: &Robot, c: &Case, method: Method, rel_tol: f64) -> Request<3> {
+fn request(r: &Robot, c: &Case, method: Method, rel_tol: f64, diag: bool) -> Request<3> {
     Request {
         pose: c.pose,
         eps: [r.reference_eps(); 3],
         options: Options {
             rel_tol,
+            direction_diagnostic: diag,
             ..Options::default()
         },
         method,
@@ -127,18 +129,21 @@ fn configure<T: Measurement>(g: &mut BenchmarkGroup<'_, T>) {
 }
 
 /// The certify configurations timed below, with their group names.
-const CERTIFY: [(&str, Method, f64); 3] = [
-    ("certify_both_1e-6", Method::Both, 1e-6),
-    ("certify_bnb_1e-6", Method::Certify, 1e-6),
-    ("certify_bnb_1e-9", Method::Certify, 1e-9),
+/// `certify_both_nodiag` skips the fast path's direction diagnostic (a reported figure that
+/// no proof uses): the cost of the certificate alone.
+const CERTIFY: [(&str, Method, f64, bool); 4] = [
+    ("certify_both_1e-6", Method::Both, 1e-6, true),
+    ("certify_both_nodiag_1e-6", Method::Both, 1e-6, false),
+    ("certify_bnb_1e-6", Method::Certify, 1e-6, true),
+    ("certify_bnb_1e-9", Method::Certify, 1e-9, true),
 ];
 
 /// Runs every certify configuration once and prints what it proved (not timed).
 fn sanity(cases: &[Case]) {
     for c in cases {
         let r = robot(c);
-        for (name, method, tol) in CERTIFY {
-            match r.certify(&request(&r, c, method, tol)) {
+        for (name, method, tol, diag) in CERTIFY {
+            match r.certify(&request(&r, c, method, tol, diag)) {
                 Ok(rep) => {
                     let ms: Vec<String> = rep
                         .measures
@@ -192,12 +197,12 @@ fn benches<T: Measurement + 'static>(cr: &mut Criterion<T>) {
         }
         corners.finish();
     }
-    for (name, method, tol) in CERTIFY {
+    for (name, method, tol, diag) in CERTIFY {
         let mut g = cr.benchmark_group(name);
         configure(&mut g);
         for c in &cases {
             let r = robot(c);
-            let req = request(&r, c, method, tol);
+            let req = request(&r, c, method, tol, diag);
             g.bench_with_input(id(c), &req, |b, req| {
                 b.iter(|| black_box(r.certify(black_box(req))))
             });

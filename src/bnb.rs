@@ -47,6 +47,9 @@ pub struct Options {
     pub max_time: Duration,
     /// Use the coordinate-convexity test (default true).
     pub convexity: bool,
+    /// Compute the fast path's direction diagnostic (the certified variation of the direction
+    /// of `∂X/∂q_k`, default true); it is reported, not used by any proof.
+    pub direction_diagnostic: bool,
 }
 
 impl Default for Options {
@@ -57,6 +60,7 @@ impl Default for Options {
             max_boxes: 200_000,
             max_time: Duration::from_secs(30),
             convexity: true,
+            direction_diagnostic: true,
         }
     }
 }

@@ -94,6 +94,7 @@ pub struct FastPath {
 pub fn analyse<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     measures: &[Measure],
+    diagnostic: bool,
 ) -> Option<Vec<FastPath>> {
     let root = *p.root.as_ref().ok()?;
     // Cells: the pieces first; where a measure is not proved, every cell is split in 2ⁿ
@@ -112,7 +113,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
             if out[i].as_ref().is_some_and(|f| f.corners_exact) {
                 continue;
             }
-            let fp = analyse_measure(p, m, &data, &root, &mut corner_boxes);
+            let fp = analyse_measure(p, m, &data, &root, &mut corner_boxes, diagnostic);
             out[i] = Some(fp);
         }
         if level == 3
@@ -190,6 +191,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
     data: &[CellData<N>],
     root: &IBox<N>,
     corner_boxes: &mut Option<Vec<IBox<N>>>,
+    diagnostic: bool,
 ) -> FastPath {
     let all_pieces = |f: &dyn Fn(&CellData<N>) -> bool| data.iter().all(f);
     {
@@ -356,13 +358,17 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                         })
                         .collect(),
                 });
-                variation = Some(
+                let cols: Vec<Option<[[Interval; 2]; N]>> = if diagnostic {
+                    data.iter().map(|d| columns_mean_value(p, d)).collect()
+                } else {
+                    Vec::new()
+                };
+                variation = diagnostic.then(|| {
                     (0..N)
                         .map(|k| {
                             let mut hull: Option<Interval> = None;
-                            for d in data {
-                                let col = column_mean_value(p, d, k)
-                                    .unwrap_or([d.jac.j[o][k], d.jac.j[o + 1][k]]);
+                            for (d, c) in data.iter().zip(&cols) {
+                                let col = c.map_or([d.jac.j[o][k], d.jac.j[o + 1][k]], |c| c[k]);
                                 let a =
                                     direction_angle(p.jf[o][k], p.jf[o + 1][k], col[0], col[1])?;
                                 hull = Some(hull.map_or(a, |h| h.hull(a)));
@@ -371,8 +377,8 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                             let w = Interval::point(h.sup()) - Interval::point(h.inf());
                             Some((w * Interval::point(180.0) / Interval::PI).sup())
                         })
-                        .collect(),
-                );
+                        .collect()
+                });
             }
         }
         let mut certified = None;
@@ -443,43 +449,47 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
     out
 }
 
-/// Mean-value enclosure of `(∂δ_o/∂t_k, ∂δ_(o+1)/∂t_k)` over a cell (for the direction
-/// diagnostic): `J_k(t) ∈ J_k(t_c) + Σ_j ∂²δ/∂t_k∂t_j(cell)·(t_j − t_c,j)`, with the mixed
-/// derivatives from Taylor jets. Much tighter than the plain enclosure of `J` (its width is of
-/// second order in the cell size). `o` is 0 (planar position and tilt both start at 0).
-fn column_mean_value<M: Model<N>, const N: usize>(
+/// Mean-value enclosures of the first two rows of `dδ/dt` over a cell (for the direction
+/// diagnostic): `J(t) ∈ J(t_c) + Σ_j ∂²δ/∂t_k∂t_j(cell)·(t_j − t_c,j)` column by column, with
+/// the mixed derivatives from Taylor jets (`∂²δ/∂t_k∂t_j = w(e_k + e_j) − w(e_k) − w(e_j)`,
+/// `w` the half second derivative along a direction). Much tighter than the plain enclosure of
+/// `J`: its width is of second order in the cell size. Returns `cols[k] = (J_0k, J_1k)`.
+fn columns_mean_value<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     d: &CellData<N>,
-    k: usize,
-) -> Option<[Interval; 2]> {
+) -> Option<[[Interval; 2]; N]> {
     let tc: [f64; N] = d.t.map(|v| v.mid());
     let tcb: IBox<N> = tc.map(Interval::point);
     let center = p.solve_f(&tc)?;
     let xc = p.enclose(&tcb, &center, &d.x)?;
     let jc = p.jacobian(&xc, &tcb)?;
-    let wk = d.w[k].as_ref()?;
-    let mut out = [jc.j[0][k], jc.j[1][k]];
-    for j in 0..N {
-        // ∂²δ/∂t_k∂t_j: 2·w_kk for j = k, else w(e_k + e_j) − w(e_k) − w(e_j).
-        let mixed: IBox<N> = if j == k {
-            wk.map(|v| Interval::point(2.0) * v)
-        } else {
+    let w: Vec<&IBox<N>> = d.w.iter().map(|w| w.as_ref()).collect::<Option<_>>()?;
+    let mut mixed = vec![[[Interval::ZERO; N]; N]; N];
+    for k in 0..N {
+        mixed[k][k] = w[k].map(|v| Interval::point(2.0) * v);
+        for j in k + 1..N {
             let mut u = [0.0; N];
             u[k] = 1.0;
             u[j] = 1.0;
             let wkj = p.delta_second_along(&d.x, &d.t, &d.jac, &u)?;
-            let wj = d.w[j].as_ref()?;
-            std::array::from_fn(|i| wkj[i] - wk[i] - wj[i])
-        };
-        let dt = d.t[j] - tcb[j];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = *o + mixed[i] * dt;
+            let m: IBox<N> = std::array::from_fn(|i| wkj[i] - w[k][i] - w[j][i]);
+            mixed[k][j] = m;
+            mixed[j][k] = m;
         }
     }
-    Some([
-        out[0].intersect(d.jac.j[0][k]),
-        out[1].intersect(d.jac.j[1][k]),
-    ])
+    Some(std::array::from_fn(|k| {
+        let mut out = [jc.j[0][k], jc.j[1][k]];
+        for j in 0..N {
+            let dt = d.t[j] - tcb[j];
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = *o + mixed[k][j][i] * dt;
+            }
+        }
+        [
+            out[0].intersect(d.jac.j[0][k]),
+            out[1].intersect(d.jac.j[1][k]),
+        ]
+    }))
 }
 
 /// Enclosure of the angles (radians) of the vectors in the box `(a, b)`, measured from the

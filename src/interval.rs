@@ -162,6 +162,55 @@ impl Interval {
     pub fn atan2(self, x: Interval) -> Interval {
         Interval(self.0.atan2(x.0))
     }
+    /// Enclosures of `(sin x, cos x)` without MPFR for narrow arguments (width ≤ 1e-6,
+    /// |x| ≤ 1e5): reduction by the nearest multiple `k` of π/2 with an interval π, then
+    /// Taylor polynomials of degree 25/24 on `r = x − k·π/2` (|r| ≤ 0.8) with Lagrange
+    /// remainders `|r|²⁷/27!` and `r²⁶/26!` (below 1e-27). Wider or larger arguments use MPFR.
+    pub fn sin_cos(self) -> (Interval, Interval) {
+        if self.is_empty() || !(self.wid() <= 1e-6) || !(self.mag() <= 1e5) {
+            return (self.sin(), self.cos());
+        }
+        // Cody–Waite: π/2 = P1 + P2 + P3 with P1, P2 of 33 significant bits (so k·P1 and k·P2
+        // are exact for |k| < 2²⁰) and P3 enclosed from its exact decimal expansion.
+        const P1: f64 = 1.570_796_326_734_125_6;
+        const P2: f64 = 6.077_100_506_303_966e-11;
+        // P3 = 2.02226624879595073239968462009475771647620240390820…e-21, bracketed.
+        let p3 = Interval::new(2.022_266_248_795_950e-21, 2.022_266_248_795_951_5e-21)
+            .unwrap_or(Interval::ENTIRE);
+        let k = (self.mid() / std::f64::consts::FRAC_PI_2).round();
+        let kk = Interval::point(k);
+        let r = self - kk * Interval::point(P1) - kk * Interval::point(P2) - kk * p3;
+        if !(r.mag() <= 0.8) {
+            return (self.sin(), self.cos());
+        }
+        let r2 = r.sqr();
+        // Horner: sin r = r(1 − r²/(2·3)(1 − r²/(4·5)(1 − …))), cos r = 1 − r²/(1·2)(1 − …).
+        let mut s = Interval::ONE;
+        let mut c = Interval::ONE;
+        for n in (1..=12).rev() {
+            let (a, b) = (2.0 * n as f64, 2.0 * n as f64 + 1.0);
+            s = Interval::ONE - r2 * s / Interval::point(a * b);
+            c = Interval::ONE - r2 * c / Interval::point((a - 1.0) * a);
+        }
+        let m = Interval::point(r.mag());
+        let mut fact = Interval::ONE;
+        for i in 2..=27 {
+            fact = fact * Interval::point(i as f64);
+        }
+        let m26 = m.sqr().sqr().sqr().sqr() * m.sqr().sqr().sqr() * m.sqr();
+        let rem_s = (m26 * m / fact).sup();
+        let rem_c = (m26 * Interval::point(27.0) / fact).sup();
+        let sin_r = r * s + Interval::new(-rem_s, rem_s).unwrap_or(Interval::ENTIRE);
+        let cos_r = c + Interval::new(-rem_c, rem_c).unwrap_or(Interval::ENTIRE);
+        let (sn, cs) = match (k as i64).rem_euclid(4) {
+            0 => (sin_r, cos_r),
+            1 => (cos_r, -sin_r),
+            2 => (-sin_r, -cos_r),
+            _ => (-cos_r, sin_r),
+        };
+        (sn.intersect(Interval::UNIT), cs.intersect(Interval::UNIT))
+    }
+
     /// The interval widened by `r ≥ 0` on both sides (outward rounded).
     pub fn inflate(self, r: f64) -> Interval {
         self + Interval::new(-r, r).unwrap_or(Interval::ENTIRE)
@@ -231,6 +280,30 @@ mod tests {
         assert!(Interval::from_decimal("nan").is_none());
         assert!(Interval::from_decimal("1e400").is_none());
         assert!(Interval::from_decimal("").is_none());
+    }
+
+    #[test]
+    fn fast_sin_cos_agrees_with_mpfr() {
+        let mut x = -12.0;
+        while x < 12.0 {
+            for iv in [Interval::point(x), Interval::new(x, x + 1e-9).unwrap()] {
+                let (s, c) = iv.sin_cos();
+                let (ms, mc) = (iv.sin(), iv.cos());
+                assert!(
+                    ms.subset(s.inflate(0.0)) || (s.inf() <= ms.inf() && ms.sup() <= s.sup()),
+                    "sin {x}: {s} vs {ms}"
+                );
+                assert!(mc.subset(c), "cos {x}: {c} vs {mc}");
+                let slack = 1e-15 + iv.wid();
+                assert!(
+                    s.wid() <= ms.wid() + slack && c.wid() <= mc.wid() + slack,
+                    "{x}: {s} {c}"
+                );
+            }
+            x += 0.0137;
+        }
+        let (s, c) = Interval::point(std::f64::consts::FRAC_PI_2).sin_cos();
+        assert!(s.contains(1.0) && c.inf() > 0.0 && c.sup() < 1e-15);
     }
 
     #[test]

@@ -275,14 +275,8 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 return Err("the Jacobian enclosure is unbounded".into());
             };
             if (0..N).all(|i| k[i].interior(x[i])) {
-                // Proved; one contraction step more for tightness.
-                let mut xk = k;
-                if let Some(k2) = krawczyk_with(self, &c, &xk, t, &center) {
-                    let nx: IBox<N> = std::array::from_fn(|i| k2[i].intersect(xk[i]));
-                    if nx.iter().all(|v| !v.is_empty()) {
-                        xk = nx;
-                    }
-                }
+                // Proved: K(X) ⊂ int X encloses the branch.
+                let xk = k;
                 let e = identity_minus(&c, &self.jac_delta(&xk, t));
                 let e_norm = inf_norm_upper(&e);
                 if !(e_norm < 1.0) {

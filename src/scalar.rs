@@ -110,6 +110,17 @@ pub trait Scalar:
     fn value(self) -> Self::Base;
 }
 
+/// Enclosures of `1/n!` for `n = 0..=9` (computed once, outward rounded).
+static TAYLOR: std::sync::LazyLock<[Interval; 10]> = std::sync::LazyLock::new(|| {
+    let mut out = [Interval::ONE; 10];
+    let mut f = Interval::ONE;
+    for (n, o) in out.iter_mut().enumerate().skip(1) {
+        f = f * Interval::point(n as f64);
+        *o = Interval::ONE / f;
+    }
+    out
+});
+
 /// The plain number types: `f64` (estimates) and [`Interval`] (enclosures).
 pub trait Base: Scalar<Base = Self> {
     /// `true` for enclosures; `false` for floats.
@@ -203,24 +214,33 @@ impl Scalar for Interval {
         Interval::recip(self)
     }
     /// Taylor polynomials with Lagrange remainders, valid for every real `x`:
-    /// `sin x ∈ x − x³/3! + x⁵/5! − x⁷/7! + [−1,1]·|x|⁹/9!` and
-    /// `cos x − 1 ∈ −x²/2! + x⁴/4! − x⁶/6! + [−1,1]·x⁸/8!`, used for |x| ≤ 0.01 (where the
-    /// remainders are below 1e-22 relative); larger arguments fall back to MPFR.
+    /// `sin x ∈ x − x³/3! + x⁵/5! + [−1,1]·|x|⁷/7!` and
+    /// `cos x − 1 ∈ −x²/2! + x⁴/4! + [−1,1]·x⁶/6!`, used for |x| ≤ 10⁻³ (remainders below
+    /// 2e-22 relative), with two more terms up to |x| ≤ 0.01; larger arguments use MPFR.
     fn sin_vers_small(self) -> (Interval, Interval) {
-        if !(self.mag() <= 0.01) {
+        let m = self.mag();
+        if !(m <= 0.01) {
             return (self.sin(), self.cos() - Interval::ONE);
         }
+        let k = &*TAYLOR;
         let x2 = self.sqr();
         let x4 = x2.sqr();
+        let mi = Interval::point(m);
+        let m2 = mi.sqr();
+        let m6 = (m2.sqr() * m2).sup();
+        if m <= 1e-3 {
+            let r7 = Interval::new(-(m6 * m), m6 * m).unwrap_or(Interval::ENTIRE) * k[7];
+            let r6 = Interval::new(-m6, m6).unwrap_or(Interval::ENTIRE) * k[6];
+            let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5]) + r7;
+            let vers = x2 * (x2 * k[4] - k[2]) + r6;
+            return (sin, vers);
+        }
         let x6 = x4 * x2;
-        let x8 = x4.sqr();
-        let m = Interval::point(self.mag());
-        let m9 = (m.sqr().sqr().sqr() * m).sup();
-        let c = |k: f64| Interval::point(k);
-        let r9 = Interval::new(-m9, m9).unwrap_or(Interval::ENTIRE) / c(362_880.0);
-        let r8 = Interval::new(-x8.sup(), x8.sup()).unwrap_or(Interval::ENTIRE) / c(40_320.0);
-        let sin = self * (Interval::ONE - x2 / c(6.0) + x4 / c(120.0) - x6 / c(5040.0)) + r9;
-        let vers = -(x2 / c(2.0)) + x4 / c(24.0) - x6 / c(720.0) + r8;
+        let m8 = (m2.sqr().sqr()).sup();
+        let r9 = Interval::new(-(m8 * m), m8 * m).unwrap_or(Interval::ENTIRE) * k[9];
+        let r8 = Interval::new(-m8, m8).unwrap_or(Interval::ENTIRE) * k[8];
+        let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5] - x6 * k[7]) + r9;
+        let vers = -(x2 * k[2]) + x4 * k[4] - x6 * k[6] + r8;
         (sin, vers)
     }
     #[inline]
@@ -236,7 +256,7 @@ impl Base for Interval {
         r.iv
     }
     fn sin_cos(self) -> (Interval, Interval) {
-        (self.sin(), self.cos())
+        Interval::sin_cos(self)
     }
     fn atan2(self, x: Interval) -> Interval {
         Interval::atan2(self, x)

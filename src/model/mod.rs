@@ -133,10 +133,18 @@ mod tests {
     #[test]
     fn rpr3_check_value() {
         let m = Rpr3::default();
-        let pose = [Real::decimal("0.05").unwrap(), Real::decimal("-0.03").unwrap(), deg("10")];
+        let pose = [
+            Real::decimal("0.05").unwrap(),
+            Real::decimal("-0.03").unwrap(),
+            deg("10"),
+        ];
         let q = m.nominal_joints(&m.nominal::<f64>(&pose).unwrap());
         for (qi, want) in q.iter().zip([-83.3875, 16.2744, 145.1532]) {
-            assert!((qi.to_degrees() - want).abs() < 1e-4, "{} vs {want}", qi.to_degrees());
+            assert!(
+                (qi.to_degrees() - want).abs() < 1e-4,
+                "{} vs {want}",
+                qi.to_degrees()
+            );
         }
         // The residual vanishes at the nominal pose, in intervals.
         let nom = m.nominal::<Interval>(&pose).unwrap();
@@ -153,20 +161,33 @@ mod tests {
         for qi in q {
             assert!((qi - 0.0975f64.sqrt()).abs() < 1e-15 && (qi - 0.31225).abs() < 1e-5);
         }
-        let far = [Real::decimal("0.3").unwrap(), Real::decimal("0.3").unwrap(), zero];
+        let far = [
+            Real::decimal("0.3").unwrap(),
+            Real::decimal("0.3").unwrap(),
+            zero,
+        ];
         assert!(m.nominal::<f64>(&far).is_err());
     }
 
     #[test]
     fn agile_eye_check_value_and_reference_configuration() {
         let m = AgileEye::default();
-        let q = m.nominal_joints(&m.nominal::<f64>(&[deg("30"), deg("20"), deg("60")]).unwrap());
+        let q = m.nominal_joints(
+            &m.nominal::<f64>(&[deg("30"), deg("20"), deg("60")])
+                .unwrap(),
+        );
         for (qi, want) in q.iter().zip([14.0019, -14.4328, -1.7808]) {
-            assert!((qi.to_degrees() - want).abs() < 1e-4, "{} vs {want}", qi.to_degrees());
+            assert!(
+                (qi.to_degrees() - want).abs() < 1e-4,
+                "{} vs {want}",
+                qi.to_degrees()
+            );
         }
         let q = m.nominal_joints(&m.nominal::<f64>(&[deg("0"), deg("0"), deg("60")]).unwrap());
         assert!(q.iter().all(|x| x.abs() < 1e-12), "{q:?}");
-        let nom = m.nominal::<Interval>(&[deg("30"), deg("20"), deg("60")]).unwrap();
+        let nom = m
+            .nominal::<Interval>(&[deg("30"), deg("20"), deg("60")])
+            .unwrap();
         let g = m.residual(&nom, &[Interval::ZERO; 3], &[Interval::ZERO; 3]);
         assert!(g.iter().all(|v| v.contains(0.0) && v.mag() < 1e-14));
     }
