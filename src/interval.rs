@@ -175,7 +175,7 @@ impl Interval {
         const P1: f64 = 1.570_796_326_734_125_6;
         const P2: f64 = 6.077_100_506_303_966e-11;
         // P3 = 2.02226624879595073239968462009475771647620240390820…e-21, bracketed.
-        let p3 = Interval::new(2.022_266_248_795_950e-21, 2.022_266_248_795_951_5e-21)
+        let p3 = Interval::new(2.022_266_248_795_950_3e-21, 2.022_266_248_795_951e-21)
             .unwrap_or(Interval::ENTIRE);
         let k = (self.mid() / std::f64::consts::FRAC_PI_2).round();
         let kk = Interval::point(k);

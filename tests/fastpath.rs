@@ -323,16 +323,19 @@ fn agile_eye_maxima_are_at_corners() {
         for i in 0..8 {
             for theta in [15.0, 35.0, 55.0, 75.0] {
                 let pose = [deg(45.0 * i as f64 + 10.0), deg(theta), deg(sigma)];
-                let Ok(rep) = Robot::by_name("agile-eye", None).unwrap().certify(&Request {
-                    pose: pose.map(Real::from_f64),
-                    eps: [Real::decimal("0.01").unwrap().scaled(Real::deg()); 3],
-                    options: Options {
-                        rel_tol: 1e-9,
-                        ..Default::default()
-                    },
-                    method: Method::Both,
-                    edges: None,
-                }) else {
+                let Ok(rep) = Robot::by_name("agile-eye", None)
+                    .unwrap()
+                    .certify(&Request {
+                        pose: pose.map(Real::from_f64),
+                        eps: [Real::decimal("0.01").unwrap().scaled(Real::deg()); 3],
+                        options: Options {
+                            rel_tol: 1e-9,
+                            ..Default::default()
+                        },
+                        method: Method::Both,
+                        edges: None,
+                    })
+                else {
                     continue;
                 };
                 for m in &rep.measures {
@@ -354,5 +357,8 @@ fn agile_eye_maxima_are_at_corners() {
         }
     }
     assert!(total >= 300, "only {total} certified measures");
-    assert!(proved * 100 >= total * 95, "{proved}/{total} proved at corners");
+    assert!(
+        proved * 100 >= total * 95,
+        "{proved}/{total} proved at corners"
+    );
 }
