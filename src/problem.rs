@@ -174,8 +174,8 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
     /// on the box through the nominal pose: the branch.
     fn prove_branch(&self) -> Result<Vec<Piece<N>>, String> {
         let mut why = String::new();
-        for m in [1usize, 2, 4, 8] {
-            if N > 3 && m > 4 {
+        for m in [1usize, 2, 4, 8, 16] {
+            if (N > 3 && m > 4) || (N == 3 && m > 16) {
                 break;
             }
             match self.prove_grid(m) {
@@ -478,6 +478,17 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
     pub fn solve_f(&self, t: &[f64; N]) -> Option<[f64; N]> {
         chord_f(self.model, &self.nom_f, &self.c, mat_vec(&self.jf, t), t)
             .or_else(|| newton_f(self.model, &self.nom_f, t, mat_vec(&self.jf, t)))
+            .or_else(|| {
+                // Near singularities the linear prediction is poor: continue from the nominal
+                // pose along the segment 0 → t.
+                let mut d = [0.0; N];
+                let steps = 16;
+                for i in 1..=steps {
+                    let ti: [f64; N] = std::array::from_fn(|k| t[k] * i as f64 / steps as f64);
+                    d = newton_f(self.model, &self.nom_f, &ti, d)?;
+                }
+                Some(d)
+            })
     }
 
     /// Nominal joint values (estimates).
