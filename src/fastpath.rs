@@ -21,6 +21,17 @@
 //! instead of argued from the direction of `∂X/∂q_k`; that direction's variation over the box is
 //! still reported as a certified enclosure (the paper's diagnostic, Figs. 9 and 14).
 //!
+//! **Cell by cell.** The lemma only needs, for each joint `k`, that every line along `t_k`
+//! through a *global* maximum point has its maximum at an end (then move one joint at a time
+//! from a global maximum point to a corner). Split the box into cells (the pieces of the branch
+//! proof, refined up to 2³ times each) and ask, cell by cell: `∂²s/∂t_k² ≥ 0` on the cell, or
+//! (for `s = u²`) `∂u/∂t_k` of one sign on the cell, or the cell's merit certainly below a
+//! verified corner value (no global maximum point can lie there). On such a line, a maximum
+//! point interior to the line cannot lie in a sign-definite cell (there `∂s/∂t_k = 2u·∂u/∂t_k`
+//! vanishes only where `u = 0`, the minimum), nor in a low cell; within a run of convex cells
+//! the maximum is at an end of the run, and an end shared with a sign-definite cell would again
+//! need `∂s/∂t_k = 0` there. So the maximum of the line is at one of its ends.
+//!
 //! All derivatives are enclosed over `X × T` (the proved branch enclosure times the box) with
 //! the implicit-function theorem and Taylor jets (see [`crate::problem`]). Where the conditions
 //! are proved, the maximum is at a corner and the verified enclosures of the pose at the `2ⁿ`
