@@ -315,12 +315,11 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
             return Ok(());
         }
         let tw = self.inner_point(&node.t);
-        let center = p.solve_f(&tw).unwrap_or_else(|| node.x.map(|v| v.mid()));
-        let x = p
-            .enclose(&node.t, &center, &node.x)
-            .ok_or("internal error: an enclosure of the branch became empty")?;
         if node.fixed.iter().all(|&f| f) {
             // A vertex (or a point): one enclosure gives both bounds.
+            let x = p
+                .enclose_point(&node.t, &node.x)
+                .ok_or("internal error: an enclosure of the branch became empty")?;
             let sm = self.m.merit(&x);
             self.offer_lower(sm, tw);
             let ub = sm.sup().min(node.ub);
@@ -332,6 +331,10 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
             });
             return Ok(());
         }
+        let center = p.solve_f(&tw).unwrap_or_else(|| node.x.map(|v| v.mid()));
+        let x = p
+            .enclose(&node.t, &center, &node.x)
+            .ok_or("internal error: an enclosure of the branch became empty")?;
         // Witness at the inner point.
         let tw_box: IBox<N> = tw.map(Interval::point);
         let xw = p

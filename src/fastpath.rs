@@ -448,11 +448,7 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
                 -iv
             }
         });
-        let tc: [f64; N] = t.map(|v| v.mid());
-        let Some(c) = p.solve_f(&tc) else {
-            return Vec::new();
-        };
-        match p.enclose(&t, &c, root) {
+        match p.enclose_point(&t, root) {
             Some(x) => out.push(x),
             None => return Vec::new(),
         }

@@ -103,6 +103,8 @@ pub struct Problem<'m, M: Model<N>, const N: usize> {
     /// The pieces of the proof (one when the whole box is proved at once); they tile
     /// `t_outer`.
     pub pieces: Vec<Piece<N>>,
+    /// Enclosures of the branch over point-like boxes (vertices), shared by all measures.
+    point_cache: std::sync::Mutex<std::collections::HashMap<[(u64, u64); N], IBox<N>>>,
 }
 
 impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
@@ -132,6 +134,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             jf: [[0.0; N]; N],
             root: Err(String::new()),
             pieces: Vec::new(),
+            point_cache: Default::default(),
         };
         let Some(c) = inverse(&gd) else {
             p.root = Err(
@@ -313,6 +316,25 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         self.pieces
             .iter()
             .position(|pc| (0..N).all(|k| t[k].subset(pc.t[k])))
+    }
+
+    /// [`Problem::enclose`] for a point-like box (a vertex of the input-error box), memoised:
+    /// the enclosure of `δ` over a given box does not depend on the measure, so the measures
+    /// share it. `None` as for `enclose`.
+    pub fn enclose_point(&self, t: &IBox<N>, parent: &IBox<N>) -> Option<IBox<N>> {
+        let key: [(u64, u64); N] = t.map(|v| (v.inf().to_bits(), v.sup().to_bits()));
+        if let Ok(cache) = self.point_cache.lock() {
+            if let Some(x) = cache.get(&key) {
+                return Some(*x);
+            }
+        }
+        let tc: [f64; N] = t.map(|v| v.mid());
+        let center = self.solve_f(&tc).unwrap_or_else(|| parent.map(|v| v.mid()));
+        let x = self.enclose(t, &center, parent)?;
+        if let Ok(mut cache) = self.point_cache.lock() {
+            cache.insert(key, x);
+        }
+        Some(x)
     }
 
     /// Encloses the branch `δ(t)` for every `t` in the box `t` (inside one piece), given any
