@@ -8,7 +8,6 @@ use serde::Serialize;
 use crate::bnb::{maximise, Options, Stats, Status};
 use crate::corners::{FloatKinematics, SampleMax};
 use crate::fastpath::{analyse, Condition};
-use crate::interval::Interval;
 use crate::model::Model;
 use crate::problem::{Problem, SetupError};
 use crate::scalar::Real;
@@ -330,17 +329,4 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         status,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
-}
-
-/// Convenience: an exact enclosure-based real from a double.
-pub fn exact(x: f64) -> Real {
-    Real::from_f64(x)
-}
-
-/// The value `x` is inside the certified interval of a report (for tests and gates).
-pub fn contains(r: &MeasureReport, x: f64) -> bool {
-    match (r.lower, r.upper) {
-        (Some(l), Some(u)) => Interval::new(l, u).is_some_and(|i| i.contains(x)),
-        _ => false,
-    }
 }

@@ -5,10 +5,10 @@
 
 use serde::Serialize;
 
-use crate::linalg::{inverse, mat_vec, Mat};
+use crate::linalg::{mat_vec, Mat};
 use crate::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::problem::{chord_f, jac_f, newton_f};
+use crate::problem::{chord_f, linearise_f, newton_f};
 use crate::scalar::Real;
 
 /// The largest float value of a measure over a set of sample points of the box.
@@ -41,14 +41,9 @@ impl<'m, M: Model<N>, const N: usize> FloatKinematics<'m, M, N> {
     pub fn new(model: &'m M, pose: &[Real; N], eps: &[Real; N]) -> Result<Self, PoseError> {
         let nom = model.nominal::<f64>(pose)?;
         let zero = [0.0; N];
-        let gd = jac_f(model, &nom, &zero, &zero, true);
-        let gt = jac_f(model, &nom, &zero, &zero, false);
-        let c = inverse(&gd).ok_or_else(|| {
+        let (c, jf) = linearise_f(model, &nom, &zero, &zero).ok_or_else(|| {
             PoseError::Singular("Type 2 singularity: the pose Jacobian is singular".into())
         })?;
-        let jf = std::array::from_fn(|i| {
-            std::array::from_fn(|k| -(0..N).map(|j| c[i][j] * gt[j][k]).sum::<f64>())
-        });
         let q0 = model.nominal_joints(&nom);
         Ok(FloatKinematics {
             model,

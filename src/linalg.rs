@@ -151,13 +151,6 @@ pub fn fmat_mul<const N: usize>(a: &Mat<f64, N>, b: &Mat<f64, N>) -> Mat<f64, N>
     std::array::from_fn(|i| std::array::from_fn(|j| (0..N).map(|k| a[i][k] * b[k][j]).sum()))
 }
 
-/// Infinity norm of a float matrix.
-pub fn fnorm_inf<const N: usize>(a: &Mat<f64, N>) -> f64 {
-    a.iter()
-        .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -121,8 +121,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             std::array::from_fn(|k| Interval::new(-eps[k].iv.sup(), eps[k].iv.sup()).unwrap());
         let eps_inner = std::array::from_fn(|k| eps[k].iv.inf());
         let zero = [0.0; N];
-        let gd = jac_f(model, &nom_f, &zero, &zero, true);
-        let gt = jac_f(model, &nom_f, &zero, &zero, false);
+        let lin = linearise_f(model, &nom_f, &zero, &zero);
         let mut p = Problem {
             model,
             nom_f,
@@ -136,7 +135,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             pieces: Vec::new(),
             point_cache: Default::default(),
         };
-        let Some(c) = inverse(&gd) else {
+        let Some((c, jf)) = lin else {
             p.root = Err(
                 "the nominal pose is a Type 2 (parallel) singularity: the constraint \
                           Jacobian with respect to the pose is singular"
@@ -145,9 +144,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             return Ok(p);
         };
         p.c = c;
-        p.jf = std::array::from_fn(|i| {
-            std::array::from_fn(|k| -(0..N).map(|j| c[i][j] * gt[j][k]).sum::<f64>())
-        });
+        p.jf = jf;
         match p.prove_branch() {
             Ok(pieces) => {
                 let mut hull = pieces[0].x;
@@ -162,11 +159,6 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             Err(why) => p.root = Err(why),
         }
         Ok(p)
-    }
-
-    /// Whether the branch was proved.
-    pub fn is_proved(&self) -> bool {
-        self.root.is_ok()
     }
 
     /// The branch proof: the whole box at once, or else a uniform grid of `m^N` sub-boxes
@@ -259,12 +251,8 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             let d = self
                 .solve_f(&tc)
                 .ok_or("no float solution at a piece centre")?;
-            let gd = jac_f(self.model, &self.nom_f, &d, &tc, true);
-            let gt = jac_f(self.model, &self.nom_f, &d, &tc, false);
-            let c = inverse(&gd).ok_or("singular Jacobian at a piece centre")?;
-            let jl: Mat<f64, N> = std::array::from_fn(|i| {
-                std::array::from_fn(|k| -(0..N).map(|j| c[i][j] * gt[j][k]).sum::<f64>())
-            });
+            let (c, jl) = linearise_f(self.model, &self.nom_f, &d, &tc)
+                .ok_or("singular Jacobian at a piece centre")?;
             (d, c, jl)
         };
         let mut x: IBox<N> = std::array::from_fn(|i| {
@@ -303,12 +291,6 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             }
         }
         Err("Krawczyk test did not succeed".into())
-    }
-
-    /// `K(X, T) = δ̃ − C·G(δ̃, T) + (I − C·∂G/∂δ(X, T))·(X − δ̃)` with the nominal
-    /// preconditioner; `None` if not finite.
-    pub fn krawczyk(&self, x: &IBox<N>, t: &IBox<N>, center: &[f64; N]) -> Option<IBox<N>> {
-        krawczyk_with(self, &self.c, x, t, center)
     }
 
     /// The index of the piece containing the box `t` (`None` if it straddles pieces).
@@ -569,6 +551,22 @@ fn krawczyk_with<M: Model<N>, const N: usize>(
     let ed = mat_vec(&e, &dx);
     let k: IBox<N> = std::array::from_fn(|i| ci[i] - cg[i] + ed[i]);
     k.iter().all(|v| v.is_bounded_nonempty()).then_some(k)
+}
+
+/// Float linearisation of the branch at `(d, t)`: the preconditioner `C = (∂G/∂δ)⁻¹` and the
+/// Jacobian `dδ/dt = −C·∂G/∂t` (estimates); `None` where `∂G/∂δ` is singular.
+pub fn linearise_f<M: Model<N>, const N: usize>(
+    model: &M,
+    nom: &M::Nominal<f64>,
+    d: &[f64; N],
+    t: &[f64; N],
+) -> Option<(Mat<f64, N>, Mat<f64, N>)> {
+    let gt = jac_f(model, nom, d, t, false);
+    let c = inverse(&jac_f(model, nom, d, t, true))?;
+    let j = std::array::from_fn(|i| {
+        std::array::from_fn(|k| -(0..N).map(|l| c[i][l] * gt[l][k]).sum::<f64>())
+    });
+    Some((c, j))
 }
 
 /// Float Jacobian of the residual with respect to `δ` (`wrt_delta`) or `t`.

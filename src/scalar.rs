@@ -49,13 +49,6 @@ impl Real {
             f: self.f * factor.f,
         }
     }
-    /// Exact negation.
-    pub fn negated(self) -> Real {
-        Real {
-            iv: -self.iv,
-            f: -self.f,
-        }
-    }
     /// π/180, for degrees.
     pub fn deg() -> Real {
         Real {
