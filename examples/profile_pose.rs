@@ -1,5 +1,5 @@
 //! A loop for profilers (callgrind, perf): certifies one pose many times.
-//! Usage: cargo run --release --example profile_pose -- [3rpr|3prr|agile-eye] [both|certify|corners] [N]
+//! Usage: cargo run --release --example profile_pose -- [3rpr|3prr|agile-eye] [both|certify|corners] [N] [diag|nodiag]
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::robots::Robot;
 use robacc_verify::Real;
@@ -23,7 +23,10 @@ fn main() {
     let req = Request {
         pose,
         eps: [r.reference_eps(); 3],
-        options: Default::default(),
+        options: robacc_verify::bnb::Options {
+            direction_diagnostic: a.get(4).is_none_or(|s| s != "nodiag"),
+            ..Default::default()
+        },
         method,
         edges: None,
     };

@@ -39,7 +39,9 @@
 
 use serde::Serialize;
 
+use crate::ad::Jet2;
 use crate::interval::Interval;
+use crate::linalg::Mat;
 use crate::measure::{Measure, MeasureKind};
 use crate::model::Model;
 use crate::problem::{merit_second_along, IBox, JacobianEnclosure, Problem};
@@ -102,6 +104,10 @@ pub struct FastPath {
 /// Runs the fast path for every measure; `None` if the branch is not proved. Every test is
 /// made on every piece of the branch proof (see [`Problem::pieces`]): a derivative that has
 /// one sign on every piece has it on the whole box.
+///
+/// The tests are made in order of cost: first those that need only the enclosure of `dδ/dt`
+/// over each piece (monotone, signed, line lemma); then, for the measures still unproved (or
+/// when the direction diagnostic is requested), the second derivatives; then finer cells.
 pub fn analyse<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     measures: &[Measure],
@@ -109,42 +115,67 @@ pub fn analyse<M: Model<N>, const N: usize>(
 ) -> Option<Vec<FastPath>> {
     let root = *p.root.as_ref().ok()?;
     // Cells: the pieces first; where a measure is not proved, every cell is split in 2ⁿ
-    // (twice at most) and the tests are repeated on the finer cells (still over the whole box).
+    // (three times at most) and the tests are repeated on the finer cells (still over the
+    // whole box).
     let mut cells: Vec<(usize, IBox<N>, IBox<N>)> = p
         .pieces
         .iter()
         .enumerate()
         .map(|(i, pc)| (i, pc.t, pc.x))
         .collect();
-    let mut out: Vec<Option<FastPath>> = vec![None; measures.len()];
+    let mut data = cell_data(p, &cells)?;
     let mut corner_boxes: Option<Vec<IBox<N>>> = None;
-    for level in 0..4 {
-        let data = cell_data(p, &cells)?;
-        for (i, m) in measures.iter().enumerate() {
-            if out[i].as_ref().is_some_and(|f| f.corners_exact) {
-                continue;
-            }
-            let fp = analyse_measure(p, m, &data, &root, &mut corner_boxes, diagnostic);
-            out[i] = Some(fp);
+    let mut out: Vec<FastPath> = measures
+        .iter()
+        .map(|m| analyse_measure(p, m, &data, &root, &mut corner_boxes))
+        .collect();
+    if diagnostic {
+        with_second_derivatives(p, &mut data);
+        for (m, f) in measures.iter().zip(out.iter_mut()) {
+            f.direction_variation_deg = direction_variation(p, m, &data);
         }
-        if level == 3
-            || cells.len() << N > 512
-            || out
-                .iter()
-                .all(|f| f.as_ref().is_some_and(|f| f.corners_exact))
-        {
+    }
+    for level in 0..4 {
+        if out.iter().all(|f| f.corners_exact) {
             break;
         }
-        cells = refine(p, &cells);
+        if level > 0 {
+            if cells.len() << N > 512 {
+                break;
+            }
+            cells = refine(p, &cells);
+            data = cell_data(p, &cells)?;
+        }
+        with_second_derivatives(p, &mut data);
+        for (m, f) in measures.iter().zip(out.iter_mut()) {
+            if !f.corners_exact {
+                let variation = f.direction_variation_deg.take();
+                *f = analyse_measure(p, m, &data, &root, &mut corner_boxes);
+                f.direction_variation_deg = variation;
+            }
+        }
     }
-    out.into_iter().collect()
+    for (m, f) in measures.iter().zip(out.iter_mut()) {
+        if f.corners_exact {
+            let boxes = corner_boxes.get_or_insert_with(|| corner_enclosures(p, &root));
+            match corner_certificate(m, boxes) {
+                Some((bounds, corner)) => {
+                    f.certified = Some(bounds);
+                    f.certified_corner = Some(corner);
+                }
+                None => f.corners_exact = false,
+            }
+        }
+    }
+    Some(out)
 }
 
 struct CellData<const N: usize> {
     t: IBox<N>,
     x: IBox<N>,
     jac: JacobianEnclosure<N>,
-    w: Vec<Option<IBox<N>>>,
+    /// `½·∂²δ/∂t_k²` over the cell, per joint, once computed (shared by all measures).
+    w: Option<Vec<Option<IBox<N>>>>,
 }
 
 fn cell_data<M: Model<N>, const N: usize>(
@@ -154,19 +185,27 @@ fn cell_data<M: Model<N>, const N: usize>(
     cells
         .iter()
         .map(|(_, t, x)| {
-            let jac = p.jacobian(x, t)?;
-            // ½·∂²δ/∂t_k² over the cell: shared by all measures.
-            let w = (0..N)
-                .map(|k| p.delta_second_derivative(x, t, &jac, k))
-                .collect();
             Some(CellData {
                 t: *t,
                 x: *x,
-                jac,
-                w,
+                jac: p.jacobian(x, t)?,
+                w: None,
             })
         })
         .collect()
+}
+
+fn with_second_derivatives<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    data: &mut [CellData<N>],
+) {
+    for d in data.iter_mut().filter(|d| d.w.is_none()) {
+        d.w = Some(
+            (0..N)
+                .map(|k| p.delta_second_derivative(&d.x, &d.t, &d.jac, k))
+                .collect(),
+        );
+    }
 }
 
 /// Splits every cell in `2ⁿ` and encloses the branch on each half-size cell.
@@ -196,34 +235,147 @@ fn refine<M: Model<N>, const N: usize>(
     out
 }
 
+/// The index in `δ` of a signed measure's coordinate (`s = u²`), if it is one.
+fn signed_index(m: &Measure) -> Option<usize> {
+    match m.kind {
+        MeasureKind::Orientation => Some(m.offset),
+        MeasureKind::Torsion => Some(m.offset + 2),
+        _ => None,
+    }
+}
+
+/// The line lemma for joint `k` (see the module documentation): with `V` the enclosure of
+/// `∂δ/∂t_k` over the box and `X` that of `δ`, `q = inf ½·vᵀ∇²s(ξ)v` (`ξ ∈ X`, `v ∈ V`) and
+/// `γ = sup |∇s(ξ)·w|` (`w ∈ V − V`), every line along `t_k` has its maximum at an end if
+/// `q > 0` and `ε_k·q > γ`. Both are Taylor-jet evaluations of the merit alone.
+fn ends_dominate<const N: usize>(
+    m: &Measure,
+    x: &IBox<N>,
+    j: &Mat<Interval, N>,
+    eps: f64,
+    k: usize,
+) -> bool {
+    let v: IBox<N> = std::array::from_fn(|i| j[i][k]);
+    let curv: [Jet2<Interval>; N] = std::array::from_fn(|i| Jet2::new(x[i], v[i], Interval::ZERO));
+    let q = m.merit(&curv).d2.inf();
+    if !(q > 0.0) {
+        return false;
+    }
+    // `V − V`: every difference of two vectors of the box, `[−wid, wid]` per coordinate.
+    let slope: [Jet2<Interval>; N] = std::array::from_fn(|i| {
+        let w = v[i].wid();
+        Jet2::new(
+            x[i],
+            Interval::new(-w, w).unwrap_or(Interval::ENTIRE),
+            Interval::ZERO,
+        )
+    });
+    let gamma = m.merit(&slope).d1.mag();
+    (Interval::point(eps) * Interval::point(q) - Interval::point(gamma)).inf() > 0.0
+}
+
 fn analyse_measure<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     m: &Measure,
     data: &[CellData<N>],
     root: &IBox<N>,
     corner_boxes: &mut Option<Vec<IBox<N>>>,
-    diagnostic: bool,
 ) -> FastPath {
-    let all_pieces = |f: &dyn Fn(&CellData<N>) -> bool| data.iter().all(f);
-    {
-        let grads: Vec<IBox<N>> = data
-            .iter()
-            .map(|d| p.merit_gradient(m, &d.x, &d.jac))
-            .collect();
-        let monotone: Vec<Check> = (0..N)
-            .map(|k| {
-                Check::of(
-                    grads.iter().all(|g| g[k].inf() >= 0.0)
-                        || grads.iter().all(|g| g[k].sup() <= 0.0),
-                )
-            })
-            .collect();
+    let all_cells = |f: &dyn Fn(&CellData<N>) -> bool| data.iter().all(f);
+    let grads: Vec<IBox<N>> = data
+        .iter()
+        .map(|d| p.merit_gradient(m, &d.x, &d.jac))
+        .collect();
+    let monotone: Vec<Check> = (0..N)
+        .map(|k| {
+            Check::of(
+                grads.iter().all(|g| g[k].inf() >= 0.0) || grads.iter().all(|g| g[k].sup() <= 0.0),
+            )
+        })
+        .collect();
+    // The line lemma over the hull of the cells (the enclosures of δ and dδ/dt over the box).
+    let (xh, jh) = hulls(data);
+    let ends: Vec<Check> = (0..N)
+        .map(|k| Check::of(ends_dominate(m, &xh, &jh, p.eps_inner[k], k)))
+        .collect();
+    let signed_idx = signed_index(m);
+    let mut conditions = vec![Condition {
+        name: "monotone",
+        description: "the merit's derivative along the joint has one sign over the box",
+        per_joint: monotone.clone(),
+    }];
+    let mut per_joint: Vec<bool> = (0..N)
+        .map(|k| monotone[k] == Check::Proved || ends[k] == Check::Proved)
+        .collect();
+    match m.kind {
+        MeasureKind::Orientation | MeasureKind::Torsion => {
+            let idx = signed_idx.unwrap_or(m.offset);
+            // Signed lemma: `u` monotone in every joint.
+            let signed: Vec<Check> = (0..N)
+                .map(|k| {
+                    Check::of(
+                        all_cells(&|d| d.jac.j[idx][k].inf() > 0.0)
+                            || all_cells(&|d| d.jac.j[idx][k].sup() < 0.0),
+                    )
+                })
+                .collect();
+            if signed.iter().all(|c| *c == Check::Proved) {
+                per_joint = vec![true; N];
+            }
+            conditions.push(Condition {
+                name: if m.kind == MeasureKind::Orientation {
+                    "no_parallel_wrenches"
+                } else {
+                    "torsion_monotone"
+                },
+                description: if m.kind == MeasureKind::Orientation {
+                    "d(phi)/dq_k != 0 over the box: no two leg wrenches parallel \
+                     (signed lemma: the orientation is monotone in every joint)"
+                } else {
+                    "d(torsion)/dq_k != 0 over the box (signed lemma)"
+                },
+                per_joint: signed,
+            });
+        }
+        MeasureKind::Position | MeasureKind::Tilt => {
+            let o = m.offset;
+            conditions.push(Condition {
+                name: if m.kind == MeasureKind::Position {
+                    "no_wrenches_meeting_at_centre"
+                } else {
+                    "tilt_rate_nonzero"
+                },
+                description: if m.kind == MeasureKind::Position {
+                    "dX/dq_k != 0 over the box: no two leg wrenches intersect at the platform \
+                     centre"
+                } else {
+                    "d(axis)/dq_k != 0 over the box"
+                },
+                per_joint: (0..N)
+                    .map(|k| {
+                        Check::of(all_cells(&|d| {
+                            !d.jac.j[o][k].contains(0.0) || !d.jac.j[o + 1][k].contains(0.0)
+                        }))
+                    })
+                    .collect(),
+            });
+        }
+    }
+    conditions.push(Condition {
+        name: "ends_dominate",
+        description: "line lemma: along every line parallel to the joint's axis, the merit at \
+                      the farther end exceeds any interior critical value (from the enclosure \
+                      of d(delta)/dq over the box: eps*q > gamma)",
+        per_joint: ends,
+    });
+    // The tests that need the second derivatives, once they are computed.
+    if data.iter().all(|d| d.w.is_some()) {
         // Per cell and joint: the merit is convex along the joint on the cell.
         let conv: Vec<[bool; N]> = data
             .iter()
             .map(|d| {
                 std::array::from_fn(|k| {
-                    d.w[k].as_ref().is_some_and(|w| {
+                    d.w.as_ref().and_then(|w| w[k].as_ref()).is_some_and(|w| {
                         merit_second_along(m, &d.x, &d.jac, k, w).is_some_and(|v| v.inf() >= 0.0)
                     })
                 })
@@ -247,20 +399,15 @@ fn analyse_measure<M: Model<N>, const N: usize>(
             .iter()
             .map(|d| m.merit(&d.x).sup() < corner_lower)
             .collect();
+        for k in 0..N {
+            per_joint[k] |= conv.iter().zip(&irrelevant).all(|(c, irr)| *irr || c[k]);
+        }
         // Signed measures (s = u²): on a cell where ∂u/∂t_k has one sign, s has no interior
         // critical point along t_k except where u = 0 (its minimum); on a cell where s is
         // convex along t_k it has no strict interior maximum. If every cell is one or the
         // other, every line along t_k has its maximum at an end (a plateau would need
         // ∂s/∂t_k = 0 at a boundary point of a sign-definite cell, where s > 0: impossible).
-        let signed_idx = match m.kind {
-            MeasureKind::Orientation => Some(m.offset),
-            MeasureKind::Torsion => Some(m.offset + 2),
-            _ => None,
-        };
-        let convex_or_low: Vec<Check> = (0..N)
-            .map(|k| Check::of(conv.iter().zip(&irrelevant).all(|(c, irr)| *irr || c[k])))
-            .collect();
-        let ends: Option<Vec<Check>> = signed_idx.map(|idx| {
+        let cell_signed: Option<Vec<Check>> = signed_idx.map(|idx| {
             (0..N)
                 .map(|k| {
                     Check::of(
@@ -275,36 +422,16 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                 })
                 .collect()
         });
-        let coord = Condition {
-            name: "monotone_or_convex",
-            description: "for each joint, the merit is monotone or convex along it over the box \
-                          (or, for orientation and torsion, convex or of monotone sign cell by \
-                          cell): every line along the joint has its maximum at an end, so the \
-                          maximum is at a corner",
-            per_joint: (0..N)
-                .map(|k| {
-                    Check::of(
-                        monotone[k] == Check::Proved
-                            || convex_or_low[k] == Check::Proved
-                            || ends.as_ref().is_some_and(|e| e[k] == Check::Proved),
-                    )
-                })
-                .collect(),
-        };
-        let mut conditions = vec![
-            Condition {
-                name: "monotone",
-                description: "the merit's derivative along the joint has one sign over the box",
-                per_joint: monotone,
-            },
-            Condition {
-                name: "convex",
-                description: "the merit's second derivative along the joint is >= 0 over the box \
-                              (no maximum inside an edge)",
-                per_joint: convex,
-            },
-        ];
-        if let Some(e) = ends {
+        conditions.push(Condition {
+            name: "convex",
+            description: "the merit's second derivative along the joint is >= 0 over the box \
+                          (no maximum inside an edge)",
+            per_joint: convex,
+        });
+        if let Some(e) = cell_signed {
+            for k in 0..N {
+                per_joint[k] |= e[k] == Check::Proved;
+            }
             conditions.push(Condition {
                 name: "no_interior_max_along_joint",
                 description: "cell by cell, the signed error is monotone along the joint or the \
@@ -313,122 +440,95 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                 per_joint: e,
             });
         }
-        let mut exact = coord.all();
-        conditions.push(coord);
-        let mut variation = None;
-        match m.kind {
-            MeasureKind::Orientation | MeasureKind::Torsion => {
-                let idx = if m.kind == MeasureKind::Torsion {
-                    m.offset + 2
-                } else {
-                    m.offset
-                };
-                let signed = Condition {
-                    name: if m.kind == MeasureKind::Orientation {
-                        "no_parallel_wrenches"
-                    } else {
-                        "torsion_monotone"
-                    },
-                    description: if m.kind == MeasureKind::Orientation {
-                        "d(phi)/dq_k != 0 over the box: no two leg wrenches parallel \
-                         (signed lemma: the orientation is monotone in every joint)"
-                    } else {
-                        "d(torsion)/dq_k != 0 over the box (signed lemma)"
-                    },
-                    per_joint: (0..N)
-                        .map(|k| {
-                            Check::of(
-                                all_pieces(&|d| d.jac.j[idx][k].inf() > 0.0)
-                                    || all_pieces(&|d| d.jac.j[idx][k].sup() < 0.0),
-                            )
-                        })
-                        .collect(),
-                };
-                exact |= signed.all();
-                conditions.push(signed);
+    }
+    let exact = per_joint.iter().all(|b| *b);
+    conditions.push(Condition {
+        name: "corner_lemma",
+        description: "for each joint, every line along it in the box has its maximum at an end \
+                      (by the tests above): the maximum is at a corner",
+        per_joint: per_joint.into_iter().map(Check::of).collect(),
+    });
+    FastPath {
+        corners_exact: exact,
+        conditions,
+        direction_variation_deg: None,
+        certified: None,
+        certified_corner: None,
+    }
+}
+
+/// The hulls of the cells' enclosures of `δ` and of `dδ/dt` (enclosures over the whole box).
+fn hulls<const N: usize>(data: &[CellData<N>]) -> (IBox<N>, Mat<Interval, N>) {
+    let mut x = data[0].x;
+    let mut j = data[0].jac.j;
+    for d in &data[1..] {
+        for i in 0..N {
+            x[i] = x[i].hull(d.x[i]);
+            for k in 0..N {
+                j[i][k] = j[i][k].hull(d.jac.j[i][k]);
             }
-            MeasureKind::Position | MeasureKind::Tilt => {
-                let o = m.offset;
-                conditions.push(Condition {
-                    name: if m.kind == MeasureKind::Position {
-                        "no_wrenches_meeting_at_centre"
-                    } else {
-                        "tilt_rate_nonzero"
-                    },
-                    description: if m.kind == MeasureKind::Position {
-                        "dX/dq_k != 0 over the box: no two leg wrenches intersect at the platform \
-                         centre"
-                    } else {
-                        "d(axis)/dq_k != 0 over the box"
-                    },
-                    per_joint: (0..N)
-                        .map(|k| {
-                            Check::of(all_pieces(&|d| {
-                                !d.jac.j[o][k].contains(0.0) || !d.jac.j[o + 1][k].contains(0.0)
-                            }))
-                        })
-                        .collect(),
-                });
-                let cols: Vec<Option<[[Interval; 2]; N]>> = if diagnostic {
-                    data.iter().map(|d| columns_mean_value(p, d)).collect()
-                } else {
-                    Vec::new()
-                };
-                variation = diagnostic.then(|| {
-                    (0..N)
-                        .map(|k| {
-                            let mut hull: Option<Interval> = None;
-                            for (d, c) in data.iter().zip(&cols) {
-                                let col = c.map_or([d.jac.j[o][k], d.jac.j[o + 1][k]], |c| c[k]);
-                                let a =
-                                    direction_angle(p.jf[o][k], p.jf[o + 1][k], col[0], col[1])?;
-                                hull = Some(hull.map_or(a, |h| h.hull(a)));
-                            }
-                            let h = hull?;
-                            let w = Interval::point(h.sup()) - Interval::point(h.inf());
-                            Some((w * Interval::point(180.0) / Interval::PI).sup())
-                        })
-                        .collect()
-                });
-            }
-        }
-        let mut certified = None;
-        let mut certified_corner = None;
-        if exact {
-            let boxes = corner_boxes.get_or_insert_with(|| corner_enclosures(p, root));
-            if boxes.len() == 1 << N {
-                let mut lo = 0.0f64;
-                let mut hi = 0.0f64;
-                let mut arg = 0usize;
-                for (mask, x) in boxes.iter().enumerate() {
-                    let s = m.merit(x);
-                    if s.inf() > lo {
-                        lo = s.inf();
-                        arg = mask;
-                    }
-                    hi = hi.max(s.sup());
-                }
-                certified = Some([
-                    m.value(Interval::point(lo)).inf().max(0.0),
-                    m.value(Interval::point(hi)).sup(),
-                ]);
-                certified_corner = Some(
-                    (0..N)
-                        .map(|k| if arg >> k & 1 == 1 { '+' } else { '-' })
-                        .collect(),
-                );
-            } else {
-                exact = false;
-            }
-        }
-        FastPath {
-            corners_exact: exact,
-            conditions,
-            direction_variation_deg: variation,
-            certified,
-            certified_corner,
         }
     }
+    (x, j)
+}
+
+/// The certified `[lower, upper]` of the maximum over the verified corner enclosures, and the
+/// corner of the lower bound as signs (`"+-+"`); `None` if a corner is missing.
+fn corner_certificate<const N: usize>(
+    m: &Measure,
+    boxes: &[IBox<N>],
+) -> Option<([f64; 2], String)> {
+    if boxes.len() != 1 << N {
+        return None;
+    }
+    let mut lo = 0.0f64;
+    let mut hi = 0.0f64;
+    let mut arg = 0usize;
+    for (mask, x) in boxes.iter().enumerate() {
+        let s = m.merit(x);
+        if s.inf() > lo {
+            lo = s.inf();
+            arg = mask;
+        }
+        hi = hi.max(s.sup());
+    }
+    Some((
+        [
+            m.value(Interval::point(lo)).inf().max(0.0),
+            m.value(Interval::point(hi)).sup(),
+        ],
+        (0..N)
+            .map(|k| if arg >> k & 1 == 1 { '+' } else { '-' })
+            .collect(),
+    ))
+}
+
+/// The certified direction diagnostic of a position or tilt measure (`None` for the others):
+/// per joint, an upper bound of the variation of the direction of `∂X/∂q_k` over the box (deg).
+fn direction_variation<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    m: &Measure,
+    data: &[CellData<N>],
+) -> Option<Vec<Option<f64>>> {
+    if !matches!(m.kind, MeasureKind::Position | MeasureKind::Tilt) {
+        return None;
+    }
+    let angles: Vec<[Option<Interval>; N]> =
+        data.iter().map(|d| column_angles(p, d, m.offset)).collect();
+    Some(
+        (0..N)
+            .map(|k| {
+                let mut hull: Option<Interval> = None;
+                for a in &angles {
+                    let a = a[k]?;
+                    hull = Some(hull.map_or(a, |h| h.hull(a)));
+                }
+                let h = hull?;
+                let w = Interval::point(h.sup()) - Interval::point(h.inf());
+                Some((w * Interval::point(180.0) / Interval::PI).sup())
+            })
+            .collect(),
+    )
 }
 
 /// Verified pose enclosures at the `2ⁿ` corners of the exact box (each over the tiny
@@ -456,21 +556,54 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
     out
 }
 
-/// Mean-value enclosures of the first two rows of `dδ/dt` over a cell (for the direction
-/// diagnostic): `J(t) ∈ J(t_c) + Σ_j ∂²δ/∂t_k∂t_j(cell)·(t_j − t_c,j)` column by column, with
-/// the mixed derivatives from Taylor jets (`∂²δ/∂t_k∂t_j = w(e_k + e_j) − w(e_k) − w(e_j)`,
-/// `w` the half second derivative along a direction). Much tighter than the plain enclosure of
-/// `J`: its width is of second order in the cell size. Returns `cols[k] = (J_0k, J_1k)`.
-fn columns_mean_value<M: Model<N>, const N: usize>(
+/// Enclosures of the angles (radians, from the nominal direction) of the columns
+/// `(∂δ_o/∂t_k, ∂δ_{o+1}/∂t_k)` over a cell, for the direction diagnostic. Each column is
+/// written in the frame of its nominal direction `(c, s)` (parallel `c·a + s·b`, perpendicular
+/// `c·b − s·a`) *before* the mean-value form
+/// `J_k(t) ∈ J_k(t_c) + Σ_j ∂²δ/∂t_k∂t_j(cell)·(t_j − t_c,j)` is summed, so that a change of the
+/// column's length does not leak into its perpendicular component; the mixed derivatives come
+/// from Taylor jets (`∂²δ/∂t_k∂t_j = w(e_k + e_j) − w(e_k) − w(e_j)`, `w` the half second
+/// derivative along a direction). The width is of second order in the cell size. Each angle is
+/// intersected with the one of the plain enclosure of `J` over the cell.
+fn column_angles<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     d: &CellData<N>,
+    o: usize,
+) -> [Option<Interval>; N] {
+    let plain: [Option<Interval>; N] = std::array::from_fn(|k| {
+        direction_angle(p.jf[o][k], p.jf[o + 1][k], d.jac.j[o][k], d.jac.j[o + 1][k])
+    });
+    let Some(mv) = mean_value_columns(p, d, o) else {
+        return plain;
+    };
+    std::array::from_fn(|k| {
+        let [par, perp] = mv[k];
+        let a = angle_of(par, perp);
+        match (a, plain[k]) {
+            (Some(a), Some(b)) => Some(a.intersect(b)).filter(|v| !v.is_empty()),
+            (a, b) => a.or(b),
+        }
+    })
+}
+
+/// Per column `k`: enclosures of the (parallel, perpendicular) components of
+/// `(∂δ_o/∂t_k, ∂δ_{o+1}/∂t_k)` over the cell in the frame of its nominal direction
+/// (mean-value form, see [`column_angles`]).
+fn mean_value_columns<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    d: &CellData<N>,
+    o: usize,
 ) -> Option<[[Interval; 2]; N]> {
     let tc: [f64; N] = d.t.map(|v| v.mid());
     let tcb: IBox<N> = tc.map(Interval::point);
     let center = p.solve_f(&tc)?;
     let xc = p.enclose(&tcb, &center, &d.x)?;
     let jc = p.jacobian(&xc, &tcb)?;
-    let w: Vec<&IBox<N>> = d.w.iter().map(|w| w.as_ref()).collect::<Option<_>>()?;
+    let w: Vec<&IBox<N>> =
+        d.w.as_ref()?
+            .iter()
+            .map(|w| w.as_ref())
+            .collect::<Option<_>>()?;
     let mut mixed = vec![[[Interval::ZERO; N]; N]; N];
     for k in 0..N {
         mixed[k][k] = w[k].map(|v| Interval::point(2.0) * v);
@@ -484,19 +617,39 @@ fn columns_mean_value<M: Model<N>, const N: usize>(
             mixed[j][k] = m;
         }
     }
-    Some(std::array::from_fn(|k| {
-        let mut out = [jc.j[0][k], jc.j[1][k]];
+    let mut out = [[Interval::ZERO; 2]; N];
+    for k in 0..N {
+        let (a0, b0) = (p.jf[o][k], p.jf[o + 1][k]);
+        let n = a0.hypot(b0);
+        if !(n > 0.0) {
+            return None;
+        }
+        let (c, s) = (Interval::point(a0 / n), Interval::point(b0 / n));
+        let rot = |a: Interval, b: Interval| [c * a + s * b, c * b - s * a];
+        let mut acc = rot(jc.j[o][k], jc.j[o + 1][k]);
         for j in 0..N {
             let dt = d.t[j] - tcb[j];
-            for (i, o) in out.iter_mut().enumerate() {
-                *o = *o + mixed[k][j][i] * dt;
-            }
+            let h = rot(mixed[k][j][o], mixed[k][j][o + 1]);
+            acc = [acc[0] + h[0] * dt, acc[1] + h[1] * dt];
         }
-        [
-            out[0].intersect(d.jac.j[0][k]),
-            out[1].intersect(d.jac.j[1][k]),
-        ]
-    }))
+        out[k] = acc;
+    }
+    Some(out)
+}
+
+/// Enclosure of `atan2(y, x)` for `x > 0` (radians); `None` if `x` may be `≤ 0`.
+fn angle_of(x: Interval, y: Interval) -> Option<Interval> {
+    if !(x.inf() > 0.0) {
+        return None;
+    }
+    // The angle is atan(z) with z = y/x, and atan(z) ∈ z + [−1, 1]·|z|³/3: no MPFR call.
+    let z = y / x;
+    let m = z.mag();
+    if !(m < 0.5) {
+        return Some(y.atan2(x));
+    }
+    let r = (Interval::point(m).sqr() * Interval::point(m) / Interval::point(3.0)).sup();
+    Some(z.inflate(r))
 }
 
 /// Enclosure of the angles (radians) of the vectors in the box `(a, b)`, measured from the
@@ -509,17 +662,5 @@ fn direction_angle(a0: f64, b0: f64, a: Interval, b: Interval) -> Option<Interva
     }
     let (c, s) = (Interval::point(a0 / n), Interval::point(b0 / n));
     // Rotate by −angle(a0, b0) (it shifts all angles by the same amount): near +x.
-    let x = c * a + s * b;
-    let y = c * b - s * a;
-    if !(x.inf() > 0.0) {
-        return None;
-    }
-    // The angle is atan(z) with z = y/x, and atan(z) ∈ z + [−1, 1]·|z|³/3: no MPFR call.
-    let z = y / x;
-    let m = z.mag();
-    if !(m < 0.5) {
-        return Some(y.atan2(x));
-    }
-    let r = (Interval::point(m).sqr() * Interval::point(m) / Interval::point(3.0)).sup();
-    Some(z.inflate(r))
+    angle_of(c * a + s * b, c * b - s * a)
 }

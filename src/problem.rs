@@ -104,7 +104,7 @@ pub struct Problem<'m, M: Model<N>, const N: usize> {
     /// `t_outer`.
     pub pieces: Vec<Piece<N>>,
     /// Enclosures of the branch over point-like boxes (vertices), shared by all measures.
-    point_cache: std::sync::Mutex<std::collections::HashMap<[(u64, u64); N], IBox<N>>>,
+    point_cache: std::sync::Mutex<rustc_hash::FxHashMap<[(u64, u64); N], IBox<N>>>,
 }
 
 impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
@@ -133,7 +133,10 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             jf: [[0.0; N]; N],
             root: Err(String::new()),
             pieces: Vec::new(),
-            point_cache: Default::default(),
+            point_cache: std::sync::Mutex::new(rustc_hash::FxHashMap::with_capacity_and_hasher(
+                16,
+                Default::default(),
+            )),
         };
         let Some((c, jf)) = lin else {
             p.root = Err(
@@ -262,13 +265,13 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         });
         let scale0: f64 = x.iter().map(|v| v.wid()).fold(0.0, f64::max);
         for _ in 0..25 {
-            let Some(k) = krawczyk_with(self, &c, &x, t, &center) else {
+            let Some((k, e)) = krawczyk_with(self, &c, &x, t, &center) else {
                 return Err("the Jacobian enclosure is unbounded".into());
             };
             if (0..N).all(|i| k[i].interior(x[i])) {
-                // Proved: K(X) ⊂ int X encloses the branch.
+                // Proved: K(X) ⊂ int X encloses the branch; `e`, computed over `X ⊃ K(X)`,
+                // also encloses `I − C·∂G/∂δ` over the smaller box.
                 let xk = k;
-                let e = identity_minus(&c, &self.jac_delta(&xk, t));
                 let e_norm = inf_norm_upper(&e);
                 if !(e_norm < 1.0) {
                     return Err("the pose Jacobian could not be bounded".into());
@@ -534,14 +537,15 @@ fn grid_cell(t: Interval, j: usize, m: usize) -> Interval {
     Interval::new(at(j), at(j + 1)).unwrap_or(t)
 }
 
-/// `K(X, T) = δ̃ − C·G(δ̃, T) + (I − C·∂G/∂δ(X, T))·(X − δ̃)`; `None` if not finite.
+/// `K(X, T) = δ̃ − C·G(δ̃, T) + (I − C·∂G/∂δ(X, T))·(X − δ̃)`, with the matrix
+/// `I − C·∂G/∂δ(X, T)`; `None` if not finite.
 fn krawczyk_with<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     c: &Mat<f64, N>,
     x: &IBox<N>,
     t: &IBox<N>,
     center: &[f64; N],
-) -> Option<IBox<N>> {
+) -> Option<(IBox<N>, Mat<Interval, N>)> {
     let ci: IBox<N> = center.map(Interval::point);
     let g = p.model.residual(&p.nom_i, &ci, t);
     let a = p.jac_delta(x, t);
@@ -550,7 +554,7 @@ fn krawczyk_with<M: Model<N>, const N: usize>(
     let cg = fmat_ivec(c, &g);
     let ed = mat_vec(&e, &dx);
     let k: IBox<N> = std::array::from_fn(|i| ci[i] - cg[i] + ed[i]);
-    k.iter().all(|v| v.is_bounded_nonempty()).then_some(k)
+    k.iter().all(|v| v.is_bounded_nonempty()).then_some((k, e))
 }
 
 /// Float linearisation of the branch at `(d, t)`: the preconditioner `C = (∂G/∂δ)⁻¹` and the

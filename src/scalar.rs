@@ -152,6 +152,14 @@ impl Scalar for f64 {
     }
     #[inline]
     fn sin_vers_small(self) -> (f64, f64) {
+        if self.abs() <= 1e-2 {
+            // Taylor polynomials (truncation below 2e-16 relative at |x| = 0.01): estimates
+            // without two libm calls.
+            let x2 = self * self;
+            let sin = self * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0)));
+            let vers = -0.5 * x2 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0)));
+            return (sin, vers);
+        }
         let h = (0.5 * self).sin();
         (self.sin(), -2.0 * h * h)
     }
