@@ -62,6 +62,9 @@ fn main() {
     residual_costs(&Rpr3::default(), [d0("0.05"), d0("0.02"), deg("0")]);
     residual_costs(&Prr3::default(), [d0("0.1"), d0("0"), deg("0")]);
     residual_costs(&AgileEye::default(), [deg("60"), deg("25"), deg("45")]);
+    chord_iters(&AgileEye::default(), [deg("60"), deg("25"), deg("45")], 0.01f64.to_radians());
+    chord_iters(&Rpr3::default(), [d0("0.05"), d0("0.02"), deg("0")], 2e-4);
+    chord_check(&AgileEye::default(), [deg("60"), deg("25"), deg("45")], 0.01f64.to_radians());
     run(
         "3rpr",
         &Rpr3::default(),
@@ -118,4 +121,39 @@ pub fn residual_costs<M: Model<3>>(m: &M, pose: [Real; 3]) {
         }
         black_box(x);
     });
+}
+
+#[allow(dead_code)]
+pub fn chord_check<M: Model<3>>(m: &M, pose: [Real; 3], eps: f64) {
+    use robacc_verify::linalg::mat_vec;
+    use robacc_verify::problem::{chord_f, linearise_f};
+    let nf = m.nominal::<f64>(&pose).unwrap();
+    let (c, jf) = linearise_f(m, &nf, &[0.0; 3], &[0.0; 3]).unwrap();
+    for mask in 0..8 {
+        let t: [f64; 3] = std::array::from_fn(|k| if mask >> k & 1 == 1 { eps } else { -eps });
+        let r = chord_f(m, &nf, &c, mat_vec(&jf, &t), &t, 1e-16);
+        println!("corner {mask}: {:?}", r.is_some());
+    }
+}
+
+#[allow(dead_code)]
+pub fn chord_iters<M: Model<3>>(m: &M, pose: [Real; 3], eps: f64) {
+    use robacc_verify::linalg::mat_vec;
+    use robacc_verify::problem::linearise_f;
+    let nf = m.nominal::<f64>(&pose).unwrap();
+    let (c, jf) = linearise_f(m, &nf, &[0.0; 3], &[0.0; 3]).unwrap();
+    for mask in 0..8 {
+        let t: [f64; 3] = std::array::from_fn(|k| if mask >> k & 1 == 1 { eps } else { -eps });
+        let mut d = mat_vec(&jf, &t);
+        let mut steps = vec![];
+        for _ in 0..12 {
+            let g = m.residual(&nf, &d, &t);
+            let s = mat_vec(&c, &g);
+            let sn = s.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let dn = d.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            steps.push(format!("{:.1e}", sn / dn));
+            for i in 0..3 { d[i] -= s[i]; }
+        }
+        println!("corner {mask}: {}", steps.join(" "));
+    }
 }

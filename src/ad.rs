@@ -10,15 +10,23 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::scalar::Scalar;
+use crate::scalar::{Base, Scalar};
 
-/// A value with `K` first partial derivatives.
+/// A value with `K` first partial derivatives (`K ≤ 32`).
+///
+/// Sparse: `nz` marks the derivatives that may be non-zero; the others are exactly zero
+/// (stored as zeros) and skipped by the arithmetic. Lifted constants, and expressions of the
+/// joint offsets when differentiating with respect to the pose (or the reverse), then cost
+/// no derivative work: over intervals the saving is large, every skipped product being an
+/// interval multiplication.
 #[derive(Clone, Copy, Debug)]
 pub struct Dual<S, const K: usize> {
     /// Value.
     pub v: S,
     /// Partial derivatives.
     pub d: [S; K],
+    /// Bit `i` set: `d[i]` may be non-zero; clear: `d[i]` is exactly zero.
+    nz: u32,
 }
 
 impl<S: Scalar, const K: usize> Dual<S, K> {
@@ -27,21 +35,79 @@ impl<S: Scalar, const K: usize> Dual<S, K> {
         Dual {
             v,
             d: [S::cst(0.0); K],
+            nz: 0,
         }
     }
     /// The `i`-th independent variable with value `v`.
     pub fn var(v: S, i: usize) -> Self {
+        assert!(K <= 32 && i < K, "Dual supports at most 32 variables");
         let mut d = [S::cst(0.0); K];
         d[i] = S::cst(1.0);
-        Dual { v, d }
+        Dual { v, d, nz: 1 << i }
+    }
+    /// Sparsity pays over intervals (each skipped product is an interval multiplication);
+    /// float derivatives are cheaper computed densely.
+    const SPARSE: bool = <S::Base as Base>::RIGOROUS;
+    const ALL: u32 = if K >= 32 { u32::MAX } else { (1u32 << K) - 1 };
+
+    /// `d[i] ← f(d[i])` over the possibly non-zero slots.
+    #[inline]
+    fn map_nz(mut self, v: S, f: impl Fn(S) -> S) -> Self {
+        if !Self::SPARSE {
+            for x in self.d.iter_mut() {
+                *x = f(*x);
+            }
+            self.v = v;
+            return self;
+        }
+        let mut m = self.nz;
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            self.d[i] = f(self.d[i]);
+            m &= m - 1;
+        }
+        self.v = v;
+        self
     }
     #[inline]
     fn chain(self, v: S, dv: S) -> Self {
-        let mut d = self.d;
-        for x in d.iter_mut() {
-            *x = *x * dv;
+        self.map_nz(v, |x| x * dv)
+    }
+    /// Combines the derivatives of `self` and `o` slot by slot: `both(a, b)` where both may be
+    /// non-zero, `left(a)` / `right(b)` where only one may be.
+    #[inline]
+    fn zip_nz(
+        self,
+        o: Self,
+        v: S,
+        both: impl Fn(S, S) -> S,
+        left: impl Fn(S) -> S,
+        right: impl Fn(S) -> S,
+    ) -> Self {
+        if !Self::SPARSE {
+            let mut d = self.d;
+            for (x, y) in d.iter_mut().zip(o.d) {
+                *x = both(*x, y);
+            }
+            return Dual { v, d, nz: Self::ALL };
         }
-        Dual { v, d }
+        let mut d = [S::cst(0.0); K];
+        let mut m = self.nz | o.nz;
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            let bit = 1u32 << i;
+            d[i] = match (self.nz & bit != 0, o.nz & bit != 0) {
+                (true, true) => both(self.d[i], o.d[i]),
+                (true, false) => left(self.d[i]),
+                _ => right(o.d[i]),
+            };
+            m &= m - 1;
+        }
+        Dual {
+            v,
+            d,
+            nz: self.nz | o.nz,
+        }
     }
 }
 
@@ -49,33 +115,22 @@ impl<S: Scalar, const K: usize> Add for Dual<S, K> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        let mut d = self.d;
-        for (x, y) in d.iter_mut().zip(o.d) {
-            *x = *x + y;
-        }
-        Dual { v: self.v + o.v, d }
+        self.zip_nz(o, self.v + o.v, |a, b| a + b, |a| a, |b| b)
     }
 }
 impl<S: Scalar, const K: usize> Sub for Dual<S, K> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        let mut d = self.d;
-        for (x, y) in d.iter_mut().zip(o.d) {
-            *x = *x - y;
-        }
-        Dual { v: self.v - o.v, d }
+        self.zip_nz(o, self.v - o.v, |a, b| a - b, |a| a, |b| -b)
     }
 }
 impl<S: Scalar, const K: usize> Mul for Dual<S, K> {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
-        let mut d = self.d;
-        for (x, y) in d.iter_mut().zip(o.d) {
-            *x = *x * o.v + self.v * y;
-        }
-        Dual { v: self.v * o.v, d }
+        let (x, y) = (self.v, o.v);
+        self.zip_nz(o, x * y, |a, b| a * y + x * b, |a| a * y, |b| x * b)
     }
 }
 impl<S: Scalar, const K: usize> Div for Dual<S, K> {
@@ -84,22 +139,15 @@ impl<S: Scalar, const K: usize> Div for Dual<S, K> {
     fn div(self, o: Self) -> Self {
         let r = o.v.recip();
         let q = self.v * r;
-        let mut d = self.d;
-        for (x, y) in d.iter_mut().zip(o.d) {
-            *x = (*x - q * y) * r;
-        }
-        Dual { v: q, d }
+        self.zip_nz(o, q, |a, b| (a - q * b) * r, |a| a * r, |b| -(q * b) * r)
     }
 }
 impl<S: Scalar, const K: usize> Neg for Dual<S, K> {
     type Output = Self;
     #[inline]
     fn neg(self) -> Self {
-        let mut d = self.d;
-        for x in d.iter_mut() {
-            *x = -*x;
-        }
-        Dual { v: -self.v, d }
+        let v = -self.v;
+        self.map_nz(v, |x| -x)
     }
 }
 
@@ -112,16 +160,25 @@ impl<S: Scalar, const K: usize> Scalar for Dual<S, K> {
         Dual::constant(S::cst(x))
     }
     fn sqr(self) -> Self {
+        if self.nz == 0 {
+            return Dual::constant(self.v.sqr());
+        }
         let two_v = S::cst(2.0) * self.v;
         self.chain(self.v.sqr(), two_v)
     }
     fn sqrt(self) -> Self {
         let r = self.v.sqrt();
+        if self.nz == 0 {
+            return Dual::constant(r);
+        }
         let dv = (S::cst(2.0) * r).recip();
         self.chain(r, dv)
     }
     fn sin_vers_small(self) -> (Self, Self) {
         let (s, v) = self.v.sin_vers_small();
+        if self.nz == 0 {
+            return (Dual::constant(s), Dual::constant(v));
+        }
         let c = v + S::cst(1.0);
         (self.chain(s, c), self.chain(v, -s))
     }

@@ -331,7 +331,7 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
             });
             return Ok(());
         }
-        let center = p.solve_f(&tw).unwrap_or_else(|| node.x.map(|v| v.mid()));
+        let center = p.centre_f(&tw).unwrap_or_else(|| node.x.map(|v| v.mid()));
         let x = p
             .enclose(&node.t, &center, &node.x)
             .ok_or("internal error: an enclosure of the branch became empty")?;

@@ -215,8 +215,12 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         value,
     };
     let mut reports = Vec::with_capacity(measures.len());
-    for (i, m) in measures.iter().enumerate() {
-        let fp = fast.as_ref().map(|f| f[i].clone());
+    let mut fast = fast.map(|f| f.into_iter());
+    let mut corners = corners.into_iter();
+    let mut edges = edges.into_iter();
+    for m in measures {
+        let fp = fast.as_mut().and_then(|f| f.next());
+        let corner = corners.next().flatten();
         let mut r = MeasureReport {
             key: m.key(),
             unit: match m.unit() {
@@ -228,18 +232,13 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
             status: Status::NotCertified,
             reason: None,
             witness: None,
-            corner: corners[i].clone(),
+            corner: corner.clone(),
             fast_path: FastPathReport {
-                corner: corners[i].clone(),
-                edges: edges[i].clone(),
+                corner,
+                edges: edges.next().flatten(),
                 verdict: Agreement::Unverified,
-                conditions: fp
-                    .as_ref()
-                    .map(|f| f.conditions.clone())
-                    .unwrap_or_default(),
-                direction_variation_deg: fp
-                    .as_ref()
-                    .and_then(|f| f.direction_variation_deg.clone()),
+                conditions: Vec::new(),
+                direction_variation_deg: None,
                 shortfall: None,
                 interior_witness: None,
             },
@@ -247,9 +246,12 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         };
         // The fast path's certificate, when the corners are proved exact and tight enough.
         let tol_ok = |l: f64, u: f64| u - l <= (req.options.rel_tol * u).max(req.options.abs_tol);
-        let fast_cert = fp.as_ref().and_then(|f| {
+        let corners_exact = fp.as_ref().is_some_and(|f| f.corners_exact);
+        let fast_cert = fp.and_then(|f| {
+            r.fast_path.conditions = f.conditions;
+            r.fast_path.direction_variation_deg = f.direction_variation_deg;
             let [l, u] = f.certified?;
-            let corner = f.certified_corner.clone()?;
+            let corner = f.certified_corner?;
             tol_ok(l, u).then_some((l, u, corner))
         });
         if let Some((l, u, corner)) = fast_cert.filter(|_| req.method != Method::Certify) {
@@ -288,7 +290,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
                         r.fast_path.verdict = Agreement::CornersUnderestimate;
                         r.fast_path.shortfall = Some(b.lower - c.value);
                         r.fast_path.interior_witness = r.witness.clone();
-                    } else if fp.as_ref().is_some_and(|f| f.corners_exact) {
+                    } else if corners_exact {
                         r.fast_path.verdict = Agreement::CornersExact;
                     } else {
                         r.fast_path.verdict = Agreement::CornersAgree;

@@ -59,7 +59,7 @@ impl<'m, M: Model<N>, const N: usize> FloatKinematics<'m, M, N> {
     /// Jacobian from the linear prediction (Newton if they stall).
     pub fn solve(&self, t: &[f64; N]) -> Option<[f64; N]> {
         let start = mat_vec(&self.jf, t);
-        chord_f(self.model, &self.nom, &self.c, start, t)
+        chord_f(self.model, &self.nom, &self.c, start, t, 1e-15)
             .or_else(|| newton_f(self.model, &self.nom, t, start))
     }
 

@@ -74,13 +74,75 @@ pub struct Condition {
     /// What it means.
     pub description: &'static str,
     /// Per joint.
-    pub per_joint: Vec<Check>,
+    pub per_joint: PerJoint,
 }
 
 impl Condition {
     /// Whether it holds for every joint.
     pub fn all(&self) -> bool {
         self.per_joint.iter().all(|c| *c == Check::Proved)
+    }
+}
+
+/// The outcomes of one test per joint (at most 32 joints), stored as bits; serialised as a
+/// list of `"proved"` / `"not_proved"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct PerJoint {
+    len: u8,
+    proved: u32,
+}
+
+impl PerJoint {
+    /// Number of joints.
+    pub fn len(&self) -> usize {
+        usize::from(self.len)
+    }
+    /// Whether there are no joints.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// The outcomes in joint order.
+    pub fn iter(&self) -> impl Iterator<Item = &'static Check> {
+        let bits = self.proved;
+        (0..self.len()).map(move |k| {
+            if bits >> k & 1 == 1 {
+                &Check::Proved
+            } else {
+                &Check::NotProved
+            }
+        })
+    }
+}
+
+impl std::ops::Index<usize> for PerJoint {
+    type Output = Check;
+    fn index(&self, k: usize) -> &Check {
+        assert!(k < self.len(), "joint {k} out of range");
+        if self.proved >> k & 1 == 1 {
+            &Check::Proved
+        } else {
+            &Check::NotProved
+        }
+    }
+}
+
+impl FromIterator<Check> for PerJoint {
+    fn from_iter<I: IntoIterator<Item = Check>>(iter: I) -> Self {
+        let mut out = PerJoint::default();
+        for c in iter {
+            assert!(out.len < 32, "at most 32 joints");
+            if c == Check::Proved {
+                out.proved |= 1 << out.len;
+            }
+            out.len += 1;
+        }
+        out
+    }
+}
+
+impl Serialize for PerJoint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.iter())
     }
 }
 
@@ -226,7 +288,7 @@ fn refine<M: Model<N>, const N: usize>(
                 h.unwrap_or(t[k])
             });
             let c = p
-                .solve_f(&st.map(|v| v.mid()))
+                .centre_f(&st.map(|v| v.mid()))
                 .unwrap_or_else(|| x.map(|v| v.mid()));
             let sx = p.enclose_in(&p.pieces[*piece], &st, &c, x).unwrap_or(*x);
             out.push((*piece, st, sx));
@@ -286,7 +348,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         .iter()
         .map(|d| p.merit_gradient(m, &d.x, &d.jac))
         .collect();
-    let monotone: Vec<Check> = (0..N)
+    let monotone: PerJoint = (0..N)
         .map(|k| {
             Check::of(
                 grads.iter().all(|g| g[k].inf() >= 0.0) || grads.iter().all(|g| g[k].sup() <= 0.0),
@@ -295,14 +357,14 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         .collect();
     // The line lemma over the hull of the cells (the enclosures of δ and dδ/dt over the box).
     let (xh, jh) = hulls(data);
-    let ends: Vec<Check> = (0..N)
+    let ends: PerJoint = (0..N)
         .map(|k| Check::of(ends_dominate(m, &xh, &jh, p.eps_inner[k], k)))
         .collect();
     let signed_idx = signed_index(m);
     let mut conditions = vec![Condition {
         name: "monotone",
         description: "the merit's derivative along the joint has one sign over the box",
-        per_joint: monotone.clone(),
+        per_joint: monotone,
     }];
     let mut per_joint: Vec<bool> = (0..N)
         .map(|k| monotone[k] == Check::Proved || ends[k] == Check::Proved)
@@ -311,7 +373,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         MeasureKind::Orientation | MeasureKind::Torsion => {
             let idx = signed_idx.unwrap_or(m.offset);
             // Signed lemma: `u` monotone in every joint.
-            let signed: Vec<Check> = (0..N)
+            let signed: PerJoint = (0..N)
                 .map(|k| {
                     Check::of(
                         all_cells(&|d| d.jac.j[idx][k].inf() > 0.0)
@@ -381,7 +443,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                 })
             })
             .collect();
-        let convex: Vec<Check> = (0..N)
+        let convex: PerJoint = (0..N)
             .map(|k| Check::of(conv.iter().all(|c| c[k])))
             .collect();
         // Cells whose merit is certainly below a verified corner value cannot hold a maximum
@@ -407,7 +469,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         // convex along t_k it has no strict interior maximum. If every cell is one or the
         // other, every line along t_k has its maximum at an end (a plateau would need
         // ∂s/∂t_k = 0 at a boundary point of a sign-definite cell, where s > 0: impossible).
-        let cell_signed: Option<Vec<Check>> = signed_idx.map(|idx| {
+        let cell_signed: Option<PerJoint> = signed_idx.map(|idx| {
             (0..N)
                 .map(|k| {
                     Check::of(
@@ -596,7 +658,7 @@ fn mean_value_columns<M: Model<N>, const N: usize>(
 ) -> Option<[[Interval; 2]; N]> {
     let tc: [f64; N] = d.t.map(|v| v.mid());
     let tcb: IBox<N> = tc.map(Interval::point);
-    let center = p.solve_f(&tc)?;
+    let center = p.centre_f(&tc)?;
     let xc = p.enclose(&tcb, &center, &d.x)?;
     let jc = p.jacobian(&xc, &tcb)?;
     let w: Vec<&IBox<N>> =

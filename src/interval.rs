@@ -164,8 +164,8 @@ impl Interval {
     }
     /// Enclosures of `(sin x, cos x)` without MPFR for narrow arguments (width ≤ 1e-6,
     /// |x| ≤ 1e5): reduction by the nearest multiple `k` of π/2 with an interval π, then
-    /// Taylor polynomials of degree 25/24 on `r = x − k·π/2` (|r| ≤ 0.8) with Lagrange
-    /// remainders `|r|²⁷/27!` and `r²⁶/26!` (below 1e-27). Wider or larger arguments use MPFR.
+    /// Taylor polynomials of degree 19/18 on `r = x − k·π/2` (|r| ≤ 0.8) with Lagrange
+    /// remainders `|r|²¹/21!` and `r²⁰/20!` (below 5e-21). Wider or larger arguments use MPFR.
     pub fn sin_cos(self) -> (Interval, Interval) {
         if self.is_empty() || !(self.wid() <= 1e-6) || !(self.mag() <= 1e5) {
             return (self.sin(), self.cos());
@@ -183,23 +183,21 @@ impl Interval {
         if !(r.mag() <= 0.8) {
             return (self.sin(), self.cos());
         }
+        let tab = &*SIN_COS_TABLE;
         let r2 = r.sqr();
-        // Horner: sin r = r(1 − r²/(2·3)(1 − r²/(4·5)(1 − …))), cos r = 1 − r²/(1·2)(1 − …).
+        // Horner: sin r = r(1 − r²/(2·3)(1 − r²/(4·5)(1 − …))), cos r = 1 − r²/(1·2)(1 − …),
+        // with the enclosed reciprocals of the table.
         let mut s = Interval::ONE;
         let mut c = Interval::ONE;
-        for n in (1..=12).rev() {
-            let (a, b) = (2.0 * n as f64, 2.0 * n as f64 + 1.0);
-            s = Interval::ONE - r2 * s / Interval::point(a * b);
-            c = Interval::ONE - r2 * c / Interval::point((a - 1.0) * a);
+        for n in (0..SIN_COS_TERMS).rev() {
+            s = Interval::ONE - r2 * s * tab.sin[n];
+            c = Interval::ONE - r2 * c * tab.cos[n];
         }
-        let m = Interval::point(r.mag());
-        let mut fact = Interval::ONE;
-        for i in 2..=27 {
-            fact = fact * Interval::point(i as f64);
-        }
-        let m26 = m.sqr().sqr().sqr().sqr() * m.sqr().sqr().sqr() * m.sqr();
-        let rem_s = (m26 * m / fact).sup();
-        let rem_c = (m26 * Interval::point(27.0) / fact).sup();
+        let m2 = Interval::point(r.mag()).sqr();
+        let m4 = m2.sqr();
+        let m20 = m4.sqr().sqr() * m4;
+        let rem_c = (m20 * tab.inv_fact20).sup();
+        let rem_s = (m20 * Interval::point(r.mag()) * tab.inv_fact21).sup();
         let sin_r = r * s + Interval::new(-rem_s, rem_s).unwrap_or(Interval::ENTIRE);
         let cos_r = c + Interval::new(-rem_c, rem_c).unwrap_or(Interval::ENTIRE);
         let (sn, cs) = match (k as i64).rem_euclid(4) {
@@ -216,6 +214,40 @@ impl Interval {
         self + Interval::new(-r, r).unwrap_or(Interval::ENTIRE)
     }
 }
+
+/// Number of Horner steps of [`Interval::sin_cos`] (degrees 19 and 18).
+const SIN_COS_TERMS: usize = 9;
+
+/// Enclosed constants of [`Interval::sin_cos`].
+struct SinCosTable {
+    /// `1/((2n)(2n+1))`, `n = 1..=9`.
+    sin: [Interval; SIN_COS_TERMS],
+    /// `1/((2n−1)(2n))`, `n = 1..=9`.
+    cos: [Interval; SIN_COS_TERMS],
+    /// `1/20!` and `1/21!`.
+    inv_fact20: Interval,
+    inv_fact21: Interval,
+}
+
+static SIN_COS_TABLE: std::sync::LazyLock<SinCosTable> = std::sync::LazyLock::new(|| {
+    let recip = |x: f64| Interval::ONE / Interval::point(x);
+    let mut fact = Interval::ONE;
+    for i in 2..=20 {
+        fact = fact * Interval::point(f64::from(i));
+    }
+    SinCosTable {
+        sin: std::array::from_fn(|i| {
+            let n = 2.0 * (i + 1) as f64;
+            recip(n * (n + 1.0))
+        }),
+        cos: std::array::from_fn(|i| {
+            let n = 2.0 * (i + 1) as f64;
+            recip((n - 1.0) * n)
+        }),
+        inv_fact20: Interval::ONE / fact,
+        inv_fact21: Interval::ONE / (fact * Interval::point(21.0)),
+    }
+});
 
 impl Default for Interval {
     fn default() -> Self {

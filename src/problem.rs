@@ -232,7 +232,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                     face[k] = Interval::point(pieces[a].t[k].sup());
                     let (pa, pb) = (&pieces[a], &pieces[b]);
                     let fc: [f64; N] = face.map(|v| v.mid());
-                    let center = self.solve_f(&fc).unwrap_or(pa.x.map(|v| v.mid()));
+                    let center = self.centre_f(&fc).unwrap_or(pa.x.map(|v| v.mid()));
                     let ok = self
                         .enclose_in(pa, &face, &center, &pa.x)
                         .is_some_and(|x| (0..N).all(|i| x[i].subset(pb.x[i])));
@@ -314,7 +314,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             }
         }
         let tc: [f64; N] = t.map(|v| v.mid());
-        let center = self.solve_f(&tc).unwrap_or_else(|| parent.map(|v| v.mid()));
+        let center = self.centre_f(&tc).unwrap_or_else(|| parent.map(|v| v.mid()));
         let x = self.enclose(t, &center, parent)?;
         if let Ok(mut cache) = self.point_cache.lock() {
             cache.insert(key, x);
@@ -481,9 +481,18 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         solve_near_identity(&jac.e, jac.e_norm, &fmat_ivec(&jac.c, &q))
     }
 
+    /// A float centre for an enclosure of `δ(t)`: chord iterations until the step is below
+    /// `1e-12` of the solution (an estimate). The enclosure `δ̃ − C·G(δ̃, t) + E·[−ρ, ρ]`
+    /// (see [`Problem::enclose_in`]) corrects the centre's error to first order: its width is
+    /// about `‖E‖` times that error, far below the widths the solver needs.
+    pub fn centre_f(&self, t: &[f64; N]) -> Option<[f64; N]> {
+        chord_f(self.model, &self.nom_f, &self.c, mat_vec(&self.jf, t), t, 1e-12)
+            .or_else(|| self.solve_f(t))
+    }
+
     /// Float solution `δ(t)` by chord iterations from the linear prediction (an estimate).
     pub fn solve_f(&self, t: &[f64; N]) -> Option<[f64; N]> {
-        chord_f(self.model, &self.nom_f, &self.c, mat_vec(&self.jf, t), t)
+        chord_f(self.model, &self.nom_f, &self.c, mat_vec(&self.jf, t), t, 1e-15)
             .or_else(|| newton_f(self.model, &self.nom_f, t, mat_vec(&self.jf, t)))
             .or_else(|| {
                 // Near singularities the linear prediction is poor: continue from the nominal
@@ -597,14 +606,15 @@ pub fn jac_f<M: Model<N>, const N: usize>(
 }
 
 /// Float chord iterations `δ ← δ − C·G(δ, t)` with a fixed preconditioner `C` (an estimate;
-/// converges fast when `C` is the inverse Jacobian near the solution). Stops when the step no
-/// longer decreases; `None` if it diverges.
+/// converges fast when `C` is the inverse Jacobian near the solution). Stops when the step is
+/// below `rel_step` times the solution or no longer decreases; `None` if it diverges.
 pub fn chord_f<M: Model<N>, const N: usize>(
     model: &M,
     nom: &M::Nominal<f64>,
     c: &Mat<f64, N>,
     start: [f64; N],
     t: &[f64; N],
+    rel_step: f64,
 ) -> Option<[f64; N]> {
     let mut d = start;
     let mut last = f64::INFINITY;
@@ -624,7 +634,7 @@ pub fn chord_f<M: Model<N>, const N: usize>(
         for i in 0..N {
             d[i] -= step[i];
         }
-        if sn <= 1e-16 * dn || sn == 0.0 {
+        if sn <= rel_step * dn || sn == 0.0 {
             return Some(d);
         }
         last = sn;

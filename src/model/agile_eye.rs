@@ -139,7 +139,31 @@ fn rz_m60_qt<B: Base>() -> [[B; 3]; 3] {
     mat_mul(&rz(-r3h, h), &transpose(&q_matrix::<B>()))
 }
 
-/// Rotates `v` by the Gibbs vector `g`, returning `r v − v`.
+/// `r − I` for the rotation `r` of Gibbs vector `g`: `2/(1 + |g|²)·([g]× + [g]×²)`, so that
+/// `(r − I)v = 2(g×v + g×(g×v))/(1 + |g|²)`. Computed once per evaluation and applied to every
+/// leg's axis (the scale factor and the products of `g` are shared).
+#[inline]
+fn gibbs_increment_matrix<S: Scalar>(g: &[S; 3]) -> [[S; 3]; 3] {
+    let (g1, g2, g3) = (g[0], g[1], g[2]);
+    let (s1, s2, s3) = (g1.sqr(), g2.sqr(), g3.sqr());
+    let k = S::cst(2.0) / (S::cst(1.0) + s1 + s2 + s3);
+    let (p12, p13, p23) = (g1 * g2, g1 * g3, g2 * g3);
+    // [g]× + [g]×², with [g]×² = g gᵀ − |g|² I.
+    let m = [
+        [-(s2 + s3), p12 - g3, p13 + g2],
+        [p12 + g3, -(s1 + s3), p23 - g1],
+        [p13 - g2, p23 + g1, -(s1 + s2)],
+    ];
+    m.map(|row| row.map(|x| k * x))
+}
+
+/// `(r − I)v` for the matrix of [`gibbs_increment_matrix`].
+#[inline]
+fn apply<S: Scalar>(a: &[[S; 3]; 3], v: &[S; 3]) -> [S; 3] {
+    std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
+}
+
+/// `(r − I)v = 2(g×v + g×(g×v))/(1 + |g|²)` directly (the cheaper form in floating point).
 #[inline]
 fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
     let cross = |a: &[S; 3], b: &[S; 3]| {
@@ -153,6 +177,18 @@ fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
     let ggv = cross(g, &gv);
     let k = S::cst(2.0) / (S::cst(1.0) + g[0].sqr() + g[1].sqr() + g[2].sqr());
     std::array::from_fn(|i| k * (gv[i] + ggv[i]))
+}
+
+/// `(r − I)·vpp_k` for the three platform axes: over intervals through the shared matrix of
+/// [`gibbs_increment_matrix`] (fewer interval products), in floating point leg by leg.
+#[inline]
+fn axis_increments<S: Scalar>(nom: &AgileEyeNominal<S::Base>, g: &[S; 3]) -> [[S; 3]; 3] {
+    if <S::Base as Base>::RIGOROUS {
+        let rm = gibbs_increment_matrix(g);
+        std::array::from_fn(|k| apply(&rm, &lift3::<S>(&nom.vpp[k])))
+    } else {
+        std::array::from_fn(|k| gibbs_increment(g, &lift3::<S>(&nom.vpp[k])))
+    }
 }
 
 #[inline]
@@ -241,9 +277,10 @@ impl Model<3> for AgileEye {
         d: &[S; 3],
         t: &[S; 3],
     ) -> [S; 3] {
+        let dvs = axis_increments(nom, d);
         std::array::from_fn(|k| {
             let vpp = lift3::<S>(&nom.vpp[k]);
-            let dv = gibbs_increment(d, &vpp);
+            let dv = dvs[k];
             let (c0, s0) = (S::lift(nom.cs0[k][0]), S::lift(nom.cs0[k][1]));
             let (st, vt) = t[k].sin_vers_small();
             let dc = c0 * vt - s0 * st;
@@ -262,10 +299,11 @@ impl Model<3> for AgileEye {
         d: &[S; 3],
         t: &[S; 3],
     ) -> Vec<S> {
+        let dvs = axis_increments(nom, d);
         (0..3)
             .map(|k| {
                 let vpp = lift3::<S>(&nom.vpp[k]);
-                let dv = gibbs_increment(d, &vpp);
+                let dv = dvs[k];
                 let v: [S; 3] = std::array::from_fn(|j| vpp[j] + dv[j]);
                 let (c0, s0) = (S::lift(nom.cs0[k][0]), S::lift(nom.cs0[k][1]));
                 let (st, vt) = t[k].sin_vers_small();
