@@ -30,9 +30,14 @@ fn main() {
         method,
         edges: None,
     };
-    let t = std::time::Instant::now();
-    for _ in 0..n {
-        std::hint::black_box(r.certify(&req).expect("certify"));
+    // The fastest of ten batches (the machine is shared: the minimum is the stable figure).
+    let mut best = std::time::Duration::MAX;
+    for _ in 0..10 {
+        let t = std::time::Instant::now();
+        for _ in 0..n.div_ceil(10) {
+            std::hint::black_box(r.certify(&req).expect("certify"));
+        }
+        best = best.min(t.elapsed() / n.div_ceil(10));
     }
-    println!("{name} {method:?}: {:?} per pose", t.elapsed() / n);
+    println!("{name} {method:?}: {best:?} per pose (fastest of 10 batches)");
 }

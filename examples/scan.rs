@@ -20,7 +20,15 @@ fn main() {
     };
     let mut counts = std::collections::BTreeMap::new();
     for _ in 0..n {
+        let wide = std::env::var("REGION").is_ok_and(|v| v == "wide");
         let pose = match name {
+            // Anywhere reachable, near singularities too: x, y in [-0.4, 0.4] m, phi in
+            // [-60°, 60°] (unreachable poses are counted as setup errors).
+            "3rpr" | "3prr" if wide => [
+                0.8 * rnd() - 0.4,
+                0.8 * rnd() - 0.4,
+                (120.0 * rnd() - 60.0f64).to_radians(),
+            ],
             "3rpr" => {
                 let rr = 0.245 * rnd().sqrt();
                 let th = std::f64::consts::TAU * rnd();

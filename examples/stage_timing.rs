@@ -1,4 +1,6 @@
-//! Per-stage timing of one pose (development aid).
+//! Per-stage timing of one pose and the cost of one residual evaluation per number type
+//! (a development aid; the benchmarks are `benches/certify.rs`).
+//! Usage: cargo run --release --example stage_timing
 use robacc_verify::corners::FloatKinematics;
 use robacc_verify::fastpath::analyse;
 use robacc_verify::model::{agile_eye::AgileEye, prr3::Prr3, rpr3::Rpr3, Model};
@@ -49,7 +51,7 @@ fn run<M: Model<3>>(name: &str, m: &M, pose: [Real; 3], eps: Real) {
             f.corners_exact,
             f.conditions
                 .iter()
-                .map(|c| (c.name, c.per_joint.clone()))
+                .map(|c| (c.name, c.per_joint))
                 .collect::<Vec<_>>()
         );
     }
@@ -58,13 +60,9 @@ fn run<M: Model<3>>(name: &str, m: &M, pose: [Real; 3], eps: Real) {
 fn main() {
     let d = |s: &str| Real::decimal(s).unwrap();
     let deg = |s: &str| d(s).scaled(Real::deg());
-    let d0 = |s: &str| Real::decimal(s).unwrap();
-    residual_costs(&Rpr3::default(), [d0("0.05"), d0("0.02"), deg("0")]);
-    residual_costs(&Prr3::default(), [d0("0.1"), d0("0"), deg("0")]);
+    residual_costs(&Rpr3::default(), [d("0.05"), d("0.02"), deg("0")]);
+    residual_costs(&Prr3::default(), [d("0.1"), d("0"), deg("0")]);
     residual_costs(&AgileEye::default(), [deg("60"), deg("25"), deg("45")]);
-    chord_iters(&AgileEye::default(), [deg("60"), deg("25"), deg("45")], 0.01f64.to_radians());
-    chord_iters(&Rpr3::default(), [d0("0.05"), d0("0.02"), deg("0")], 2e-4);
-    chord_check(&AgileEye::default(), [deg("60"), deg("25"), deg("45")], 0.01f64.to_radians());
     run(
         "3rpr",
         &Rpr3::default(),
@@ -85,8 +83,7 @@ fn main() {
     );
 }
 
-#[allow(dead_code)]
-pub fn residual_costs<M: Model<3>>(m: &M, pose: [Real; 3]) {
+fn residual_costs<M: Model<3>>(m: &M, pose: [Real; 3]) {
     use robacc_verify::ad::{Dual, Jet2};
     use robacc_verify::Interval;
     let nf = m.nominal::<f64>(&pose).unwrap();
@@ -121,39 +118,4 @@ pub fn residual_costs<M: Model<3>>(m: &M, pose: [Real; 3]) {
         }
         black_box(x);
     });
-}
-
-#[allow(dead_code)]
-pub fn chord_check<M: Model<3>>(m: &M, pose: [Real; 3], eps: f64) {
-    use robacc_verify::linalg::mat_vec;
-    use robacc_verify::problem::{chord_f, linearise_f};
-    let nf = m.nominal::<f64>(&pose).unwrap();
-    let (c, jf) = linearise_f(m, &nf, &[0.0; 3], &[0.0; 3]).unwrap();
-    for mask in 0..8 {
-        let t: [f64; 3] = std::array::from_fn(|k| if mask >> k & 1 == 1 { eps } else { -eps });
-        let r = chord_f(m, &nf, &c, mat_vec(&jf, &t), &t, 1e-16);
-        println!("corner {mask}: {:?}", r.is_some());
-    }
-}
-
-#[allow(dead_code)]
-pub fn chord_iters<M: Model<3>>(m: &M, pose: [Real; 3], eps: f64) {
-    use robacc_verify::linalg::mat_vec;
-    use robacc_verify::problem::linearise_f;
-    let nf = m.nominal::<f64>(&pose).unwrap();
-    let (c, jf) = linearise_f(m, &nf, &[0.0; 3], &[0.0; 3]).unwrap();
-    for mask in 0..8 {
-        let t: [f64; 3] = std::array::from_fn(|k| if mask >> k & 1 == 1 { eps } else { -eps });
-        let mut d = mat_vec(&jf, &t);
-        let mut steps = vec![];
-        for _ in 0..12 {
-            let g = m.residual(&nf, &d, &t);
-            let s = mat_vec(&c, &g);
-            let sn = s.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-            let dn = d.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-            steps.push(format!("{:.1e}", sn / dn));
-            for i in 0..3 { d[i] -= s[i]; }
-        }
-        println!("corner {mask}: {}", steps.join(" "));
-    }
 }

@@ -89,7 +89,11 @@ impl<S: Scalar, const K: usize> Dual<S, K> {
             for (x, y) in d.iter_mut().zip(o.d) {
                 *x = both(*x, y);
             }
-            return Dual { v, d, nz: Self::ALL };
+            return Dual {
+                v,
+                d,
+                nz: Self::ALL,
+            };
         }
         let mut d = [S::cst(0.0); K];
         let mut m = self.nz | o.nz;
@@ -125,6 +129,8 @@ impl<S: Scalar, const K: usize> Sub for Dual<S, K> {
         self.zip_nz(o, self.v - o.v, |a, b| a - b, |a| a, |b| -b)
     }
 }
+// The product and quotient rules use the other operations.
+#[allow(clippy::suspicious_arithmetic_impl)]
 impl<S: Scalar, const K: usize> Mul for Dual<S, K> {
     type Output = Self;
     #[inline]
@@ -133,6 +139,7 @@ impl<S: Scalar, const K: usize> Mul for Dual<S, K> {
         self.zip_nz(o, x * y, |a, b| a * y + x * b, |a| a * y, |b| x * b)
     }
 }
+#[allow(clippy::suspicious_arithmetic_impl)]
 impl<S: Scalar, const K: usize> Div for Dual<S, K> {
     type Output = Self;
     #[inline]

@@ -194,7 +194,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     let start = Instant::now();
     let measures = model.measures();
     let p = Problem::new(model, &req.pose, &req.eps)?;
-    let fk = FloatKinematics::new(model, &req.pose, &req.eps).ok();
+    let fk = FloatKinematics::from_problem(&p);
     let corners = fk
         .as_ref()
         .map(|f| f.corners(measures))

@@ -8,7 +8,7 @@ use serde::Serialize;
 use crate::linalg::{mat_vec, Mat};
 use crate::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::problem::{chord_f, linearise_f, newton_f};
+use crate::problem::{chord_f, linearise_f, newton_f, Problem};
 use crate::scalar::Real;
 
 /// The largest float value of a measure over a set of sample points of the box.
@@ -52,6 +52,20 @@ impl<'m, M: Model<N>, const N: usize> FloatKinematics<'m, M, N> {
             jf,
             eps: eps.map(|e| e.f),
             q0,
+        })
+    }
+
+    /// The same data from a prepared [`Problem`] (its float nominal data and linearisation),
+    /// without computing them again; `None` where the problem has no linearisation (a Type 2
+    /// singular nominal pose).
+    pub fn from_problem(p: &Problem<'m, M, N>) -> Option<Self> {
+        p.linearised.then(|| FloatKinematics {
+            model: p.model,
+            nom: p.nom_f.clone(),
+            c: p.c,
+            jf: p.jf,
+            eps: p.eps.map(|e| e.f),
+            q0: p.q0(),
         })
     }
 

@@ -98,6 +98,8 @@ pub struct Problem<'m, M: Model<N>, const N: usize> {
     pub c: Mat<f64, N>,
     /// Float Jacobian `dδ/dt` at the nominal pose (predictions only).
     pub jf: Mat<f64, N>,
+    /// Whether `c` and `jf` exist (false at a Type 2 singular nominal pose: both are zero).
+    pub linearised: bool,
     /// The hull of the proved branch enclosure over `t_outer`, or why it could not be proved.
     pub root: Result<IBox<N>, String>,
     /// The pieces of the proof (one when the whole box is proved at once); they tile
@@ -131,6 +133,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             eps_inner,
             c: [[0.0; N]; N],
             jf: [[0.0; N]; N],
+            linearised: false,
             root: Err(String::new()),
             pieces: Vec::new(),
             point_cache: std::sync::Mutex::new(rustc_hash::FxHashMap::with_capacity_and_hasher(
@@ -148,6 +151,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         };
         p.c = c;
         p.jf = jf;
+        p.linearised = true;
         match p.prove_branch() {
             Ok(pieces) => {
                 let mut hull = pieces[0].x;
@@ -314,7 +318,9 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             }
         }
         let tc: [f64; N] = t.map(|v| v.mid());
-        let center = self.centre_f(&tc).unwrap_or_else(|| parent.map(|v| v.mid()));
+        let center = self
+            .centre_f(&tc)
+            .unwrap_or_else(|| parent.map(|v| v.mid()));
         let x = self.enclose(t, &center, parent)?;
         if let Ok(mut cache) = self.point_cache.lock() {
             cache.insert(key, x);
@@ -486,25 +492,39 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
     /// (see [`Problem::enclose_in`]) corrects the centre's error to first order: its width is
     /// about `‖E‖` times that error, far below the widths the solver needs.
     pub fn centre_f(&self, t: &[f64; N]) -> Option<[f64; N]> {
-        chord_f(self.model, &self.nom_f, &self.c, mat_vec(&self.jf, t), t, 1e-12)
-            .or_else(|| self.solve_f(t))
+        chord_f(
+            self.model,
+            &self.nom_f,
+            &self.c,
+            mat_vec(&self.jf, t),
+            t,
+            1e-12,
+        )
+        .or_else(|| self.solve_f(t))
     }
 
     /// Float solution `δ(t)` by chord iterations from the linear prediction (an estimate).
     pub fn solve_f(&self, t: &[f64; N]) -> Option<[f64; N]> {
-        chord_f(self.model, &self.nom_f, &self.c, mat_vec(&self.jf, t), t, 1e-15)
-            .or_else(|| newton_f(self.model, &self.nom_f, t, mat_vec(&self.jf, t)))
-            .or_else(|| {
-                // Near singularities the linear prediction is poor: continue from the nominal
-                // pose along the segment 0 → t.
-                let mut d = [0.0; N];
-                let steps = 16;
-                for i in 1..=steps {
-                    let ti: [f64; N] = std::array::from_fn(|k| t[k] * i as f64 / steps as f64);
-                    d = newton_f(self.model, &self.nom_f, &ti, d)?;
-                }
-                Some(d)
-            })
+        chord_f(
+            self.model,
+            &self.nom_f,
+            &self.c,
+            mat_vec(&self.jf, t),
+            t,
+            1e-15,
+        )
+        .or_else(|| newton_f(self.model, &self.nom_f, t, mat_vec(&self.jf, t)))
+        .or_else(|| {
+            // Near singularities the linear prediction is poor: continue from the nominal
+            // pose along the segment 0 → t.
+            let mut d = [0.0; N];
+            let steps = 16;
+            for i in 1..=steps {
+                let ti: [f64; N] = std::array::from_fn(|k| t[k] * i as f64 / steps as f64);
+                d = newton_f(self.model, &self.nom_f, &ti, d)?;
+            }
+            Some(d)
+        })
     }
 
     /// Nominal joint values (estimates).

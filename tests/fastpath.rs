@@ -156,7 +156,8 @@ fn sampled_variation<M: Model<3>>(m: &M, pose: [f64; 3], eps: f64) -> [f64; 3] {
 }
 
 /// The direction diagnostic of the paper (Figs. 9, 14) is a certified enclosure: it is never
-/// below the sampled variation, and it shows the paper's orders of magnitude.
+/// below the sampled variation, it is tight (within 25 % of it away from singularities), and
+/// at these poses it is under the paper's bounds (0.6° for the 3-RPR, 0.01° for the 3-PRR).
 #[test]
 fn direction_variation_is_sound_and_of_the_papers_size() {
     let cases: [(&str, [f64; 3]); 6] = [
@@ -188,21 +189,20 @@ fn direction_variation_is_sound_and_of_the_papers_size() {
                 "{robot} {pose:?} joint {k}: certified {c} < sampled {}",
                 sampled[k]
             );
-            // The paper: under 0.6° (3-RPR) and under 0.01° (3-PRR) in their workspaces; the
-            // sampled values agree, the certified enclosures are within a few times them.
-            if robot == "3rpr" {
-                assert!(
-                    sampled[k] < 0.6 && c < 0.6,
-                    "{pose:?} {k}: {c} / {}",
-                    sampled[k]
-                );
-            } else {
-                assert!(
-                    sampled[k] < 0.01 && c < 0.06,
-                    "{pose:?} {k}: {c} / {}",
-                    sampled[k]
-                );
-            }
+            // Tight: the mean-value form in the frame of the nominal direction leaves only
+            // second-order overestimation (the 5×5×5 sample is itself a little below the
+            // true variation).
+            assert!(
+                c <= 1.25 * sampled[k] + 1e-4,
+                "{robot} {pose:?} joint {k}: certified {c} vs sampled {}",
+                sampled[k]
+            );
+            // The paper: under 0.6° (3-RPR) and under 0.01° (3-PRR) in their workspaces.
+            let bound = if robot == "3rpr" { 0.6 } else { 0.01 };
+            assert!(
+                c < bound,
+                "{robot} {pose:?} joint {k}: {c}° / paper {bound}°"
+            );
         }
     }
 }
