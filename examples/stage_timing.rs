@@ -1,6 +1,7 @@
 //! Per-stage timing of one pose and the cost of one residual evaluation per number type
 //! (a development aid; the benchmarks are `benches/certify.rs`).
 //! Usage: cargo run --release --example stage_timing
+use robacc_verify::bnb::Options;
 use robacc_verify::corners::FloatKinematics;
 use robacc_verify::fastpath::analyse;
 use robacc_verify::model::{agile_eye::AgileEye, prr3::Prr3, rpr3::Rpr3, Model};
@@ -21,6 +22,10 @@ fn time<F: FnMut()>(name: &str, n: u32, mut f: F) {
 }
 
 fn run<M: Model<3>>(name: &str, m: &M, pose: [Real; 3], eps: Real) {
+    let nodiag = Options {
+        direction_diagnostic: false,
+        ..Options::default()
+    };
     println!("{name}");
     let n = 3000;
     let e = [eps; 3];
@@ -36,15 +41,15 @@ fn run<M: Model<3>>(name: &str, m: &M, pose: [Real; 3], eps: Real) {
     });
     time("new+analyse nodiag", n, || {
         let p = Problem::new(m, &pose, &e).unwrap();
-        black_box(analyse(&p, m.measures(), false));
+        black_box(analyse(&p, m.measures(), &nodiag));
     });
     time("new+analyse diag", n, || {
         let p = Problem::new(m, &pose, &e).unwrap();
-        black_box(analyse(&p, m.measures(), true));
+        black_box(analyse(&p, m.measures(), &Options::default()));
     });
     let p = Problem::new(m, &pose, &e).unwrap();
     println!("  pieces {}", p.pieces.len());
-    let fp = analyse(&p, m.measures(), false).unwrap();
+    let fp = analyse(&p, m.measures(), &nodiag).unwrap();
     for f in &fp {
         println!(
             "  exact {} {:?}",

@@ -50,6 +50,9 @@ pub struct Options {
     /// Compute the fast path's direction diagnostic (the certified variation of the direction
     /// of `∂X/∂q_k`, default true); it is reported, not used by any proof.
     pub direction_diagnostic: bool,
+    /// Let the fast path use the line lemma (default true). Off, it proves the corners with the
+    /// second-derivative tests alone: slower, used to test those on their own.
+    pub line_lemma: bool,
 }
 
 impl Default for Options {
@@ -61,6 +64,7 @@ impl Default for Options {
             max_time: Duration::from_secs(30),
             convexity: true,
             direction_diagnostic: true,
+            line_lemma: true,
         }
     }
 }

@@ -207,7 +207,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     let fast = if req.method == Method::Certify {
         None
     } else {
-        analyse(&p, measures, req.options.direction_diagnostic)
+        analyse(&p, measures, &req.options)
     };
     let witness_of = |t: [f64; N], value: f64| Witness {
         q: (0..N).map(|k| q0[k] + t[k]).collect(),

@@ -56,6 +56,7 @@
 use serde::Serialize;
 
 use crate::ad::Jet2;
+use crate::bnb::Options;
 use crate::interval::Interval;
 use crate::linalg::Mat;
 use crate::measure::{Measure, MeasureKind};
@@ -186,11 +187,14 @@ pub struct FastPath {
 /// The tests are made in order of cost: first those that need only the enclosure of `dδ/dt`
 /// over each piece (monotone, signed, line lemma); then, for the measures still unproved (or
 /// when the direction diagnostic is requested), the second derivatives; then finer cells.
+///
+/// Uses `opts.direction_diagnostic` (compute the diagnostic) and `opts.line_lemma`.
 pub fn analyse<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     measures: &[Measure],
-    diagnostic: bool,
+    opts: &Options,
 ) -> Option<Vec<FastPath>> {
+    let (diagnostic, line_lemma) = (opts.direction_diagnostic, opts.line_lemma);
     let root = *p.root.as_ref().ok()?;
     // Cells: the pieces first; where a measure is not proved, every cell is split in 2ⁿ
     // (three times at most) and the tests are repeated on the finer cells (still over the
@@ -205,7 +209,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
     let mut corner_boxes: Option<Vec<IBox<N>>> = None;
     let mut out: Vec<FastPath> = measures
         .iter()
-        .map(|m| analyse_measure(p, m, &data, &root, &mut corner_boxes))
+        .map(|m| analyse_measure(p, m, &data, &root, &mut corner_boxes, line_lemma))
         .collect();
     if diagnostic {
         with_second_derivatives(p, &mut data);
@@ -228,7 +232,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
         for (m, f) in measures.iter().zip(out.iter_mut()) {
             if !f.corners_exact {
                 let variation = f.direction_variation_deg.take();
-                *f = analyse_measure(p, m, &data, &root, &mut corner_boxes);
+                *f = analyse_measure(p, m, &data, &root, &mut corner_boxes, line_lemma);
                 f.direction_variation_deg = variation;
             }
         }
@@ -358,6 +362,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
     data: &[CellData<N>],
     root: &IBox<N>,
     corner_boxes: &mut Option<Vec<IBox<N>>>,
+    line_lemma: bool,
 ) -> FastPath {
     let all_cells = |f: &dyn Fn(&CellData<N>) -> bool| data.iter().all(f);
     let grads: Vec<IBox<N>> = data
@@ -374,7 +379,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
     // The line lemma over the hull of the cells (the enclosures of δ and dδ/dt over the box).
     let (xh, jh) = hulls(data);
     let ends: PerJoint = (0..N)
-        .map(|k| Check::of(ends_dominate(m, &xh, &jh, p.eps_inner[k], k)))
+        .map(|k| Check::of(line_lemma && ends_dominate(m, &xh, &jh, p.eps_inner[k], k)))
         .collect();
     let signed_idx = signed_index(m);
     let mut conditions = vec![Condition {

@@ -288,10 +288,12 @@ fn constructed_case_where_corners_underestimate() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(60))]
 
-    /// A proved `corners_exact` never disagrees with the branch-and-bound certificate.
+    /// A proved `corners_exact` never disagrees with the branch-and-bound certificate, with the
+    /// line lemma and without it (the second-derivative and cell-by-cell tests alone).
     #[test]
     fn proved_corners_never_disagree_with_branch_and_bound(
-        robot in 0usize..3, a in 0.0f64..1.0, b in 0.0f64..1.0, c in 0.0f64..1.0, f in 0.3f64..3.0
+        robot in 0usize..3, a in 0.0f64..1.0, b in 0.0f64..1.0, c in 0.0f64..1.0, f in 0.3f64..3.0,
+        line_lemma in proptest::bool::ANY
     ) {
         let (name, pose) = match robot {
             0 => { let r = 0.24 * a.sqrt(); let th = std::f64::consts::TAU * b; ("3rpr", [r * th.cos(), r * th.sin(), deg(20.0 * c - 10.0)]) }
@@ -300,7 +302,7 @@ proptest! {
         };
         let r = Robot::by_name(name, None).unwrap();
         let eps = r.reference_eps().f * f;
-        let req = |method| Request { pose: pose.map(Real::from_f64), eps: [Real::from_f64(eps); 3], options: Options { rel_tol: 1e-9, ..Default::default() }, method, edges: None };
+        let req = |method| Request { pose: pose.map(Real::from_f64), eps: [Real::from_f64(eps); 3], options: Options { rel_tol: 1e-9, line_lemma, ..Default::default() }, method, edges: None };
         let (Ok(fast), Ok(bnb)) = (r.certify(&req(Method::Corners)), r.certify(&req(Method::Certify))) else { return Ok(()); };
         for (mf, mb) in fast.measures.iter().zip(&bnb.measures) {
             if mf.fast_path.verdict != Agreement::CornersExact || mb.status != Status::Certified { continue; }
