@@ -405,35 +405,19 @@ fn analyse_measure<M: Model<N>, const N: usize>(
             if signed.iter().all(|c| *c == Check::Proved) {
                 per_joint = vec![true; N];
             }
+            let (name, description) = rate_condition(m.kind);
             conditions.push(Condition {
-                name: if m.kind == MeasureKind::Orientation {
-                    "no_parallel_wrenches"
-                } else {
-                    "torsion_monotone"
-                },
-                description: if m.kind == MeasureKind::Orientation {
-                    "d(phi)/dq_k != 0 over the box: no two leg wrenches parallel \
-                     (signed lemma: the orientation is monotone in every joint)"
-                } else {
-                    "d(torsion)/dq_k != 0 over the box (signed lemma)"
-                },
+                name,
+                description,
                 per_joint: signed,
             });
         }
         MeasureKind::Position | MeasureKind::Tilt => {
             let o = m.offset;
+            let (name, description) = rate_condition(m.kind);
             conditions.push(Condition {
-                name: if m.kind == MeasureKind::Position {
-                    "no_wrenches_meeting_at_centre"
-                } else {
-                    "tilt_rate_nonzero"
-                },
-                description: if m.kind == MeasureKind::Position {
-                    "dX/dq_k != 0 over the box: no two leg wrenches intersect at the platform \
-                     centre"
-                } else {
-                    "d(axis)/dq_k != 0 over the box"
-                },
+                name,
+                description,
                 per_joint: (0..N)
                     .map(|k| {
                         Check::of(all_cells(&|d| {
@@ -537,6 +521,28 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         direction_variation_deg: None,
         certified: None,
         certified_corner: None,
+    }
+}
+
+/// Name and description of the paper's derivative condition for a measure: the rate of the
+/// signed error (orientation, torsion) or of the position or axis (position, tilt) with
+/// respect to each joint does not vanish over the box.
+fn rate_condition(kind: MeasureKind) -> (&'static str, &'static str) {
+    match kind {
+        MeasureKind::Orientation => (
+            "no_parallel_wrenches",
+            "d(phi)/dq_k != 0 over the box: no two leg wrenches parallel \
+             (signed lemma: the orientation is monotone in every joint)",
+        ),
+        MeasureKind::Torsion => (
+            "torsion_monotone",
+            "d(torsion)/dq_k != 0 over the box (signed lemma)",
+        ),
+        MeasureKind::Position => (
+            "no_wrenches_meeting_at_centre",
+            "dX/dq_k != 0 over the box: no two leg wrenches intersect at the platform centre",
+        ),
+        MeasureKind::Tilt => ("tilt_rate_nonzero", "d(axis)/dq_k != 0 over the box"),
     }
 }
 
