@@ -270,3 +270,33 @@ fn maxima_are_at_corners_on_a_coarse_grid() {
     assert!(total >= 100, "only {total} certified");
     assert_eq!(at_corner, total, "some maxima are inside the box");
 }
+
+/// Where the branch proof succeeds close to the singularity curves (high tilt, the poses of the
+/// README's study at θ ≥ 65°, where the refusals are), the certificates are still sound
+/// against the independent sampler: no pose is skipped here for being near a singularity.
+#[test]
+fn near_singular_certificates_are_sound() {
+    let eps = deg("0.01").f;
+    let mode = WorkingMode::ALL[0];
+    let robot = agile(Some(&mode.to_string()));
+    let (mut certified, mut refused) = (0, 0);
+    for sigma in [0.0, 120.0] {
+        for theta in [65.0, 70.0, 75.0, 80.0, 85.0] {
+            for i in 0..24 {
+                let tt = [15.0 * i as f64, theta, sigma];
+                let Ok(s) = AeDd::degrees(tt, mode) else {
+                    continue;
+                };
+                let rep = certify(&robot, tt.map(Real::degrees), Real::from_f64(eps), 1e-9);
+                if rep.status == Status::NotCertified {
+                    refused += 1;
+                    continue;
+                }
+                certified += 1;
+                verify(&rep, &s, eps, i as u64);
+            }
+        }
+    }
+    eprintln!("near-singular poses: {certified} certified, {refused} refused");
+    assert!(certified >= 200, "only {certified} certified");
+}
