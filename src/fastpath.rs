@@ -121,13 +121,16 @@ impl PerJoint {
     /// The outcomes in joint order.
     pub fn iter(&self) -> impl Iterator<Item = &'static Check> {
         let bits = self.proved;
-        (0..self.len()).map(move |k| {
-            if bits >> k & 1 == 1 {
-                &Check::Proved
-            } else {
-                &Check::NotProved
-            }
-        })
+        (0..self.len()).map(move |k| check_bit(bits, k))
+    }
+}
+
+/// The outcome stored in bit `k`.
+fn check_bit(bits: u32, k: usize) -> &'static Check {
+    if bits >> k & 1 == 1 {
+        &Check::Proved
+    } else {
+        &Check::NotProved
     }
 }
 
@@ -135,11 +138,7 @@ impl std::ops::Index<usize> for PerJoint {
     type Output = Check;
     fn index(&self, k: usize) -> &Check {
         assert!(k < self.len(), "joint {k} out of range");
-        if self.proved >> k & 1 == 1 {
-            &Check::Proved
-        } else {
-            &Check::NotProved
-        }
+        check_bit(self.proved, k)
     }
 }
 
@@ -708,13 +707,7 @@ fn mean_value_columns<M: Model<N>, const N: usize>(
     }
     let mut out = [[Interval::ZERO; 2]; N];
     for k in 0..N {
-        let (a0, b0) = (p.jf[o][k], p.jf[o + 1][k]);
-        let n = a0.hypot(b0);
-        if !(n > 0.0) {
-            return None;
-        }
-        let (c, s) = (Interval::point(a0 / n), Interval::point(b0 / n));
-        let rot = |a: Interval, b: Interval| [c * a + s * b, c * b - s * a];
+        let rot = nominal_frame(p.jf[o][k], p.jf[o + 1][k])?;
         let mut acc = rot(jc.j[o][k], jc.j[o + 1][k]);
         for j in 0..N {
             let dt = d.t[j] - tcb[j];
@@ -745,13 +738,21 @@ fn angle_of(x: Interval, y: Interval) -> Option<Interval> {
 /// nominal direction `(a0, b0)`; `None` if the box may contain the zero vector or spans too
 /// wide an angle.
 fn direction_angle(a0: f64, b0: f64, a: Interval, b: Interval) -> Option<Interval> {
+    let [x, y] = nominal_frame(a0, b0)?(a, b);
+    angle_of(x, y)
+}
+
+/// The rotation by `−angle(a0, b0)` (it shifts all angles by the same amount, so the nominal
+/// direction lands near `+x`): `(a, b) ↦ (c·a + s·b, c·b − s·a)` with `(c, s)` the float unit
+/// vector of `(a0, b0)` (its rounding only scales, it does not change angles); `None` for a
+/// zero nominal direction.
+fn nominal_frame(a0: f64, b0: f64) -> Option<impl Fn(Interval, Interval) -> [Interval; 2]> {
     let n = a0.hypot(b0);
     if !(n > 0.0) {
         return None;
     }
     let (c, s) = (Interval::point(a0 / n), Interval::point(b0 / n));
-    // Rotate by −angle(a0, b0) (it shifts all angles by the same amount): near +x.
-    angle_of(c * a + s * b, c * b - s * a)
+    Some(move |a: Interval, b: Interval| [c * a + s * b, c * b - s * a])
 }
 
 #[cfg(test)]

@@ -413,6 +413,30 @@ impl PlanarDesign {
 }
 
 /// Solves `m x = r` by Gaussian elimination with partial pivoting.
+/// Newton polish in double-double from a float solution `first`: `step(x)` gives the residual
+/// (rounded to f64) and a float Jacobian at `x`. At most 4 steps; `None` if a step fails or the
+/// polish moves by more than 1e-9 (it must stay on the branch of the float solution).
+pub fn polish_dd(
+    first: [f64; 3],
+    step: impl Fn(&[Dd; 3]) -> ([f64; 3], [[f64; 3]; 3]),
+) -> Option<[Dd; 3]> {
+    let mut x = first.map(Dd::f);
+    for _ in 0..4 {
+        let (r, j) = step(&x);
+        let d = solve3(&j, &r)?;
+        for k in 0..3 {
+            x[k] = x[k] - Dd::f(d[k]);
+        }
+        if d.iter().all(|s| s.abs() < 1e-31) {
+            break;
+        }
+    }
+    let moved = (0..3)
+        .map(|k| (x[k].to_f64() - first[k]).abs())
+        .fold(0.0, f64::max);
+    (moved < 1e-9).then_some(x)
+}
+
 pub fn solve3(m: &[[f64; 3]; 3], r: &[f64; 3]) -> Option<[f64; 3]> {
     let mut a = [[0.0; 4]; 3];
     for i in 0..3 {
@@ -961,24 +985,11 @@ impl PlanarDd {
         let q: [Dd; 3] = std::array::from_fn(|k| self.q0[k] + t[k]);
         let qf = q.map(Dd::to_f64);
         let first = self.first_dk(&qf)?;
-        let mut p = first.map(Dd::f);
-        for _ in 0..4 {
-            let g = self.residual(&p, &q).map(Dd::to_f64);
-            let pf = p.map(Dd::to_f64);
-            let (_, j) = self.design.residual(&pf, &qf);
-            let step = solve3(&j, &g)?;
-            for k in 0..3 {
-                p[k] = p[k] - Dd::f(step[k]);
-            }
-            if step.iter().all(|s| s.abs() < 1e-31) {
-                break;
-            }
-        }
-        // The polish must stay a polish (same branch as the f64 DK).
-        let moved = (0..3)
-            .map(|k| (p[k].to_f64() - first[k]).abs())
-            .fold(0.0, f64::max);
-        (moved < 1e-9).then_some(p)
+        polish_dd(first, |p| {
+            let g = self.residual(p, &q).map(Dd::to_f64);
+            let (_, j) = self.design.residual(&p.map(Dd::to_f64), &qf);
+            (g, j)
+        })
     }
 
     /// Position and orientation errors at joint offsets `t`.
@@ -1126,14 +1137,13 @@ impl AeDd {
             (r[1][0] - r[0][1]) / den,
         ];
         let sc = q.map(Dd::sin_cos);
-        let mut g = g0.map(Dd::f);
-        for _ in 0..4 {
-            let f = self.residual(&sc, &g).map(Dd::to_f64);
+        polish_dd(g0, |g| {
+            let f = self.residual(&sc, g).map(Dd::to_f64);
             let h = 1e-7;
             let mut j = [[0.0; 3]; 3];
             for k in 0..3 {
-                let mut gp = g;
-                let mut gm = g;
+                let mut gp = *g;
+                let mut gm = *g;
                 gp[k] = gp[k] + h;
                 gm[k] = gm[k] + (-h);
                 let (fp, fm) = (self.residual(&sc, &gp), self.residual(&sc, &gm));
@@ -1141,18 +1151,8 @@ impl AeDd {
                     j[i][k] = (fp[i] - fm[i]).to_f64() / (2.0 * h);
                 }
             }
-            let step = solve3(&j, &f)?;
-            for k in 0..3 {
-                g[k] = g[k] - Dd::f(step[k]);
-            }
-            if step.iter().all(|s| s.abs() < 1e-31) {
-                break;
-            }
-        }
-        let moved = (0..3)
-            .map(|k| (g[k].to_f64() - g0[k]).abs())
-            .fold(0.0, f64::max);
-        (moved < 1e-9).then_some(g)
+            (f, j)
+        })
     }
 
     /// Tilt and torsion at joint offsets `t`, from `r = R_S0ᵀ R_S1 = M Cay(g) Mᵀ` with the
