@@ -39,6 +39,25 @@ fn run<M: Model<3>>(name: &str, m: &M, pose: [Real; 3], eps: Real) {
     time("Problem::new", n, || {
         black_box(Problem::new(m, &pose, &e).unwrap());
     });
+    time("new+corner enclosures", n, || {
+        let p = Problem::new(m, &pose, &e).unwrap();
+        let root = *p.root.as_ref().unwrap();
+        black_box(robacc_verify::fastpath::corner_enclosures(&p, &root));
+    });
+    {
+        let p = Problem::new(m, &pose, &e).unwrap();
+        let root = *p.root.as_ref().unwrap();
+        time("jacobian (cell data)", n, || {
+            black_box(p.jacobian(&root, &p.t_outer));
+        });
+        let t = p.t_outer.map(|v| v.mid());
+        time("centre_f", n, || {
+            black_box(p.centre_f(black_box(&t)));
+        });
+        time("nominal f64", n, || {
+            black_box(m.nominal::<f64>(&pose).unwrap());
+        });
+    }
     time("new+analyse nodiag", n, || {
         let p = Problem::new(m, &pose, &e).unwrap();
         black_box(analyse(&p, m.measures(), &nodiag));
