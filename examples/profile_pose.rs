@@ -1,6 +1,9 @@
 //! A loop for profilers (callgrind, perf): certifies one pose many times.
-//! Usage: cargo run --release --example profile_pose -- [3rpr|3prr|agile-eye] [both|certify|corners] [N] [diag|nodiag]
+//! Usage: cargo run --release --example profile_pose -- [3rpr|3prr|agile-eye] [both|certify|corners|float] [N] [diag|nodiag]
+//! (`float`: the baseline of the benchmarks, the plain float corner path alone).
 use robacc_verify::certify::{Method, Request};
+use robacc_verify::corners::FloatKinematics;
+use robacc_verify::model::Model;
 use robacc_verify::robots::Robot;
 use robacc_verify::Real;
 fn main() {
@@ -30,14 +33,33 @@ fn main() {
         method,
         edges: None,
     };
-    // The fastest of ten batches (the machine is shared: the minimum is the stable figure).
+    let float = a.get(2).is_some_and(|s| s == "float");
+    // The fastest of forty batches (the machine is shared: the minimum is the stable figure).
     let mut best = std::time::Duration::MAX;
-    for _ in 0..10 {
+    for _ in 0..40 {
         let t = std::time::Instant::now();
-        for _ in 0..n.div_ceil(10) {
-            std::hint::black_box(r.certify(&req).expect("certify"));
+        for _ in 0..n.div_ceil(40) {
+            if float {
+                std::hint::black_box(float_corners(&r, &req.pose, &req.eps));
+            } else {
+                std::hint::black_box(r.certify(&req).expect("certify"));
+            }
         }
-        best = best.min(t.elapsed() / n.div_ceil(10));
+        best = best.min(t.elapsed() / n.div_ceil(40));
     }
-    println!("{name} {method:?}: {best:?} per pose (fastest of 10 batches)");
+    let method = if float { "Float".to_string() } else { format!("{method:?}") };
+    println!("{name} {method}: {best:?} per pose (fastest of 40 batches)");
+}
+
+/// The benchmarks' baseline: float nominal data and the `2ⁿ` corner solves, all measures.
+fn float_corners(r: &Robot, pose: &[Real; 3], eps: &[Real; 3]) -> usize {
+    fn run<M: Model<3>>(m: &M, pose: &[Real; 3], eps: &[Real; 3]) -> usize {
+        let fk = FloatKinematics::new(m, pose, eps).expect("float kinematics");
+        fk.corners(m.measures()).len()
+    }
+    match r {
+        Robot::Rpr3(m) => run(m, pose, eps),
+        Robot::Prr3(m) => run(m, pose, eps),
+        Robot::AgileEye(m) => run(m, pose, eps),
+    }
 }

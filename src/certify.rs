@@ -194,20 +194,48 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     let start = Instant::now();
     let measures = model.measures();
     let p = Problem::new(model, &req.pose, &req.eps)?;
-    let fk = FloatKinematics::from_problem(&p);
-    let corners = fk
-        .as_ref()
-        .map(|f| f.corners(measures))
-        .unwrap_or_else(|| vec![None; measures.len()]);
-    let edges = match (req.edges, fk.as_ref()) {
-        (Some(m), Some(f)) if m > 0 => f.edges(measures, m),
-        _ => vec![None; measures.len()],
-    };
     let q0 = p.q0();
     let fast = if req.method == Method::Certify {
         None
     } else {
         analyse(&p, measures, &req.options)
+    };
+    let tol_ok = |l: f64, u: f64| u - l <= (req.options.rel_tol * u).max(req.options.abs_tol);
+    // Where the fast path certifies every measure, its verified corners also give the corner
+    // values (the midpoints of their enclosures): the float corner solves are not repeated.
+    let from_fast: Option<Vec<Option<SampleMax>>> = fast.as_ref().and_then(|f| {
+        f.iter()
+            .map(|f| {
+                let [l, u] = f.certified?;
+                let signs = f.certified_corner.clone()?;
+                let t: Vec<f64> = signs
+                    .bytes()
+                    .zip(&p.eps)
+                    .map(|(c, e)| if c == b'+' { e.f } else { -e.f })
+                    .collect();
+                tol_ok(l, u).then(|| {
+                    Some(SampleMax {
+                        value: f.corner_estimate.unwrap_or(l),
+                        q: t.iter().zip(&q0).map(|(t, q)| q + t).collect(),
+                        offset: t,
+                        signs,
+                        points: 1 << N,
+                    })
+                })
+            })
+            .collect()
+    });
+    let fk = (from_fast.is_none() || req.edges.is_some_and(|m| m > 0))
+        .then(|| FloatKinematics::from_problem(&p))
+        .flatten();
+    let corners = from_fast.unwrap_or_else(|| {
+        fk.as_ref()
+            .map(|f| f.corners(measures))
+            .unwrap_or_else(|| vec![None; measures.len()])
+    });
+    let edges = match (req.edges, fk.as_ref()) {
+        (Some(m), Some(f)) if m > 0 => f.edges(measures, m),
+        _ => vec![None; measures.len()],
     };
     let witness_of = |t: [f64; N], value: f64| Witness {
         q: (0..N).map(|k| q0[k] + t[k]).collect(),
@@ -245,7 +273,6 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
             stats: Stats::default(),
         };
         // The fast path's certificate, when the corners are proved exact and tight enough.
-        let tol_ok = |l: f64, u: f64| u - l <= (req.options.rel_tol * u).max(req.options.abs_tol);
         let corners_exact = fp.as_ref().is_some_and(|f| f.corners_exact);
         let fast_cert = fp.and_then(|f| {
             r.fast_path.conditions = f.conditions;

@@ -185,6 +185,9 @@ pub struct FastPath {
     pub certified: Option<[f64; 2]>,
     /// The corner of the certified maximum, as signs (`"+-+"`).
     pub certified_corner: Option<String>,
+    /// The measure at that corner, evaluated at the midpoint of its verified enclosure (an
+    /// estimate inside `certified`, as accurate as the float corner path's value).
+    pub corner_estimate: Option<f64>,
 }
 
 /// Runs the fast path for every measure; `None` if the branch is not proved. Every test is
@@ -248,9 +251,10 @@ pub fn analyse<M: Model<N>, const N: usize>(
     for (m, f) in measures.iter().zip(out.iter_mut()) {
         if f.corners_exact {
             match corner_certificate(p, m, &root, &jh) {
-                Some((bounds, corner)) => {
+                Some((bounds, corner, estimate)) => {
                     f.certified = Some(bounds);
                     f.certified_corner = Some(corner);
+                    f.corner_estimate = Some(estimate);
                 }
                 None => f.corners_exact = false,
             }
@@ -528,6 +532,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         direction_variation_deg: None,
         certified: None,
         certified_corner: None,
+        corner_estimate: None,
     }
 }
 
@@ -568,8 +573,9 @@ fn hulls<const N: usize>(data: &[CellData<N>]) -> (IBox<N>, Mat<Interval, N>) {
     (x, j)
 }
 
-/// The certified `[lower, upper]` of the maximum of a measure over the corners, and the corner
-/// of the lower bound as signs (`"+-+"`); `None` if a corner that matters cannot be enclosed.
+/// The certified `[lower, upper]` of the maximum of a measure over the corners, the corner of
+/// the lower bound as signs (`"+-+"`) and the measure at the midpoint of that corner's
+/// enclosure (an estimate); `None` if a corner that matters cannot be enclosed.
 /// Only the corners whose cheap mean-value bound exceeds the best verified value are verified
 /// (see the module documentation); `j` encloses `dδ/dt` over the whole box.
 fn corner_certificate<M: Model<N>, const N: usize>(
@@ -577,7 +583,7 @@ fn corner_certificate<M: Model<N>, const N: usize>(
     m: &Measure,
     root: &IBox<N>,
     j: &Mat<Interval, N>,
-) -> Option<([f64; 2], String)> {
+) -> Option<([f64; 2], String, f64)> {
     let mut cheap: Vec<(f64, usize)> = (0..1usize << N)
         .map(|mask| {
             let t = corner_box(p, mask);
@@ -598,6 +604,7 @@ fn corner_certificate<M: Model<N>, const N: usize>(
     let mut lo = 0.0f64;
     let mut hi = 0.0f64;
     let mut arg = None;
+    let mut estimate = 0.0;
     for (bound, mask) in cheap {
         if arg.is_some() && bound <= lo {
             break;
@@ -610,6 +617,11 @@ fn corner_certificate<M: Model<N>, const N: usize>(
         if arg.is_none() || s.inf() > lo {
             lo = s.inf().max(0.0);
             arg = Some(mask);
+            let mid: [f64; N] = x.map(|v| v.mid());
+            estimate = m.value_f64(m.merit(&mid)).clamp(
+                m.value(Interval::point(lo)).inf().max(0.0),
+                m.value(Interval::point(s.sup())).sup(),
+            );
         }
         hi = hi.max(s.sup());
     }
@@ -622,6 +634,7 @@ fn corner_certificate<M: Model<N>, const N: usize>(
         (0..N)
             .map(|k| if arg >> k & 1 == 1 { '+' } else { '-' })
             .collect(),
+        estimate,
     ))
 }
 
@@ -879,7 +892,8 @@ mod tests {
             assert_eq!(all.len(), 8);
             let mut checked = 0;
             for meas in m.measures() {
-                let ([l, u], arg) = corner_certificate(&p, meas, &root, &jh).unwrap();
+                let ([l, u], arg, est) = corner_certificate(&p, meas, &root, &jh).unwrap();
+                assert!(l <= est && est <= u, "{pose:?} {}", meas.key());
                 let (mut lo, mut hi, mut best) = (0.0f64, 0.0f64, 0);
                 for (mask, x) in all.iter().enumerate() {
                     let s = meas.merit(x);

@@ -364,3 +364,50 @@ fn agile_eye_maxima_are_at_corners() {
         "{proved}/{total} proved at corners"
     );
 }
+
+/// Where the fast path certifies every measure, the reported corner maximum comes from the
+/// verified corner enclosures (the float corner solves are skipped): it must be the float
+/// corner method's value and corner, computed independently here by `FloatKinematics`.
+#[test]
+fn corner_values_from_the_fast_path_are_the_float_corner_values() {
+    use robacc_verify::corners::FloatKinematics;
+    fn compare<M: Model<3>>(m: &M, robot: &str, pose: [f64; 3]) -> usize {
+        let rep = certify(robot, pose, None, Method::Both, 1e-6);
+        if rep
+            .measures
+            .iter()
+            .any(|r| r.fast_path.verdict != Agreement::CornersExact)
+        {
+            return 0;
+        }
+        let eps = [m.reference_eps(); 3];
+        let fk = FloatKinematics::new(m, &pose.map(Real::from_f64), &eps).unwrap();
+        let float = fk.corners(m.measures());
+        for (r, f) in rep.measures.iter().zip(&float) {
+            let (c, f) = (r.corner.as_ref().unwrap(), f.as_ref().unwrap());
+            assert!(
+                (c.value - f.value).abs() <= 1e-12 * f.value,
+                "{robot} {pose:?} {}: {} vs {}",
+                r.key,
+                c.value,
+                f.value
+            );
+            assert_eq!(c.signs, f.signs, "{robot} {pose:?} {}", r.key);
+            assert_eq!(c.points, 8);
+            for k in 0..3 {
+                assert!((c.offset[k] - f.offset[k]).abs() <= 1e-15 * f.offset[k].abs());
+                assert!((c.q[k] - f.q[k]).abs() <= 1e-12 * f.q[k].abs().max(1.0));
+            }
+        }
+        1
+    }
+    let ae = robacc_verify::model::agile_eye::AgileEye::default();
+    let mut n = 0;
+    for i in 0..10 {
+        let a = i as f64 * 0.63;
+        n += compare(&Rpr3::default(), "3rpr", [0.12 * a.cos(), 0.12 * a.sin(), deg(5.0)]);
+        n += compare(&Prr3::default(), "3prr", [0.08 * a.cos(), 0.06 * a.sin(), deg(-5.0)]);
+        n += compare(&ae, "agile-eye", [deg(36.0 * i as f64), deg(30.0), deg(40.0)]);
+    }
+    assert!(n >= 25, "only {n} poses compared");
+}
