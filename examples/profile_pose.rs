@@ -47,7 +47,11 @@ fn main() {
         }
         best = best.min(t.elapsed() / n.div_ceil(40));
     }
-    let method = if float { "Float".to_string() } else { format!("{method:?}") };
+    let method = if float {
+        "Float".to_string()
+    } else {
+        format!("{method:?}")
+    };
     println!("{name} {method}: {best:?} per pose (fastest of 40 batches)");
 }
 

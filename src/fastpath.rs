@@ -247,10 +247,11 @@ pub fn analyse<M: Model<N>, const N: usize>(
             }
         }
     }
-    let (_, jh) = hulls(&data);
+    let mut cheap: Option<Vec<IBox<N>>> = None;
     for (m, f) in measures.iter().zip(out.iter_mut()) {
         if f.corners_exact {
-            match corner_certificate(p, m, &root, &jh) {
+            let cheap = cheap.get_or_insert_with(|| mean_value_corners(p, &root, &hulls(&data).1));
+            match corner_certificate(p, m, &root, cheap) {
                 Some((bounds, corner, estimate)) => {
                     f.certified = Some(bounds);
                     f.certified_corner = Some(corner);
@@ -576,26 +577,20 @@ fn hulls<const N: usize>(data: &[CellData<N>]) -> (IBox<N>, Mat<Interval, N>) {
 /// The certified `[lower, upper]` of the maximum of a measure over the corners, the corner of
 /// the lower bound as signs (`"+-+"`) and the measure at the midpoint of that corner's
 /// enclosure (an estimate); `None` if a corner that matters cannot be enclosed.
-/// Only the corners whose cheap mean-value bound exceeds the best verified value are verified
-/// (see the module documentation); `j` encloses `dδ/dt` over the whole box.
+/// Only the corners whose cheap bound (from `cheap_boxes`, see [`mean_value_corners`]) exceeds
+/// the best verified value are verified (see the module documentation).
 fn corner_certificate<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     m: &Measure,
     root: &IBox<N>,
-    j: &Mat<Interval, N>,
+    cheap_boxes: &[IBox<N>],
 ) -> Option<([f64; 2], String, f64)> {
-    let mut cheap: Vec<(f64, usize)> = (0..1usize << N)
-        .map(|mask| {
-            let t = corner_box(p, mask);
-            let x: IBox<N> = std::array::from_fn(|i| {
-                let mut acc = j[i][0] * t[0];
-                for k in 1..N {
-                    acc = acc + j[i][k] * t[k];
-                }
-                acc.intersect(root[i])
-            });
+    let mut cheap: Vec<(f64, usize)> = cheap_boxes
+        .iter()
+        .enumerate()
+        .map(|(mask, x)| {
             // An empty or unbounded enclosure (never expected) forces verification.
-            let b = m.merit(&x).sup();
+            let b = m.merit(x).sup();
             (if b.is_finite() { b } else { f64::INFINITY }, mask)
         })
         .collect();
@@ -618,24 +613,43 @@ fn corner_certificate<M: Model<N>, const N: usize>(
             lo = s.inf().max(0.0);
             arg = Some(mask);
             let mid: [f64; N] = x.map(|v| v.mid());
-            estimate = m.value_f64(m.merit(&mid)).clamp(
-                m.value(Interval::point(lo)).inf().max(0.0),
-                m.value(Interval::point(s.sup())).sup(),
-            );
+            estimate = m.value_f64(m.merit(&mid));
         }
         hi = hi.max(s.sup());
     }
     let arg = arg?;
+    let bounds = [
+        m.value(Interval::point(lo)).inf().max(0.0),
+        m.value(Interval::point(hi)).sup(),
+    ];
     Some((
-        [
-            m.value(Interval::point(lo)).inf().max(0.0),
-            m.value(Interval::point(hi)).sup(),
-        ],
+        bounds,
         (0..N)
             .map(|k| if arg >> k & 1 == 1 { '+' } else { '-' })
             .collect(),
-        estimate,
+        estimate.clamp(bounds[0], bounds[1]),
     ))
+}
+
+/// Cheap enclosures of the branch at the `2ⁿ` corners (mask order) from the mean-value form at
+/// the nominal pose, `δ(t_c) ∈ J·t_c ∩ root`, with `j` enclosing `dδ/dt` over the whole box.
+fn mean_value_corners<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    root: &IBox<N>,
+    j: &Mat<Interval, N>,
+) -> Vec<IBox<N>> {
+    (0..1usize << N)
+        .map(|mask| {
+            let t = corner_box(p, mask);
+            std::array::from_fn(|i| {
+                let mut acc = j[i][0] * t[0];
+                for k in 1..N {
+                    acc = acc + j[i][k] * t[k];
+                }
+                acc.intersect(root[i])
+            })
+        })
+        .collect()
 }
 
 /// The joint box of corner `mask` of the exact box (bit `k` set: `t_k = +ε_k`), over the tiny
@@ -888,11 +902,12 @@ mod tests {
             let Ok(root) = p.root.clone() else { return 0 };
             let data = cell_data(&p, &[(0, p.pieces[0].t, p.pieces[0].x)]).unwrap();
             let (_, jh) = hulls(&data);
+            let cheap = mean_value_corners(&p, &root, &jh);
             let all = corner_enclosures(&p, &root);
             assert_eq!(all.len(), 8);
             let mut checked = 0;
             for meas in m.measures() {
-                let ([l, u], arg, est) = corner_certificate(&p, meas, &root, &jh).unwrap();
+                let ([l, u], arg, est) = corner_certificate(&p, meas, &root, &cheap).unwrap();
                 assert!(l <= est && est <= u, "{pose:?} {}", meas.key());
                 let (mut lo, mut hi, mut best) = (0.0f64, 0.0f64, 0);
                 for (mask, x) in all.iter().enumerate() {

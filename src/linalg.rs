@@ -84,6 +84,20 @@ pub fn solve_near_identity<const N: usize>(
     e_norm: f64,
     b: &[Interval; N],
 ) -> Option<[Interval; N]> {
+    let x = near_identity_ball(e, e_norm, b)?;
+    // One refinement step: x ∈ b + e·x (still an enclosure, usually much tighter).
+    let r2 = mat_vec(e, &x);
+    Some(std::array::from_fn(|i| (b[i] + r2[i]).intersect(x[i])))
+}
+
+/// The first enclosure of [`solve_near_identity`], `b + e·[−β, β]ⁿ`, without the refinement
+/// step: as tight when `b` is tiny (a correction of an accurate estimate), where the
+/// refinement only costs time.
+pub fn near_identity_ball<const N: usize>(
+    e: &Mat<Interval, N>,
+    e_norm: f64,
+    b: &[Interval; N],
+) -> Option<[Interval; N]> {
     if !(e_norm < 1.0) {
         return None;
     }
@@ -97,10 +111,7 @@ pub fn solve_near_identity<const N: usize>(
     }
     let ball = Interval::new(-beta, beta)?;
     let r = mat_vec(e, &[ball; N]);
-    let x: [Interval; N] = std::array::from_fn(|i| b[i] + r[i]);
-    // One refinement step: x ∈ b + e·x (still an enclosure, usually much tighter).
-    let r2 = mat_vec(e, &x);
-    Some(std::array::from_fn(|i| (b[i] + r2[i]).intersect(x[i])))
+    Some(std::array::from_fn(|i| b[i] + r[i]))
 }
 
 /// Inverse of a float matrix by Gauss–Jordan elimination with partial pivoting;

@@ -24,8 +24,8 @@
 use crate::ad::Dual;
 use crate::interval::Interval;
 use crate::linalg::{
-    fmat_imat, fmat_ivec, identity_minus, inf_norm_upper, inverse, mat_vec, solve_near_identity,
-    Mat,
+    fmat_imat, fmat_ivec, identity_minus, inf_norm_upper, inverse, mat_vec, near_identity_ball,
+    solve_near_identity, Mat,
 };
 use crate::measure::Measure;
 use crate::model::{Model, PoseError};
@@ -136,10 +136,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             linearised: false,
             root: Err(String::new()),
             pieces: Vec::new(),
-            point_cache: std::sync::Mutex::new(rustc_hash::FxHashMap::with_capacity_and_hasher(
-                16,
-                Default::default(),
-            )),
+            point_cache: std::sync::Mutex::new(rustc_hash::FxHashMap::default()),
         };
         let Some((c, jf)) = lin else {
             p.root = Err(
@@ -321,7 +318,8 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         let center = self
             .centre_f(&tc)
             .unwrap_or_else(|| parent.map(|v| v.mid()));
-        let x = self.enclose(t, &center, parent)?;
+        let pc = &self.pieces[self.piece_of(t)?];
+        let x = self.enclose_with(pc, t, &center, parent, false)?;
         if let Ok(mut cache) = self.point_cache.lock() {
             cache.insert(key, x);
         }
@@ -350,6 +348,19 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         center: &[f64; N],
         parent: &IBox<N>,
     ) -> Option<IBox<N>> {
+        self.enclose_with(piece, t, center, parent, true)
+    }
+
+    /// [`Problem::enclose_in`], with or without the refinement step of the linear enclosure
+    /// (not needed for point-like boxes, where the correction is at rounding level).
+    fn enclose_with(
+        &self,
+        piece: &Piece<N>,
+        t: &IBox<N>,
+        center: &[f64; N],
+        parent: &IBox<N>,
+        refine: bool,
+    ) -> Option<IBox<N>> {
         let c: [f64; N] = std::array::from_fn(|i| {
             let v = if center[i].is_finite() {
                 center[i]
@@ -362,7 +373,11 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         let g = self.model.residual(&self.nom_i, &ci, t);
         let cg = fmat_ivec(&piece.c, &g);
         let neg: IBox<N> = cg.map(|v| -v);
-        let dx = solve_near_identity(&piece.e, piece.e_norm, &neg)?;
+        let dx = if refine {
+            solve_near_identity(&piece.e, piece.e_norm, &neg)?
+        } else {
+            near_identity_ball(&piece.e, piece.e_norm, &neg)?
+        };
         let x: IBox<N> = std::array::from_fn(|i| (ci[i] + dx[i]).intersect(parent[i]));
         if x.iter().all(|v| v.is_bounded_nonempty()) {
             Some(x)

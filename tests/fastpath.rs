@@ -405,9 +405,21 @@ fn corner_values_from_the_fast_path_are_the_float_corner_values() {
     let mut n = 0;
     for i in 0..10 {
         let a = i as f64 * 0.63;
-        n += compare(&Rpr3::default(), "3rpr", [0.12 * a.cos(), 0.12 * a.sin(), deg(5.0)]);
-        n += compare(&Prr3::default(), "3prr", [0.08 * a.cos(), 0.06 * a.sin(), deg(-5.0)]);
-        n += compare(&ae, "agile-eye", [deg(36.0 * i as f64), deg(30.0), deg(40.0)]);
+        n += compare(
+            &Rpr3::default(),
+            "3rpr",
+            [0.12 * a.cos(), 0.12 * a.sin(), deg(5.0)],
+        );
+        n += compare(
+            &Prr3::default(),
+            "3prr",
+            [0.08 * a.cos(), 0.06 * a.sin(), deg(-5.0)],
+        );
+        n += compare(
+            &ae,
+            "agile-eye",
+            [deg(36.0 * i as f64), deg(30.0), deg(40.0)],
+        );
     }
     assert!(n >= 25, "only {n} poses compared");
 }
