@@ -13,6 +13,7 @@
 //! `v_i = M0 r v_i''` and the residual is `G_i = (M0ᵀ w_i) · (r v_i'')`, written as
 //! `a_i0 · Δv_i + (M0ᵀ Δw_i) · (v_i'' + Δv_i)` using `a_i0 · v_i'' = w_i0 · v_i0 = 0`.
 
+use crate::interval::Interval;
 use crate::measure::Measure;
 use crate::model::{check_pose, Model, PoseError};
 use crate::scalar::{Base, Real, Scalar};
@@ -92,13 +93,40 @@ fn ry<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
 }
 
 /// `Q = [x_S y_S z_S]` (columns), exactly enclosed.
-fn q_matrix<B: Base>() -> [[B; 3]; 3] {
+fn q_matrix_of<B: Base>() -> [[B; 3]; 3] {
     let i2 = B::cst(2.0).sqrt().recip();
     let i6 = B::cst(6.0).sqrt().recip();
     let i3 = B::cst(3.0).sqrt().recip();
     let o = B::cst(0.0);
     let two = B::cst(2.0);
     [[o, two * i6, -i3], [i2, -i6, -i3], [-i2, -i6, -i3]]
+}
+
+/// The pose-independent matrices `Q` and `Rz(−60°) Qᵀ`, computed once in both number types
+/// (each entry a [`Real`]: the float estimate and the enclosure, by the same formulas).
+struct Constants {
+    q: [[Real; 3]; 3],
+    rz_m60_qt: [[Real; 3]; 3],
+}
+
+static CONSTANTS: std::sync::LazyLock<Constants> = std::sync::LazyLock::new(|| {
+    fn pair(f: [[f64; 3]; 3], iv: [[Interval; 3]; 3]) -> [[Real; 3]; 3] {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| Real {
+                iv: iv[i][j],
+                f: f[i][j],
+            })
+        })
+    }
+    Constants {
+        q: pair(q_matrix_of::<f64>(), q_matrix_of::<Interval>()),
+        rz_m60_qt: pair(rz_m60_qt_of::<f64>(), rz_m60_qt_of::<Interval>()),
+    }
+});
+
+/// `Q`, from [`CONSTANTS`].
+fn q_matrix<B: Base>() -> [[B; 3]; 3] {
+    CONSTANTS.q.map(|row| row.map(B::real))
 }
 
 /// `R_S = Rz(φ) Ry(θ) Rz(σ − φ)` from Tilt-and-Torsion angles.
@@ -132,11 +160,16 @@ pub fn frame_a_rotation<B: Base>(rs: &[[B; 3]; 3]) -> [[B; 3]; 3] {
     mat_mul(&mat_mul(&q, rs), &rz_m60_qt::<B>())
 }
 
-/// `Rz(−60°) Qᵀ`.
+/// `Rz(−60°) Qᵀ`, from [`CONSTANTS`].
 fn rz_m60_qt<B: Base>() -> [[B; 3]; 3] {
+    CONSTANTS.rz_m60_qt.map(|row| row.map(B::real))
+}
+
+/// `Rz(−60°) Qᵀ`, computed.
+fn rz_m60_qt_of<B: Base>() -> [[B; 3]; 3] {
     let h = B::cst(0.5);
     let r3h = B::cst(3.0).sqrt() * h;
-    mat_mul(&rz(-r3h, h), &transpose(&q_matrix::<B>()))
+    mat_mul(&rz(-r3h, h), &transpose(&q_matrix_of::<B>()))
 }
 
 /// `r − I` for the rotation `r` of Gibbs vector `g`: `2/(1 + |g|²)·([g]× + [g]×²)`, so that
