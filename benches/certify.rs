@@ -6,7 +6,9 @@
 //! - `certify_both_1e-6`: [`Robot::certify`] with [`Method::Both`] at `rel_tol = 1e-6`;
 //! - `certify_both_nodiag_1e-6`: the same without the direction diagnostic;
 //! - `certify_bnb_1e-6`, `certify_bnb_1e-9`: [`Method::Certify`] (branch and bound only);
-//! - `setup`: [`Problem::new`] alone (nominal data and branch proof).
+//! - `setup`: [`Problem::new`] alone (nominal data and branch proof);
+//! - `fastpath_nodiag`: [`Problem::new`] + [`analyse`] without the direction diagnostic: the
+//!   fast path's certificate alone, without the report that `Robot::certify` builds around it.
 //!
 //! All inputs are fixed: the poses are exact decimals and ε is the robot's reference ε.
 //! Before timing, every certify configuration is run once and its status printed to
@@ -29,6 +31,7 @@ use criterion::{BenchmarkGroup, BenchmarkId, Criterion};
 use robacc_verify::bnb::Options;
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::corners::FloatKinematics;
+use robacc_verify::fastpath::analyse;
 use robacc_verify::model::Model;
 use robacc_verify::problem::Problem;
 use robacc_verify::robots::Robot;
@@ -227,6 +230,24 @@ fn benches<T: Measurement + 'static>(cr: &mut Criterion<T>) {
         }
         setup.finish();
     }
+    {
+        let mut fast = cr.benchmark_group("fastpath_nodiag");
+        configure(&mut fast);
+        for c in &cases {
+            match robot(c) {
+                Robot::Rpr3(m) => {
+                    fast.bench_with_input(id(c), &c.pose, |b, pose| fastpath_iter(b, &m, pose))
+                }
+                Robot::Prr3(m) => {
+                    fast.bench_with_input(id(c), &c.pose, |b, pose| fastpath_iter(b, &m, pose))
+                }
+                Robot::AgileEye(m) => {
+                    fast.bench_with_input(id(c), &c.pose, |b, pose| fastpath_iter(b, &m, pose))
+                }
+            };
+        }
+        fast.finish();
+    }
 }
 
 /// The baseline: float nominal data and the `2ⁿ` corner solves, all measures.
@@ -241,6 +262,29 @@ fn corners_iter<M: Model<3>, T: Measurement>(
         let fk = FloatKinematics::new(black_box(model), black_box(pose), black_box(&eps))
             .expect("float kinematics");
         black_box(fk.corners(black_box(measures)))
+    })
+}
+
+/// The fast path's certificate without the report: branch proof, tests, verified corners.
+fn fastpath_iter<M: Model<3>, T: Measurement>(
+    b: &mut criterion::Bencher<'_, T>,
+    model: &M,
+    pose: &[Real; 3],
+) {
+    let eps = [model.reference_eps(); 3];
+    let opts = Options {
+        direction_diagnostic: false,
+        ..Options::default()
+    };
+    let p = Problem::new(model, pose, &eps).expect("problem");
+    let fp = analyse(&p, model.measures(), &opts).expect("branch proved");
+    assert!(
+        fp.iter().all(|f| f.certified.is_some()),
+        "the fast path certifies every measure at the benchmark poses"
+    );
+    b.iter(|| {
+        let p = Problem::new(black_box(model), black_box(pose), black_box(&eps)).expect("problem");
+        black_box(analyse(&p, black_box(model.measures()), &opts))
     })
 }
 
