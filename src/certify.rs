@@ -214,7 +214,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
                     .map(|(c, e)| if c == b'+' { e.f } else { -e.f })
                     .collect();
                 Some(Some(SampleMax {
-                    value: f.corner_estimate.unwrap_or(l).clamp(l, u),
+                    value: f.corner_estimate.unwrap_or(l).max(l).min(u),
                     q: t.iter().zip(&q0).map(|(t, q)| q + t).collect(),
                     offset: t,
                     signs,

@@ -627,7 +627,7 @@ fn corner_certificate<M: Model<N>, const N: usize>(
         (0..N)
             .map(|k| if arg >> k & 1 == 1 { '+' } else { '-' })
             .collect(),
-        estimate.clamp(bounds[0], bounds[1]),
+        estimate.max(bounds[0]).min(bounds[1]),
     ))
 }
 

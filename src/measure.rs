@@ -133,7 +133,10 @@ impl Measure {
         match self.kind {
             MeasureKind::Position => r,
             MeasureKind::Orientation | MeasureKind::Torsion => two * atan_nonneg(r),
-            MeasureKind::Tilt => two * asin_nonneg(r.intersect(Interval::UNIT)),
+            // `sin(α/2) ≤ 1`: an enclosure reaching above 1 (rounding) means `α ≤ π` there; the
+            // monotone extension `min(r, 1)` keeps an upper bound from such an enclosure sound
+            // (the intersection would be empty, and an empty upper bound claims nothing).
+            MeasureKind::Tilt => two * asin_nonneg(r.min(Interval::ONE)),
         }
     }
 
@@ -198,6 +201,20 @@ fn asin_nonneg(z: Interval) -> Interval {
 
 #[cfg(test)]
 mod tests {
+    /// An upper bound of the merit above the tilt's range (`sin²(α/2) > 1`, possible only by
+    /// rounding) still gives a sound upper bound of the tilt, `π`, not an empty set.
+    #[test]
+    fn tilt_value_of_a_merit_above_one_is_pi() {
+        use super::Measure;
+        let v = Measure::TILT.value(Interval::point(1.0 + 1e-9));
+        assert!(v.sup() >= std::f64::consts::PI && v.sup() < 3.2, "{v}");
+        let q = Measure::TILT.value(Interval::point(0.25));
+        assert!(
+            q.contains(std::f64::consts::FRAC_PI_3) && q.wid() < 1e-15,
+            "{q}"
+        );
+    }
+
     #[test]
     fn series_enclosures_contain_mpfr_values() {
         use super::{asin_nonneg, atan_nonneg};
