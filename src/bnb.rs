@@ -275,7 +275,8 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
         }
         let u = self.m.value(Interval::point(ub)).sup();
         let l = self.m.value(Interval::point(self.best_l)).inf();
-        u - l <= (self.opts.rel_tol * u).max(self.opts.abs_tol)
+        // `l <= u` as well: an inverted pair (never expected) does not close the gap.
+        l <= u && u - l <= (self.opts.rel_tol * u).max(self.opts.abs_tol)
     }
 
     /// The point of the exact box nearest to the centre of `t` (a valid witness).

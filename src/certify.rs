@@ -200,7 +200,9 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     } else {
         analyse(&p, measures, &req.options)
     };
-    let tol_ok = |l: f64, u: f64| u - l <= (req.options.rel_tol * u).max(req.options.abs_tol);
+    // `l <= u` as well: an inverted pair (never expected) is not a certificate.
+    let tol_ok =
+        |l: f64, u: f64| l <= u && u - l <= (req.options.rel_tol * u).max(req.options.abs_tol);
     // Where the fast path certifies every measure, its verified corners also give the corner
     // values (the midpoints of their enclosures): the float corner solves are not repeated.
     let from_fast: Option<Vec<Option<SampleMax>>> = fast.as_ref().and_then(|f| {
