@@ -176,30 +176,32 @@ fn sanity(cases: &[Case]) {
     }
 }
 
+/// One group timing a model-generic phase: dispatches on the robot to call `$iter` (generic in
+/// the model) with the concrete model of each case.
+macro_rules! model_group {
+    ($cr:expr, $name:literal, $cases:expr, $iter:ident) => {{
+        let mut g = $cr.benchmark_group($name);
+        configure(&mut g);
+        for c in $cases {
+            match robot(c) {
+                Robot::Rpr3(m) => g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose)),
+                Robot::Prr3(m) => g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose)),
+                Robot::AgileEye(m) => {
+                    g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose))
+                }
+            };
+        }
+        g.finish();
+    }};
+}
+
 fn benches<T: Measurement + 'static>(cr: &mut Criterion<T>) {
     let cases = cases();
     sanity(&cases);
 
     // One group per phase, in the order of the module docs. The model-generic phases
     // dispatch on the robot to call the generic `FloatKinematics` and `Problem` directly.
-    {
-        let mut corners = cr.benchmark_group("corners_float");
-        configure(&mut corners);
-        for c in &cases {
-            match robot(c) {
-                Robot::Rpr3(m) => {
-                    corners.bench_with_input(id(c), &c.pose, |b, pose| corners_iter(b, &m, pose))
-                }
-                Robot::Prr3(m) => {
-                    corners.bench_with_input(id(c), &c.pose, |b, pose| corners_iter(b, &m, pose))
-                }
-                Robot::AgileEye(m) => {
-                    corners.bench_with_input(id(c), &c.pose, |b, pose| corners_iter(b, &m, pose))
-                }
-            };
-        }
-        corners.finish();
-    }
+    model_group!(cr, "corners_float", &cases, corners_iter);
     for (name, method, tol, diag) in CERTIFY {
         let mut g = cr.benchmark_group(name);
         configure(&mut g);
@@ -212,42 +214,8 @@ fn benches<T: Measurement + 'static>(cr: &mut Criterion<T>) {
         }
         g.finish();
     }
-    {
-        let mut setup = cr.benchmark_group("setup");
-        configure(&mut setup);
-        for c in &cases {
-            match robot(c) {
-                Robot::Rpr3(m) => {
-                    setup.bench_with_input(id(c), &c.pose, |b, pose| setup_iter(b, &m, pose))
-                }
-                Robot::Prr3(m) => {
-                    setup.bench_with_input(id(c), &c.pose, |b, pose| setup_iter(b, &m, pose))
-                }
-                Robot::AgileEye(m) => {
-                    setup.bench_with_input(id(c), &c.pose, |b, pose| setup_iter(b, &m, pose))
-                }
-            };
-        }
-        setup.finish();
-    }
-    {
-        let mut fast = cr.benchmark_group("fastpath_nodiag");
-        configure(&mut fast);
-        for c in &cases {
-            match robot(c) {
-                Robot::Rpr3(m) => {
-                    fast.bench_with_input(id(c), &c.pose, |b, pose| fastpath_iter(b, &m, pose))
-                }
-                Robot::Prr3(m) => {
-                    fast.bench_with_input(id(c), &c.pose, |b, pose| fastpath_iter(b, &m, pose))
-                }
-                Robot::AgileEye(m) => {
-                    fast.bench_with_input(id(c), &c.pose, |b, pose| fastpath_iter(b, &m, pose))
-                }
-            };
-        }
-        fast.finish();
-    }
+    model_group!(cr, "setup", &cases, setup_iter);
+    model_group!(cr, "fastpath_nodiag", &cases, fastpath_iter);
 }
 
 /// The baseline: float nominal data and the `2ⁿ` corner solves, all measures.
