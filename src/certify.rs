@@ -208,7 +208,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     let from_fast: Option<Vec<Option<SampleMax>>> = fast.as_ref().and_then(|f| {
         f.iter()
             .map(|f| {
-                let [l, u] = f.certified.filter(|[l, u]| tol_ok(*l, *u))?;
+                let [l, _] = f.certified.filter(|[l, u]| tol_ok(*l, *u))?;
                 let signs = f.certified_corner.clone()?;
                 let t: Vec<f64> = signs
                     .bytes()
@@ -216,7 +216,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
                     .map(|(c, e)| if c == b'+' { e.f } else { -e.f })
                     .collect();
                 Some(Some(SampleMax {
-                    value: f.corner_estimate.unwrap_or(l).max(l).min(u),
+                    value: f.corner_estimate.unwrap_or(l),
                     q: t.iter().zip(&q0).map(|(t, q)| q + t).collect(),
                     offset: t,
                     signs,
