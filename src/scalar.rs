@@ -114,6 +114,19 @@ static TAYLOR: std::sync::LazyLock<[Interval; 10]> = std::sync::LazyLock::new(||
     out
 });
 
+/// An upper bound of `a·b` for non-negative finite `a`, `b`: the product rounded to nearest,
+/// then one step up (the rounding error is at most half the gap to the next float).
+#[inline]
+fn mul_up(a: f64, b: f64) -> f64 {
+    (a * b).next_up()
+}
+
+/// `[−r, r]` (`r ≥ 0`).
+#[inline]
+fn sym(r: f64) -> Interval {
+    Interval::new(-r, r).unwrap_or(Interval::ENTIRE)
+}
+
 /// The plain number types: `f64` (estimates) and [`Interval`] (enclosures).
 pub trait Base: Scalar<Base = Self> {
     /// `true` for enclosures; `false` for floats.
@@ -214,10 +227,15 @@ impl Scalar for Interval {
     fn recip(self) -> Interval {
         Interval::recip(self)
     }
-    /// Taylor polynomials with Lagrange remainders, valid for every real `x`:
-    /// `sin x ∈ x − x³/3! + x⁵/5! + [−1,1]·|x|⁷/7!` and
-    /// `cos x − 1 ∈ −x²/2! + x⁴/4! + [−1,1]·x⁶/6!`, used for |x| ≤ 10⁻³ (remainders below
-    /// 2e-22 relative), with two more terms up to |x| ≤ 0.01; larger arguments use MPFR.
+    /// Taylor polynomials with Lagrange remainders. For `|x| ≤ m`, `sin x` is its Taylor
+    /// polynomial of degree `2j` plus `cos ξ·x^(2j+1)/(2j+1)!` and `cos x − 1` its polynomial
+    /// of degree `2j−1` plus `cos ξ·x^(2j)/(2j)!` (`|ξ| ≤ m`). Three tiers of `m`
+    /// (`|x| ≤ 10⁻⁵`: `sin x ∈ x − x³/3! ± m⁵/5!` and `cos x − 1 ∈ −x²/2! + [0, x⁴/4!]`, as
+    /// `cos ξ > 0`; `10⁻³`: two more terms; `10⁻²`: two more), each with both remainders
+    /// below the rounding error of `x` itself (`2⁻⁵³·|x|`), so no transcendental call and no
+    /// wider residuals; larger arguments use MPFR. The remainder bounds are products of
+    /// non-negative floats rounded up ([`mul_up`]), the tier's bound on `m` folded into a
+    /// constant rounded up: `xⁿ/n! ≤ m·m_tierⁿ⁻¹/n!` (sine), `≤ x²·m_tierⁿ⁻²/n!` (versine).
     fn sin_vers_small(self) -> (Interval, Interval) {
         let m = self.mag();
         if !(m <= 0.01) {
@@ -225,23 +243,31 @@ impl Scalar for Interval {
         }
         let k = &*TAYLOR;
         let x2 = self.sqr();
-        let x4 = x2.sqr();
-        let mi = Interval::point(m);
-        let m2 = mi.sqr();
-        let m6 = (m2.sqr() * m2).sup();
-        if m <= 1e-3 {
-            let r7 = Interval::new(-(m6 * m), m6 * m).unwrap_or(Interval::ENTIRE) * k[7];
-            let r6 = Interval::new(-m6, m6).unwrap_or(Interval::ENTIRE) * k[6];
-            let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5]) + r7;
-            let vers = x2 * (x2 * k[4] - k[2]) + r6;
+        // `x² ≤ s2` for every `x` of the interval.
+        let s2 = x2.sup();
+        if m <= 1e-5 {
+            // m⁵/5! ≤ m·(10⁻⁵)⁴/120 = m·8.33…e-23;  x⁴/4! ≤ x²·(10⁻⁵)²/24 = x²·4.166…e-12.
+            let r5 = mul_up(m, 8.34e-23);
+            let r4 = mul_up(s2, 4.17e-12);
+            let sin = self * (Interval::ONE - x2 * k[3]) + sym(r5);
+            let vers = -(x2 * k[2]) + Interval::new(0.0, r4).unwrap_or(Interval::ENTIRE);
             return (sin, vers);
         }
+        let x4 = x2.sqr();
+        if m <= 1e-3 {
+            // m⁷/7! ≤ m·(10⁻³)⁶/5040 = m·1.98…e-22;  x⁶/6! ≤ x²·(10⁻³)⁴/720 = x²·1.38…e-15.
+            let r7 = mul_up(m, 1.99e-22);
+            let r6 = mul_up(s2, 1.39e-15);
+            let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5]) + sym(r7);
+            let vers = x2 * (x2 * k[4] - k[2]) + sym(r6);
+            return (sin, vers);
+        }
+        // m⁹/9! ≤ m·(10⁻²)⁸/362880 = m·2.75…e-22;  x⁸/8! ≤ x²·(10⁻²)⁶/40320 = x²·2.48…e-17.
         let x6 = x4 * x2;
-        let m8 = (m2.sqr().sqr()).sup();
-        let r9 = Interval::new(-(m8 * m), m8 * m).unwrap_or(Interval::ENTIRE) * k[9];
-        let r8 = Interval::new(-m8, m8).unwrap_or(Interval::ENTIRE) * k[8];
-        let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5] - x6 * k[7]) + r9;
-        let vers = -(x2 * k[2]) + x4 * k[4] - x6 * k[6] + r8;
+        let r9 = mul_up(m, 2.76e-22);
+        let r8 = mul_up(s2, 2.49e-17);
+        let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5] - x6 * k[7]) + sym(r9);
+        let vers = -(x2 * k[2]) + x4 * k[4] - x6 * k[6] + sym(r8);
         (sin, vers)
     }
     #[inline]
@@ -294,6 +320,66 @@ mod tests {
         let (s, v) = x.sin_vers_small();
         assert!(s.contains((-2e-4f64).sin()) && s.contains((3e-4f64).sin()));
         assert!(v.contains(0.0) && v.inf() <= (3e-4f64).cos() - 1.0);
+    }
+
+    /// Against 256-bit MPFR values: every tier, both sides of every tier boundary, points
+    /// and intervals, and the width claim (remainders below the rounding of `x`). The
+    /// versine remainders are visible here (a bound 10× too small fails); the sine remainders
+    /// lie below the rounding of the polynomial, so no value test can see them.
+    #[test]
+    fn small_angle_enclosures_contain_the_exact_values() {
+        use rug::Float;
+        let exact = |x: f64| {
+            let f = Float::with_val(256, x);
+            (f.clone().sin(), f.cos() - 1u32)
+        };
+        let contains = |iv: Interval, v: &Float| *v >= iv.inf() && *v <= iv.sup();
+        let mut xs: Vec<f64> = vec![0.0, 1e-300, 1e-12, 3.3e-9];
+        for b in [1e-5f64, 1e-3, 1e-2] {
+            for f in [0.3, 0.7, 0.999_999] {
+                xs.push(b * f);
+            }
+            xs.extend([b, b.next_up(), b.next_down()]);
+        }
+        // Pseudo-random magnitudes 10^[-12, -2) (a fixed LCG: reproducible).
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..400 {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            xs.push(10f64.powf(-12.0 + 10.0 * u));
+        }
+        for &a in &xs {
+            for x in [a, -a] {
+                let (s, v) = Interval::point(x).sin_vers_small();
+                let (es, ev) = exact(x);
+                assert!(contains(s, &es), "sin {x:e}: {s:?} misses {es}");
+                assert!(contains(v, &ev), "vers {x:e}: {v:?} misses {ev}");
+                let ulp = f64::EPSILON / 2.0 * x.abs();
+                assert!(
+                    s.wid() <= 20.0 * ulp + 1e-300,
+                    "sin {x:e}: width {:e}",
+                    s.wid()
+                );
+                let vf = ev.to_f64().abs();
+                // (Above 10⁻², MPFR's `cos x − 1` is only absolutely tight.)
+                assert!(
+                    x.abs() > 1e-2 || v.wid() <= ulp + 5.0 * f64::EPSILON * vf + 1e-300,
+                    "vers {x:e}: width {:e}",
+                    v.wid()
+                );
+            }
+            // An interval from a fraction of `a` to `a`, and one straddling zero.
+            for iv in [Interval::new(0.3 * a, a), Interval::new(-0.5 * a, a)] {
+                let iv = iv.unwrap();
+                let (s, v) = iv.sin_vers_small();
+                for x in [iv.inf(), iv.mid(), iv.sup()] {
+                    let (es, ev) = exact(x);
+                    assert!(contains(s, &es) && contains(v, &ev), "{iv:?} at {x:e}");
+                }
+            }
+        }
     }
 
     #[test]
