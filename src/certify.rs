@@ -84,8 +84,9 @@ impl Agreement {
 pub struct FastPathReport {
     /// The float corner maximum (the paper's method).
     pub corner: Option<SampleMax>,
-    /// The float maximum over edge samples (`--edges N`).
-    pub edges: Option<SampleMax>,
+    /// The float maximum over edge samples (`--edges N`); boxed, as it is rare (a small
+    /// report stays within the allocator's fast path).
+    pub edges: Option<Box<SampleMax>>,
     /// The verdict.
     pub verdict: Agreement,
     /// The interval tests behind `corners_exact`.
@@ -96,8 +97,9 @@ pub struct FastPathReport {
     /// When the certified maximum exceeds the corner value: by how much (SI, a guaranteed
     /// lower bound of the excess, from the certified lower bound).
     pub shortfall: Option<f64>,
-    /// When the corners underestimate: the interior point where the larger value is attained.
-    pub interior_witness: Option<Witness>,
+    /// When the corners underestimate: the interior point where the larger value is attained
+    /// (boxed, as it is rare).
+    pub interior_witness: Option<Box<Witness>>,
 }
 
 /// The report of one measure.
@@ -263,7 +265,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
             corner: corner.clone(),
             fast_path: FastPathReport {
                 corner,
-                edges: edges.next().flatten(),
+                edges: edges.next().flatten().map(Box::new),
                 verdict: Agreement::Unverified,
                 conditions: Vec::new(),
                 direction_variation_deg: None,
@@ -316,7 +318,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
                     if b.lower > c.value + tol {
                         r.fast_path.verdict = Agreement::CornersUnderestimate;
                         r.fast_path.shortfall = Some(b.lower - c.value);
-                        r.fast_path.interior_witness = r.witness.clone();
+                        r.fast_path.interior_witness = r.witness.clone().map(Box::new);
                     } else if corners_exact {
                         r.fast_path.verdict = Agreement::CornersExact;
                     } else {

@@ -216,10 +216,10 @@ pub fn analyse<M: Model<N>, const N: usize>(
         .map(|(i, pc)| (i, pc.t, pc.x))
         .collect();
     let mut data = cell_data(p, &cells)?;
-    let mut corner_boxes: Option<Vec<IBox<N>>> = None;
+    let mut verified = VerifiedCorners::new(N);
     let mut out: Vec<FastPath> = measures
         .iter()
-        .map(|m| analyse_measure(p, m, &data, &root, &mut corner_boxes, line_lemma))
+        .map(|m| analyse_measure(p, m, &data, &root, &mut verified, line_lemma))
         .collect();
     if diagnostic {
         with_second_derivatives(p, &mut data);
@@ -242,7 +242,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
         for (m, f) in measures.iter().zip(out.iter_mut()) {
             if !f.corners_exact {
                 let variation = f.direction_variation_deg.take();
-                *f = analyse_measure(p, m, &data, &root, &mut corner_boxes, line_lemma);
+                *f = analyse_measure(p, m, &data, &root, &mut verified, line_lemma);
                 f.direction_variation_deg = variation;
             }
         }
@@ -251,7 +251,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
     for (m, f) in measures.iter().zip(out.iter_mut()) {
         if f.corners_exact {
             let cheap = cheap.get_or_insert_with(|| mean_value_corners(p, &root, &hulls(&data).1));
-            match corner_certificate(p, m, &root, cheap) {
+            match corner_certificate(p, m, &root, cheap, &mut verified) {
                 Some((bounds, corner, estimate)) => {
                     f.certified = Some(bounds);
                     f.certified_corner = Some(corner);
@@ -276,17 +276,18 @@ fn cell_data<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     cells: &[(usize, IBox<N>, IBox<N>)],
 ) -> Option<Vec<CellData<N>>> {
-    cells
-        .iter()
-        .map(|(_, t, x)| {
-            Some(CellData {
-                t: *t,
-                x: *x,
-                jac: p.jacobian(x, t)?,
-                w: None,
-            })
-        })
-        .collect()
+    // Exact capacity (a collect into `Option<Vec>` would reserve for four cells, which is
+    // beyond the allocator's fast path for one).
+    let mut out = Vec::with_capacity(cells.len());
+    for (_, t, x) in cells {
+        out.push(CellData {
+            t: *t,
+            x: *x,
+            jac: p.jacobian(x, t)?,
+            w: None,
+        });
+    }
+    Some(out)
 }
 
 fn with_second_derivatives<M: Model<N>, const N: usize>(
@@ -373,7 +374,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
     m: &Measure,
     data: &[CellData<N>],
     root: &IBox<N>,
-    corner_boxes: &mut Option<Vec<IBox<N>>>,
+    verified: &mut VerifiedCorners<N>,
     line_lemma: bool,
 ) -> FastPath {
     let all_cells = |f: &dyn Fn(&CellData<N>) -> bool| data.iter().all(f);
@@ -467,13 +468,13 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         // point: the cell-by-cell arguments below need not hold there (the corner lemma is
         // applied from a global maximum point, moving one joint at a time along lines whose
         // maximum is the global one).
-        let corner_lower = {
-            let boxes = corner_boxes.get_or_insert_with(|| corner_enclosures(p, root));
-            boxes
-                .iter()
-                .map(|x| m.merit(x).inf())
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
+        let corner_lower = (0..1usize << N)
+            .map(|mask| {
+                verified
+                    .get(p, mask, root)
+                    .map_or(f64::NEG_INFINITY, |x| m.merit(&x).inf())
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
         let irrelevant: Vec<bool> = data
             .iter()
             .map(|d| m.merit(&d.x).sup() < corner_lower)
@@ -584,6 +585,7 @@ fn corner_certificate<M: Model<N>, const N: usize>(
     m: &Measure,
     root: &IBox<N>,
     cheap_boxes: &[IBox<N>],
+    verified: &mut VerifiedCorners<N>,
 ) -> Option<([f64; 2], String, f64)> {
     let mut cheap: Vec<(f64, usize)> = cheap_boxes
         .iter()
@@ -604,7 +606,7 @@ fn corner_certificate<M: Model<N>, const N: usize>(
         if arg.is_some() && bound <= lo {
             break;
         }
-        let x = p.enclose_point(&corner_box(p, mask), root)?;
+        let x = verified.get(p, mask, root)?;
         let s = m.merit(&x);
         if !(s.is_bounded_nonempty()) {
             return None;
@@ -694,6 +696,26 @@ fn direction_variation<M: Model<N>, const N: usize>(
     )
 }
 
+/// The verified enclosures of the corners computed so far (mask order), shared by the
+/// measures of one fast-path analysis.
+struct VerifiedCorners<const N: usize>(Vec<Option<Option<IBox<N>>>>);
+
+impl<const N: usize> VerifiedCorners<N> {
+    fn new(n: usize) -> Self {
+        VerifiedCorners(vec![None; 1 << n])
+    }
+    /// The enclosure of corner `mask`, computed on first use (`None` if it cannot be
+    /// enclosed).
+    fn get<M: Model<N>>(
+        &mut self,
+        p: &Problem<'_, M, N>,
+        mask: usize,
+        root: &IBox<N>,
+    ) -> Option<IBox<N>> {
+        *self.0[mask].get_or_insert_with(|| p.enclose_vertex(&corner_box(p, mask), root))
+    }
+}
+
 /// Verified pose enclosures at the `2ⁿ` corners of the exact box (each over the tiny
 /// interval `[ε_inf, ε_sup]` of the ε enclosure, so that it covers the exact corner).
 pub fn corner_enclosures<M: Model<N>, const N: usize>(
@@ -702,7 +724,7 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
 ) -> Vec<IBox<N>> {
     let mut out = Vec::with_capacity(1 << N);
     for mask in 0..1usize << N {
-        match p.enclose_point(&corner_box(p, mask), root) {
+        match p.enclose_vertex(&corner_box(p, mask), root) {
             Some(x) => out.push(x),
             None => return Vec::new(),
         }
@@ -907,7 +929,9 @@ mod tests {
             assert_eq!(all.len(), 8);
             let mut checked = 0;
             for meas in m.measures() {
-                let ([l, u], arg, est) = corner_certificate(&p, meas, &root, &cheap).unwrap();
+                let ([l, u], arg, est) =
+                    corner_certificate(&p, meas, &root, &cheap, &mut VerifiedCorners::new(3))
+                        .unwrap();
                 assert!(l <= est && est <= u, "{pose:?} {}", meas.key());
                 let (mut lo, mut hi, mut best) = (0.0f64, 0.0f64, 0);
                 for (mask, x) in all.iter().enumerate() {

@@ -314,16 +314,21 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 return Some(*x);
             }
         }
+        let x = self.enclose_vertex(t, parent)?;
+        if let Ok(mut cache) = self.point_cache.lock() {
+            cache.insert(key, x);
+        }
+        Some(x)
+    }
+
+    /// [`Problem::enclose_point`] without the memo (for callers that keep their own).
+    pub fn enclose_vertex(&self, t: &IBox<N>, parent: &IBox<N>) -> Option<IBox<N>> {
         let tc: [f64; N] = t.map(|v| v.mid());
         let center = self
             .centre_f(&tc)
             .unwrap_or_else(|| parent.map(|v| v.mid()));
         let pc = &self.pieces[self.piece_of(t)?];
-        let x = self.enclose_with(pc, t, &center, parent, false)?;
-        if let Ok(mut cache) = self.point_cache.lock() {
-            cache.insert(key, x);
-        }
-        Some(x)
+        self.enclose_with(pc, t, &center, parent, false)
     }
 
     /// Encloses the branch `δ(t)` for every `t` in the box `t` (inside one piece), given any
