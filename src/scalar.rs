@@ -126,10 +126,6 @@ fn mul_up(a: f64, b: f64) -> f64 {
     (a * b).next_up().max(f64::MIN_POSITIVE)
 }
 
-/// Upper bounds of `1/n!` for `n = 0..=9` (the upper ends of [`TAYLOR`]'s enclosures).
-static INV_FACT_UP: std::sync::LazyLock<[f64; 10]> =
-    std::sync::LazyLock::new(|| TAYLOR.map(|k| k.sup()));
-
 /// `[−r, r]` (`r ≥ 0`).
 #[inline]
 fn sym(r: f64) -> Interval {
@@ -242,8 +238,9 @@ impl Scalar for Interval {
     /// (`|x| ≤ 10⁻⁵`: `sin x ∈ x − x³/3! ± m⁵/5!` and `cos x − 1 ∈ −x²/2! + [0, x⁴/4!]`, as
     /// `cos ξ > 0`; `10⁻³`: two more terms; `10⁻²`: two more), each with both remainders
     /// below the rounding error of `x` itself (`2⁻⁵³·|x|`), so no transcendental call and no
-    /// wider residuals; larger arguments use MPFR. The remainder bounds `mⁿ/n!` are
-    /// products of non-negative floats rounded up ([`mul_up`]), not interval products.
+    /// wider residuals; larger arguments use MPFR. The remainder bounds are products of
+    /// non-negative floats rounded up ([`mul_up`]), the tier's bound on `m` folded into a
+    /// constant rounded up: `xⁿ/n! ≤ m·m_tierⁿ⁻¹/n!` (sine), `≤ x²·m_tierⁿ⁻²/n!` (versine).
     fn sin_vers_small(self) -> (Interval, Interval) {
         let m = self.mag();
         if !(m <= 0.01) {
@@ -251,32 +248,29 @@ impl Scalar for Interval {
         }
         let k = &*TAYLOR;
         let x2 = self.sqr();
-        // Powers of `m` rounded up, from which the remainders follow.
-        let m2 = mul_up(m, m);
-        let m4 = mul_up(m2, m2);
+        // `x² ≤ s2` for every `x` of the interval.
+        let s2 = x2.sup();
         if m <= 1e-5 {
-            // |R| ≤ m⁵/5!;  0 ≤ R ≤ x⁴/4! ≤ m⁴/4!.
-            let r5 = mul_up(mul_up(m4, m), INV_FACT_UP[5]);
-            let r4 = mul_up(m4, INV_FACT_UP[4]);
+            // m⁵/5! ≤ m·(10⁻⁵)⁴/120 = m·8.33…e-23;  x⁴/4! ≤ x²·(10⁻⁵)²/24 = x²·4.166…e-12.
+            let r5 = mul_up(m, 8.34e-23);
+            let r4 = mul_up(s2, 4.17e-12);
             let sin = self * (Interval::ONE - x2 * k[3]) + sym(r5);
             let vers = -(x2 * k[2]) + Interval::new(0.0, r4).unwrap_or(Interval::ENTIRE);
             return (sin, vers);
         }
         let x4 = x2.sqr();
-        let m6 = mul_up(m4, m2);
         if m <= 1e-3 {
-            // |R| ≤ m⁷/7!;  |R| ≤ m⁶/6!.
-            let r7 = mul_up(mul_up(m6, m), INV_FACT_UP[7]);
-            let r6 = mul_up(m6, INV_FACT_UP[6]);
+            // m⁷/7! ≤ m·(10⁻³)⁶/5040 = m·1.98…e-22;  x⁶/6! ≤ x²·(10⁻³)⁴/720 = x²·1.38…e-15.
+            let r7 = mul_up(m, 1.99e-22);
+            let r6 = mul_up(s2, 1.39e-15);
             let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5]) + sym(r7);
             let vers = x2 * (x2 * k[4] - k[2]) + sym(r6);
             return (sin, vers);
         }
-        // |R| ≤ m⁹/9!;  |R| ≤ m⁸/8!.
+        // m⁹/9! ≤ m·(10⁻²)⁸/362880 = m·2.75…e-22;  x⁸/8! ≤ x²·(10⁻²)⁶/40320 = x²·2.48…e-17.
         let x6 = x4 * x2;
-        let m8 = mul_up(m4, m4);
-        let r9 = mul_up(mul_up(m8, m), INV_FACT_UP[9]);
-        let r8 = mul_up(m8, INV_FACT_UP[8]);
+        let r9 = mul_up(m, 2.76e-22);
+        let r8 = mul_up(s2, 2.49e-17);
         let sin = self * (Interval::ONE - x2 * k[3] + x4 * k[5] - x6 * k[7]) + sym(r9);
         let vers = -(x2 * k[2]) + x4 * k[4] - x6 * k[6] + sym(r8);
         (sin, vers)
