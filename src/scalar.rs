@@ -239,7 +239,7 @@ impl Scalar for Interval {
     /// `cos ξ > 0`; `10⁻³`: two more terms; `10⁻²`: two more), each with both remainders
     /// below the rounding error of `x` itself (`2⁻⁵³·|x|`), so no transcendental call and no
     /// wider residuals; larger arguments use MPFR. The remainder bounds are products of
-    /// non-negative floats rounded up ([`mul_up`]), the tier's bound on `m` folded into a
+    /// non-negative floats rounded up (`mul_up`), the tier's bound on `m` folded into a
     /// constant rounded up: `xⁿ/n! ≤ m·m_tierⁿ⁻¹/n!` (sine), `≤ x²·m_tierⁿ⁻²/n!` (versine).
     fn sin_vers_small(self) -> (Interval, Interval) {
         let m = self.mag();
