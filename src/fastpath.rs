@@ -216,7 +216,7 @@ pub fn analyse<M: Model<N>, const N: usize>(
         .map(|(i, pc)| (i, pc.t, pc.x))
         .collect();
     let mut data = cell_data(p, &cells)?;
-    let mut verified = VerifiedCorners::new(N);
+    let mut verified = VerifiedCorners::new();
     let mut out: Vec<FastPath> = measures
         .iter()
         .map(|m| analyse_measure(p, m, &data, &root, &mut verified, line_lemma))
@@ -468,17 +468,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         // point: the cell-by-cell arguments below need not hold there (the corner lemma is
         // applied from a global maximum point, moving one joint at a time along lines whose
         // maximum is the global one).
-        let corner_lower = (0..1usize << N)
-            .map(|mask| {
-                verified
-                    .get(p, mask, root)
-                    .map_or(f64::NEG_INFINITY, |x| m.merit(&x).inf())
-            })
-            .fold(f64::NEG_INFINITY, f64::max);
-        let irrelevant: Vec<bool> = data
-            .iter()
-            .map(|d| m.merit(&d.x).sup() < corner_lower)
-            .collect();
+        let irrelevant = irrelevant_cells(p, m, data, root, verified);
         for k in 0..N {
             per_joint[k] |= conv.iter().zip(&irrelevant).all(|(c, irr)| *irr || c[k]);
         }
@@ -536,6 +526,27 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         certified_corner: None,
         corner_estimate: None,
     }
+}
+
+/// Per cell, whether its merit is certainly below the best verified corner value (a lower
+/// bound of the maximum): such a cell holds no maximum point.
+fn irrelevant_cells<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    m: &Measure,
+    data: &[CellData<N>],
+    root: &IBox<N>,
+    verified: &mut VerifiedCorners<N>,
+) -> Vec<bool> {
+    let corner_lower = (0..1usize << N)
+        .map(|mask| {
+            verified
+                .get(p, mask, root)
+                .map_or(f64::NEG_INFINITY, |x| m.merit(&x).inf())
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    data.iter()
+        .map(|d| m.merit(&d.x).sup() < corner_lower)
+        .collect()
 }
 
 /// Name and description of the paper's derivative condition for a measure: the rate of the
@@ -701,8 +712,8 @@ fn direction_variation<M: Model<N>, const N: usize>(
 struct VerifiedCorners<const N: usize>(Vec<Option<Option<IBox<N>>>>);
 
 impl<const N: usize> VerifiedCorners<N> {
-    fn new(n: usize) -> Self {
-        VerifiedCorners(vec![None; 1 << n])
+    fn new() -> Self {
+        VerifiedCorners(vec![None; 1 << N])
     }
     /// The enclosure of corner `mask`, computed on first use (`None` if it cannot be
     /// enclosed).
@@ -912,6 +923,53 @@ mod tests {
         assert!(ends_dominate(&Measure::PLANAR_POSITION, &x, &j, eps, 0));
     }
 
+    /// Where the corners underestimate (the Agile Eye case of `tests/fastpath.rs`: the tilt
+    /// maximum inside an edge), no cell declared irrelevant may reach the verified value at
+    /// the branch and bound's witness, at any refinement level of the fast path. (Teeth: a
+    /// corner bound overstated 1.5× fails it; at these cell sizes the merit enclosures near
+    /// the maximum are about twice the maximum, so milder errors change no cell.)
+    #[test]
+    fn cells_declared_irrelevant_are_below_the_maximum() {
+        use crate::bnb::{maximise, Options, Status};
+        use crate::model::agile_eye::AgileEye;
+        use crate::scalar::Real;
+        let pose =
+            [0.12755865265981098, 1.0893761968370783, 1.2822897661325172].map(Real::from_f64);
+        let m = AgileEye::default();
+        let p = Problem::new(&m, &pose, &[Real::from_f64(1f64.to_radians()); 3]).unwrap();
+        let root = p.root.clone().unwrap();
+        let tilt = Measure::TILT;
+        let opts = Options {
+            rel_tol: 1e-9,
+            ..Options::default()
+        };
+        let b = maximise(&p, tilt, &opts);
+        assert_eq!(b.status, Status::Certified);
+        let w = b.witness.unwrap().map(Interval::point);
+        let lower = tilt.merit(&p.enclose_vertex(&w, &root).unwrap()).inf();
+        let mut cells: Vec<(usize, IBox<3>, IBox<3>)> = p
+            .pieces
+            .iter()
+            .enumerate()
+            .map(|(i, pc)| (i, pc.t, pc.x))
+            .collect();
+        let (mut declared, mut total) = (0, 0);
+        for _ in 0..3 {
+            let data = cell_data(&p, &cells).unwrap();
+            let irr = irrelevant_cells(&p, &tilt, &data, &root, &mut VerifiedCorners::new());
+            for (d, irr) in data.iter().zip(&irr) {
+                if *irr {
+                    declared += 1;
+                    assert!(tilt.merit(&d.x).sup() < lower, "cell {:?}", d.t);
+                }
+                total += 1;
+            }
+            cells = refine(&p, &cells);
+        }
+        // The test has teeth: some cells are declared irrelevant, and not all.
+        assert!(declared > 0 && declared < total, "{declared} of {total}");
+    }
+
     /// The certificate from the corners that the cheap bounds cannot rule out is the one from
     /// all `2ⁿ` verified corners: the same lower bound (the best corner is always verified) and
     /// an upper bound no larger, at poses over each robot's workspace.
@@ -930,7 +988,7 @@ mod tests {
             let mut checked = 0;
             for meas in m.measures() {
                 let ([l, u], arg, est) =
-                    corner_certificate(&p, meas, &root, &cheap, &mut VerifiedCorners::new(3))
+                    corner_certificate(&p, meas, &root, &cheap, &mut VerifiedCorners::new())
                         .unwrap();
                 assert!(l <= est && est <= u, "{pose:?} {}", meas.key());
                 let (mut lo, mut hi, mut best) = (0.0f64, 0.0f64, 0);
