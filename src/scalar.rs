@@ -360,10 +360,7 @@ mod tests {
         for x in [0.0, 1e-150, 3e-120, 1e-80] {
             let (s, v) = Interval::point(x).sin_vers_small();
             for b in [s.inf(), s.sup(), v.inf(), v.sup()] {
-                assert!(
-                    b == 0.0 || b.abs() >= f64::MIN_POSITIVE || b.abs() == x,
-                    "{x:e}: {b:e}"
-                );
+                assert!(b == 0.0 || b.abs() >= f64::MIN_POSITIVE, "{x:e}: {b:e}");
             }
         }
         let (s, v) = Interval::ZERO.sin_vers_small();
