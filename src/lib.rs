@@ -9,7 +9,6 @@ pub mod certify;
 pub mod corners;
 pub mod fastpath;
 pub mod interval;
-pub mod kin;
 pub mod linalg;
 pub mod measure;
 pub mod model;

@@ -57,21 +57,26 @@ pub fn fmat_imat<const N: usize>(c: &Mat<f64, N>, a: &Mat<Interval, N>) -> Mat<I
     })
 }
 
-/// An upper bound of the infinity norm (max row sum of magnitudes) of an interval matrix.
+/// An upper bound of the infinity norm (max row sum of magnitudes) of an interval matrix;
+/// `+∞` when an entry is empty, unbounded or NaN (such an entry bounds nothing, and dropping
+/// its row would make every later test on the norm pass vacuously).
 pub fn inf_norm_upper<const N: usize>(a: &Mat<Interval, N>) -> f64 {
     let mut best = 0.0f64;
     for row in a {
         let mut s = Interval::ZERO;
         for x in row {
+            if !x.is_bounded_nonempty() {
+                return f64::INFINITY;
+            }
             s = s + Interval::point(x.mag());
         }
-        best = best.max(s.sup());
+        let sup = s.sup();
+        if !sup.is_finite() {
+            return f64::INFINITY;
+        }
+        best = best.max(sup);
     }
-    if best.is_nan() {
-        f64::INFINITY
-    } else {
-        best
-    }
+    best
 }
 
 /// Enclosure of every solution `x` of `(I − E') x = b'` for all point matrices `E' ∈ e` and
@@ -87,7 +92,10 @@ pub fn solve_near_identity<const N: usize>(
     let x = near_identity_ball(e, e_norm, b)?;
     // One refinement step: x ∈ b + e·x (still an enclosure, usually much tighter).
     let r2 = mat_vec(e, &x);
-    Some(std::array::from_fn(|i| (b[i] + r2[i]).intersect(x[i])))
+    let y: [Interval; N] = std::array::from_fn(|i| (b[i] + r2[i]).intersect(x[i]));
+    // The intersection of two enclosures of the same solutions is never empty in exact
+    // arithmetic; an empty one means an operand was not an enclosure: refuse.
+    y.iter().all(|v| v.is_bounded_nonempty()).then_some(y)
 }
 
 /// The first enclosure of [`solve_near_identity`], `b + e·[−β, β]ⁿ`, without the refinement
@@ -103,6 +111,9 @@ pub fn near_identity_ball<const N: usize>(
     }
     let mut bn = 0.0f64;
     for x in b {
+        if !x.is_bounded_nonempty() {
+            return None;
+        }
         bn = bn.max(x.mag());
     }
     let beta = (Interval::point(bn) / (Interval::ONE - Interval::point(e_norm))).sup();
@@ -111,55 +122,27 @@ pub fn near_identity_ball<const N: usize>(
     }
     let ball = Interval::new(-beta, beta)?;
     let r = mat_vec(e, &[ball; N]);
-    Some(std::array::from_fn(|i| b[i] + r[i]))
+    let x: [Interval; N] = std::array::from_fn(|i| b[i] + r[i]);
+    x.iter().all(|v| v.is_bounded_nonempty()).then_some(x)
 }
 
-/// Inverse of a float matrix by Gauss–Jordan elimination with partial pivoting;
-/// `None` if a pivot is below `1e-300` or the result is not finite. (An estimate: used only
-/// as a preconditioner, never as a bound.)
+/// Inverse of a float matrix, with nalgebra's fixed-size (stack-allocated) matrices: closed
+/// forms up to 3×3, LU with partial pivoting above; `None` if the matrix is singular to
+/// working precision or the result is not finite. An estimate: used only as a
+/// preconditioner, never as a bound.
 pub fn inverse<const N: usize>(m: &Mat<f64, N>) -> Option<Mat<f64, N>> {
-    let mut a = *m;
-    let mut inv: Mat<f64, N> =
-        std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
-    for col in 0..N {
-        let mut piv = col;
-        for r in col + 1..N {
-            if a[r][col].abs() > a[piv][col].abs() {
-                piv = r;
-            }
-        }
-        if !(a[piv][col].abs() > 1e-300) {
-            return None;
-        }
-        a.swap(col, piv);
-        inv.swap(col, piv);
-        let p = a[col][col];
-        for j in 0..N {
-            a[col][j] /= p;
-            inv[col][j] /= p;
-        }
-        for r in 0..N {
-            if r != col {
-                let f = a[r][col];
-                if f != 0.0 {
-                    for j in 0..N {
-                        a[r][j] -= f * a[col][j];
-                        inv[r][j] -= f * inv[col][j];
-                    }
-                }
-            }
-        }
-    }
-    if inv.iter().flatten().all(|x| x.is_finite()) {
-        Some(inv)
-    } else {
-        None
-    }
+    let inv = nalgebra::SMatrix::<f64, N, N>::from_fn(|i, j| m[i][j]).try_inverse()?;
+    inv.iter()
+        .all(|x| x.is_finite())
+        .then(|| std::array::from_fn(|i| std::array::from_fn(|j| inv[(i, j)])))
 }
 
 /// `a · b` for float matrices.
 pub fn fmat_mul<const N: usize>(a: &Mat<f64, N>, b: &Mat<f64, N>) -> Mat<f64, N> {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..N).map(|k| a[i][k] * b[k][j]).sum()))
+    let a = nalgebra::SMatrix::<f64, N, N>::from_fn(|i, j| a[i][j]);
+    let b = nalgebra::SMatrix::<f64, N, N>::from_fn(|i, j| b[i][j]);
+    let p = a * b;
+    std::array::from_fn(|i| std::array::from_fn(|j| p[(i, j)]))
 }
 
 #[cfg(test)]
@@ -188,5 +171,54 @@ mod tests {
             assert!(x[i].contains(exact[i]) && x[i].wid() < 1e-7, "{}", x[i]);
         }
         assert!(inverse(&[[1.0, 2.0], [2.0, 4.0]]).is_none());
+    }
+
+    #[test]
+    fn six_by_six_inverse() {
+        // A well-conditioned 6×6 (diagonally dominant, non-symmetric): m · m⁻¹ = I.
+        let m: Mat<f64, 6> = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if i == j {
+                    7.0 + i as f64
+                } else {
+                    ((i * 6 + j) as f64 * 0.37).sin()
+                }
+            })
+        });
+        let inv = inverse(&m).unwrap();
+        let p = fmat_mul(&m, &inv);
+        for (i, row) in p.iter().enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                assert!(
+                    (x - if i == j { 1.0 } else { 0.0 }).abs() < 1e-14,
+                    "{i},{j}: {x}"
+                );
+            }
+        }
+        let mut sing = m;
+        sing[5] = sing[4];
+        assert!(inverse(&sing).map_or(true, |c| fmat_mul(&sing, &c)[5][5].abs() > 2.0));
+    }
+
+    /// An empty or unbounded entry never makes a norm small: regression test for a row that
+    /// used to be dropped (its sum was empty, `sup()` −∞), after which every one-sided test on
+    /// the solution passed vacuously.
+    #[test]
+    fn empty_or_unbounded_entries_bound_nothing() {
+        let mut e: Mat<Interval, 3> = [[Interval::point(0.01); 3]; 3];
+        assert!(inf_norm_upper(&e) < 0.04);
+        e[1][2] = Interval::EMPTY;
+        assert_eq!(inf_norm_upper(&e), f64::INFINITY);
+        e[1][2] = Interval::ENTIRE;
+        assert_eq!(inf_norm_upper(&e), f64::INFINITY);
+        // Even with a norm claimed small, an empty right-hand side gives no enclosure.
+        let e: Mat<Interval, 3> = [[Interval::point(0.01); 3]; 3];
+        let b = [Interval::ONE, Interval::EMPTY, Interval::ONE];
+        assert!(near_identity_ball(&e, 0.03, &b).is_none());
+        assert!(solve_near_identity(&e, 0.03, &b).is_none());
+        let mut bad = e;
+        bad[0][0] = Interval::EMPTY;
+        let b = [Interval::ONE; 3];
+        assert!(near_identity_ball(&bad, 0.03, &b).is_none());
     }
 }

@@ -12,9 +12,9 @@
 
 mod common;
 
+use common::kin::agile_eye::{self as ae, Mat3, WorkingMode};
 use common::*;
 use robacc_verify::bnb::Status;
-use robacc_verify::kin::agile_eye::{self as ae, Mat3, WorkingMode};
 use robacc_verify::robots::Robot;
 use robacc_verify::Real;
 

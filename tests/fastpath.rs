@@ -3,10 +3,12 @@
 //! underestimate is detected, and a proved `corners_exact` never disagrees with the
 //! branch-and-bound certificate.
 
+mod common;
+
+use common::kin::agile_eye as ae;
 use proptest::prelude::*;
 use robacc_verify::bnb::{Options, Status};
 use robacc_verify::certify::{Agreement, Method, PoseReport, Request};
-use robacc_verify::kin::agile_eye as ae;
 use robacc_verify::model::{prr3::Prr3, rpr3::Rpr3, Model};
 use robacc_verify::problem::{jac_f, Problem};
 use robacc_verify::robots::Robot;

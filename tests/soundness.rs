@@ -20,12 +20,12 @@ mod common;
 
 use std::cell::RefCell;
 
+use common::kin::agile_eye::{self as ae, WorkingMode};
 use common::*;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use robacc_verify::bnb::Status;
 use robacc_verify::certify::{Method, PoseReport};
-use robacc_verify::kin::agile_eye::{self as ae, WorkingMode};
 use robacc_verify::model::{prr3::Prr3, rpr3::Rpr3};
 use robacc_verify::robots::Robot;
 use robacc_verify::Real;

@@ -15,7 +15,9 @@ use std::f64::consts::PI;
 
 use robacc_verify::bnb::{Options, Status};
 use robacc_verify::certify::{MeasureReport, Method, PoseReport, Request};
-use robacc_verify::kin::{agile_eye as ae, planar};
+pub mod kin;
+
+use kin::{agile_eye as ae, planar};
 use robacc_verify::robots::Robot;
 use robacc_verify::{Interval, Real};
 
