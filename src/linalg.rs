@@ -197,7 +197,7 @@ mod tests {
         }
         let mut sing = m;
         sing[5] = sing[4];
-        assert!(inverse(&sing).map_or(true, |c| fmat_mul(&sing, &c)[5][5].abs() > 2.0));
+        assert!(inverse(&sing).is_none(), "two equal rows: singular");
     }
 
     /// An empty or unbounded entry never makes a norm small: regression test for a row that
