@@ -30,7 +30,7 @@ use std::time::{Duration, Instant};
 use serde::Serialize;
 
 use crate::interval::Interval;
-use crate::measure::Measure;
+use crate::measure::{Measure, Unit};
 use crate::model::Model;
 use crate::problem::{IBox, Problem};
 
@@ -39,8 +39,13 @@ use crate::problem::{IBox, Problem};
 pub struct Options {
     /// Relative tolerance: certified when `upper − lower ≤ rel_tol · upper` (default 1e-6).
     pub rel_tol: f64,
-    /// Absolute tolerance in the measure's SI unit (default 0: off).
+    /// Absolute tolerance in the measure's SI unit (default 0: off), for the measures of
+    /// unit [`Options::abs_tol_unit`].
     pub abs_tol: f64,
+    /// Which measures `abs_tol` applies to: those of this unit (a tolerance written as a
+    /// length applies to position errors, one written as an angle to angular errors), or
+    /// every measure when `None` (default; a bare number in SI units).
+    pub abs_tol_unit: Option<Unit>,
     /// Maximum number of processed nodes per measure (default 200 000).
     pub max_boxes: usize,
     /// Maximum wall time per measure (default 30 s).
@@ -60,11 +65,23 @@ impl Default for Options {
         Options {
             rel_tol: 1e-6,
             abs_tol: 0.0,
+            abs_tol_unit: None,
             max_boxes: 200_000,
             max_time: Duration::from_secs(30),
             convexity: true,
             direction_diagnostic: true,
             line_lemma: true,
+        }
+    }
+}
+
+impl Options {
+    /// The absolute tolerance that applies to measure `m` (SI units; 0 when
+    /// [`Options::abs_tol_unit`] is the other unit).
+    pub fn abs_tol_of(&self, m: &Measure) -> f64 {
+        match self.abs_tol_unit {
+            Some(u) if u != m.unit() => 0.0,
+            _ => self.abs_tol,
         }
     }
 }
@@ -200,11 +217,15 @@ pub fn maximise<M: Model<N>, const N: usize>(
         stats: Stats::default(),
     };
     for pc in &p.pieces {
+        // The natural enclosure over the piece's proved enclosure is a sound upper bound from
+        // the start: every open node carries a finite one, so a budget that runs out still
+        // leaves a proved `upper` (the maximum over the open nodes, the pieces' at worst).
+        let ub = measure.merit(&pc.x).sup();
         s.heap.push(Node {
             t: pc.t,
             fixed: [false; N],
             x: pc.x,
-            ub: f64::INFINITY,
+            ub: if ub.is_nan() { f64::INFINITY } else { ub },
             evaluated: false,
         });
     }
@@ -262,6 +283,26 @@ pub fn maximise<M: Model<N>, const N: usize>(
     }
 }
 
+/// The face `t_k = hi` (or `lo`) of a node's coordinate `t` (inside `outer = [−ε_sup, ε_sup]`).
+///
+/// An inner face is the point `t.sup()` (`t.inf()`). The outer face is the tiny interval
+/// `[ε_inf, ε_sup]` (`[−ε_sup, −ε_inf]`) of the ε enclosure, so that it covers the exact
+/// face — clamped to `t` itself: a node inside that sub-ulp gap keeps its own extent, and a
+/// child is never larger than its node.
+fn fix_coordinate(t: Interval, outer: Interval, e: f64, hi: bool) -> Interval {
+    if hi {
+        if t.sup() >= outer.sup() {
+            Interval::new(e.max(t.inf()), t.sup()).unwrap_or(Interval::point(t.sup()))
+        } else {
+            Interval::point(t.sup())
+        }
+    } else if t.inf() <= outer.inf() {
+        Interval::new(t.inf(), (-e).min(t.sup())).unwrap_or(Interval::point(t.inf()))
+    } else {
+        Interval::point(t.inf())
+    }
+}
+
 impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
     fn gap_ok(&self, ub: f64) -> bool {
         if !ub.is_finite() {
@@ -270,13 +311,14 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
         // Cheap float screen first (an estimate, never trusted alone): only when it says the
         // gap is nearly met is the rigorous interval check (MPFR) done.
         let (uf, lf) = (self.m.value_f64(ub), self.m.value_f64(self.best_l));
-        if uf - lf > 2.0 * (self.opts.rel_tol * uf).max(self.opts.abs_tol) + 1e-300 {
+        let abs_tol = self.opts.abs_tol_of(&self.m);
+        if uf - lf > 2.0 * (self.opts.rel_tol * uf).max(abs_tol) + 1e-300 {
             return false;
         }
         let u = self.m.value(Interval::point(ub)).sup();
         let l = self.m.value(Interval::point(self.best_l)).inf();
         // `l <= u` as well: an inverted pair (never expected) does not close the gap.
-        l <= u && u - l <= (self.opts.rel_tol * u).max(self.opts.abs_tol)
+        l <= u && u - l <= (self.opts.rel_tol * u).max(abs_tol)
     }
 
     /// The point of the exact box nearest to the centre of `t` (a valid witness).
@@ -298,19 +340,7 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
     }
 
     fn fix(&self, t: &IBox<N>, k: usize, hi: bool) -> Interval {
-        let outer = self.p.t_outer[k];
-        let e = self.p.eps_inner[k];
-        if hi {
-            if t[k].sup() >= outer.sup() {
-                Interval::new(e, outer.sup()).unwrap_or(Interval::point(outer.sup()))
-            } else {
-                Interval::point(t[k].sup())
-            }
-        } else if t[k].inf() <= outer.inf() {
-            Interval::new(outer.inf(), -e).unwrap_or(Interval::point(outer.inf()))
-        } else {
-            Interval::point(t[k].inf())
-        }
+        fix_coordinate(t[k], self.p.t_outer[k], self.p.eps_inner[k], hi)
     }
 
     fn process(&mut self, node: Node<N>) -> Result<(), String> {
@@ -463,5 +493,51 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
                 evaluated: false,
             });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ε = 2e-4` is not a double: its enclosure `[e_inf, e_sup]` is two adjacent doubles, and
+    /// a node may sit inside that sub-ulp gap (`t_k = [e_sup, e_sup]`). Its faces must stay
+    /// inside it (before the fix, the upper face was `[e_inf, e_sup]`, larger than the node).
+    #[test]
+    fn faces_stay_inside_the_node() {
+        let eps = Interval::from_decimal("2e-4").unwrap();
+        let (e, es) = (eps.inf(), eps.sup());
+        assert!(e < es, "2e-4 is not a double: {eps}");
+        let outer = Interval::new(-es, es).unwrap();
+        let nodes = [
+            Interval::point(es),
+            Interval::point(-es),
+            Interval::new(e, es).unwrap(),
+            Interval::new(0.0, es).unwrap(),
+            Interval::new(-es, 0.0).unwrap(),
+            Interval::new(-1e-4, 1e-4).unwrap(),
+            outer,
+        ];
+        for t in nodes {
+            for hi in [false, true] {
+                let f = fix_coordinate(t, outer, e, hi);
+                assert!(f.subset(t), "{t} {hi}: face {f} is not inside the node");
+                // The face covers the exact box's face inside the node: the end of `t` when
+                // that is inner, else every point of `[e_inf, e_sup]` in `t`.
+                let end = if hi { t.sup() } else { t.inf() };
+                assert!(f.contains(end), "{t} {hi}: {f}");
+                if end.abs() >= es {
+                    let exact_side = Interval::new(e, es).unwrap();
+                    let exact_side = if hi { exact_side } else { -exact_side };
+                    let inside = exact_side.intersect(t);
+                    assert!(inside.subset(f), "{t} {hi}: {f} misses {inside}");
+                } else {
+                    assert_eq!(f, Interval::point(end));
+                }
+            }
+        }
+        // The outer face of a whole coordinate is the ε enclosure's sliver.
+        assert_eq!(fix_coordinate(outer, outer, e, true), Interval::new(e, es).unwrap());
+        assert_eq!(fix_coordinate(outer, outer, e, false), Interval::new(-es, -e).unwrap());
     }
 }

@@ -8,7 +8,9 @@ use serde::Serialize;
 use crate::bnb::{maximise, Options, Stats, Status};
 use crate::corners::{FloatKinematics, SampleMax};
 use crate::fastpath::{analyse, Condition};
-use crate::model::Model;
+use crate::interval::Interval;
+use crate::measure::Measure;
+use crate::model::{Model, PoseError};
 use crate::problem::{Problem, SetupError};
 use crate::scalar::Real;
 
@@ -41,11 +43,18 @@ pub struct Request<const N: usize> {
 }
 
 /// A point of the input-error box and the verified value there.
+///
+/// **`offset` is authoritative**: the witness is the point `q = q0 + offset` with `q0` the
+/// *exact* nominal joints (the exact inverse kinematics of the pose as written) and `offset`
+/// exactly the doubles given, each inside the exact box `|offset_k| ≤ ε_k`; `value` is a
+/// guaranteed lower bound of the measure there. `q` is that point rounded to doubles, for
+/// reading only: at a tiny ε the error at the rounded `q` can differ from `value` in the
+/// leading digits.
 #[derive(Clone, Debug, Serialize)]
 pub struct Witness {
-    /// Joint values `q = q0 + offset` (estimates of the exact values).
+    /// Joint values `q0 + offset`, rounded to doubles (estimates of the exact point).
     pub q: Vec<f64>,
-    /// Joint offsets from the nominal joints, inside the exact box.
+    /// Joint offsets from the exact nominal joints (exact doubles, inside the exact box).
     pub offset: Vec<f64>,
     /// Guaranteed lower bound of the measure at this point (SI).
     pub value: f64,
@@ -63,6 +72,10 @@ pub enum Agreement {
     /// The certified lower bound exceeds the corner value by more than the tolerance:
     /// the maximum is not at a corner and the corner method underestimates it.
     CornersUnderestimate,
+    /// A certificate was attempted but the tolerance is not met (`budget_exhausted`): the
+    /// corner value lies inside the proved `[lower, upper]`, whose gap is too wide to say
+    /// whether the corners are the maximum. The gap is in the measure's `gap` / `rel_gap`.
+    Undecided,
     /// Not proved and no certificate to compare with (`--method corners`).
     Unverified,
 }
@@ -74,6 +87,7 @@ impl Agreement {
             Agreement::CornersExact => "corners_exact",
             Agreement::CornersAgree => "corners_agree",
             Agreement::CornersUnderestimate => "corners_underestimate",
+            Agreement::Undecided => "undecided",
             Agreement::Unverified => "unverified",
         }
     }
@@ -103,6 +117,9 @@ pub struct FastPathReport {
 }
 
 /// The report of one measure.
+///
+/// Serialised as one entry of the pose report's `measures` object (see [`PoseReport`] for the
+/// schema). Every value is in the measure's SI [`MeasureReport::unit`].
 #[derive(Clone, Debug, Serialize)]
 pub struct MeasureReport {
     /// Measure key (`position`, `orientation`, `tilt`, `torsion`).
@@ -114,10 +131,16 @@ pub struct MeasureReport {
     pub lower: Option<f64>,
     /// Guaranteed upper bound of the maximum (SI), `None` when none is proved.
     pub upper: Option<f64>,
+    /// `upper − lower`, rounded up (SI), when both exist.
+    pub gap: Option<f64>,
+    /// `(upper − lower) / upper`, rounded up, when both exist and `upper > 0`.
+    pub rel_gap: Option<f64>,
     /// Status of the bound.
     pub status: Status,
-    /// Why it is not certified, or which budget ran out.
+    /// Why it is not certified, or which budget ran out (one line, in the designer's terms).
     pub reason: Option<String>,
+    /// The technical detail behind `reason` (which proof step failed, with its numbers).
+    pub reason_detail: Option<String>,
     /// Where the lower bound is attained.
     pub witness: Option<Witness>,
     /// The float corner maximum (the paper's method), with its corner.
@@ -128,22 +151,80 @@ pub struct MeasureReport {
     pub stats: Stats,
 }
 
+impl MeasureReport {
+    /// Sets `lower` and `upper` and the gaps derived from them (rounded up).
+    fn set_bounds(&mut self, lower: Option<f64>, upper: Option<f64>) {
+        self.lower = lower;
+        self.upper = upper;
+        (self.gap, self.rel_gap) = match (lower, upper) {
+            (Some(l), Some(u)) => {
+                let g = Interval::point(u) - Interval::point(l);
+                let rel = (u > 0.0).then(|| (g / Interval::point(u)).sup());
+                (Some(g.sup()), rel)
+            }
+            _ => (None, None),
+        };
+    }
+}
+
+/// The JSON schema identifier of [`PoseReport`]; bumped on any incompatible change.
+pub const POSE_SCHEMA: &str = "robacc-verify/pose/1";
+
 /// The report of one pose.
-#[derive(Clone, Debug, Serialize)]
+///
+/// # JSON (`--format json`), schema `robacc-verify/pose/1`
+/// Every number is in SI units, and a `units` object says which: `units.pose` per pose
+/// coordinate, `units.joints` per joint (for `eps`, `q0` and every `q` / `offset` of a witness,
+/// corner or edge sample), `units.measures` per measure (for every value inside that measure:
+/// `lower`, `upper`, `gap`, `witness.value`, `corner.value`, `fast_path.shortfall`, …; the
+/// measure also repeats its own `unit`). Dimensionless numbers (`rel_tol`, `rel_gap`, counts)
+/// and durations (`elapsed_s`, always seconds, named so everywhere) carry no unit.
+///
+/// ```text
+/// {
+///   "schema": "robacc-verify/pose/1",
+///   "version": "<tool version>",
+///   "design": {"name": .., "family": .., "working_mode": ..|null},   // what was certified
+///   "robot": "3rpr", "working_mode": "+,+,+" (agile-eye only),
+///   "units": {"pose": {"x": "m", ..}, "joints": ["rad", ..], "measures": {"position": "m", ..}},
+///   "pose": {"x": 0.05, ..},            // nominal pose as given (nearest doubles)
+///   "eps": [2e-4, 2e-4, 2e-4],          // ε per joint
+///   "q0": [..] | null,                  // nominal joints (estimates); null: no inverse kinematics
+///   "rel_tol": 1e-6,
+///   "abs_tol": 0, "abs_tol_unit": "m" | "rad" | null   // null: applies to every measure
+///   "method": "corners" | "certify" | "both",
+///   "status": "certified" | "budget_exhausted" | "not_certified",  // worst over measures
+///   "branch_proved": bool, "branch_reason": str|null, "branch_reason_detail": str|null,
+///   "measures": {"<key>": {
+///       "unit", "lower", "upper", "gap", "rel_gap",     // bounds: null when none is claimed
+///       "status", "reason", "reason_detail",
+///       "witness": {"q", "offset", "value"} | null,    // offset authoritative (see Witness)
+///       "corner": {"value", "offset", "q", "signs", "points"} | null,   // float estimate
+///       "fast_path": {"verdict", "conditions", "shortfall", ..},
+///       "stats": {"boxes", "monotone", "convex", "bisected", "elapsed_s"}}},
+///   "elapsed_s": 0.0012
+/// }
+/// ```
+/// `status` semantics: `certified`: `lower ≤ max ≤ upper` proved and the gap meets the
+/// tolerance; `budget_exhausted`: `lower ≤ max ≤ upper` proved (both finite), the gap does
+/// not meet the tolerance (`fast_path.verdict` is then `undecided` unless the corners are
+/// proved to underestimate); `not_certified`: no bound is claimed (`lower` and `upper` null),
+/// `reason` says why — also for a pose exactly on a singularity, which is a report, not an
+/// error.
+#[derive(Clone, Debug)]
 pub struct PoseReport {
     /// Robot name.
     pub robot: String,
+    /// The design that was certified (name, family, working mode), as JSON; `Null` when
+    /// certified from a bare model (set by [`crate::robots::Robot::certify`]).
+    pub design: serde_json::Value,
     /// Working mode, for robots that have several.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub working_mode: Option<String>,
     /// Names of the pose coordinates.
-    #[serde(skip)]
     pub pose_labels: Vec<&'static str>,
     /// Which pose coordinates are angles.
-    #[serde(skip)]
     pub pose_is_angle: Vec<bool>,
     /// Which joints are revolute.
-    #[serde(skip)]
     pub joint_is_angle: Vec<bool>,
     /// Nominal pose (SI), by coordinate name.
     pub pose: serde_json::Map<String, serde_json::Value>,
@@ -151,20 +232,24 @@ pub struct PoseReport {
     pub eps: f64,
     /// Input error bound per joint (SI).
     pub eps_per_joint: Vec<f64>,
-    /// Nominal joint values (SI, estimates).
+    /// Nominal joint values (SI, estimates); empty when the pose has no inverse kinematics
+    /// (a pose exactly on a singularity).
     pub q0: Vec<f64>,
     /// Relative tolerance used.
     pub rel_tol: f64,
-    /// Absolute tolerance used.
+    /// Absolute tolerance used (SI, in `abs_tol_unit`).
     pub abs_tol: f64,
+    /// The measures' unit `abs_tol` applies to (`m` or `rad`); `None`: every measure.
+    pub abs_tol_unit: Option<&'static str>,
     /// Method used.
     pub method: Method,
     /// Whether the solution branch was proved, and if not why.
     pub branch_proved: bool,
-    /// Why the branch could not be proved.
+    /// Why the branch could not be proved, in the designer's terms.
     pub branch_reason: Option<String>,
+    /// The technical detail behind `branch_reason`.
+    pub branch_reason_detail: Option<String>,
     /// Per measure, in report order.
-    #[serde(serialize_with = "ser_measures")]
     pub measures: Vec<MeasureReport>,
     /// Worst status over the measures.
     pub status: Status,
@@ -172,13 +257,64 @@ pub struct PoseReport {
     pub elapsed_s: f64,
 }
 
-fn ser_measures<S: serde::Serializer>(m: &[MeasureReport], s: S) -> Result<S::Ok, S::Error> {
-    use serde::ser::SerializeMap;
-    let mut map = s.serialize_map(Some(m.len()))?;
-    for r in m {
-        map.serialize_entry(r.key, r)?;
+fn si_unit(is_angle: bool) -> &'static str {
+    if is_angle {
+        "rad"
+    } else {
+        "m"
     }
-    map.end()
+}
+
+impl Serialize for PoseReport {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        struct Measures<'a>(&'a [MeasureReport]);
+        impl Serialize for Measures<'_> {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.collect_map(self.0.iter().map(|m| (m.key, m)))
+            }
+        }
+        let pose_units: serde_json::Map<String, serde_json::Value> = self
+            .pose_labels
+            .iter()
+            .zip(&self.pose_is_angle)
+            .map(|(l, a)| (l.to_string(), si_unit(*a).into()))
+            .collect();
+        let joint_units: Vec<&str> = self.joint_is_angle.iter().map(|a| si_unit(*a)).collect();
+        let measure_units: serde_json::Map<String, serde_json::Value> = self
+            .measures
+            .iter()
+            .map(|m| (m.key.to_string(), m.unit.into()))
+            .collect();
+        let units = serde_json::json!({
+            "pose": pose_units,
+            "joints": joint_units,
+            "measures": measure_units,
+        });
+        let mut map = s.serialize_map(None)?;
+        map.serialize_entry("schema", POSE_SCHEMA)?;
+        map.serialize_entry("version", env!("CARGO_PKG_VERSION"))?;
+        map.serialize_entry("design", &self.design)?;
+        map.serialize_entry("robot", &self.robot)?;
+        if let Some(w) = &self.working_mode {
+            map.serialize_entry("working_mode", w)?;
+        }
+        map.serialize_entry("units", &units)?;
+        map.serialize_entry("pose", &self.pose)?;
+        map.serialize_entry("eps", &self.eps_per_joint)?;
+        map.serialize_entry("q0", &(!self.q0.is_empty()).then_some(&self.q0))?;
+        map.serialize_entry("rel_tol", &self.rel_tol)?;
+        map.serialize_entry("abs_tol", &self.abs_tol)?;
+        map.serialize_entry("abs_tol_unit", &self.abs_tol_unit)?;
+        map.serialize_entry("method", &self.method)?;
+        map.serialize_entry("status", &self.status)?;
+        map.serialize_entry("branch_proved", &self.branch_proved)?;
+        map.serialize_entry("branch_reason", &self.branch_reason)?;
+        map.serialize_entry("branch_reason_detail", &self.branch_reason_detail)?;
+        map.serialize_entry("measures", &Measures(&self.measures))?;
+        map.serialize_entry("elapsed_s", &self.elapsed_s)?;
+        map.end()
+    }
 }
 
 impl PoseReport {
@@ -189,13 +325,26 @@ impl PoseReport {
 }
 
 /// Certifies the measures of `model` at one nominal pose.
+///
+/// # Errors and reports
+/// Invalid input is an error ([`SetupError`]): ε not positive and finite, a pose coordinate
+/// not finite, a pose the legs cannot reach. Everything that is a fact about the robot at a
+/// valid pose is a report: a pose exactly on a singularity (no inverse kinematics there, so
+/// `q0` is empty), a Type 2 singular nominal pose, or a branch that cannot be proved all give
+/// a [`PoseReport`] with status `not_certified`, the reason, and no bounds.
 pub fn certify_pose<M: Model<N>, const N: usize>(
     model: &M,
     req: &Request<N>,
 ) -> Result<PoseReport, SetupError> {
     let start = Instant::now();
     let measures = model.measures();
-    let p = Problem::new(model, &req.pose, &req.eps)?;
+    let p = match Problem::new(model, &req.pose, &req.eps) {
+        Ok(p) => p,
+        Err(SetupError::Pose(PoseError::Singular(why))) => {
+            return Ok(singular_report(model, req, &why, start));
+        }
+        Err(e) => return Err(e),
+    };
     let q0 = p.q0();
     let fast = if req.method == Method::Certify {
         None
@@ -203,14 +352,16 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         analyse(&p, measures, &req.options)
     };
     // `l <= u` as well: an inverted pair (never expected) is not a certificate.
-    let tol_ok =
-        |l: f64, u: f64| l <= u && u - l <= (req.options.rel_tol * u).max(req.options.abs_tol);
+    let tol_ok = |m: &Measure, l: f64, u: f64| {
+        l <= u && u - l <= (req.options.rel_tol * u).max(req.options.abs_tol_of(m))
+    };
     // Where the fast path certifies every measure, its verified corners also give the corner
     // values (the midpoints of their enclosures): the float corner solves are not repeated.
     let from_fast: Option<Vec<Option<SampleMax>>> = fast.as_ref().and_then(|f| {
         f.iter()
-            .map(|f| {
-                let [l, _] = f.certified.filter(|[l, u]| tol_ok(*l, *u))?;
+            .zip(measures)
+            .map(|(f, m)| {
+                let [l, _] = f.certified.filter(|[l, u]| tol_ok(m, *l, *u))?;
                 let signs = f.certified_corner.clone()?;
                 let t: Vec<f64> = signs
                     .bytes()
@@ -251,29 +402,8 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     for m in measures {
         let fp = fast.as_mut().and_then(|f| f.next());
         let corner = corners.next().flatten();
-        let mut r = MeasureReport {
-            key: m.key(),
-            unit: match m.unit() {
-                crate::measure::Unit::Length => "m",
-                crate::measure::Unit::Angle => "rad",
-            },
-            lower: None,
-            upper: None,
-            status: Status::NotCertified,
-            reason: None,
-            witness: None,
-            corner: corner.clone(),
-            fast_path: FastPathReport {
-                corner,
-                edges: edges.next().flatten().map(Box::new),
-                verdict: Agreement::Unverified,
-                conditions: Vec::new(),
-                direction_variation_deg: None,
-                shortfall: None,
-                interior_witness: None,
-            },
-            stats: Stats::default(),
-        };
+        let mut r = empty_measure(m, corner);
+        r.fast_path.edges = edges.next().flatten().map(Box::new);
         // The fast path's certificate, when the corners are proved exact and tight enough.
         let corners_exact = fp.as_ref().is_some_and(|f| f.corners_exact);
         let fast_cert = fp.and_then(|f| {
@@ -281,7 +411,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
             r.fast_path.direction_variation_deg = f.direction_variation_deg;
             let [l, u] = f.certified?;
             let corner = f.certified_corner?;
-            tol_ok(l, u).then_some((l, u, corner))
+            tol_ok(m, l, u).then_some((l, u, corner))
         });
         if let Some((l, u, corner)) = fast_cert.filter(|_| req.method != Method::Certify) {
             let t: [f64; N] = std::array::from_fn(|k| {
@@ -292,37 +422,57 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
                     -e
                 }
             });
-            r.lower = Some(l);
-            r.upper = Some(u);
+            r.set_bounds(Some(l), Some(u));
             r.status = Status::Certified;
             r.witness = Some(witness_of(t, l));
             r.fast_path.verdict = Agreement::CornersExact;
         } else if req.method == Method::Corners {
-            r.reason = Some(match &p.root {
-                Err(why) => why.clone(),
-                Ok(_) => "the corner method could not prove that the maximum is at a corner \
-                          (run with --method both to certify it by branch and bound)"
-                    .into(),
-            });
+            match &p.root {
+                Err(why) => {
+                    r.reason = Some(why.clone());
+                    r.reason_detail = p.branch_detail.clone();
+                }
+                Ok(_) => {
+                    r.reason = Some(
+                        "the corner method could not prove that the maximum is at a corner \
+                         (run with --method both to certify it by branch and bound)"
+                            .into(),
+                    )
+                }
+            }
         } else {
             let b = maximise(&p, *m, &req.options);
             r.status = b.status;
             r.reason = b.reason.clone();
+            if b.status == Status::NotCertified && p.root.is_err() {
+                r.reason_detail = p.branch_detail.clone();
+            }
             r.stats = b.stats;
             if b.status != Status::NotCertified {
-                r.lower = Some(b.lower);
-                r.upper = b.upper.is_finite().then_some(b.upper);
-                r.witness = b.witness.map(|t| witness_of(t, b.lower));
+                let (mut lower, mut witness) = (b.lower, b.witness);
+                if b.status == Status::BudgetExhausted {
+                    // The verified corners are lower bounds too: keep the best one.
+                    if let Some((v, t)) = best_verified_corner(&p, m) {
+                        if v > lower {
+                            (lower, witness) = (v, Some(t));
+                        }
+                    }
+                }
+                r.set_bounds(Some(lower), b.upper.is_finite().then_some(b.upper));
+                r.witness = witness.map(|t| witness_of(t, lower));
                 if let Some(c) = &r.corner {
-                    let tol = (req.options.rel_tol * b.upper).max(req.options.abs_tol);
-                    if b.lower > c.value + tol {
+                    let tol = (req.options.rel_tol * b.upper).max(req.options.abs_tol_of(m));
+                    if lower > c.value + tol {
+                        // Proved either way: the maximum is at least `lower`.
                         r.fast_path.verdict = Agreement::CornersUnderestimate;
-                        r.fast_path.shortfall = Some(b.lower - c.value);
+                        r.fast_path.shortfall = Some(lower - c.value);
                         r.fast_path.interior_witness = r.witness.clone().map(Box::new);
                     } else if corners_exact {
                         r.fast_path.verdict = Agreement::CornersExact;
-                    } else {
+                    } else if b.status == Status::Certified {
                         r.fast_path.verdict = Agreement::CornersAgree;
+                    } else {
+                        r.fast_path.verdict = Agreement::Undecided;
                     }
                 }
             }
@@ -336,13 +486,92 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     } else {
         Status::Certified
     };
+    let mut rep = base_report(model, req, q0.to_vec(), reports, status);
+    rep.branch_proved = p.root.is_ok();
+    rep.branch_reason = p.root.as_ref().err().cloned();
+    rep.branch_reason_detail = p.branch_detail.clone();
+    rep.elapsed_s = start.elapsed().as_secs_f64();
+    Ok(rep)
+}
+
+/// The largest guaranteed lower bound of `m` over the `2ⁿ` corners of the exact box (at
+/// `±eps_inner`), with its offsets; `None` if no corner can be enclosed. The enclosures are
+/// the problem's memoised vertex enclosures, shared with the branch and bound.
+fn best_verified_corner<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    m: &Measure,
+) -> Option<(f64, [f64; N])> {
+    let root = p.root.as_ref().ok()?;
+    let mut best: Option<(f64, [f64; N])> = None;
+    for mask in 0..1usize << N {
+        let t: [f64; N] = std::array::from_fn(|k| {
+            if mask >> k & 1 == 1 {
+                p.eps_inner[k]
+            } else {
+                -p.eps_inner[k]
+            }
+        });
+        let Some(x) = p.enclose_point(&t.map(Interval::point), root) else {
+            continue;
+        };
+        let s = m.merit(&x);
+        if !s.is_bounded_nonempty() {
+            continue;
+        }
+        let v = m.value(Interval::point(s.inf().max(0.0))).inf().max(0.0);
+        if best.is_none_or(|(b, _)| v > b) {
+            best = Some((v, t));
+        }
+    }
+    best
+}
+
+/// A measure report with nothing computed yet (not certified, no bounds).
+fn empty_measure(m: &Measure, corner: Option<SampleMax>) -> MeasureReport {
+    MeasureReport {
+        key: m.key(),
+        unit: match m.unit() {
+            crate::measure::Unit::Length => "m",
+            crate::measure::Unit::Angle => "rad",
+        },
+        lower: None,
+        upper: None,
+        gap: None,
+        rel_gap: None,
+        status: Status::NotCertified,
+        reason: None,
+        reason_detail: None,
+        witness: None,
+        corner: corner.clone(),
+        fast_path: FastPathReport {
+            corner,
+            edges: None,
+            verdict: Agreement::Unverified,
+            conditions: Vec::new(),
+            direction_variation_deg: None,
+            shortfall: None,
+            interior_witness: None,
+        },
+        stats: Stats::default(),
+    }
+}
+
+/// The report fields that depend only on the request (branch and timing left to the caller).
+fn base_report<M: Model<N>, const N: usize>(
+    model: &M,
+    req: &Request<N>,
+    q0: Vec<f64>,
+    measures: Vec<MeasureReport>,
+    status: Status,
+) -> PoseReport {
     let labels = model.pose_labels();
     let mut pose = serde_json::Map::new();
     for k in 0..N {
         pose.insert(labels[k].to_string(), serde_json::json!(req.pose[k].f));
     }
-    Ok(PoseReport {
+    PoseReport {
         robot: model.name().to_string(),
+        design: serde_json::Value::Null,
         working_mode: None,
         pose_labels: labels.to_vec(),
         pose_is_angle: model.pose_is_angle().to_vec(),
@@ -350,14 +579,43 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
         pose,
         eps: req.eps[0].f,
         eps_per_joint: req.eps.iter().map(|e| e.f).collect(),
-        q0: q0.to_vec(),
+        q0,
         rel_tol: req.options.rel_tol,
         abs_tol: req.options.abs_tol,
+        abs_tol_unit: req.options.abs_tol_unit.map(|u| match u {
+            crate::measure::Unit::Length => "m",
+            crate::measure::Unit::Angle => "rad",
+        }),
         method: req.method,
-        branch_proved: p.root.is_ok(),
-        branch_reason: p.root.as_ref().err().cloned(),
-        measures: reports,
+        branch_proved: false,
+        branch_reason: None,
+        branch_reason_detail: None,
+        measures,
         status,
-        elapsed_s: start.elapsed().as_secs_f64(),
-    })
+        elapsed_s: 0.0,
+    }
+}
+
+/// The report of a pose exactly on a singularity (or within rounding of one): no inverse
+/// kinematics, no branch, no bound; every measure `not_certified` with the reason.
+fn singular_report<M: Model<N>, const N: usize>(
+    model: &M,
+    req: &Request<N>,
+    why: &str,
+    start: Instant,
+) -> PoseReport {
+    let reason = format!("the nominal pose is on a singularity: {why}");
+    let measures = model
+        .measures()
+        .iter()
+        .map(|m| {
+            let mut r = empty_measure(m, None);
+            r.reason = Some(reason.clone());
+            r
+        })
+        .collect();
+    let mut rep = base_report(model, req, Vec::new(), measures, Status::NotCertified);
+    rep.branch_reason = Some(reason);
+    rep.elapsed_s = start.elapsed().as_secs_f64();
+    rep
 }

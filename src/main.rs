@@ -14,9 +14,9 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use robacc_verify::bnb::{Options, Status};
 use robacc_verify::certify::{Method, PoseReport, Request};
-use robacc_verify::model::PoseError;
+use robacc_verify::measure::Unit;
 use robacc_verify::problem::SetupError;
-use robacc_verify::quantity::{parse_list, parse_quantity, Kind, ListError};
+use robacc_verify::quantity::{parse_list, parse_quantity, parse_quantity_any, Kind, ListError};
 use robacc_verify::report;
 use robacc_verify::robots::{Robot, RobotError};
 use robacc_verify::Real;
@@ -26,11 +26,13 @@ const EXIT_CODES: &str = "\
 Exit codes:
   0  every measure certified
   3  some measure not certified (e.g. the pose is on a singularity or one may be within
-     reach) or budget exhausted (bounds proved, tolerance not met); the report is still
-     printed when there is one, and one line on stderr says why. With --method corners the
-     same rule applies: 0 only where the corner fast path certifies every measure.
-  2  invalid input (malformed number or unit, NaN, eps <= 0, unknown robot, unreachable
-     pose, bad option); one line on stderr names the argument
+     reach) or budget exhausted (bounds proved, tolerance not met); the report is always
+     printed (with --format json: one JSON document with the status and the reason), and
+     one line on stderr says why. With --method corners the same rule applies: 0 only
+     where the corner fast path certifies every measure.
+  2  invalid input (malformed number or unit, NaN, eps <= 0, an angle no one could mean,
+     unknown robot, unreachable pose, bad option); nothing on stdout, one line on stderr
+     names the argument
   1  internal error (a bug)";
 
 const POSE_ABOUT: &str = "\
@@ -38,10 +40,16 @@ Certify the worst-case accuracy of a robot at one nominal pose: guaranteed bound
 [lower, upper] on the maximum position/orientation error (planar robots) or tilt/torsion
 error (agile-eye) over every actuator error |q_i - q0_i| <= eps_i.
 
-Quantities take unit suffixes: lengths m, mm, um (or µm); angles rad, mrad, deg (or °),
-arcsec. Bare numbers are SI (metres, radians). Values are used exactly as written in decimal
-(0.05 is not rounded to a double). The table shows positions in µm and angles in degrees and
-arcsec; JSON (--format json) keeps SI units.";
+Every quantity (--pose, --eps, --abs-tol) takes unit suffixes: lengths m, cm, mm, um (or
+µm); angles rad, mrad, urad (or µrad), deg (or °), arcmin, arcsec. Bare numbers are SI
+(metres, radians). Values are used exactly as written in decimal (0.05 is not rounded to a
+double). An angle no one could mean is refused: |phi| > 360deg for planar robots; for
+agile-eye theta outside [0, 180deg] or |phi|, |sigma| > 360deg (so --pose 0.05,-0.03,10 is
+an error: 10 rad = 573 deg; write 10deg for degrees).
+
+The table shows positions in µm and angles in degrees and arcsec, with the digits the gap
+between the bounds justifies (--digits N to choose); JSON (--format json) keeps SI units
+(a `units` object names them) and full precision.";
 
 /// Certified worst-case accuracy of parallel robots under bounded actuator errors.
 #[derive(Parser, Debug)]
@@ -85,7 +93,9 @@ struct PoseArgs {
     )]
     tol: String,
 
-    /// Absolute tolerance on upper - lower, a plain number in SI units (m or rad), >= 0.
+    /// Absolute tolerance on upper - lower, >= 0: a length (e.g. 1um) applies to the position
+    /// error, an angle (e.g. 1arcsec) to the angular errors, a bare number (SI: m or rad) to
+    /// every measure.
     #[arg(
         long = "abs-tol",
         value_name = "X",
@@ -97,6 +107,11 @@ struct PoseArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
+
+    /// Significant digits of the bounds in the table (1 to 17). [default: what the gap
+    /// between lower and upper justifies, 3 to 12]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    digits: Option<String>,
 
     /// What to compute.
     #[arg(long, value_enum, default_value_t = MethodArg::Both)]
@@ -184,6 +199,7 @@ struct PoseConfig {
     robot: Robot,
     request: Request<3>,
     format: Format,
+    digits: Option<usize>,
 }
 
 impl PoseConfig {
@@ -204,12 +220,12 @@ impl PoseConfig {
         let rel_tol = parse_number(&a.tol, "--tol", "a finite number in (0, 1)", |x| {
             x > 0.0 && x < 1.0
         })?;
-        let abs_tol = parse_number(
-            &a.abs_tol,
-            "--abs-tol",
-            "a finite number >= 0 (SI: m or rad)",
-            |x| x >= 0.0,
-        )?;
+        let (abs_tol, abs_tol_unit) = parse_abs_tol(&a.abs_tol)?;
+        let digits = a
+            .digits
+            .as_deref()
+            .map(|t| parse_count(t, "--digits", 17))
+            .transpose()?;
         let max_boxes = match &a.max_boxes {
             Some(t) => parse_count(t, "--max-boxes", usize::MAX)?,
             None => defaults.max_boxes,
@@ -231,6 +247,7 @@ impl PoseConfig {
                 options: Options {
                     rel_tol,
                     abs_tol,
+                    abs_tol_unit,
                     max_boxes,
                     max_time,
                     ..defaults
@@ -239,8 +256,63 @@ impl PoseConfig {
                 edges,
             },
             format: a.format,
+            digits,
         })
     }
+}
+
+/// `--abs-tol`: a quantity of either kind (its unit says which measures it applies to) or a
+/// bare SI number (every measure); the upper end of its enclosure (a tolerance rounded
+/// up is at most one ulp looser than written).
+fn parse_abs_tol(text: &str) -> Result<(f64, Option<Unit>), InputError> {
+    let (r, kind) = parse_quantity_any(text).map_err(|e| InputError::new("--abs-tol", e))?;
+    if !(r.iv.inf() >= 0.0) {
+        return Err(InputError::new(
+            "--abs-tol",
+            format!("must be >= 0, got {:?}", text.trim()),
+        ));
+    }
+    let unit = kind.map(|k| match k {
+        Kind::Length => Unit::Length,
+        Kind::Angle => Unit::Angle,
+    });
+    Ok((r.iv.sup(), unit))
+}
+
+/// `2π`, rounded up (the plausible range of a bare angle is `|a| ≤ 2π`).
+const TWO_PI_UP: f64 = 6.283_185_307_179_587;
+/// `π`, rounded up.
+const PI_UP: f64 = 3.141_592_653_589_794;
+
+/// Refuses an angle of the pose no one could have meant: `|a| > 2π`, or for the tilt
+/// `theta` of Tilt-and-Torsion angles, outside `[0, π]`. A bare number gets the hint to write
+/// degrees when that reading would be plausible.
+fn check_angle(label: &str, written: &str, v: Real) -> Result<(), InputError> {
+    let (lo, hi, range) = if label == "theta" {
+        (0.0, PI_UP, "[0, 180deg]")
+    } else {
+        (-TWO_PI_UP, TWO_PI_UP, "[-360deg, 360deg]")
+    };
+    if v.iv.sup() >= lo && v.iv.inf() <= hi {
+        return Ok(());
+    }
+    let w = written.trim();
+    let bare = w.parse::<f64>().is_ok();
+    let deg = v.f.to_degrees();
+    let as_deg = w.parse::<f64>().map(f64::to_radians).ok();
+    let hint = match as_deg {
+        Some(r) if bare && r >= lo && r <= hi => format!("; write {w}deg for degrees"),
+        _ => String::new(),
+    };
+    let value = if bare {
+        format!("{w} rad = {} deg", report::format_sig(deg, 3, report::Round::Nearest))
+    } else {
+        w.to_string()
+    };
+    Err(InputError::new(
+        "--pose",
+        format!("{label}: {value} is not a plausible angle (expected {range}){hint}"),
+    ))
 }
 
 /// Largest accepted `--edges` (12 edges × N float solves).
@@ -250,6 +322,7 @@ fn parse_pose(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
     let labels = robot.pose_labels();
     let kinds = robot.pose_is_angle().map(Kind::of);
     let names = labels.join(",");
+    let items: Vec<&str> = text.split(',').collect();
     let v = parse_list(text, &kinds).map_err(|e| {
         InputError::new(
             "--pose",
@@ -264,6 +337,11 @@ fn parse_pose(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
             },
         )
     })?;
+    for k in 0..3 {
+        if kinds[k] == Kind::Angle {
+            check_angle(labels[k], items[k], v[k])?;
+        }
+    }
     Ok([v[0], v[1], v[2]])
 }
 
@@ -390,17 +468,15 @@ fn run(cli: Cli) -> Result<Outcome, Failure> {
 
 fn run_pose(args: &PoseArgs) -> Result<Outcome, Failure> {
     let cfg = PoseConfig::from_args(args)?;
+    // A pose on a singularity, or a branch that cannot be proved, is a report (not
+    // certified), not an error: only invalid input is.
     let report = match cfg.robot.certify(&cfg.request) {
         Ok(r) => r,
-        // A singular pose is a fact about the robot, not a typing error: not certified.
-        Err(SetupError::Pose(e @ PoseError::Singular(_))) => {
-            return Ok(Outcome::NotCertified(format!("--pose: {e}")));
-        }
         Err(e @ SetupError::Pose(_)) => return Err(InputError::new("--pose", e).into()),
         Err(e @ SetupError::Eps { .. }) => return Err(InputError::new("--eps", e).into()),
     };
     let text = match cfg.format {
-        Format::Table => report::table(&report),
+        Format::Table => report::table_with(&report, cfg.digits),
         Format::Json => {
             let mut s = serde_json::to_string_pretty(&report)
                 .map_err(|e| Failure::Internal(format!("cannot serialise the report: {e}")))?;

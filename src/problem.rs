@@ -50,6 +50,64 @@ pub enum SetupError {
     },
 }
 
+/// Why the branch proof failed (technical; see [`Problem::branch_detail`]).
+#[derive(Clone, Debug)]
+enum BranchFailure {
+    /// Krawczyk failed on every piece grid tried: `(m, why)` per grid of `m^N` pieces.
+    Branch(Vec<(usize, String)>),
+    /// The branch is proved but a validity condition is not positive on a piece.
+    Condition {
+        name: String,
+        index: usize,
+        lower: f64,
+        upper: f64,
+        piece: usize,
+        grid: usize,
+    },
+}
+
+impl BranchFailure {
+    fn detail(&self) -> String {
+        match self {
+            BranchFailure::Branch(tried) => {
+                let v: Vec<String> = tried
+                    .iter()
+                    .map(|(m, why)| format!("grid {m}: {why}"))
+                    .collect();
+                format!(
+                    "parametric Krawczyk test failed on every piece grid tried: {}",
+                    v.join("; ")
+                )
+            }
+            BranchFailure::Condition {
+                name,
+                index,
+                lower,
+                upper,
+                piece,
+                grid,
+            } => format!(
+                "validity condition {} ({name}) not proved positive: its enclosure over piece \
+                 {piece} of the {grid}-grid is [{lower:.6e}, {upper:.6e}]",
+                index + 1
+            ),
+        }
+    }
+}
+
+/// `x` to 3 significant digits, plain (for messages).
+fn sig3(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = if x == 0.0 {
+        0
+    } else {
+        (2 - x.abs().log10().floor() as i32).max(0) as usize
+    };
+    format!("{x:.digits$}")
+}
+
 /// Enclosures of the Jacobian `dδ/dt` over a box, with the data to reuse it.
 #[derive(Clone, Copy, Debug)]
 pub struct JacobianEnclosure<const N: usize> {
@@ -100,8 +158,12 @@ pub struct Problem<'m, M: Model<N>, const N: usize> {
     pub jf: Mat<f64, N>,
     /// Whether `c` and `jf` exist (false at a Type 2 singular nominal pose: both are zero).
     pub linearised: bool,
-    /// The hull of the proved branch enclosure over `t_outer`, or why it could not be proved.
+    /// The hull of the proved branch enclosure over `t_outer`, or why it could not be proved
+    /// (one line in the designer's terms: what was found, what to try).
     pub root: Result<IBox<N>, String>,
+    /// When the branch is not proved: the technical detail (which proof step failed on which
+    /// piece grid, with its numbers).
+    pub branch_detail: Option<String>,
     /// The pieces of the proof (one when the whole box is proved at once); they tile
     /// `t_outer`.
     pub pieces: Vec<Piece<N>>,
@@ -135,6 +197,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             jf: [[0.0; N]; N],
             linearised: false,
             root: Err(String::new()),
+            branch_detail: None,
             pieces: Vec::new(),
             point_cache: std::sync::Mutex::new(rustc_hash::FxHashMap::default()),
         };
@@ -160,7 +223,10 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 p.root = Ok(hull);
                 p.pieces = pieces;
             }
-            Err(why) => p.root = Err(why),
+            Err(fail) => {
+                p.root = Err(p.designer_reason(&fail));
+                p.branch_detail = Some(fail.detail());
+            }
         }
         Ok(p)
     }
@@ -171,39 +237,95 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
     /// unique solutions coincide there) and anchored at the nominal pose (`δ = 0` lies in the
     /// enclosure of a piece containing `t = 0`). The glued solutions form one continuous map
     /// on the box through the nominal pose: the branch.
-    fn prove_branch(&self) -> Result<Vec<Piece<N>>, String> {
-        let mut why = String::new();
+    fn prove_branch(&self) -> Result<Vec<Piece<N>>, BranchFailure> {
+        let mut tried = Vec::new();
         for m in [1usize, 2, 4, 8, 16] {
             if (N > 3 && m > 4) || (N == 3 && m > 16) {
                 break;
             }
             match self.prove_grid(m) {
-                Ok(p) => return self.check_conditions(p),
-                Err(w) => why = w,
+                Ok(p) => return self.check_conditions(p, m),
+                Err(w) => tried.push((m, w)),
             }
         }
-        Err(format!(
-            "could not prove a unique solution branch over the input-error box ({why}): \
-             a Type 2 singularity or another assembly mode may be within reach"
-        ))
+        Err(BranchFailure::Branch(tried))
     }
 
-    fn check_conditions(&self, pieces: Vec<Piece<N>>) -> Result<Vec<Piece<N>>, String> {
-        for pc in &pieces {
+    fn check_conditions(
+        &self,
+        pieces: Vec<Piece<N>>,
+        m: usize,
+    ) -> Result<Vec<Piece<N>>, BranchFailure> {
+        for (j, pc) in pieces.iter().enumerate() {
             let conds = self.model.conditions(&self.nom_i, &pc.x, &pc.t);
             for (k, v) in conds.iter().enumerate() {
                 if !(v.inf() > 0.0) {
-                    return Err(format!(
-                        "could not prove that {} over the input-error box",
-                        self.model.condition_name(k)
-                    ));
+                    return Err(BranchFailure::Condition {
+                        name: self.model.condition_name(k),
+                        index: k,
+                        lower: v.inf(),
+                        upper: v.sup(),
+                        piece: j,
+                        grid: m,
+                    });
                 }
             }
         }
         Ok(pieces)
     }
 
+    /// The errors the linearised branch reaches over the box, per measure, as text
+    /// (`position about 1.2 mm, orientation about 3.4 deg`): `J·T` at the nominal pose with
+    /// the float Jacobian (an estimate, for messages only).
+    fn linearised_errors(&self) -> String {
+        let x: IBox<N> = std::array::from_fn(|i| {
+            let r: f64 = (0..N).map(|k| self.jf[i][k].abs() * self.eps[k].f).sum();
+            Interval::point(0.0).inflate(r)
+        });
+        let v: Vec<String> = self
+            .model
+            .measures()
+            .iter()
+            .map(|m| {
+                let s = m.merit(&x);
+                let val = m.value_f64(s.sup());
+                let shown = match m.unit() {
+                    crate::measure::Unit::Length if val >= 1e-3 => {
+                        format!("{} mm", sig3(val * 1e3))
+                    }
+                    crate::measure::Unit::Length => format!("{} µm", sig3(val * 1e6)),
+                    crate::measure::Unit::Angle => format!("{} deg", sig3(val.to_degrees())),
+                };
+                format!("{} about {shown}", m.key())
+            })
+            .collect();
+        v.join(", ")
+    }
+
+    /// The one-line reason of a failed branch proof, in the designer's terms.
+    fn designer_reason(&self, f: &BranchFailure) -> String {
+        let errors = self.linearised_errors();
+        match f {
+            BranchFailure::Branch(_) => format!(
+                "the error box is too large for the assembly branch to be isolated \
+                 (linearised, the errors reach {errors}): a Type 2 singularity or another \
+                 assembly mode may be within reach; try a smaller eps"
+            ),
+            BranchFailure::Condition { name, .. } => format!(
+                "the robot may leave its working mode or reach a singularity within the error \
+                 box (linearised, the errors reach {errors}): could not prove that {name}; \
+                 try a smaller eps"
+            ),
+        }
+    }
+
     fn prove_grid(&self, m: usize) -> Result<Vec<Piece<N>>, String> {
+        let cell = |idx: usize| -> String {
+            let c: Vec<String> = (0..N)
+                .map(|k| ((idx / m.pow(k as u32)) % m).to_string())
+                .collect();
+            format!("piece ({}) of {m}^{N}", c.join(","))
+        };
         let count = m.pow(N as u32);
         let mut pieces = Vec::with_capacity(count);
         for idx in 0..count {
@@ -211,7 +333,10 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 let j = (idx / m.pow(k as u32)) % m;
                 grid_cell(self.t_outer[k], j, m)
             });
-            pieces.push(self.prove_piece(&t, m == 1)?);
+            pieces.push(
+                self.prove_piece(&t, m == 1)
+                    .map_err(|e| format!("{}: {e}", cell(idx)))?,
+            );
         }
         if m > 1 {
             // Anchor: δ = 0 must lie in a piece containing t = 0.
@@ -238,7 +363,11 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                         .enclose_in(pa, &face, &center, &pa.x)
                         .is_some_and(|x| (0..N).all(|i| x[i].subset(pb.x[i])));
                     if !ok {
-                        return Err("neighbouring pieces could not be glued".into());
+                        return Err(format!(
+                            "{} and its neighbour along joint {} could not be glued",
+                            cell(a),
+                            k + 1
+                        ));
                     }
                 }
             }
@@ -254,9 +383,9 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         } else {
             let d = self
                 .solve_f(&tc)
-                .ok_or("no float solution at a piece centre")?;
+                .ok_or("no float solution at the piece centre (Newton and continuation failed)")?;
             let (c, jl) = linearise_f(self.model, &self.nom_f, &d, &tc)
-                .ok_or("singular Jacobian at a piece centre")?;
+                .ok_or("singular pose Jacobian at the piece centre")?;
             (d, c, jl)
         };
         let mut x: IBox<N> = std::array::from_fn(|i| {
@@ -267,7 +396,11 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         let scale0: f64 = x.iter().map(|v| v.wid()).fold(0.0, f64::max);
         for _ in 0..25 {
             let Some((k, e)) = krawczyk_with(self, &c, &x, t, &center) else {
-                return Err("the Jacobian enclosure is unbounded".into());
+                return Err(format!(
+                    "the enclosure of the pose Jacobian is unbounded over a pose box of width \
+                     {:.3e}",
+                    x.iter().map(|v| v.wid()).fold(0.0, f64::max)
+                ));
             };
             if (0..N).all(|i| k[i].interior(x[i])) {
                 // Proved: K(X) ⊂ int X encloses the branch; `e`, computed over `X ⊃ K(X)`,
@@ -275,7 +408,10 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 let xk = k;
                 let e_norm = inf_norm_upper(&e);
                 if !(e_norm < 1.0) {
-                    return Err("the pose Jacobian could not be bounded".into());
+                    return Err(format!(
+                        "the preconditioned pose Jacobian is not near the identity: \
+                         ||I - C*dG/dx||inf <= {e_norm:.3} is not < 1"
+                    ));
                 }
                 return Ok(Piece {
                     t: *t,
@@ -291,10 +427,19 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
             });
             let scale: f64 = x.iter().map(|v| v.wid()).fold(0.0, f64::max);
             if !(scale <= 1e3 * scale0.max(1e-300)) || !scale.is_finite() {
-                return Err("the pose enclosure kept growing".into());
+                return Err(format!(
+                    "the pose enclosure kept growing under epsilon-inflation (width {scale:.3e}, \
+                     {:.0}x the linearised image); ||I - C*dG/dx||inf <= {:.3}",
+                    scale / scale0.max(1e-300),
+                    inf_norm_upper(&identity_minus(&c, &self.jac_delta(&x, t)))
+                ));
             }
         }
-        Err("Krawczyk test did not succeed".into())
+        Err(format!(
+            "Krawczyk K(X) is not inside X after 25 epsilon-inflations; \
+             ||I - C*dG/dx||inf <= {:.3}",
+            inf_norm_upper(&identity_minus(&c, &self.jac_delta(&x, t)))
+        ))
     }
 
     /// The index of the piece containing the box `t` (`None` if it straddles pieces).

@@ -10,8 +10,13 @@
 //!
 //! | kind | units | factor to SI |
 //! |---|---|---|
-//! | length | `m`, `mm`, `um` (also `µm`) | 1, 10⁻³, 10⁻⁶ (decimal exponent shift) |
-//! | angle | `rad`, `mrad`, `deg` (also `°`), `arcsec` | 1, 10⁻³, π/180, π/648000 |
+//! | length | `m`, `cm`, `mm`, `um` (also `µm`) | 1, 10⁻², 10⁻³, 10⁻⁶ (decimal exponent shift) |
+//! | angle | `rad`, `mrad`, `urad` (also `µrad`) | 1, 10⁻³, 10⁻⁶ (decimal exponent shift) |
+//! | angle | `deg` (also `°`), `arcmin`, `arcsec` | π/180, π/10800, π/648000 |
+//!
+//! [`parse_quantity_any`] reads a quantity whose kind is not fixed in advance (a tolerance that
+//! applies to length and angle measures alike): the unit decides the kind, a bare number has
+//! none.
 
 use std::fmt;
 
@@ -50,14 +55,14 @@ impl Kind {
     /// The unit suffixes of this kind, for messages.
     pub fn units(self) -> &'static str {
         match self {
-            Kind::Length => "m, mm, um",
-            Kind::Angle => "rad, mrad, deg, arcsec",
+            Kind::Length => "m, cm, mm, um",
+            Kind::Angle => "rad, mrad, urad, deg, arcmin, arcsec",
         }
     }
 }
 
 impl fmt::Display for Kind {
-    /// `"a length (m, mm, um)"` / `"an angle (rad, mrad, deg, arcsec)"`.
+    /// `"a length (m, cm, mm, um)"` / `"an angle (rad, mrad, urad, deg, arcmin, arcsec)"`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} ({})", self.noun(), self.units())
     }
@@ -68,6 +73,8 @@ impl fmt::Display for Kind {
 pub enum Unit {
     /// metre
     M,
+    /// centimetre
+    Cm,
     /// millimetre
     Mm,
     /// micrometre
@@ -76,8 +83,12 @@ pub enum Unit {
     Rad,
     /// milliradian
     Mrad,
+    /// microradian
+    Urad,
     /// degree
     Deg,
+    /// minute of arc
+    Arcmin,
     /// second of arc
     Arcsec,
 }
@@ -87,11 +98,14 @@ impl Unit {
     pub fn parse(suffix: &str) -> Option<Unit> {
         Some(match suffix {
             "m" => Unit::M,
+            "cm" => Unit::Cm,
             "mm" => Unit::Mm,
             "um" | "µm" | "μm" => Unit::Um,
             "rad" => Unit::Rad,
             "mrad" => Unit::Mrad,
+            "urad" | "µrad" | "μrad" => Unit::Urad,
             "deg" | "°" => Unit::Deg,
+            "arcmin" => Unit::Arcmin,
             "arcsec" => Unit::Arcsec,
             _ => return None,
         })
@@ -100,8 +114,10 @@ impl Unit {
     /// Length or angle.
     pub fn kind(self) -> Kind {
         match self {
-            Unit::M | Unit::Mm | Unit::Um => Kind::Length,
-            Unit::Rad | Unit::Mrad | Unit::Deg | Unit::Arcsec => Kind::Angle,
+            Unit::M | Unit::Cm | Unit::Mm | Unit::Um => Kind::Length,
+            Unit::Rad | Unit::Mrad | Unit::Urad | Unit::Deg | Unit::Arcmin | Unit::Arcsec => {
+                Kind::Angle
+            }
         }
     }
 
@@ -111,19 +127,27 @@ impl Unit {
     pub fn decimal_exponent(self) -> Option<i64> {
         match self {
             Unit::M | Unit::Rad => Some(0),
+            Unit::Cm => Some(-2),
             Unit::Mm | Unit::Mrad => Some(-3),
-            Unit::Um => Some(-6),
-            Unit::Deg | Unit::Arcsec => None,
+            Unit::Um | Unit::Urad => Some(-6),
+            Unit::Deg | Unit::Arcmin | Unit::Arcsec => None,
         }
     }
 
     /// The factor to the SI unit, as an enclosure of its exact value, for the units that are
-    /// not a power of ten of it (`deg`: π/180, `arcsec`: π/648000); `None` for the others
+    /// not a power of ten of it (`deg`: π/180, `arcmin`: π/10800, `arcsec`: π/648000); `None`
+    /// for the others
     /// (see [`Unit::decimal_exponent`]).
     pub fn factor(self) -> Option<Real> {
         match self {
-            Unit::M | Unit::Rad | Unit::Mm | Unit::Mrad | Unit::Um => None,
+            Unit::M | Unit::Cm | Unit::Rad | Unit::Mm | Unit::Mrad | Unit::Um | Unit::Urad => {
+                None
+            }
             Unit::Deg => Some(Real::deg()),
+            Unit::Arcmin => Some(Real {
+                iv: Interval::PI / Interval::point(10_800.0),
+                f: std::f64::consts::PI / 10_800.0,
+            }),
             Unit::Arcsec => Some(Real {
                 iv: Interval::PI / Interval::point(648_000.0),
                 f: std::f64::consts::PI / 648_000.0,
@@ -147,15 +171,15 @@ pub enum QuantityError {
     /// Not a number at all.
     #[error("not a number: {0:?}")]
     NotANumber(String),
-    /// A number followed by something that is not a unit of the expected kind.
-    #[error("unknown unit {unit:?} in {text:?} (expected {expected})")]
+    /// A number followed by something that is not a unit (of the expected kind, if any).
+    #[error("unknown unit {unit:?} in {text:?} (expected {})", expected_text(*.expected))]
     UnknownUnit {
         /// The whole text.
         text: String,
         /// The suffix after the number.
         unit: String,
-        /// The expected kind.
-        expected: Kind,
+        /// The expected kind (`None`: either).
+        expected: Option<Kind>,
     },
     /// A unit of the other kind (`"10mm"` where an angle is expected).
     #[error("expected {expected}, got {} {text:?}", .found.noun())]
@@ -167,6 +191,13 @@ pub enum QuantityError {
         /// The kind of the unit written.
         found: Kind,
     },
+}
+
+fn expected_text(kind: Option<Kind>) -> String {
+    match kind {
+        Some(k) => k.to_string(),
+        None => format!("{} or {}", Kind::Length, Kind::Angle),
+    }
 }
 
 /// Why a comma-separated list of quantities could not be parsed.
@@ -218,6 +249,17 @@ fn shift_exponent(num: &str, k: i64) -> Option<String> {
 /// The result's `iv` encloses the exact value of the written decimal times the unit's exact
 /// factor; its `f` is a nearby double (an estimate).
 pub fn parse_quantity(text: &str, kind: Kind) -> Result<Real, QuantityError> {
+    parse_with(text, Some(kind)).map(|(r, _)| r)
+}
+
+/// Parses a quantity of either kind into SI units, exactly: the unit decides the kind
+/// (`1um` is a length, `2arcsec` an angle), and a bare number has none (`None`: SI in
+/// whichever kind it is applied to).
+pub fn parse_quantity_any(text: &str) -> Result<(Real, Option<Kind>), QuantityError> {
+    parse_with(text, None)
+}
+
+fn parse_with(text: &str, kind: Option<Kind>) -> Result<(Real, Option<Kind>), QuantityError> {
     let t = text.trim();
     if t.is_empty() {
         return Err(QuantityError::Empty);
@@ -239,7 +281,7 @@ pub fn parse_quantity(text: &str, kind: Kind) -> Result<Real, QuantityError> {
             unit: suffix.to_string(),
             expected: kind,
         })?;
-        if unit.kind() != kind {
+        if let Some(kind) = kind.filter(|k| *k != unit.kind()) {
             return Err(QuantityError::WrongKind {
                 text: t.to_string(),
                 expected: kind,
@@ -266,7 +308,7 @@ pub fn parse_quantity(text: &str, kind: Kind) -> Result<Real, QuantityError> {
     if !scaled.iv.is_bounded_nonempty() || !scaled.f.is_finite() {
         return Err(QuantityError::OutOfRange(t.to_string()));
     }
-    Ok(scaled)
+    Ok((scaled, unit.map(Unit::kind)))
 }
 
 /// Parses exactly `kinds.len()` comma-separated quantities, the `i`-th of kind `kinds[i]`.
@@ -352,6 +394,39 @@ mod tests {
     }
 
     #[test]
+    fn centimetres_microradians_and_arcminutes() {
+        // Powers of ten: the same enclosure as the SI decimal written out.
+        assert_eq!(q("5cm", Kind::Length), q("0.05", Kind::Length));
+        assert_eq!(q("3urad", Kind::Angle), q("3e-6", Kind::Angle));
+        assert_eq!(q("3µrad", Kind::Angle), q("3e-6", Kind::Angle));
+        // 60 arcmin = 1 deg, 1 arcmin = 60 arcsec: independent enclosures meet.
+        let a = q("60arcmin", Kind::Angle);
+        assert!(!a.iv.intersect(q("1deg", Kind::Angle).iv).is_empty(), "{}", a.iv);
+        let b = q("1arcmin", Kind::Angle);
+        assert!(!b.iv.intersect(q("60arcsec", Kind::Angle).iv).is_empty(), "{}", b.iv);
+        assert!((b.f - PI / 10_800.0).abs() < 1e-20 && b.iv.wid() < 1e-18);
+        assert!(matches!(
+            parse_quantity("1cm", Kind::Angle).unwrap_err(),
+            QuantityError::WrongKind { .. }
+        ));
+    }
+
+    #[test]
+    fn either_kind_by_unit() {
+        let (r, k) = parse_quantity_any("1um").unwrap();
+        assert_eq!((r, k), (q("1e-6", Kind::Length), Some(Kind::Length)));
+        let (r, k) = parse_quantity_any("2arcsec").unwrap();
+        assert_eq!((r, k), (q("2arcsec", Kind::Angle), Some(Kind::Angle)));
+        let (r, k) = parse_quantity_any("1e-9").unwrap();
+        assert_eq!((r, k), (q("1e-9", Kind::Length), None));
+        let e = parse_quantity_any("3parsec").unwrap_err();
+        assert!(
+            e.to_string().ends_with("(expected a length (m, cm, mm, um) or an angle (rad, mrad, urad, deg, arcmin, arcsec))"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn kinds_are_checked() {
         let e = parse_quantity("10mm", Kind::Angle).unwrap_err();
         assert!(matches!(
@@ -363,11 +438,11 @@ mod tests {
         ));
         assert_eq!(
             e.to_string(),
-            "expected an angle (rad, mrad, deg, arcsec), got a length \"10mm\""
+            "expected an angle (rad, mrad, urad, deg, arcmin, arcsec), got a length \"10mm\""
         );
         let e = parse_quantity("10deg", Kind::Length).unwrap_err();
         assert!(
-            e.to_string().starts_with("expected a length (m, mm, um)"),
+            e.to_string().starts_with("expected a length (m, cm, mm, um)"),
             "{e}"
         );
         let e = parse_quantity("10mmm", Kind::Length).unwrap_err();

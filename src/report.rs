@@ -4,8 +4,9 @@
 //! Units: positions in µm, angles in degrees and seconds of arc, pose lengths in mm. Certified
 //! bounds are converted with outward-rounded interval arithmetic and printed with directed
 //! decimal rounding (a printed lower bound is never above the proved one, a printed upper bound
-//! never below), to [`BOUND_DIGITS`] significant digits. Corner values are float estimates
-//! and are printed to the nearest digit.
+//! never below), to the digits the gap between them justifies (3 to [`BOUND_DIGITS`]
+//! significant digits, or as asked). Corner values are float estimates and are printed to the
+//! nearest digit. Every line fits [`WIDTH`] columns.
 
 use std::fmt::Write as _;
 use std::time::Duration;
@@ -14,8 +15,8 @@ use crate::bnb::Status;
 use crate::certify::{Agreement, MeasureReport, Method, PoseReport};
 use crate::interval::Interval;
 
-/// Significant digits of printed bounds and corner values: enough that a relative gap of
-/// 1e-9 shows in the digits.
+/// The most significant digits the table shows by default (enough that a relative gap of
+/// 1e-9 shows in the digits); fewer when the gap does not justify them.
 pub const BOUND_DIGITS: usize = 12;
 
 /// Significant digits of pose, ε and joint values in the header.
@@ -272,109 +273,140 @@ fn eps_text(si: f64, is_angle: bool) -> String {
     }
 }
 
-/// The rows of one measure: one per display unit (the first carries everything, the next
-/// ones repeat the numbers in the other unit).
-fn measure_rows(r: &PoseReport, m: &MeasureReport) -> Vec<Vec<String>> {
+/// Width the table keeps to (every line of [`table`] is at most this many characters with
+/// up to 12 significant digits).
+pub const WIDTH: usize = 100;
+
+/// The default number of significant digits of a measure's bounds: enough that the printed
+/// lower and upper bounds differ in the last digit or two (`⌈−log₁₀ rel_gap⌉ + 1`), at least
+/// 3 and at most [`BOUND_DIGITS`].
+pub fn justified_digits(m: &MeasureReport) -> usize {
+    match (m.lower, m.upper) {
+        (Some(l), Some(u)) if u > 0.0 && u >= l => {
+            let rel = (u - l) / u;
+            if rel <= 0.0 {
+                BOUND_DIGITS
+            } else {
+                let d = (-rel.log10()).ceil() + 1.0;
+                (d.max(3.0) as usize).min(BOUND_DIGITS)
+            }
+        }
+        _ => 6,
+    }
+}
+
+/// The bound rows of one measure, one per display unit: label with unit, lower, upper,
+/// relative gap, status, boxes, time (the rows after the first repeat the bounds only).
+fn bound_rows(m: &MeasureReport, digits: usize) -> Vec<Vec<String>> {
     let dash = || "–".to_string();
     let mut rows = Vec::new();
     for (i, u) in units_of(m).into_iter().enumerate() {
-        let lower = m
-            .lower
-            .map_or_else(dash, |l| u.show(l, BOUND_DIGITS, Round::Down));
-        let upper = m
-            .upper
-            .map_or_else(dash, |v| u.show(v, BOUND_DIGITS, Round::Up));
-        let gap = match (m.lower, m.upper) {
-            (Some(l), Some(v)) => {
-                let g = (Interval::point(v) - Interval::point(l)).sup();
-                u.show(g, 2, Round::Up)
-            }
-            _ => dash(),
-        };
-        let rel_gap = match (m.lower, m.upper) {
-            (Some(l), Some(v)) if v > 0.0 && i == 0 => {
-                let g = (Interval::point(v) - Interval::point(l)) / Interval::point(v);
-                format_sig(g.sup(), 2, Round::Up)
-            }
-            _ if i == 0 => dash(),
-            _ => String::new(),
-        };
-        let corner = m
-            .corner
-            .as_ref()
-            .map_or_else(dash, |c| u.show(c.value, BOUND_DIGITS, Round::Nearest));
-        let shortfall = m
-            .fast_path
-            .shortfall
-            .map(|s| format!("{} {}", u.show(s, 3, Round::Nearest), u.name));
-        let check = match (m.fast_path.verdict, shortfall) {
-            (Agreement::CornersUnderestimate, Some(s)) if i == 0 => {
-                format!("CORNERS UNDERESTIMATE by {s}")
-            }
-            (Agreement::CornersUnderestimate, None) if i == 0 => {
-                "CORNERS UNDERESTIMATE".to_string()
-            }
-            (Agreement::CornersUnderestimate, Some(s)) => format!("(by {s})"),
-            (Agreement::CornersAgree, _) if i == 0 => "corners agree".to_string(),
-            (Agreement::CornersExact, _) if i == 0 => "corners exact (proved)".to_string(),
-            (Agreement::Unverified, _) if i == 0 => "unverified".to_string(),
-            _ => String::new(),
-        };
-        if i == 0 {
-            let fast = m.stats.boxes == 0 && m.fast_path.verdict == Agreement::CornersExact;
-            rows.push(vec![
-                m.key.to_string(),
-                u.name.to_string(),
-                lower,
-                upper,
-                gap,
-                rel_gap,
-                status_text(m.status).to_string(),
-                corner,
-                m.corner
-                    .as_ref()
-                    .map_or_else(dash, |c| signs_text(&c.signs)),
-                check,
-                m.witness
-                    .as_ref()
-                    .map_or_else(dash, |w| offsets_in_eps(&w.offset, &r.eps_per_joint)),
-                if fast {
-                    "fast path".to_string()
-                } else if m.stats.boxes == 0 {
-                    dash()
-                } else {
-                    m.stats.boxes.to_string()
-                },
-                if m.stats.boxes == 0 {
-                    dash()
-                } else {
-                    duration_text(m.stats.elapsed)
-                },
-            ]);
+        let lower = m.lower.map_or_else(dash, |l| u.show(l, digits, Round::Down));
+        let upper = m.upper.map_or_else(dash, |v| u.show(v, digits, Round::Up));
+        let label = if i == 0 {
+            format!("{} [{}]", m.key, u.name)
         } else {
-            rows.push(vec![
-                String::new(),
-                u.name.to_string(),
-                lower,
-                upper,
-                gap,
-                rel_gap,
-                String::new(),
-                corner,
-                String::new(),
-                check,
-            ]);
+            format!("  [{}]", u.name)
+        };
+        if i > 0 {
+            rows.push(vec![label, lower, upper]);
+            continue;
         }
+        let rel_gap = m
+            .rel_gap
+            .map_or_else(dash, |g| format_sig(g, 2, Round::Up));
+        let fast = m.stats.boxes == 0 && m.fast_path.verdict == Agreement::CornersExact;
+        rows.push(vec![
+            label,
+            lower,
+            upper,
+            rel_gap,
+            status_text(m.status).to_string(),
+            if fast {
+                "fast path".to_string()
+            } else if m.stats.boxes == 0 {
+                dash()
+            } else {
+                m.stats.boxes.to_string()
+            },
+            if m.stats.boxes == 0 {
+                dash()
+            } else {
+                duration_text(m.stats.elapsed)
+            },
+        ]);
     }
     rows
 }
 
-/// The human-readable table of one pose: a header with the robot, working mode, pose (mm and
-/// degrees), ε and nominal joints; one row per measure (per display unit) with the certified
-/// bounds, status, gap, the corner value and its corner, the cross-check, the witness in units
-/// of ε, boxes and time; then a line for every measure that is not certified and for an
-/// unproved solution branch.
+/// The corner row of one measure (first display unit): label, float corner value, its corner,
+/// the cross-check with the certificate, the witness of the lower bound in units of ε.
+fn corner_row(r: &PoseReport, m: &MeasureReport, digits: usize) -> Vec<String> {
+    let dash = || "–".to_string();
+    let u = units_of(m)[0];
+    let corner = m
+        .corner
+        .as_ref()
+        .map_or_else(dash, |c| u.show(c.value, digits, Round::Nearest));
+    let check = match (m.fast_path.verdict, m.fast_path.shortfall) {
+        (Agreement::CornersUnderestimate, Some(s)) => format!(
+            "UNDERESTIMATE by {} {}",
+            u.show(s, 3, Round::Nearest),
+            u.name
+        ),
+        (Agreement::CornersUnderestimate, None) => "UNDERESTIMATE".to_string(),
+        (Agreement::CornersAgree, _) => "agree".to_string(),
+        (Agreement::CornersExact, _) => "exact (proved)".to_string(),
+        (Agreement::Undecided, _) => "undecided (gap too wide)".to_string(),
+        (Agreement::Unverified, _) => "unverified".to_string(),
+    };
+    vec![
+        format!("{} [{}]", m.key, u.name),
+        corner,
+        m.corner
+            .as_ref()
+            .map_or_else(dash, |c| signs_text(&c.signs)),
+        check,
+        m.witness
+            .as_ref()
+            .map_or_else(dash, |w| offsets_in_eps(&w.offset, &r.eps_per_joint)),
+    ]
+}
+
+/// `text` wrapped at [`WIDTH`] columns (continuation lines indented by `indent` spaces).
+fn wrap(text: &str, indent: usize) -> String {
+    let mut out = String::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let len = line.chars().count();
+        if len > 0 && len + 1 + word.chars().count() > WIDTH {
+            out.push_str(&line);
+            out.push('\n');
+            line = " ".repeat(indent);
+        } else if len > 0 && !line.chars().all(|c| c == ' ') {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    out.push_str(&line);
+    out.push('\n');
+    out
+}
+
+/// The human-readable table of one pose, at most [`WIDTH`] columns wide, with the digits the
+/// gap between the bounds justifies ([`justified_digits`]) — see [`table_with`].
 pub fn table(report: &PoseReport) -> String {
+    table_with(report, None)
+}
+
+/// The human-readable table of one pose: a header with the robot, working mode, pose (mm and
+/// degrees), ε and nominal joints; the certified bounds per measure (one row per display unit,
+/// the unit in the row's label), their relative gap, status, boxes and time; the float corner
+/// values beside them with their corner, the cross-check and the witness in units of ε; then
+/// a line for every measure that is not certified and for an unproved solution branch.
+/// `digits` overrides the significant digits of the bounds and corner values (JSON keeps full
+/// precision).
+pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
     let r = report;
     let mut out = String::new();
     let mut head: Vec<Vec<String>> = vec![vec!["robot".into(), r.robot.clone()]];
@@ -398,28 +430,38 @@ pub fn table(report: &PoseReport) -> String {
     let joint_angle = |k: usize| r.joint_is_angle.get(k).copied().unwrap_or(true);
     let same_eps = r.eps_per_joint.iter().all(|e| *e == r.eps);
     let same_kind = r.joint_is_angle.iter().all(|a| *a == joint_angle(0));
-    let eps = if same_eps && same_kind {
-        format!("{} (every joint)", eps_text(r.eps, joint_angle(0)))
+    if same_eps && same_kind {
+        head.push(vec![
+            "ε".into(),
+            format!("{} (every joint)", eps_text(r.eps, joint_angle(0))),
+        ]);
     } else {
-        let v: Vec<String> = r
-            .eps_per_joint
-            .iter()
-            .enumerate()
-            .map(|(k, e)| format!("joint {}: {}", k + 1, eps_text(*e, joint_angle(k))))
-            .collect();
-        v.join("; ")
+        for (k, e) in r.eps_per_joint.iter().enumerate() {
+            head.push(vec![
+                if k == 0 { "ε".into() } else { String::new() },
+                format!("joint {}: {}", k + 1, eps_text(*e, joint_angle(k))),
+            ]);
+        }
+    }
+    if r.q0.is_empty() {
+        head.push(vec!["q0".into(), "– (no inverse kinematics)".into()]);
+    } else {
+        let q0: Vec<String> =
+            r.q0.iter()
+                .enumerate()
+                .map(|(k, q)| user_value(*q, joint_angle(k)))
+                .collect();
+        head.push(vec!["q0".into(), format!("({})", q0.join(", "))]);
+    }
+    let abs_unit = match r.abs_tol_unit {
+        Some("m") => " m (position)",
+        Some(_) => " rad (angles)",
+        None => " (SI, every measure)",
     };
-    head.push(vec!["ε".into(), eps]);
-    let q0: Vec<String> =
-        r.q0.iter()
-            .enumerate()
-            .map(|(k, q)| user_value(*q, joint_angle(k)))
-            .collect();
-    head.push(vec!["q0".into(), format!("({})", q0.join(", "))]);
     head.push(vec![
         "tolerance".into(),
         format!(
-            "relative {}, absolute {} (SI)",
+            "relative {}, absolute {}{abs_unit}",
             format_sig(r.rel_tol, 6, Round::Nearest),
             format_sig(r.abs_tol, 6, Round::Nearest)
         ),
@@ -439,25 +481,22 @@ pub fn table(report: &PoseReport) -> String {
     out.push_str(&grid(&head));
     out.push('\n');
 
+    let digits_of = |m: &MeasureReport| digits.unwrap_or_else(|| justified_digits(m));
     let mut rows = vec![[
-        "measure",
-        "unit",
-        "lower",
-        "upper",
-        "gap",
-        "rel gap",
-        "status",
-        "corner",
-        "at",
-        "cross-check",
-        "witness/ε",
-        "boxes",
-        "time",
+        "certified", "lower", "upper", "rel gap", "status", "boxes", "time",
     ]
     .map(String::from)
     .to_vec()];
     for m in &r.measures {
-        rows.extend(measure_rows(r, m));
+        rows.extend(bound_rows(m, digits_of(m)));
+    }
+    out.push_str(&grid(&rows));
+    out.push('\n');
+    let mut rows = vec![["corner method", "corner", "at", "cross-check", "witness/ε"]
+        .map(String::from)
+        .to_vec()];
+    for m in &r.measures {
+        rows.push(corner_row(r, m, digits_of(m)));
     }
     out.push_str(&grid(&rows));
     out.push('\n');
@@ -492,7 +531,7 @@ pub fn table(report: &PoseReport) -> String {
                 .map(|u| {
                     format!(
                         "{} {}",
-                        u.show(e.value, BOUND_DIGITS, Round::Nearest),
+                        u.show(e.value, digits_of(m), Round::Nearest),
                         u.name
                     )
                 })
@@ -507,7 +546,7 @@ pub fn table(report: &PoseReport) -> String {
         }
     }
     for n in &notes {
-        let _ = writeln!(out, "{n}");
+        out.push_str(&wrap(n, 2));
     }
     let overall = match r.status {
         Status::Certified => "certified (every measure)",
@@ -519,11 +558,11 @@ pub fn table(report: &PoseReport) -> String {
         "status: {overall}; {}",
         duration_text(Duration::from_secs_f64(r.elapsed_s.max(0.0)))
     );
-    let _ = writeln!(
-        out,
+    out.push_str(&wrap(
         "lower/upper: certified bounds (rounded outward); corner: float estimate at the worst \
-         corner; witness: q − q0 of the lower bound, in units of ε"
-    );
+         corner; witness: q − q0 of the lower bound, in units of ε",
+        2,
+    ));
     out
 }
 

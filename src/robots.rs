@@ -97,10 +97,26 @@ impl Robot {
         }
     }
 
-    /// Certifies one pose.
+    /// The design that is certified, as reported in JSON: `{"name", "family",
+    /// "working_mode"}` (the working mode `null` for robots with a single one).
+    pub fn design_json(&self) -> serde_json::Value {
+        let family = match self {
+            Robot::Rpr3(_) => "3rpr",
+            Robot::Prr3(_) => "3prr",
+            Robot::AgileEye(_) => "spherical-3rrr",
+        };
+        serde_json::json!({
+            "name": self.name(),
+            "family": family,
+            "working_mode": self.working_mode(),
+        })
+    }
+
+    /// Certifies one pose (see [`certify_pose`] for what is an error and what a report).
     pub fn certify(&self, req: &Request<3>) -> Result<PoseReport, SetupError> {
         let mut r = dispatch!(self, m => certify_pose(m, req))?;
         r.working_mode = self.working_mode();
+        r.design = self.design_json();
         Ok(r)
     }
 }
