@@ -120,8 +120,8 @@ pub struct Stats {
     pub convex: usize,
     /// Nodes bisected.
     pub bisected: usize,
-    /// Wall time.
-    #[serde(serialize_with = "ser_secs")]
+    /// Wall time (JSON: `elapsed_s`, seconds).
+    #[serde(rename = "elapsed_s", serialize_with = "ser_secs")]
     pub elapsed: Duration,
 }
 

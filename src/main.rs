@@ -262,8 +262,8 @@ impl PoseConfig {
 }
 
 /// `--abs-tol`: a quantity of either kind (its unit says which measures it applies to) or a
-/// bare SI number (every measure); the upper end of its enclosure (a tolerance rounded
-/// up is at most one ulp looser than written).
+/// bare SI number (every measure); the lower end of its enclosure (a gap within it is within
+/// the tolerance as written).
 fn parse_abs_tol(text: &str) -> Result<(f64, Option<Unit>), InputError> {
     let (r, kind) = parse_quantity_any(text).map_err(|e| InputError::new("--abs-tol", e))?;
     if !(r.iv.inf() >= 0.0) {
@@ -276,7 +276,7 @@ fn parse_abs_tol(text: &str) -> Result<(f64, Option<Unit>), InputError> {
         Kind::Length => Unit::Length,
         Kind::Angle => Unit::Angle,
     });
-    Ok((r.iv.sup(), unit))
+    Ok((r.iv.inf().max(0.0), unit))
 }
 
 /// `2π`, rounded up (the plausible range of a bare angle is `|a| ≤ 2π`).
@@ -505,10 +505,10 @@ fn outcome_of(r: &PoseReport) -> Outcome {
         return Outcome::Certified;
     }
     let why = if !r.branch_proved {
-        format!(
-            "the solution branch is not proved: {}",
-            r.branch_reason.as_deref().unwrap_or("no reason given")
-        )
+        r.branch_reason
+            .as_deref()
+            .unwrap_or("the solution branch is not proved (no reason given)")
+            .to_string()
     } else {
         let v: Vec<String> = r
             .measures

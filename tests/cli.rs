@@ -91,16 +91,42 @@ fn three_numbers(r: &Run, v: &Value, path: &str) {
     );
 }
 
-/// The documented JSON shape: `{"robot","pose","eps","measures":{key: M}}` with
-/// `M = {"lower","upper","status","witness","corner"}`, all certified.
+/// The documented JSON shape (schema `robacc-verify/pose/1`, see `PoseReport`):
+/// `{"schema","version","design","robot","units","pose","eps","q0","measures":{key: M}}` with
+/// `M = {"unit","lower","upper","gap","rel_gap","status","witness","corner","stats"}`, all
+/// certified; `units` names the unit of every pose coordinate, joint and measure.
 fn check_shape(r: &Run, robot: &str, labels: [&str; 3], keys: [&str; 2]) -> Value {
     let v = r.json();
+    r.check(v["schema"] == "robacc-verify/pose/1", "schema");
+    r.check(v["version"] == env!("CARGO_PKG_VERSION"), "tool version");
+    r.check(v["design"]["name"] == robot, "design name");
+    r.check(v["design"]["family"].is_string(), "design family");
     r.check(v["robot"] == robot, "robot");
-    for l in labels {
+    let (pose_units, joint_unit, measure_units): (&[&str], &str, &[&str]) = match robot {
+        "agile-eye" => (&["rad"; 3], "rad", &["rad", "rad"]),
+        "3prr" => (&["m", "m", "rad"], "m", &["m", "rad"]),
+        _ => (&["m", "m", "rad"], "rad", &["m", "rad"]),
+    };
+    for (l, u) in labels.iter().zip(pose_units) {
         num(r, &v, &format!("/pose/{l}"));
+        r.check(v["units"]["pose"][l] == *u, &format!("unit of pose {l}"));
     }
-    r.check(num(r, &v, "/eps") > 0.0, "eps > 0");
-    three_numbers(r, &v, "/eps_per_joint");
+    for k in 0..3 {
+        r.check(v["units"]["joints"][k] == joint_unit, "joint unit");
+        r.check(num(r, &v, &format!("/eps/{k}")) > 0.0, "eps > 0");
+    }
+    for (k, u) in keys.iter().zip(measure_units) {
+        r.check(v["units"]["measures"][k] == *u, "measure unit");
+        r.check(v["measures"][k]["unit"] == *u, "measure's own unit");
+        r.check(
+            v["measures"][k]["stats"]["elapsed_s"].is_number()
+                && v["measures"][k]["stats"].get("elapsed").is_none(),
+            "elapsed_s inside stats",
+        );
+    }
+    r.check(num(r, &v, "/elapsed_s") >= 0.0, "elapsed_s");
+    r.check(v.get("eps_per_joint").is_none(), "one eps field");
+    three_numbers(r, &v, "/eps");
     three_numbers(r, &v, "/q0");
     r.check(v["status"] == "certified", "overall status");
     let measures = v["measures"].as_object();
@@ -144,7 +170,7 @@ fn json_shape_3rpr() {
     let r = pose_json("3rpr", "0.05,-0.03,10deg", &[]);
     r.expect_code(0);
     let v = check_shape(&r, "3rpr", ["x", "y", "phi"], ["position", "orientation"]);
-    r.check(v["eps"] == 2e-4, "reference eps of 3rpr");
+    r.check(v["eps"][0] == 2e-4, "reference eps of 3rpr");
     r.check(v.get("working_mode").is_none(), "no working mode for 3rpr");
 }
 
@@ -153,7 +179,7 @@ fn json_shape_3prr() {
     let r = pose_json("3prr", "0.1,0,0", &[]);
     r.expect_code(0);
     let v = check_shape(&r, "3prr", ["x", "y", "phi"], ["position", "orientation"]);
-    r.check(v["eps"] == 1e-5, "reference eps of 3prr");
+    r.check(v["eps"][2] == 1e-5, "reference eps of 3prr");
 }
 
 #[test]
@@ -337,7 +363,7 @@ fn unit_suffixes_give_the_same_bounds() {
     }
     let v = b.json();
     b.check(
-        (num(&b, &v, "/eps") - 0.01f64.to_radians()).abs() < 1e-18,
+        (num(&b, &v, "/eps/0") - 0.01f64.to_radians()).abs() < 1e-18,
         "--eps 0.01deg in radians",
     );
     b.check(bounds(&a, tt) == bounds(&b, tt), "default eps is 0.01deg");
@@ -352,7 +378,7 @@ fn per_joint_eps() {
     let r = pose_json("3rpr", "0.05,0.02,0", &["--eps", "2e-4,1e-4,0.01deg"]);
     r.expect_code(0);
     let v = r.json();
-    let e = v["eps_per_joint"].as_array().cloned().unwrap_or_default();
+    let e = v["eps"].as_array().cloned().unwrap_or_default();
     r.check(e.len() == 3, "three eps");
     r.check(e[0] == 2e-4 && e[1] == 1e-4, "eps values");
     r.check(
@@ -523,7 +549,7 @@ fn bad_input_exits_2_with_one_line_naming_the_argument() {
         (
             &["--robot", "3rpr", "--pose", p, "--abs-tol", "inf"],
             "--abs-tol",
-            ">= 0",
+            "not a finite number",
         ),
         (
             &["--robot", "3rpr", "--pose", p, "--max-boxes", "0"],
@@ -647,17 +673,41 @@ fn type_2_singularity_is_not_certified() {
 }
 
 #[test]
-fn type_1_singular_pose_is_not_certified_without_report() {
-    // B1 = A1 = (0, 0.35) − (0, 0.10): the leg has zero length.
+fn type_1_singular_pose_is_a_not_certified_report() {
+    // B1 = A1 = (0, 0.35) − (0, 0.10): the leg has zero length, there is no inverse
+    // kinematics: still a report (issue 10 item 5), not an error.
     let r = run(&["pose", "--robot", "3rpr", "--pose", "0,0.25,0"]);
     r.expect_code(3);
     let err = r.stderr();
     r.check(err.lines().count() == 1, "one line on stderr");
     r.check(
-        err.starts_with("robacc-verify: not certified: --pose: pose is on a singularity: "),
+        err.starts_with("robacc-verify: not certified: the nominal pose is on a singularity: "),
         "names the singularity",
     );
-    r.check(r.stdout().is_empty(), "no report exists");
+    r.check(r.stdout().contains("NOT certified"), "the table is printed");
+    let r = pose_json("3rpr", "0,0.25,0", &[]);
+    r.expect_code(3);
+    let v = r.json();
+    r.check(v["schema"] == "robacc-verify/pose/1", "schema");
+    r.check(v["status"] == "not_certified", "status");
+    r.check(v["branch_proved"] == false, "branch_proved");
+    r.check(v["q0"].is_null(), "no nominal joints");
+    let why = v["branch_reason"].as_str().unwrap_or("");
+    r.check(why.contains("singularity"), "the reason");
+    for k in ["position", "orientation"] {
+        let m = &v["measures"][k];
+        r.check(m["status"] == "not_certified", "measure status");
+        r.check(
+            m["lower"].is_null() && m["upper"].is_null() && m["witness"].is_null(),
+            "no bound is claimed",
+        );
+        r.check(m["reason"] == why, "measure reason");
+    }
+    r.check(err_lines(&r) == 1, "one line on stderr");
+}
+
+fn err_lines(r: &Run) -> usize {
+    r.stderr().lines().count()
 }
 
 #[test]
@@ -672,10 +722,15 @@ fn budget_exhausted_exits_3_with_the_report() {
     r.check(v["status"] == "budget_exhausted", "status");
     let lower = num(&r, &v, "/measures/position/lower");
     let upper = num(&r, &v, "/measures/position/upper");
+    // The reference maximum, to its 12 digits (REFERENCE-VALUES.md's rule): the lower bound is
+    // now the verified worst corner, equal to it up to those digits.
+    let value = 8.12693516563e-05;
     r.check(
-        lower <= 8.12693516563e-05 && 8.12693516563e-05 <= upper,
+        lower <= value * (1.0 + 1e-9) && value * (1.0 - 1e-12) <= upper,
         "sound bounds",
     );
+    r.check(lower >= value * (1.0 - 1e-9), "the verified corner is the lower bound");
+    r.check(upper.is_finite(), "a finite upper bound after one box");
     r.check(r.stderr().contains("budget"), "stderr says why");
     r.check(r.stderr().lines().count() == 1, "one line on stderr");
 }
@@ -780,4 +835,364 @@ fn closed_stdout_is_not_an_error() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "stderr: {stderr}");
     assert!(stderr.is_empty(), "stderr: {stderr}");
+}
+
+/// Issue 10 item 5: bare numbers stay SI, but an angle no one could mean is refused, with
+/// the hint to write degrees where that reading is plausible; explicit units are checked the
+/// same way.
+#[test]
+fn implausible_angles_are_refused_with_a_hint() {
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "3rpr",
+            "0.05,-0.03,10",
+            "phi: 10 rad = 573 deg is not a plausible angle (expected [-360deg, 360deg]); \
+             write 10deg for degrees",
+        ),
+        (
+            "3prr",
+            "0.1,0,-7",
+            "phi: -7 rad = -401 deg is not a plausible angle",
+        ),
+        ("3rpr", "0.05,-0.03,1000deg", "phi: 1000deg is not a plausible angle"),
+        ("3rpr", "0.05,-0.03,361deg", "phi: 361deg is not a plausible angle"),
+        (
+            "agile-eye",
+            "30,20,60",
+            "phi: 30 rad = 1720 deg is not a plausible angle (expected [-360deg, 360deg]); \
+             write 30deg for degrees",
+        ),
+        (
+            "agile-eye",
+            "30deg,4,60deg",
+            "theta: 4 rad = 229 deg is not a plausible angle (expected [0, 180deg]); \
+             write 4deg for degrees",
+        ),
+        ("agile-eye", "30deg,-10deg,60deg", "theta: -10deg is not a plausible angle"),
+        ("agile-eye", "30deg,181deg,60deg", "theta: 181deg is not a plausible angle"),
+        ("agile-eye", "30deg,20deg,400deg", "sigma: 400deg is not a plausible angle"),
+        // No degree reading is plausible either: no hint.
+        ("agile-eye", "30deg,200,60deg", "theta: 200 rad = 11500 deg"),
+    ];
+    for (robot, pose, message) in cases {
+        let r = run(&["pose", "--robot", robot, "--pose", pose]);
+        r.expect_code(2);
+        r.check(r.stdout().is_empty(), "nothing on stdout");
+        r.check(err_lines(&r) == 1, "one line on stderr");
+        let want = format!("robacc-verify: error: --pose: {message}");
+        r.check(r.stderr().starts_with(&want), &format!("stderr says {want:?}"));
+        if pose.ends_with("200,60deg") {
+            r.check(!r.stderr().contains("write"), "no hint");
+        }
+    }
+    // Plausible angles in either notation still work (bare radians are SI).
+    for (robot, pose) in [
+        ("3rpr", "0.05,-0.03,0.17"),
+        ("3rpr", "0.05,-0.03,-6.28"),
+        ("3rpr", "0.05,-0.03,360deg"),
+        ("agile-eye", "0.5,0.35,1.0"),
+        ("agile-eye", "-6deg,25deg,-350deg"),
+    ] {
+        let r = pose_json(robot, pose, &[]);
+        r.check(r.code() != Some(2), "accepted");
+        r.json();
+    }
+}
+
+/// Issue 10 item 5: every quantity option takes the same suffixes, `cm`, `µrad`/`urad` and
+/// `arcmin` included, and `--abs-tol` takes units: a length applies to the position error, an
+/// angle to the angular errors, a bare number to every measure.
+#[test]
+fn every_quantity_takes_every_unit_of_its_kind() {
+    let pl = ["position", "orientation"];
+    let a = pose_json("3rpr", "0.05,0.02,0", &[]);
+    let b = pose_json("3rpr", "5cm,2cm,0arcmin", &["--eps", "200urad"]);
+    let c = pose_json("3rpr", "5cm,20mm,0µrad", &["--eps", "200µrad"]);
+    for r in [&a, &b, &c] {
+        r.expect_code(0);
+    }
+    // The same exact decimals: the same enclosures, the same bounds.
+    a.check(bounds(&a, pl) == bounds(&b, pl), "cm, arcmin and urad vs SI");
+    a.check(bounds(&a, pl) == bounds(&c, pl), "µrad vs SI");
+    let tt = ["tilt", "torsion"];
+    let a = pose_json("agile-eye", "60deg,25deg,45deg", &["--eps", "36arcsec"]);
+    let b = pose_json("agile-eye", "3600arcmin,25deg,45deg", &["--eps", "0.6arcmin"]);
+    a.expect_code(0);
+    b.expect_code(0);
+    // 0.6 arcmin = 36 arcsec through different factors: equal up to rounding.
+    for (x, y) in bounds(&a, tt).iter().zip(bounds(&b, tt)) {
+        b.check((x - y).abs() <= 1e-12 * x, "0.6arcmin vs 36arcsec");
+    }
+
+    // --abs-tol: at --tol 1e-15 nothing meets the relative tolerance (the point enclosures
+    // are wider), so a measure is certified exactly when the absolute tolerance applies to it.
+    let tol = |abs: &str| {
+        let r = pose_json(
+            "3rpr",
+            "0.05,0.02,0",
+            &[
+                "--method",
+                "certify",
+                "--tol",
+                "1e-15",
+                "--max-boxes",
+                "3000",
+                "--abs-tol",
+                abs,
+            ],
+        );
+        let v = r.json();
+        let st = |k: &str| v["measures"][k]["status"].as_str().unwrap_or("").to_string();
+        (r, v.clone(), st("position"), st("orientation"))
+    };
+    for (abs, unit, position, orientation) in [
+        ("0", Value::Null, "budget_exhausted", "budget_exhausted"),
+        ("1um", "m".into(), "certified", "budget_exhausted"),
+        ("0.0001cm", "m".into(), "certified", "budget_exhausted"),
+        ("1e-6", Value::Null, "certified", "certified"),
+        ("1arcsec", "rad".into(), "budget_exhausted", "certified"),
+        ("5urad", "rad".into(), "budget_exhausted", "certified"),
+    ] {
+        let (r, v, p, o) = tol(abs);
+        r.check(v["abs_tol_unit"] == unit, &format!("{abs}: abs_tol_unit"));
+        r.check(
+            (p.as_str(), o.as_str()) == (position, orientation),
+            &format!("{abs}: position {position}, orientation {orientation}"),
+        );
+        for k in pl {
+            let g = num(&r, &v, &format!("/measures/{k}/gap"));
+            let (lo, up) = (
+                num(&r, &v, &format!("/measures/{k}/lower")),
+                num(&r, &v, &format!("/measures/{k}/upper")),
+            );
+            r.check(g >= up - lo && g >= 0.0, "gap rounded up");
+            if v["measures"][k]["status"] == "certified" {
+                r.check(g <= num(&r, &v, "/abs_tol"), "gap within the tolerance");
+            }
+        }
+        r.expect_code(if position == "certified" && orientation == "certified" {
+            0
+        } else {
+            3
+        });
+    }
+    let (r, v, _, _) = tol("1um");
+    r.check(
+        num(&r, &v, "/abs_tol") <= 1e-6 && num(&r, &v, "/abs_tol") > 0.999_999e-6,
+        "1um in metres, not rounded up",
+    );
+    for (abs, message) in [
+        ("1parsec", "unknown unit \"parsec\""),
+        ("-1um", "must be >= 0"),
+        ("1e999um", "out of range"),
+    ] {
+        let r = run(&[
+            "pose", "--robot", "3rpr", "--pose", "0.05,0.02,0", "--abs-tol", abs,
+        ]);
+        r.expect_code(2);
+        r.check(
+            r.stderr().starts_with("robacc-verify: error: --abs-tol: ") && r.stderr().contains(message),
+            &format!("{abs}: {message}"),
+        );
+    }
+}
+
+/// Every line of the table.
+fn widest_line(r: &Run) -> usize {
+    r.stdout().lines().map(|l| l.chars().count()).max().unwrap_or(0)
+}
+
+/// Issue 10 item 5: the table fits 100 columns, for every robot and outcome, with and
+/// without --edges, at the default digits and at --digits 12.
+#[test]
+fn table_fits_100_columns() {
+    let cases: &[(&str, &str, &[&str])] = &[
+        ("3rpr", "0.05,-0.03,10deg", &[]),
+        ("3rpr", "-0.1,-0.1,10deg", &["--eps", "2e-4,1e-4,0.01deg"]),
+        ("3rpr", "0.25,0,0", &[]),
+        ("3rpr", "0,0.25,0", &[]),
+        ("3rpr", "0,0,0", &["--eps", "1"]),
+        ("3rpr", "0.05,0.02,0", &["--method", "certify", "--max-boxes", "1"]),
+        ("3prr", "0.1,0,0", &[]),
+        ("3prr", "-0.05,0.15,10deg", &["--method", "corners"]),
+        ("agile-eye", "60deg,25deg,45deg", &["--working-mode", "+,-,+"]),
+        (
+            "agile-eye",
+            "7.31deg,62.42deg,73.47deg",
+            &["--eps", "1deg", "--max-boxes", "5"],
+        ),
+    ];
+    for (robot, pose, extra) in cases {
+        for more in [&[][..], &["--edges", "3"], &["--digits", "12"]] {
+            let mut a = vec!["pose", "--robot", robot, "--pose", pose];
+            a.extend_from_slice(extra);
+            a.extend_from_slice(more);
+            let r = run(&a);
+            r.check(matches!(r.code(), Some(0) | Some(3)), "a report");
+            r.check(widest_line(&r) <= 100, "every line at most 100 columns");
+            r.check(
+                r.stdout().contains("position [µm]") || r.stdout().contains("tilt [deg]"),
+                "units in the row labels",
+            );
+        }
+    }
+}
+
+/// Issue 10 item 5: the table shows the digits the gap justifies (3 to 12), `--digits N`
+/// overrides, and JSON keeps full precision. Directed rounding: a printed lower bound is at
+/// most the JSON one, a printed upper bound at least.
+#[test]
+fn table_digits_follow_the_gap() {
+    let shown = |r: &Run, label: &str| -> (String, String) {
+        let line = r
+            .stdout()
+            .lines()
+            .find(|l| l.starts_with(label))
+            .map(str::to_string)
+            .unwrap_or_default();
+        let f: Vec<String> = line.split_whitespace().map(str::to_string).collect();
+        r.check(f.len() >= 4, &format!("a row for {label}"));
+        (f[2].clone(), f[3].clone())
+    };
+    let digits = |s: &str| s.chars().filter(char::is_ascii_digit).collect::<String>().trim_start_matches('0').len();
+    let j = pose_json("3rpr", "0.05,-0.03,10deg", &[]);
+    let v = j.json();
+    let (lj, uj) = (
+        num(&j, &v, "/measures/position/lower") * 1e6,
+        num(&j, &v, "/measures/position/upper") * 1e6,
+    );
+    // Certified at --tol 1e-6 the gap is far below: 12 digits.
+    let r = run(&["pose", "--robot", "3rpr", "--pose", "0.05,-0.03,10deg"]);
+    r.expect_code(0);
+    let (l, u) = shown(&r, "position [µm]");
+    r.check(digits(&l) == 12 && digits(&u) == 12, "12 digits");
+    let (lf, uf): (f64, f64) = (l.parse().unwrap_or(f64::NAN), u.parse().unwrap_or(f64::NAN));
+    r.check(lf <= lj * (1.0 + 1e-15) && uf >= uj * (1.0 - 1e-15), "directed");
+    r.check((uf - lf) / uf < 1e-10, "at most a few units of the 12th digit apart");
+    // --digits 4.
+    let r = run(&["pose", "--robot", "3rpr", "--pose", "0.05,-0.03,10deg", "--digits", "4"]);
+    r.expect_code(0);
+    let (l, u) = shown(&r, "position [µm]");
+    r.check((l.as_str(), u.as_str()) == ("78.81", "78.82"), "4 digits, rounded outward");
+    // A wide gap (budget exhausted): few digits, at least 3.
+    let r = run(&[
+        "pose", "--robot", "agile-eye", "--pose", "7.31deg,62.42deg,73.47deg", "--eps", "1deg",
+        "--max-boxes", "5",
+    ]);
+    r.expect_code(3);
+    let (l, u) = shown(&r, "tilt [deg]");
+    r.check(digits(&l) <= 3 && digits(&u) <= 3 && digits(&u) >= 2, "3 digits for a 50 % gap");
+    // JSON: full double precision (the shortest text that round-trips).
+    r.check(
+        format!("{}", num(&j, &v, "/measures/position/lower")).len() > 14,
+        "JSON is not rounded to the table's digits",
+    );
+    for bad in ["0", "18", "x"] {
+        let r = run(&["pose", "--robot", "3rpr", "--pose", "0,0,0", "--digits", bad]);
+        r.expect_code(2);
+        r.check(r.stderr().contains("--digits"), "names --digits");
+    }
+}
+
+/// Issue 10 item 6: partial answers say what they are. With a budget that runs out, `upper`
+/// is still a proved finite bound (the pieces' enclosures at worst), the verdict is not
+/// `corners_agree`, the lower bound is at least the verified corner value, and every such
+/// `[lower, upper]` contains the certified maximum.
+#[test]
+fn budget_exhausted_measures_are_partial_answers() {
+    let pose = "7.31deg,62.42deg,73.47deg";
+    for eps in ["1deg", "2deg"] {
+        let full = pose_json("agile-eye", pose, &["--eps", eps, "--tol", "1e-9"]);
+        full.expect_code(0);
+        let fv = full.json();
+        for boxes in ["1", "2", "3", "4", "5"] {
+            let r = pose_json("agile-eye", pose, &["--eps", eps, "--max-boxes", boxes]);
+            r.expect_code(3);
+            let v = r.json();
+            r.check(v["status"] == "budget_exhausted", "status");
+            for k in ["tilt", "torsion"] {
+                let m = &v["measures"][k];
+                if m["status"] == "certified" {
+                    continue;
+                }
+                r.check(m["status"] == "budget_exhausted", "measure status");
+                let lower = num(&r, &v, &format!("/measures/{k}/lower"));
+                let upper = num(&r, &v, &format!("/measures/{k}/upper"));
+                r.check(upper.is_finite() && lower <= upper, &format!("{k}: a finite upper"));
+                // The certified maximum (a separate run to --tol 1e-9) is inside.
+                let (fl, fu) = (
+                    num(&full, &fv, &format!("/measures/{k}/lower")),
+                    num(&full, &fv, &format!("/measures/{k}/upper")),
+                );
+                r.check(lower <= fu && fl <= upper, &format!("{k}: [{lower}, {upper}] vs [{fl}, {fu}]"));
+                // The float corner value is a sample of the same maximum: the lower bound,
+                // at least the best verified corner, is not far below it.
+                let corner = num(&r, &v, &format!("/measures/{k}/corner/value"));
+                r.check(lower >= corner * (1.0 - 1e-9), &format!("{k}: lower {lower} vs corner {corner}"));
+                let verdict = m["fast_path"]["verdict"].as_str().unwrap_or("");
+                r.check(
+                    matches!(verdict, "undecided" | "corners_underestimate"),
+                    &format!("{k}: verdict {verdict} without a certificate"),
+                );
+                if verdict == "undecided" {
+                    r.check(m["rel_gap"].as_f64().is_some_and(|g| g > 1e-6), "the gap is given");
+                }
+            }
+        }
+    }
+    // Every robot, branch and bound only, one box: a finite proved upper bound.
+    for (robot, pose) in [
+        ("3rpr", "0.05,0.02,0"),
+        ("3prr", "0.1,0,0"),
+        ("agile-eye", "60deg,25deg,45deg"),
+    ] {
+        let r = pose_json(robot, pose, &["--method", "certify", "--max-boxes", "1", "--eps", "0.05deg"]);
+        let r = if r.code() == Some(2) {
+            pose_json(robot, pose, &["--method", "certify", "--max-boxes", "1", "--eps", "20um"])
+        } else {
+            r
+        };
+        r.expect_code(3);
+        let v = r.json();
+        for (k, m) in v["measures"].as_object().cloned().unwrap_or_default() {
+            r.check(m["status"] == "budget_exhausted", &format!("{k}: budget"));
+            r.check(m["upper"].as_f64().is_some_and(f64::is_finite), &format!("{k}: upper"));
+            r.check(m["fast_path"]["verdict"] != "corners_agree", &format!("{k}: verdict"));
+        }
+    }
+}
+
+/// Issue 10 item 5: a refusal says in the designer's terms what was found and what to try;
+/// the technical detail is in the JSON.
+#[test]
+fn branch_refusals_a_designer_can_act_on() {
+    let r = run(&["pose", "--robot", "3rpr", "--pose", "0,0,0", "--eps", "1"]);
+    r.expect_code(3);
+    let err = r.stderr();
+    r.check(err_lines(&r) == 1, "one line");
+    for want in [
+        "robacc-verify: not certified: the error box is too large for the assembly branch to be \
+         isolated (linearised, the errors reach position about ",
+        " mm, orientation about ",
+        " deg): a Type 2 singularity or another assembly mode may be within reach; try a \
+         smaller eps",
+    ] {
+        r.check(err.contains(want), &format!("stderr says {want:?}"));
+    }
+    let r = pose_json("3rpr", "0,0,0", &["--eps", "1"]);
+    r.expect_code(3);
+    let v = r.json();
+    let detail = v["branch_reason_detail"].as_str().unwrap_or("");
+    r.check(detail.contains("Krawczyk") && detail.contains("grid 16"), "technical detail");
+    r.check(v["measures"]["position"]["reason_detail"] == detail, "per measure too");
+    // At the reference ε of 3rpr the linearised orientation error is ε-sized: at ε = 1 rad the
+    // message's orientation figure is of order 1 rad (57 deg), not a unit slip.
+    let why = v["branch_reason"].as_str().unwrap_or("");
+    let deg: f64 = why
+        .split("orientation about ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(f64::NAN);
+    r.check(deg > 20.0 && deg < 500.0, &format!("orientation about {deg} deg"));
 }
