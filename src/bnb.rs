@@ -537,7 +537,13 @@ mod tests {
             }
         }
         // The outer face of a whole coordinate is the ε enclosure's sliver.
-        assert_eq!(fix_coordinate(outer, outer, e, true), Interval::new(e, es).unwrap());
-        assert_eq!(fix_coordinate(outer, outer, e, false), Interval::new(-es, -e).unwrap());
+        assert_eq!(
+            fix_coordinate(outer, outer, e, true),
+            Interval::new(e, es).unwrap()
+        );
+        assert_eq!(
+            fix_coordinate(outer, outer, e, false),
+            Interval::new(-es, -e).unwrap()
+        );
     }
 }

@@ -305,7 +305,10 @@ fn check_angle(label: &str, written: &str, v: Real) -> Result<(), InputError> {
         _ => String::new(),
     };
     let value = if bare {
-        format!("{w} rad = {} deg", report::format_sig(deg, 3, report::Round::Nearest))
+        format!(
+            "{w} rad = {} deg",
+            report::format_sig(deg, 3, report::Round::Nearest)
+        )
     } else {
         w.to_string()
     };

@@ -140,9 +140,7 @@ impl Unit {
     /// (see [`Unit::decimal_exponent`]).
     pub fn factor(self) -> Option<Real> {
         match self {
-            Unit::M | Unit::Cm | Unit::Rad | Unit::Mm | Unit::Mrad | Unit::Um | Unit::Urad => {
-                None
-            }
+            Unit::M | Unit::Cm | Unit::Rad | Unit::Mm | Unit::Mrad | Unit::Um | Unit::Urad => None,
             Unit::Deg => Some(Real::deg()),
             Unit::Arcmin => Some(Real {
                 iv: Interval::PI / Interval::point(10_800.0),
@@ -401,9 +399,17 @@ mod tests {
         assert_eq!(q("3µrad", Kind::Angle), q("3e-6", Kind::Angle));
         // 60 arcmin = 1 deg, 1 arcmin = 60 arcsec: independent enclosures meet.
         let a = q("60arcmin", Kind::Angle);
-        assert!(!a.iv.intersect(q("1deg", Kind::Angle).iv).is_empty(), "{}", a.iv);
+        assert!(
+            !a.iv.intersect(q("1deg", Kind::Angle).iv).is_empty(),
+            "{}",
+            a.iv
+        );
         let b = q("1arcmin", Kind::Angle);
-        assert!(!b.iv.intersect(q("60arcsec", Kind::Angle).iv).is_empty(), "{}", b.iv);
+        assert!(
+            !b.iv.intersect(q("60arcsec", Kind::Angle).iv).is_empty(),
+            "{}",
+            b.iv
+        );
         assert!((b.f - PI / 10_800.0).abs() < 1e-20 && b.iv.wid() < 1e-18);
         assert!(matches!(
             parse_quantity("1cm", Kind::Angle).unwrap_err(),
@@ -442,7 +448,8 @@ mod tests {
         );
         let e = parse_quantity("10deg", Kind::Length).unwrap_err();
         assert!(
-            e.to_string().starts_with("expected a length (m, cm, mm, um)"),
+            e.to_string()
+                .starts_with("expected a length (m, cm, mm, um)"),
             "{e}"
         );
         let e = parse_quantity("10mmm", Kind::Length).unwrap_err();

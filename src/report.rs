@@ -301,7 +301,9 @@ fn bound_rows(m: &MeasureReport, digits: usize) -> Vec<Vec<String>> {
     let dash = || "–".to_string();
     let mut rows = Vec::new();
     for (i, u) in units_of(m).into_iter().enumerate() {
-        let lower = m.lower.map_or_else(dash, |l| u.show(l, digits, Round::Down));
+        let lower = m
+            .lower
+            .map_or_else(dash, |l| u.show(l, digits, Round::Down));
         let upper = m.upper.map_or_else(dash, |v| u.show(v, digits, Round::Up));
         let label = if i == 0 {
             format!("{} [{}]", m.key, u.name)
@@ -312,9 +314,7 @@ fn bound_rows(m: &MeasureReport, digits: usize) -> Vec<Vec<String>> {
             rows.push(vec![label, lower, upper]);
             continue;
         }
-        let rel_gap = m
-            .rel_gap
-            .map_or_else(dash, |g| format_sig(g, 2, Round::Up));
+        let rel_gap = m.rel_gap.map_or_else(dash, |g| format_sig(g, 2, Round::Up));
         let fast = m.stats.boxes == 0 && m.fast_path.verdict == Agreement::CornersExact;
         rows.push(vec![
             label,
@@ -483,7 +483,13 @@ pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
 
     let digits_of = |m: &MeasureReport| digits.unwrap_or_else(|| justified_digits(m));
     let mut rows = vec![[
-        "certified", "lower", "upper", "rel gap", "status", "boxes", "time",
+        "certified",
+        "lower",
+        "upper",
+        "rel gap",
+        "status",
+        "boxes",
+        "time",
     ]
     .map(String::from)
     .to_vec()];
@@ -492,9 +498,11 @@ pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
     }
     out.push_str(&grid(&rows));
     out.push('\n');
-    let mut rows = vec![["corner method", "corner", "at", "cross-check", "witness/ε"]
-        .map(String::from)
-        .to_vec()];
+    let mut rows = vec![
+        ["corner method", "corner", "at", "cross-check", "witness/ε"]
+            .map(String::from)
+            .to_vec(),
+    ];
     for m in &r.measures {
         rows.push(corner_row(r, m, digits_of(m)));
     }
@@ -657,7 +665,9 @@ mod tests {
             "position",
             "orientation",
             "(+,-,+)",
-            "corners exact",
+            "exact (proved)",
+            "position [µm]",
+            "orientation [deg]",
             "(+1,-1,+1)",
             "deg",
             "status: certified",

@@ -729,7 +729,10 @@ fn budget_exhausted_exits_3_with_the_report() {
         lower <= value * (1.0 + 1e-9) && value * (1.0 - 1e-12) <= upper,
         "sound bounds",
     );
-    r.check(lower >= value * (1.0 - 1e-9), "the verified corner is the lower bound");
+    r.check(
+        lower >= value * (1.0 - 1e-9),
+        "the verified corner is the lower bound",
+    );
     r.check(upper.is_finite(), "a finite upper bound after one box");
     r.check(r.stderr().contains("budget"), "stderr says why");
     r.check(r.stderr().lines().count() == 1, "one line on stderr");
@@ -854,8 +857,16 @@ fn implausible_angles_are_refused_with_a_hint() {
             "0.1,0,-7",
             "phi: -7 rad = -401 deg is not a plausible angle",
         ),
-        ("3rpr", "0.05,-0.03,1000deg", "phi: 1000deg is not a plausible angle"),
-        ("3rpr", "0.05,-0.03,361deg", "phi: 361deg is not a plausible angle"),
+        (
+            "3rpr",
+            "0.05,-0.03,1000deg",
+            "phi: 1000deg is not a plausible angle",
+        ),
+        (
+            "3rpr",
+            "0.05,-0.03,361deg",
+            "phi: 361deg is not a plausible angle",
+        ),
         (
             "agile-eye",
             "30,20,60",
@@ -868,9 +879,21 @@ fn implausible_angles_are_refused_with_a_hint() {
             "theta: 4 rad = 229 deg is not a plausible angle (expected [0, 180deg]); \
              write 4deg for degrees",
         ),
-        ("agile-eye", "30deg,-10deg,60deg", "theta: -10deg is not a plausible angle"),
-        ("agile-eye", "30deg,181deg,60deg", "theta: 181deg is not a plausible angle"),
-        ("agile-eye", "30deg,20deg,400deg", "sigma: 400deg is not a plausible angle"),
+        (
+            "agile-eye",
+            "30deg,-10deg,60deg",
+            "theta: -10deg is not a plausible angle",
+        ),
+        (
+            "agile-eye",
+            "30deg,181deg,60deg",
+            "theta: 181deg is not a plausible angle",
+        ),
+        (
+            "agile-eye",
+            "30deg,20deg,400deg",
+            "sigma: 400deg is not a plausible angle",
+        ),
         // No degree reading is plausible either: no hint.
         ("agile-eye", "30deg,200,60deg", "theta: 200 rad = 11500 deg"),
     ];
@@ -880,7 +903,10 @@ fn implausible_angles_are_refused_with_a_hint() {
         r.check(r.stdout().is_empty(), "nothing on stdout");
         r.check(err_lines(&r) == 1, "one line on stderr");
         let want = format!("robacc-verify: error: --pose: {message}");
-        r.check(r.stderr().starts_with(&want), &format!("stderr says {want:?}"));
+        r.check(
+            r.stderr().starts_with(&want),
+            &format!("stderr says {want:?}"),
+        );
         if pose.ends_with("200,60deg") {
             r.check(!r.stderr().contains("write"), "no hint");
         }
@@ -912,11 +938,18 @@ fn every_quantity_takes_every_unit_of_its_kind() {
         r.expect_code(0);
     }
     // The same exact decimals: the same enclosures, the same bounds.
-    a.check(bounds(&a, pl) == bounds(&b, pl), "cm, arcmin and urad vs SI");
+    a.check(
+        bounds(&a, pl) == bounds(&b, pl),
+        "cm, arcmin and urad vs SI",
+    );
     a.check(bounds(&a, pl) == bounds(&c, pl), "µrad vs SI");
     let tt = ["tilt", "torsion"];
     let a = pose_json("agile-eye", "60deg,25deg,45deg", &["--eps", "36arcsec"]);
-    let b = pose_json("agile-eye", "3600arcmin,25deg,45deg", &["--eps", "0.6arcmin"]);
+    let b = pose_json(
+        "agile-eye",
+        "3600arcmin,25deg,45deg",
+        &["--eps", "0.6arcmin"],
+    );
     a.expect_code(0);
     b.expect_code(0);
     // 0.6 arcmin = 36 arcsec through different factors: equal up to rounding.
@@ -942,7 +975,12 @@ fn every_quantity_takes_every_unit_of_its_kind() {
             ],
         );
         let v = r.json();
-        let st = |k: &str| v["measures"][k]["status"].as_str().unwrap_or("").to_string();
+        let st = |k: &str| {
+            v["measures"][k]["status"]
+                .as_str()
+                .unwrap_or("")
+                .to_string()
+        };
         (r, v.clone(), st("position"), st("orientation"))
     };
     for (abs, unit, position, orientation) in [
@@ -987,11 +1025,18 @@ fn every_quantity_takes_every_unit_of_its_kind() {
         ("1e999um", "out of range"),
     ] {
         let r = run(&[
-            "pose", "--robot", "3rpr", "--pose", "0.05,0.02,0", "--abs-tol", abs,
+            "pose",
+            "--robot",
+            "3rpr",
+            "--pose",
+            "0.05,0.02,0",
+            "--abs-tol",
+            abs,
         ]);
         r.expect_code(2);
         r.check(
-            r.stderr().starts_with("robacc-verify: error: --abs-tol: ") && r.stderr().contains(message),
+            r.stderr().starts_with("robacc-verify: error: --abs-tol: ")
+                && r.stderr().contains(message),
             &format!("{abs}: {message}"),
         );
     }
@@ -999,7 +1044,11 @@ fn every_quantity_takes_every_unit_of_its_kind() {
 
 /// Every line of the table.
 fn widest_line(r: &Run) -> usize {
-    r.stdout().lines().map(|l| l.chars().count()).max().unwrap_or(0)
+    r.stdout()
+        .lines()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0)
 }
 
 /// Issue 10 item 5: the table fits 100 columns, for every robot and outcome, with and
@@ -1012,10 +1061,18 @@ fn table_fits_100_columns() {
         ("3rpr", "0.25,0,0", &[]),
         ("3rpr", "0,0.25,0", &[]),
         ("3rpr", "0,0,0", &["--eps", "1"]),
-        ("3rpr", "0.05,0.02,0", &["--method", "certify", "--max-boxes", "1"]),
+        (
+            "3rpr",
+            "0.05,0.02,0",
+            &["--method", "certify", "--max-boxes", "1"],
+        ),
         ("3prr", "0.1,0,0", &[]),
         ("3prr", "-0.05,0.15,10deg", &["--method", "corners"]),
-        ("agile-eye", "60deg,25deg,45deg", &["--working-mode", "+,-,+"]),
+        (
+            "agile-eye",
+            "60deg,25deg,45deg",
+            &["--working-mode", "+,-,+"],
+        ),
         (
             "agile-eye",
             "7.31deg,62.42deg,73.47deg",
@@ -1054,7 +1111,13 @@ fn table_digits_follow_the_gap() {
         r.check(f.len() >= 4, &format!("a row for {label}"));
         (f[2].clone(), f[3].clone())
     };
-    let digits = |s: &str| s.chars().filter(char::is_ascii_digit).collect::<String>().trim_start_matches('0').len();
+    let digits = |s: &str| {
+        s.chars()
+            .filter(char::is_ascii_digit)
+            .collect::<String>()
+            .trim_start_matches('0')
+            .len()
+    };
     let j = pose_json("3rpr", "0.05,-0.03,10deg", &[]);
     let v = j.json();
     let (lj, uj) = (
@@ -1067,28 +1130,57 @@ fn table_digits_follow_the_gap() {
     let (l, u) = shown(&r, "position [µm]");
     r.check(digits(&l) == 12 && digits(&u) == 12, "12 digits");
     let (lf, uf): (f64, f64) = (l.parse().unwrap_or(f64::NAN), u.parse().unwrap_or(f64::NAN));
-    r.check(lf <= lj * (1.0 + 1e-15) && uf >= uj * (1.0 - 1e-15), "directed");
-    r.check((uf - lf) / uf < 1e-10, "at most a few units of the 12th digit apart");
+    r.check(
+        lf <= lj * (1.0 + 1e-15) && uf >= uj * (1.0 - 1e-15),
+        "directed",
+    );
+    r.check(
+        (uf - lf) / uf < 1e-10,
+        "at most a few units of the 12th digit apart",
+    );
     // --digits 4.
-    let r = run(&["pose", "--robot", "3rpr", "--pose", "0.05,-0.03,10deg", "--digits", "4"]);
+    let r = run(&[
+        "pose",
+        "--robot",
+        "3rpr",
+        "--pose",
+        "0.05,-0.03,10deg",
+        "--digits",
+        "4",
+    ]);
     r.expect_code(0);
     let (l, u) = shown(&r, "position [µm]");
-    r.check((l.as_str(), u.as_str()) == ("78.81", "78.82"), "4 digits, rounded outward");
+    r.check(
+        (l.as_str(), u.as_str()) == ("78.81", "78.82"),
+        "4 digits, rounded outward",
+    );
     // A wide gap (budget exhausted): few digits, at least 3.
     let r = run(&[
-        "pose", "--robot", "agile-eye", "--pose", "7.31deg,62.42deg,73.47deg", "--eps", "1deg",
-        "--max-boxes", "5",
+        "pose",
+        "--robot",
+        "agile-eye",
+        "--pose",
+        "7.31deg,62.42deg,73.47deg",
+        "--eps",
+        "1deg",
+        "--max-boxes",
+        "5",
     ]);
     r.expect_code(3);
     let (l, u) = shown(&r, "tilt [deg]");
-    r.check(digits(&l) <= 3 && digits(&u) <= 3 && digits(&u) >= 2, "3 digits for a 50 % gap");
+    r.check(
+        digits(&l) <= 3 && digits(&u) <= 3 && digits(&u) >= 2,
+        "3 digits for a 50 % gap",
+    );
     // JSON: full double precision (the shortest text that round-trips).
     r.check(
         format!("{}", num(&j, &v, "/measures/position/lower")).len() > 14,
         "JSON is not rounded to the table's digits",
     );
     for bad in ["0", "18", "x"] {
-        let r = run(&["pose", "--robot", "3rpr", "--pose", "0,0,0", "--digits", bad]);
+        let r = run(&[
+            "pose", "--robot", "3rpr", "--pose", "0,0,0", "--digits", bad,
+        ]);
         r.expect_code(2);
         r.check(r.stderr().contains("--digits"), "names --digits");
     }
@@ -1118,24 +1210,36 @@ fn budget_exhausted_measures_are_partial_answers() {
                 r.check(m["status"] == "budget_exhausted", "measure status");
                 let lower = num(&r, &v, &format!("/measures/{k}/lower"));
                 let upper = num(&r, &v, &format!("/measures/{k}/upper"));
-                r.check(upper.is_finite() && lower <= upper, &format!("{k}: a finite upper"));
+                r.check(
+                    upper.is_finite() && lower <= upper,
+                    &format!("{k}: a finite upper"),
+                );
                 // The certified maximum (a separate run to --tol 1e-9) is inside.
                 let (fl, fu) = (
                     num(&full, &fv, &format!("/measures/{k}/lower")),
                     num(&full, &fv, &format!("/measures/{k}/upper")),
                 );
-                r.check(lower <= fu && fl <= upper, &format!("{k}: [{lower}, {upper}] vs [{fl}, {fu}]"));
+                r.check(
+                    lower <= fu && fl <= upper,
+                    &format!("{k}: [{lower}, {upper}] vs [{fl}, {fu}]"),
+                );
                 // The float corner value is a sample of the same maximum: the lower bound,
                 // at least the best verified corner, is not far below it.
                 let corner = num(&r, &v, &format!("/measures/{k}/corner/value"));
-                r.check(lower >= corner * (1.0 - 1e-9), &format!("{k}: lower {lower} vs corner {corner}"));
+                r.check(
+                    lower >= corner * (1.0 - 1e-9),
+                    &format!("{k}: lower {lower} vs corner {corner}"),
+                );
                 let verdict = m["fast_path"]["verdict"].as_str().unwrap_or("");
                 r.check(
                     matches!(verdict, "undecided" | "corners_underestimate"),
                     &format!("{k}: verdict {verdict} without a certificate"),
                 );
                 if verdict == "undecided" {
-                    r.check(m["rel_gap"].as_f64().is_some_and(|g| g > 1e-6), "the gap is given");
+                    r.check(
+                        m["rel_gap"].as_f64().is_some_and(|g| g > 1e-6),
+                        "the gap is given",
+                    );
                 }
             }
         }
@@ -1146,9 +1250,24 @@ fn budget_exhausted_measures_are_partial_answers() {
         ("3prr", "0.1,0,0"),
         ("agile-eye", "60deg,25deg,45deg"),
     ] {
-        let r = pose_json(robot, pose, &["--method", "certify", "--max-boxes", "1", "--eps", "0.05deg"]);
+        let r = pose_json(
+            robot,
+            pose,
+            &[
+                "--method",
+                "certify",
+                "--max-boxes",
+                "1",
+                "--eps",
+                "0.05deg",
+            ],
+        );
         let r = if r.code() == Some(2) {
-            pose_json(robot, pose, &["--method", "certify", "--max-boxes", "1", "--eps", "20um"])
+            pose_json(
+                robot,
+                pose,
+                &["--method", "certify", "--max-boxes", "1", "--eps", "20um"],
+            )
         } else {
             r
         };
@@ -1156,8 +1275,14 @@ fn budget_exhausted_measures_are_partial_answers() {
         let v = r.json();
         for (k, m) in v["measures"].as_object().cloned().unwrap_or_default() {
             r.check(m["status"] == "budget_exhausted", &format!("{k}: budget"));
-            r.check(m["upper"].as_f64().is_some_and(f64::is_finite), &format!("{k}: upper"));
-            r.check(m["fast_path"]["verdict"] != "corners_agree", &format!("{k}: verdict"));
+            r.check(
+                m["upper"].as_f64().is_some_and(f64::is_finite),
+                &format!("{k}: upper"),
+            );
+            r.check(
+                m["fast_path"]["verdict"] != "corners_agree",
+                &format!("{k}: verdict"),
+            );
         }
     }
 }
@@ -1183,8 +1308,14 @@ fn branch_refusals_a_designer_can_act_on() {
     r.expect_code(3);
     let v = r.json();
     let detail = v["branch_reason_detail"].as_str().unwrap_or("");
-    r.check(detail.contains("Krawczyk") && detail.contains("grid 16"), "technical detail");
-    r.check(v["measures"]["position"]["reason_detail"] == detail, "per measure too");
+    r.check(
+        detail.contains("Krawczyk") && detail.contains("grid 16"),
+        "technical detail",
+    );
+    r.check(
+        v["measures"]["position"]["reason_detail"] == detail,
+        "per measure too",
+    );
     // At the reference ε of 3rpr the linearised orientation error is ε-sized: at ε = 1 rad the
     // message's orientation figure is of order 1 rad (57 deg), not a unit slip.
     let why = v["branch_reason"].as_str().unwrap_or("");
@@ -1194,5 +1325,8 @@ fn branch_refusals_a_designer_can_act_on() {
         .and_then(|s| s.split(' ').next())
         .and_then(|s| s.parse().ok())
         .unwrap_or(f64::NAN);
-    r.check(deg > 20.0 && deg < 500.0, &format!("orientation about {deg} deg"));
+    r.check(
+        deg > 20.0 && deg < 500.0,
+        &format!("orientation about {deg} deg"),
+    );
 }
