@@ -58,7 +58,7 @@ fn main() {
                         (_, Agreement::CornersExact) => "corner (proved)",
                         (_, Agreement::CornersAgree) => "corner (within tolerance)",
                         (_, Agreement::CornersUnderestimate) => "INSIDE (proved)",
-                        (_, Agreement::Unverified) => "unverified",
+                        (_, Agreement::Undecided | Agreement::Unverified) => "unverified",
                     };
                     *summary.entry((sigma as i64, m.key, class)).or_default() += 1;
                     rows.push(format!(
