@@ -808,7 +808,12 @@ fn help_documents_the_exit_codes() {
         "--working-mode",
         "--max-boxes",
         "--max-time",
+        "--digits",
         "arcsec",
+        "arcmin",
+        "urad",
+        "cm,",
+        "write 10deg for degrees",
     ] {
         r.check(
             r.stdout().contains(want),
