@@ -1,7 +1,7 @@
 //! Shared helpers of the integration tests: exact inputs, requests, and the *independent*
 //! samplers of the input-error box.
 //!
-//! The samplers use only `robacc_verify::kin` (plain-f64 kinematics written separately from
+//! The samplers use only `kin` (plain-f64 kinematics written separately from
 //! the generic models: branch selection and a first solution) and the constraint equations
 //! and inverse kinematics written here from `../shared/MODELS.md` (Newton polish in
 //! double-double, nominal joints in double-double); they never call the library's solver.
