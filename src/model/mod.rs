@@ -22,6 +22,8 @@ use crate::scalar::{Base, Real, Scalar};
 pub mod agile_eye;
 pub mod prr3;
 pub mod rpr3;
+pub mod srrr3;
+pub mod srrr3_params;
 
 /// Why a nominal pose cannot be used.
 #[derive(Clone, Debug, Error, PartialEq)]
