@@ -327,7 +327,9 @@ struct Derived<B> {
 fn derive<B: Base>(p: &Srrr3Params) -> Result<Derived<B>, GeometryError> {
     let vec = |v: &[Real; 3]| v.map(B::real);
     let unit = |v: &[Real; 3], leg: Option<usize>, key: &'static str| {
-        if v.iter().any(|x| !x.f.is_finite() || !x.iv.is_bounded_nonempty()) {
+        if v.iter()
+            .any(|x| !x.f.is_finite() || !x.iv.is_bounded_nonempty())
+        {
             return Err(GeometryError::NotFinite { leg, key });
         }
         normalised(&vec(v)).ok_or(GeometryError::ZeroVector { leg, key })
@@ -631,12 +633,7 @@ impl Model<3> for Srrr3 {
         })
     }
 
-    fn conditions<S: Scalar>(
-        &self,
-        nom: &Srrr3Nominal<S::Base>,
-        d: &[S; 3],
-        t: &[S; 3],
-    ) -> Vec<S> {
+    fn conditions<S: Scalar>(&self, nom: &Srrr3Nominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> Vec<S> {
         let dvs = axis_increments(nom, d);
         (0..3)
             .map(|k| {
@@ -794,7 +791,10 @@ mod tests {
         p.frame[1] = p.frame[0];
         assert!(matches!(
             Srrr3::new(p),
-            Err(GeometryError::FrameNotOrthogonal { pair: "x_S·y_S", .. })
+            Err(GeometryError::FrameNotOrthogonal {
+                pair: "x_S·y_S",
+                ..
+            })
         ));
         let mut p = base.clone();
         p.frame.swap(0, 1);
@@ -816,7 +816,10 @@ mod tests {
             ae().nominal_joints(&ae().nominal::<f64>(&pose).unwrap()),
             md.nominal_joints(&md.nominal::<f64>(&pose).unwrap()),
         );
-        assert!((0..3).all(|k| (qa[k] - qb[k]).abs() < 1e-14), "{qa:?} {qb:?}");
+        assert!(
+            (0..3).all(|k| (qa[k] - qb[k]).abs() < 1e-14),
+            "{qa:?} {qb:?}"
+        );
         let nom = md.nominal::<Interval>(&pose).unwrap();
         let g = md.residual(&nom, &[Interval::ZERO; 3], &[Interval::ZERO; 3]);
         assert!(g.iter().all(|v| v.contains(0.0)));
