@@ -313,10 +313,19 @@ fn normalised<B: Base>(v: &[B; 3]) -> Option<[B; 3]> {
     Some(v.map(|x| x / n))
 }
 
+/// One leg's derived constants in one number type (as in [`LegConstants`]).
+#[derive(Clone, Copy)]
+struct DerivedLeg<B> {
+    cu: [B; 3],
+    sx: [B; 3],
+    sy: [B; 3],
+    v: [B; 3],
+    cos2: B,
+}
+
 /// The design's derived constants in one number type.
 struct Derived<B> {
-    /// Per leg: `cos α1 Fᵀû`, `sin α1 Fᵀx̂`, `sin α1 Fᵀ(û × x̂)`, `v̂`, `cos α2`.
-    legs: [([B; 3], [B; 3], [B; 3], [B; 3], B); 3],
+    legs: [DerivedLeg<B>; 3],
     /// Estimates for the tolerance checks: `x̂·ŷ`, `x̂·ẑ`, `ŷ·ẑ` and `det` of the normalised
     /// given axes, and per leg the sine of the angle between the zero direction and `û`.
     frame_dots: [f64; 3],
@@ -352,7 +361,7 @@ fn derive<B: Base>(p: &Srrr3Params) -> Result<Derived<B>, GeometryError> {
     })?;
     let yh = cross(&zs, &xh);
     let ft = [xh, yh, zs];
-    let leg = |i: usize, l: &Srrr3Leg| -> Result<([B; 3], [B; 3], [B; 3], [B; 3], B, f64), _> {
+    let leg = |i: usize, l: &Srrr3Leg| -> Result<(DerivedLeg<B>, f64), GeometryError> {
         let u = unit(&l.base_axis, Some(i), "base_axis")?;
         let x0 = unit(&l.zero, Some(i), "zero")?;
         let v = unit(&l.platform_axis, Some(i), "platform_axis")?;
@@ -367,8 +376,10 @@ fn derive<B: Base>(p: &Srrr3Params) -> Result<Derived<B>, GeometryError> {
             .enumerate()
         {
             let pi = Interval::PI;
-            if !(a.f > 0.0 && a.f < std::f64::consts::PI && a.iv.inf() > 0.0)
-                || !(a.iv.sup() < pi.inf())
+            if !(a.f > 0.0
+                && a.f < std::f64::consts::PI
+                && a.iv.inf() > 0.0
+                && a.iv.sup() < pi.inf())
             {
                 return Err(GeometryError::LinkAngle {
                     leg: i,
@@ -382,7 +393,14 @@ fn derive<B: Base>(p: &Srrr3Params) -> Result<Derived<B>, GeometryError> {
         let fu = std::array::from_fn(|r| c1 * dot(&ft[r], &u));
         let fx = std::array::from_fn(|r| s1 * dot(&ft[r], &x));
         let fy = std::array::from_fn(|r| s1 * dot(&ft[r], &y));
-        Ok((fu, fx, fy, v, c2, zero_sine))
+        let d = DerivedLeg {
+            cu: fu,
+            sx: fx,
+            sy: fy,
+            v,
+            cos2: c2,
+        };
+        Ok((d, zero_sine))
     };
     let mut legs = Vec::with_capacity(3);
     let mut zero_sines = [0.0; 3];
@@ -393,9 +411,9 @@ fn derive<B: Base>(p: &Srrr3Params) -> Result<Derived<B>, GeometryError> {
                 value: l.mode,
             });
         }
-        let (fu, fx, fy, v, c2, zs) = leg(i, l)?;
+        let (d, zs) = leg(i, l)?;
         zero_sines[i] = zs;
-        legs.push((fu, fx, fy, v, c2));
+        legs.push(d);
     }
     let legs: [_; 3] = std::array::from_fn(|i| legs[i]);
     Ok(Derived {
@@ -441,11 +459,14 @@ impl Srrr3 {
         let legs = std::array::from_fn(|i| {
             let (fi, ff) = (&di.legs[i], &df.legs[i]);
             LegConstants {
-                cu: pair3(ff.0, fi.0),
-                sx: pair3(ff.1, fi.1),
-                sy: pair3(ff.2, fi.2),
-                v: pair3(ff.3, fi.3),
-                cos2: Real { iv: fi.4, f: ff.4 },
+                cu: pair3(ff.cu, fi.cu),
+                sx: pair3(ff.sx, fi.sx),
+                sy: pair3(ff.sy, fi.sy),
+                v: pair3(ff.v, fi.v),
+                cos2: Real {
+                    iv: fi.cos2,
+                    f: ff.cos2,
+                },
             }
         });
         Ok(Srrr3 {
