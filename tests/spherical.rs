@@ -602,3 +602,35 @@ fn decimal_frame_certifies_like_the_exact_frame() {
     );
     same_certificate(&a, &b, "decimal frame", 1e-9).unwrap();
 }
+
+/// The reference values of `../shared/REFERENCE-VALUES.md` (50-digit maxima, computed outside
+/// this project) are contained in the general model's certificates of the Agile Eye design.
+#[test]
+fn agile_eye_design_contains_the_reference_values() {
+    let m = Srrr3::new(Srrr3Params::agile_eye()).unwrap();
+    let cases = [
+        (
+            ["60", "25", "45"],
+            3.82952832089043e-04,
+            2.55722984696150e-04,
+        ),
+        (
+            ["200", "45", "110"],
+            5.07642928531927e-04,
+            4.83559151195185e-04,
+        ),
+    ];
+    for (pose, tilt, torsion) in cases {
+        let req = request_with(pose.map(deg), deg("0.01"), 1e-9, Method::Both);
+        let rep = certify_pose(&m, &req).unwrap();
+        assert_eq!(rep.status, Status::Certified, "{pose:?}");
+        for (key, value) in [("tilt", tilt), ("torsion", torsion)] {
+            let r = rep.measure(key).unwrap();
+            let (l, u) = (r.lower.unwrap(), r.upper.unwrap());
+            assert!(
+                l <= value * (1.0 + 1e-14) && u >= value * (1.0 - 1e-14),
+                "{pose:?} {key}: [{l:e}, {u:e}] vs {value:e}"
+            );
+        }
+    }
+}
