@@ -148,7 +148,7 @@ fn same_certificate(a: &PoseReport, b: &PoseReport, what: &str, tol: f64) -> Res
 /// Poses on and near the singularity curves of the Agile Eye (`v_i = ±u_i` in frame A),
 /// as T&T angles (the library's float helpers of `kin::agile_eye`).
 fn near_singular_poses() -> Vec<[f64; 3]> {
-    use robacc_verify::kin::agile_eye as ae;
+    use common::kin::agile_eye as ae;
     let half = std::f64::consts::FRAC_PI_2;
     let rot = |axis: usize, a: f64| -> ae::Mat3 {
         let (sn, c) = a.sin_cos();
