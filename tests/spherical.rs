@@ -107,7 +107,11 @@ fn same_certificate(a: &PoseReport, b: &PoseReport, what: &str, tol: f64) -> Res
     }
     // The nominal joints are float estimates; within 1e-6 of the singularity curves the IK
     // is ill-conditioned (`atan2` of a vector of length ~1e-6), so 1e-9 there.
-    for k in 0..3 {
+    if a.q0.len() != b.q0.len() {
+        return Err(format!("{what}: q0 {:?} vs {:?}", a.q0, b.q0));
+    }
+    // A pose on a singularity is a not-certified report without nominal joints.
+    for k in 0..a.q0.len() {
         if !(angle_diff(a.q0[k], b.q0[k]).abs() <= 1e-9) {
             return Err(format!("{what}: q0 {:?} vs {:?}", a.q0, b.q0));
         }
@@ -250,6 +254,12 @@ fn agile_eye_design_reproduces_every_agile_eye_certificate() {
                 );
                 let (a, b) = (certify_pose(&ae, &req), certify_pose(&general, &req));
                 match (a, b) {
+                    // A pose on a singularity is a not-certified report with no nominal
+                    // joints (both models must agree on it: `same_certificate`).
+                    (Ok(a), Ok(b)) if a.q0.is_empty() || b.q0.is_empty() => {
+                        same_certificate(&a, &b, &what, 0.0).unwrap();
+                        refused_setup += 1;
+                    }
                     (Ok(a), Ok(b)) => {
                         n += 1;
                         certified += usize::from(a.status == Status::Certified);
@@ -488,6 +498,14 @@ fn check_sound(rep: &PoseReport, fd: &FDesign, rs0: &M3, eps: f64, seed: u64) ->
         "{} mode {:?} pose {:?} q0 {:?} eps {eps:e}",
         rep.robot, rep.working_mode, rep.pose, rep.q0
     );
+    if rep.q0.is_empty() {
+        // On a singularity: a report that claims nothing.
+        assert!(
+            rep.status == Status::NotCertified && rep.measures.iter().all(|m| m.upper.is_none()),
+            "{what}: no nominal joints but a claim"
+        );
+        return false;
+    }
     let q0: V3 = std::array::from_fn(|k| rep.q0[k]);
     let e3 = [eps; 3];
     let pts = box_points(&e3, 3, 4, 24, &mut Rng(seed));
