@@ -186,6 +186,10 @@ macro_rules! model_group {
             match robot(c) {
                 Robot::Rpr3(m) => g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose)),
                 Robot::Prr3(m) => g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose)),
+                Robot::Rpr3Prismatic(m) => {
+                    g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose))
+                }
+                Robot::Rrr3(m) => g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose)),
                 Robot::AgileEye(m) => {
                     g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, &m, pose))
                 }

@@ -64,6 +64,8 @@ fn float_corners(r: &Robot, pose: &[Real; 3], eps: &[Real; 3]) -> usize {
     match r {
         Robot::Rpr3(m) => run(m, pose, eps),
         Robot::Prr3(m) => run(m, pose, eps),
+        Robot::Rpr3Prismatic(m) => run(m, pose, eps),
+        Robot::Rrr3(m) => run(m, pose, eps),
         Robot::AgileEye(m) => run(m, pose, eps),
     }
 }

@@ -7,6 +7,7 @@ pub mod ad;
 pub mod bnb;
 pub mod certify;
 pub mod corners;
+pub mod design;
 pub mod fastpath;
 pub mod interval;
 pub mod kin;

@@ -56,13 +56,30 @@ enum Command {
     /// Certify the worst-case accuracy at one nominal pose.
     #[command(long_about = POSE_ABOUT, after_help = EXIT_CODES)]
     Pose(PoseArgs),
+    /// The built-in robots: `robots list`, `robots show NAME` (prints its design file).
+    Robots {
+        #[command(subcommand)]
+        what: RobotsCommand,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum RobotsCommand {
+    /// List the built-in robots, one line each.
+    List,
+    /// Print a built-in robot as a design file to copy and edit.
+    Show {
+        /// A built-in robot name (see `robots list`).
+        name: String,
+    },
 }
 
 /// The flags of `pose`, as written (validated by [`PoseConfig::from_args`]).
 #[derive(Args, Debug)]
 struct PoseArgs {
-    /// Robot: 3rpr, 3prr or agile-eye.
-    #[arg(long, value_name = "NAME")]
+    /// Robot: a built-in name (3rpr, 3prr, agile-eye; see `robots list`) or a design file
+    /// (a path ending in .toml or .json).
+    #[arg(long, value_name = "NAME|FILE")]
     robot: String,
 
     /// Nominal pose: x,y,phi for 3rpr and 3prr (e.g. 0.05,-0.03,10deg); Tilt-and-Torsion
@@ -188,17 +205,17 @@ struct PoseConfig {
 
 impl PoseConfig {
     fn from_args(a: &PoseArgs) -> Result<PoseConfig, InputError> {
-        let robot = Robot::by_name(a.robot.trim(), a.working_mode.as_deref()).map_err(|e| {
+        let robot = Robot::resolve(a.robot.trim(), a.working_mode.as_deref()).map_err(|e| {
             let arg = match e {
-                RobotError::Unknown(_) => "--robot",
                 RobotError::WorkingMode(_) | RobotError::NoWorkingModes(_) => "--working-mode",
+                _ => "--robot",
             };
             InputError::new(arg, e)
         })?;
         let pose = parse_pose(&robot, &a.pose)?;
         let eps = match &a.eps {
             Some(text) => parse_eps(&robot, text)?,
-            None => [robot.reference_eps(); 3],
+            None => robot.default_eps(),
         };
         let defaults = Options::default();
         let rel_tol = parse_number(&a.tol, "--tol", "a finite number in (0, 1)", |x| {
@@ -385,7 +402,33 @@ impl From<InputError> for Failure {
 fn run(cli: Cli) -> Result<Outcome, Failure> {
     match cli.command {
         Command::Pose(args) => run_pose(&args),
+        Command::Robots { what } => run_robots(&what),
     }
+}
+
+/// `robots list` / `robots show NAME`.
+fn run_robots(what: &RobotsCommand) -> Result<Outcome, Failure> {
+    use robacc_verify::design::{builtin, Design, BUILTIN};
+    let text = match what {
+        RobotsCommand::List => BUILTIN
+            .iter()
+            .map(|(name, about, _)| format!("{name:<12} {about}\n"))
+            .collect(),
+        RobotsCommand::Show { name } => {
+            let file = builtin(name.trim()).ok_or_else(|| {
+                let known: Vec<&str> = BUILTIN.iter().map(|b| b.0).collect();
+                InputError::new(
+                    "NAME",
+                    format!("unknown robot '{name}' (known: {})", known.join(", ")),
+                )
+            })?;
+            let d = Design::from_toml_str(file)
+                .map_err(|e| Failure::Internal(format!("built-in design {name}: {e}")))?;
+            d.to_toml_string()
+        }
+    };
+    write_stdout(&text)?;
+    Ok(Outcome::Certified)
 }
 
 fn run_pose(args: &PoseArgs) -> Result<Outcome, Failure> {

@@ -301,10 +301,7 @@ fn rpr_random_designs() {
         let r = 0.97 * circle * u.sqrt();
         let th = 2.0 * std::f64::consts::PI * v;
         let p = [r * th.cos(), r * th.sin(), phi];
-        let model = Rpr3 {
-            base_radius: Real::from_f64(base),
-            platform_radius: Real::from_f64(plat),
-        };
+        let model = Rpr3::radial(Real::from_f64(base), Real::from_f64(plat));
         let robot = Robot::Rpr3(model);
         let dims = [Dd::f(base), Dd::f(plat), Dd::ZERO];
         let s =
@@ -425,12 +422,12 @@ fn prr_random_designs() {
         {
             return Err(TestCaseError::reject("outside the stroke"));
         }
-        let model = Prr3 {
-            base_radius: Real::from_f64(base),
-            platform_radius: Real::from_f64(plat),
-            link: Real::from_f64(link),
-            ..Prr3::default()
-        };
+        let model = Prr3::radial(
+            Real::from_f64(base),
+            Real::from_f64(plat),
+            Real::from_f64(link),
+            Prr3::default().legs[0].stroke,
+        );
         let robot = Robot::Prr3(model);
         check_case(
             &robot,

@@ -20,8 +20,13 @@ use crate::measure::Measure;
 use crate::scalar::{Base, Real, Scalar};
 
 pub mod agile_eye;
+#[cfg(test)]
+mod legacy;
 pub mod prr3;
 pub mod rpr3;
+pub mod rpr3_prismatic;
+pub mod rrr3;
+pub mod srrr3_params;
 
 /// Why a nominal pose cannot be used.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -100,10 +105,79 @@ pub(crate) fn check_pose<const N: usize>(
 
 /// Exact constants shared by the planar models: the polar angles 90°, 210°, 330° as
 /// `(cos, sin)` pairs, enclosed exactly (`±√3/2`, `±1/2`).
+#[cfg(test)]
 pub(crate) fn planar_directions<B: Base>() -> [[B; 2]; 3] {
     let h = B::cst(0.5);
     let r3 = B::cst(3.0).sqrt() * h;
     [[B::cst(0.0), B::cst(1.0)], [-r3, -h], [r3, -h]]
+}
+
+/// `(cos a, sin a)` for an angle of a whole number of degrees that is a multiple of 30°,
+/// enclosed exactly (`0`, `±1/2`, `±√3/2`, `±1`, the same enclosures as
+/// `planar_directions`); `None` for other angles.
+pub fn exact_unit_deg(deg: i64) -> Option<[Real; 2]> {
+    if deg % 30 != 0 {
+        return None;
+    }
+    let h = Real::from_f64(0.5);
+    let r3 = Real {
+        iv: crate::interval::Interval::point(3.0).sqrt() * h.iv,
+        f: 3f64.sqrt() * 0.5,
+    };
+    let neg = |r: Real| Real { iv: -r.iv, f: -r.f };
+    let zero = Real::from_f64(0.0);
+    let one = Real::from_f64(1.0);
+    // cos and sin of k·30° for k = 0..11.
+    let table = [
+        [one, zero],
+        [r3, h],
+        [h, r3],
+        [zero, one],
+        [neg(h), r3],
+        [neg(r3), h],
+        [neg(one), zero],
+        [neg(r3), neg(h)],
+        [neg(h), neg(r3)],
+        [zero, neg(one)],
+        [h, neg(r3)],
+        [r3, neg(h)],
+    ];
+    Some(table[(deg / 30).rem_euclid(12) as usize])
+}
+
+/// The point `radius·(cos a, sin a)` for an angle `a` of a whole number of degrees that is a
+/// multiple of 30°, exactly (products of the exact enclosures of [`exact_unit_deg`]).
+pub fn polar_point(radius: Real, deg: i64) -> Option<[Real; 2]> {
+    exact_unit_deg(deg).map(|[c, s]| [radius.scaled(c), radius.scaled(s)])
+}
+
+/// Pose labels, kinds and actual pose shared by the planar families.
+pub(crate) const PLANAR_LABELS: [&str; 3] = ["x", "y", "phi"];
+
+/// `(x0 + dx, y0 + dy, φ0 + 2·atan(τ))`.
+pub(crate) fn planar_actual_pose(pose: &[f64; 3], d: &[f64; 3]) -> [f64; 3] {
+    [pose[0] + d[0], pose[1] + d[1], pose[2] + 2.0 * d[2].atan()]
+}
+
+/// `Rot(φ0)·b` and `(sin φ0, cos φ0)` helpers: `Rot(φ0)` applied to a platform point.
+pub(crate) fn rotate<B: Base>(s: B, c: B, b: [B; 2]) -> [B; 2] {
+    [c * b[0] - s * b[1], s * b[0] + c * b[1]]
+}
+
+/// The increment of a platform point: `(dx, dy) + (Rot(Δφ) − I)·rb` with `(cm1, sn)` from
+/// [`half_angle_rotation`].
+#[inline]
+pub(crate) fn platform_increment<S: Scalar>(d: &[S; 3], cm1: S, sn: S, rb: [S; 2]) -> [S; 2] {
+    [
+        d[0] + cm1 * rb[0] - sn * rb[1],
+        d[1] + sn * rb[0] + cm1 * rb[1],
+    ]
+}
+
+/// Lifts a base-type pair.
+#[inline]
+pub(crate) fn lift2<S: Scalar>(v: [S::Base; 2]) -> [S; 2] {
+    [S::lift(v[0]), S::lift(v[1])]
 }
 
 /// `Rot(τ) − I` for the half-angle tangent `τ = tan(Δφ/2)`: returns `(cos Δφ − 1, sin Δφ)`

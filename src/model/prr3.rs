@@ -1,54 +1,109 @@
-//! 3-PRR planar robot with actuated prismatic joints (`3prr`), as in
-//! `../shared/MODELS.md`: guide points `A_i = 0.35 n_i`, clockwise guide directions
-//! `t_i = (sin a_i, −cos a_i)`, sliders `B_i = A_i + q_i t_i`, platform joints
-//! `C_i = P + Rot(φ) 0.10 n_i`, links `|B_i C_i| = 0.40`, working mode "+", stroke
-//! `q_i ∈ [−0.26, 0.50]` m.
+//! The `3prr` family: planar 3-PRR robots with actuated sliders on fixed guides
+//! (`../shared/MODELS.md`, "Design files"): guide origins `G_i`, guide directions `t_i`
+//! (normalised here, in intervals), sliders `P_i = G_i + q_i t̂_i` (`q_i` in metres), platform
+//! joints `C_i = P + Rot(φ) c_i`, links `|P_i C_i| = L_i`, working mode `s_i = ±1` per leg,
+//! optional stroke per slider. The built-in `3prr` of the planar accuracy paper is the design
+//! `G_i = 0.35 n_i`, `t̂_i = (sin a_i, −cos a_i)`, `L_i = 0.40`, `c_i = 0.10 n_i`, mode `+`,
+//! stroke `[−0.26, 0.50]` m ([`Prr3::default`]).
+//!
+//! Inverse kinematics: `q_i = t̂_i·d_i + s_i·sqrt(L_i² − (n̂_i·d_i)²)`, `d_i = C_i − G_i`,
+//! `n̂_i = Rot(90°) t̂_i`. Working mode: `s_i·(t̂_i·(P_i − C_i)) > 0`, i.e. the sign of the
+//! square root is kept; it vanishes exactly at the Type 1 singularity (link perpendicular to
+//! its guide).
 //!
 //! Pose increment `δ = (x − x0, y − y0, tan((φ − φ0)/2))`. With the nominal leg vector
-//! `D_i0 = C_i0 − B_i0` (`|D_i0| = 0.40` exactly) and its increment `Δ_i`, the residual
-//! `|D_i|² − 0.40²` is written `Δ_i · (2 D_i0 + Δ_i)`: no cancellation.
+//! `D_i0 = C_i0 − P_i0` (`|D_i0| = L_i` exactly) and its increment `Δ_i`, the residual
+//! `|D_i|² − L_i²` is written `Δ_i · (2 D_i0 + Δ_i)`: no cancellation.
 
 use crate::measure::Measure;
-use crate::model::{check_pose, half_angle_rotation, planar_directions, Model, PoseError};
+use crate::model::{
+    check_pose, half_angle_rotation, lift2, planar_actual_pose, polar_point, rotate, Model,
+    PoseError, PLANAR_LABELS,
+};
 use crate::scalar::{Base, Real, Scalar};
 
-/// The 3-PRR robot of the planar accuracy paper.
-#[derive(Clone, Debug)]
+/// One leg of a 3-PRR.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prr3Leg {
+    /// Guide origin `G_i` (base frame, m): the slider is there at `q_i = 0`.
+    pub guide_origin: [Real; 2],
+    /// Guide direction `t_i` (any non-zero length; normalised by the model).
+    pub guide_direction: [Real; 2],
+    /// Whether `guide_direction` is exactly a unit vector (given by its polar angle), so that
+    /// it is used as it is instead of being normalised in intervals.
+    pub direction_is_unit: bool,
+    /// Link length `L_i` (m).
+    pub length: Real,
+    /// Platform joint `c_i` (platform frame, m).
+    pub platform: [Real; 2],
+    /// Working mode `s_i`: `+1` or `−1`.
+    pub mode: i8,
+    /// Optional stroke `[min, max]` of the slider (m).
+    pub stroke: Option<[Real; 2]>,
+}
+
+/// A 3-PRR robot.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Prr3 {
-    /// `|OA_i|` (m).
-    pub base_radius: Real,
-    /// `|PC_i|` (m).
-    pub platform_radius: Real,
-    /// `|B_i C_i|` (m).
-    pub link: Real,
-    /// Stroke limits of every slider `[min, max]` (m).
-    pub stroke: [Real; 2],
+    /// The three legs, in joint order.
+    pub legs: [Prr3Leg; 3],
+    /// Default input error bound of each joint (m).
+    pub eps: [Real; 3],
 }
 
 impl Default for Prr3 {
+    /// The robot of the planar accuracy paper.
     fn default() -> Self {
         let d = |s| Real::decimal(s).expect("literal");
+        Prr3::radial(d("0.35"), d("0.10"), d("0.40"), Some([d("-0.26"), d("0.50")]))
+    }
+}
+
+impl Prr3 {
+    /// The symmetric design: guide origins at radius `base` and platform joints at radius
+    /// `platform` at the polar angles `a_i` = 90°, 210°, 330°, clockwise tangent guides
+    /// `(sin a_i, −cos a_i)` (polar angle `a_i − 90°`), links `link`, mode `+`, the same stroke
+    /// on every slider, ε = 10 µm.
+    pub fn radial(base: Real, platform: Real, link: Real, stroke: Option<[Real; 2]>) -> Prr3 {
+        let one = Real::from_f64(1.0);
+        let pt = |r, a| polar_point(r, a).expect("multiple of 30 degrees");
+        let leg = |a: i64| Prr3Leg {
+            guide_origin: pt(base, a),
+            guide_direction: pt(one, a - 90),
+            direction_is_unit: true,
+            length: link,
+            platform: pt(platform, a),
+            mode: 1,
+            stroke,
+        };
         Prr3 {
-            base_radius: d("0.35"),
-            platform_radius: d("0.10"),
-            link: d("0.40"),
-            stroke: [d("-0.26"), d("0.50")],
+            legs: [leg(90), leg(210), leg(330)],
+            eps: [Real::decimal("1e-5").expect("literal"); 3],
         }
+    }
+
+    fn stroke_conditions(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
+        (0..3)
+            .filter(|&i| self.legs[i].stroke.is_some())
+            .flat_map(|i| [(i, false), (i, true)])
     }
 }
 
 /// Nominal data of the 3-PRR.
 #[derive(Clone, Debug)]
 pub struct Prr3Nominal<B> {
-    /// Platform vectors `Rot(φ0) 0.1 n_i`.
+    /// Platform vectors `Rot(φ0) c_i`.
     rc: [[B; 2]; 3],
-    /// Guide directions `t_i`.
+    /// Unit guide directions `t̂_i`.
     tg: [[B; 2]; 3],
-    /// Nominal leg vectors `D_i0 = C_i0 − B_i0`.
+    /// Nominal leg vectors `D_i0 = C_i0 − P_i0`.
     d0: [[B; 2]; 3],
     /// Nominal slider positions.
     q0: [B; 3],
-    stroke: [B; 2],
+    /// Working modes as `±1`.
+    mode: [B; 3],
+    /// Strokes of the sliders that have one.
+    stroke: [Option<[B; 2]>; 3],
     pose: [f64; 3],
 }
 
@@ -59,7 +114,7 @@ impl Model<3> for Prr3 {
         "3prr"
     }
     fn pose_labels(&self) -> [&'static str; 3] {
-        ["x", "y", "phi"]
+        PLANAR_LABELS
     }
     fn pose_is_angle(&self) -> [bool; 3] {
         [false, false, true]
@@ -71,16 +126,11 @@ impl Model<3> for Prr3 {
         &[Measure::PLANAR_POSITION, Measure::PLANAR_ORIENTATION]
     }
     fn reference_eps(&self) -> Real {
-        Real::decimal("1e-5").expect("literal")
+        self.eps[0]
     }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Prr3Nominal<B>, PoseError> {
         check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
-        let dirs = planar_directions::<B>();
-        let ra = B::real(self.base_radius);
-        let rp = B::real(self.platform_radius);
-        let link2 = B::real(self.link).sqr();
-        let stroke = [B::real(self.stroke[0]), B::real(self.stroke[1])];
         let (x0, y0) = (B::real(pose[0]), B::real(pose[1]));
         let (s, c) = B::real(pose[2]).sin_cos();
         let zero = B::cst(0.0);
@@ -89,26 +139,42 @@ impl Model<3> for Prr3 {
             tg: [[zero; 2]; 3],
             d0: [[zero; 2]; 3],
             q0: [zero; 3],
-            stroke,
+            mode: [zero; 3],
+            stroke: [None; 3],
             pose: [pose[0].f, pose[1].f, pose[2].f],
         };
-        for i in 0..3 {
-            let n = dirs[i];
-            let tg = [n[1], -n[0]];
-            let b = [rp * n[0], rp * n[1]];
-            let rc = [c * b[0] - s * b[1], s * b[0] + c * b[1]];
-            // d = C_i0 − A_i
-            let d = [x0 + rc[0] - ra * n[0], y0 + rc[1] - ra * n[1]];
+        for (i, leg) in self.legs.iter().enumerate() {
+            let g = leg.guide_origin.map(B::real);
+            let raw = leg.guide_direction.map(B::real);
+            let tg = if leg.direction_is_unit {
+                raw
+            } else {
+                let len = (raw[0].sqr() + raw[1].sqr()).sqrt();
+                if !len.certainly_positive() {
+                    return Err(PoseError::Singular(format!(
+                        "guide direction {} has length zero",
+                        i + 1
+                    )));
+                }
+                [raw[0] / len, raw[1] / len]
+            };
+            let n = [-tg[1], tg[0]];
+            let link = B::real(leg.length);
+            let link2 = link.sqr();
+            let rc = rotate(s, c, leg.platform.map(B::real));
+            // d = C_i0 − G_i
+            let d = [x0 + rc[0] - g[0], y0 + rc[1] - g[1]];
             let nd = n[0] * d[0] + n[1] * d[1];
             let disc = link2 - nd.sqr();
             if !disc.certainly_positive() {
                 if (-disc).certainly_positive() {
                     return Err(PoseError::Unreachable(format!(
-                        "leg {} is too short (the platform joint C{} is {:.6} m from guide {}, link is 0.40 m)",
+                        "leg {} is too short (the platform joint C{} is {:.6} m from guide {}, link is {} m)",
                         i + 1,
                         i + 1,
                         nd.estimate().abs(),
-                        i + 1
+                        i + 1,
+                        leg.length.f
                     )));
                 }
                 return Err(PoseError::Singular(format!(
@@ -116,18 +182,30 @@ impl Model<3> for Prr3 {
                     i + 1
                 )));
             }
-            let q = tg[0] * d[0] + tg[1] * d[1] + disc.sqrt();
-            if !(q - stroke[0]).certainly_positive() || !(stroke[1] - q).certainly_positive() {
-                return Err(PoseError::Unreachable(format!(
-                    "slider {} would be at q = {:.6} m, outside its stroke [-0.26, 0.50] m",
-                    i + 1,
-                    q.estimate()
-                )));
+            let sign = B::cst(f64::from(leg.mode.signum()));
+            let q = if leg.mode >= 0 {
+                tg[0] * d[0] + tg[1] * d[1] + disc.sqrt()
+            } else {
+                tg[0] * d[0] + tg[1] * d[1] - disc.sqrt()
+            };
+            if let Some([lo, hi]) = leg.stroke {
+                let (lo_b, hi_b) = (B::real(lo), B::real(hi));
+                if !(q - lo_b).certainly_positive() || !(hi_b - q).certainly_positive() {
+                    return Err(PoseError::Unreachable(format!(
+                        "slider {} would be at q = {:.6} m, outside its stroke [{}, {}] m",
+                        i + 1,
+                        q.estimate(),
+                        lo.f,
+                        hi.f
+                    )));
+                }
+                nom.stroke[i] = Some([lo_b, hi_b]);
             }
             nom.rc[i] = rc;
             nom.tg[i] = tg;
             nom.q0[i] = q;
-            // D_i0 = C_i0 − (A_i + q t_i) = d − q t_i
+            nom.mode[i] = sign;
+            // D_i0 = C_i0 − (G_i + q t̂_i) = d − q t̂_i
             nom.d0[i] = [d[0] - q * tg[0], d[1] - q * tg[1]];
         }
         Ok(nom)
@@ -142,7 +220,7 @@ impl Model<3> for Prr3 {
         let (cm1, sn) = half_angle_rotation(d[2]);
         std::array::from_fn(|i| {
             let dd = leg_increment(nom, d, t, i, cm1, sn);
-            let d0 = [S::lift(nom.d0[i][0]), S::lift(nom.d0[i][1])];
+            let d0: [S; 2] = lift2(nom.d0[i]);
             let two = S::cst(2.0);
             dd[0] * (two * d0[0] + dd[0]) + dd[1] * (two * d0[1] + dd[1])
         })
@@ -153,44 +231,50 @@ impl Model<3> for Prr3 {
         let mut out = Vec::with_capacity(9);
         for i in 0..3 {
             let dd = leg_increment(nom, d, t, i, cm1, sn);
-            let tg = [S::lift(nom.tg[i][0]), S::lift(nom.tg[i][1])];
+            let tg: [S; 2] = lift2(nom.tg[i]);
             let dl = [S::lift(nom.d0[i][0]) + dd[0], S::lift(nom.d0[i][1]) + dd[1]];
-            // working mode "+": t_i · (C_i − B_i) < 0
-            out.push(-(tg[0] * dl[0] + tg[1] * dl[1]));
+            // working mode s_i: s_i · t̂_i · (P_i − C_i) > 0
+            let along = -(tg[0] * dl[0] + tg[1] * dl[1]);
+            out.push(if self.legs[i].mode >= 0 {
+                along
+            } else {
+                -along
+            });
         }
-        for i in 0..3 {
-            let q = S::lift(nom.q0[i]) + t[i];
-            out.push(q - S::lift(nom.stroke[0]));
-            out.push(S::lift(nom.stroke[1]) - q);
+        for (i, upper) in self.stroke_conditions() {
+            if let Some([lo, hi]) = nom.stroke[i] {
+                let q = S::lift(nom.q0[i]) + t[i];
+                out.push(if upper {
+                    S::lift(hi) - q
+                } else {
+                    q - S::lift(lo)
+                });
+            }
         }
         out
     }
 
     fn condition_name(&self, k: usize) -> String {
-        match k {
-            0..=2 => format!(
-                "leg {} stays in working mode \"+\" (Type 1 singularity, leg perpendicular to its guide, excluded)",
+        if k < 3 {
+            let sign = if self.legs[k].mode >= 0 { '+' } else { '-' };
+            return format!(
+                "leg {} stays in working mode \"{sign}\" (Type 1 singularity, leg perpendicular to its guide, excluded)",
                 k + 1
-            ),
-            _ => {
-                let leg = (k - 3) / 2 + 1;
-                let which = if (k - 3).is_multiple_of(2) { "lower" } else { "upper" };
-                format!("slider {leg} stays above its {which} stroke limit")
-                    .replace("above its upper", "below its upper")
-            }
+            );
+        }
+        match self.stroke_conditions().nth(k - 3) {
+            Some((i, false)) => format!("slider {} stays above its lower stroke limit", i + 1),
+            Some((i, true)) => format!("slider {} stays below its upper stroke limit", i + 1),
+            None => format!("condition {k}"),
         }
     }
 
     fn actual_pose(&self, nom: &Prr3Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        [
-            nom.pose[0] + d[0],
-            nom.pose[1] + d[1],
-            nom.pose[2] + 2.0 * d[2].atan(),
-        ]
+        planar_actual_pose(&nom.pose, d)
     }
 }
 
-/// `Δ_i = (dx, dy) + (Rot(Δφ) − I) Rot(φ0) 0.1 n_i − t_i·(q_i − q_i0)`.
+/// `Δ_i = (dx, dy) + (Rot(Δφ) − I) Rot(φ0) c_i − t̂_i·(q_i − q_i0)`.
 #[inline]
 fn leg_increment<S: Scalar>(
     nom: &Prr3Nominal<S::Base>,
@@ -200,8 +284,8 @@ fn leg_increment<S: Scalar>(
     cm1: S,
     sn: S,
 ) -> [S; 2] {
-    let rc = [S::lift(nom.rc[i][0]), S::lift(nom.rc[i][1])];
-    let tg = [S::lift(nom.tg[i][0]), S::lift(nom.tg[i][1])];
+    let rc: [S; 2] = lift2(nom.rc[i]);
+    let tg: [S; 2] = lift2(nom.tg[i]);
     [
         d[0] + cm1 * rc[0] - sn * rc[1] - tg[0] * t[i],
         d[1] + sn * rc[0] + cm1 * rc[1] - tg[1] * t[i],

@@ -1,7 +1,10 @@
-//! 3-RPR planar robot with actuated base revolute joints (`3rpr`), as in
-//! `../shared/MODELS.md`: base points `A_i = 0.35 (cos a_i, sin a_i)`, platform points
-//! `b_i = 0.10 (cos a_i, sin a_i)`, `a_i = 90°, 210°, 330°`; `q_i` is the direction angle
-//! of the line `A_i → B_i`; working mode: leg length `ρ_i > 0`.
+//! The `3rpr` family: planar 3-RPR robots with actuated base revolute joints, any base points
+//! `A_i` and platform points `b_i` (`../shared/MODELS.md`, "Design files"). `q_i` is the
+//! direction angle of the line `A_i → B_i`, `B_i = P + Rot(φ) b_i`; passive prismatic joint
+//! along the line, passive revolute at `B_i`; working mode: leg length `ρ_i > 0`; optional
+//! stroke: the range of the passive leg length `ρ_i`. The built-in `3rpr` of the planar
+//! accuracy paper is the design `A_i = 0.35 (cos a_i, sin a_i)`, `b_i = 0.10 (cos a_i, sin a_i)`,
+//! `a_i = 90°, 210°, 330°` ([`Rpr3::default`]).
 //!
 //! Pose increment `δ = (x − x0, y − y0, tan((φ − φ0)/2))`. With `L_i = B_i − A_i` and
 //! `u(q) = (cos q, sin q)`, the residual is `G_i = L_i × u(q_i)`, written as
@@ -9,24 +12,52 @@
 //! cancellation at the tiny increments of accuracy analysis.
 
 use crate::measure::Measure;
-use crate::model::{check_pose, half_angle_rotation, planar_directions, Model, PoseError};
+use crate::model::{
+    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, polar_point,
+    rotate, Model, PoseError, PLANAR_LABELS,
+};
 use crate::scalar::{Base, Real, Scalar};
 
-/// The 3-RPR robot of the planar accuracy paper.
-#[derive(Clone, Debug)]
+/// A 3-RPR robot with actuated base revolutes.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Rpr3 {
-    /// Base radius `|OA_i|` (m).
-    pub base_radius: Real,
-    /// Platform radius `|PB_i|` (m).
-    pub platform_radius: Real,
+    /// Base points `A_i` (base frame, m).
+    pub base: [[Real; 2]; 3],
+    /// Platform points `b_i` (platform frame, m).
+    pub platform: [[Real; 2]; 3],
+    /// Optional range `[min, max]` of each passive leg length `ρ_i` (m).
+    pub stroke: [Option<[Real; 2]>; 3],
+    /// Default input error bound of each joint (rad).
+    pub eps: [Real; 3],
 }
 
 impl Default for Rpr3 {
+    /// The robot of the planar accuracy paper.
     fn default() -> Self {
+        let d = |s| Real::decimal(s).expect("literal");
+        Rpr3::radial(d("0.35"), d("0.10"))
+    }
+}
+
+impl Rpr3 {
+    /// The symmetric design with base points at radius `base` and platform points at radius
+    /// `platform`, both at the polar angles 90°, 210°, 330° (exactly), no stroke, ε = 2e-4 rad.
+    pub fn radial(base: Real, platform: Real) -> Rpr3 {
+        let pt = |r, a| polar_point(r, a).expect("multiple of 30 degrees");
         Rpr3 {
-            base_radius: Real::decimal("0.35").expect("literal"),
-            platform_radius: Real::decimal("0.10").expect("literal"),
+            base: [90, 210, 330].map(|a| pt(base, a)),
+            platform: [90, 210, 330].map(|a| pt(platform, a)),
+            stroke: [None; 3],
+            eps: [Real::decimal("2e-4").expect("literal"); 3],
         }
+    }
+
+    /// `(leg, is_upper)` of each stroke condition, in the order of [`Model::conditions`]
+    /// after the three working-mode conditions.
+    fn stroke_conditions(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
+        (0..3)
+            .filter(|&i| self.stroke[i].is_some())
+            .flat_map(|i| [(i, false), (i, true)])
     }
 }
 
@@ -39,6 +70,8 @@ pub struct Rpr3Nominal<B> {
     l0: [[B; 2]; 3],
     /// `(cos q_i0, sin q_i0)`.
     u0: [[B; 2]; 3],
+    /// Stroke limits of the legs that have one (`[min, max]`), else `None`.
+    stroke: [Option<[B; 2]>; 3],
     /// Nominal pose (estimates, for reports).
     pose: [f64; 3],
     /// Nominal joint angles (estimates, for reports).
@@ -52,7 +85,7 @@ impl Model<3> for Rpr3 {
         "3rpr"
     }
     fn pose_labels(&self) -> [&'static str; 3] {
-        ["x", "y", "phi"]
+        PLANAR_LABELS
     }
     fn pose_is_angle(&self) -> [bool; 3] {
         [false, false, true]
@@ -64,25 +97,23 @@ impl Model<3> for Rpr3 {
         &[Measure::PLANAR_POSITION, Measure::PLANAR_ORIENTATION]
     }
     fn reference_eps(&self) -> Real {
-        Real::decimal("2e-4").expect("literal")
+        self.eps[0]
     }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Rpr3Nominal<B>, PoseError> {
         check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
-        let dirs = planar_directions::<B>();
-        let ra = B::real(self.base_radius);
-        let rp = B::real(self.platform_radius);
         let (x0, y0) = (B::real(pose[0]), B::real(pose[1]));
         let (s, c) = B::real(pose[2]).sin_cos();
         let mut rb = [[B::cst(0.0); 2]; 3];
         let mut l0 = rb;
         let mut u0 = rb;
+        let mut stroke = [None; 3];
         let mut q0 = [0.0; 3];
         for i in 0..3 {
-            let [dc, ds] = dirs[i];
-            let b = [rp * dc, rp * ds];
-            rb[i] = [c * b[0] - s * b[1], s * b[0] + c * b[1]];
-            l0[i] = [x0 + rb[i][0] - ra * dc, y0 + rb[i][1] - ra * ds];
+            let a = self.base[i].map(B::real);
+            let b = self.platform[i].map(B::real);
+            rb[i] = rotate(s, c, b);
+            l0[i] = [x0 + rb[i][0] - a[0], y0 + rb[i][1] - a[1]];
             let rho = (l0[i][0].sqr() + l0[i][1].sqr()).sqrt();
             if rho.maybe_zero(1e-12) {
                 return Err(PoseError::Singular(format!(
@@ -91,6 +122,19 @@ impl Model<3> for Rpr3 {
                     i + 1
                 )));
             }
+            if let Some([lo, hi]) = self.stroke[i] {
+                let (lo, hi) = (B::real(lo), B::real(hi));
+                if !(rho - lo).certainly_positive() || !(hi - rho).certainly_positive() {
+                    return Err(PoseError::Unreachable(format!(
+                        "leg {} would have length {:.6} m, outside its stroke [{}, {}] m",
+                        i + 1,
+                        rho.estimate(),
+                        lo.estimate(),
+                        hi.estimate()
+                    )));
+                }
+                stroke[i] = Some([lo, hi]);
+            }
             u0[i] = [l0[i][0] / rho, l0[i][1] / rho];
             q0[i] = l0[i][1].estimate().atan2(l0[i][0].estimate());
         }
@@ -98,6 +142,7 @@ impl Model<3> for Rpr3 {
             rb,
             l0,
             u0,
+            stroke,
             pose: [pose[0].f, pose[1].f, pose[2].f],
             q0,
         })
@@ -111,14 +156,10 @@ impl Model<3> for Rpr3 {
     fn residual<S: Scalar>(&self, nom: &Rpr3Nominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> [S; 3] {
         let (cm1, sn) = half_angle_rotation(d[2]);
         std::array::from_fn(|i| {
-            let rb = [S::lift(nom.rb[i][0]), S::lift(nom.rb[i][1])];
-            let l0 = [S::lift(nom.l0[i][0]), S::lift(nom.l0[i][1])];
-            let u0 = [S::lift(nom.u0[i][0]), S::lift(nom.u0[i][1])];
+            let l0: [S; 2] = lift2(nom.l0[i]);
+            let u0: [S; 2] = lift2(nom.u0[i]);
             // ΔL = (dx, dy) + (Rot(Δφ) − I) Rot(φ0) b_i
-            let dl = [
-                d[0] + cm1 * rb[0] - sn * rb[1],
-                d[1] + sn * rb[0] + cm1 * rb[1],
-            ];
+            let dl = platform_increment(d, cm1, sn, lift2(nom.rb[i]));
             // u(q0 + t) − u(q0) = (c0 (cos t − 1) − s0 sin t, s0 (cos t − 1) + c0 sin t)
             let (st, vt) = t[i].sin_vers_small();
             let du = [u0[0] * vt - u0[1] * st, u0[1] * vt + u0[0] * st];
@@ -129,37 +170,49 @@ impl Model<3> for Rpr3 {
 
     fn conditions<S: Scalar>(&self, nom: &Rpr3Nominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> Vec<S> {
         let (cm1, sn) = half_angle_rotation(d[2]);
-        (0..3)
-            .map(|i| {
-                let rb = [S::lift(nom.rb[i][0]), S::lift(nom.rb[i][1])];
-                let l = [
-                    S::lift(nom.l0[i][0]) + d[0] + cm1 * rb[0] - sn * rb[1],
-                    S::lift(nom.l0[i][1]) + d[1] + sn * rb[0] + cm1 * rb[1],
-                ];
-                let u0 = [S::lift(nom.u0[i][0]), S::lift(nom.u0[i][1])];
-                let (st, vt) = t[i].sin_vers_small();
-                let u = [
-                    u0[0] + u0[0] * vt - u0[1] * st,
-                    u0[1] + u0[1] * vt + u0[0] * st,
-                ];
-                // leg length ρ_i = L_i · u(q_i) > 0 (working mode, no Type 1 singularity)
-                l[0] * u[0] + l[1] * u[1]
-            })
-            .collect()
+        let rho: [S; 3] = std::array::from_fn(|i| {
+            let rb: [S; 2] = lift2(nom.rb[i]);
+            let l = [
+                S::lift(nom.l0[i][0]) + d[0] + cm1 * rb[0] - sn * rb[1],
+                S::lift(nom.l0[i][1]) + d[1] + sn * rb[0] + cm1 * rb[1],
+            ];
+            let u0: [S; 2] = lift2(nom.u0[i]);
+            let (st, vt) = t[i].sin_vers_small();
+            let u = [
+                u0[0] + u0[0] * vt - u0[1] * st,
+                u0[1] + u0[1] * vt + u0[0] * st,
+            ];
+            // leg length ρ_i = L_i · u(q_i) > 0 (working mode, no Type 1 singularity)
+            l[0] * u[0] + l[1] * u[1]
+        });
+        let mut out = rho.to_vec();
+        for (i, upper) in self.stroke_conditions() {
+            if let Some([lo, hi]) = nom.stroke[i] {
+                out.push(if upper {
+                    S::lift(hi) - rho[i]
+                } else {
+                    rho[i] - S::lift(lo)
+                });
+            }
+        }
+        out
     }
 
     fn condition_name(&self, k: usize) -> String {
-        format!(
-            "leg {} length stays positive (working mode; Type 1 singularity A{0} = B{0} excluded)",
-            k + 1
-        )
+        if k < 3 {
+            return format!(
+                "leg {} length stays positive (working mode; Type 1 singularity A{0} = B{0} excluded)",
+                k + 1
+            );
+        }
+        match self.stroke_conditions().nth(k - 3) {
+            Some((i, false)) => format!("leg {} length stays above its lower stroke limit", i + 1),
+            Some((i, true)) => format!("leg {} length stays below its upper stroke limit", i + 1),
+            None => format!("condition {k}"),
+        }
     }
 
     fn actual_pose(&self, nom: &Rpr3Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        [
-            nom.pose[0] + d[0],
-            nom.pose[1] + d[1],
-            nom.pose[2] + 2.0 * d[2].atan(),
-        ]
+        planar_actual_pose(&nom.pose, d)
     }
 }

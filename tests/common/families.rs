@@ -1,0 +1,195 @@
+//! Independent plain-f64 kinematics of the planar design families, written from the formulas
+//! of `../shared/MODELS.md` ("Design files") and nothing else: absolute coordinates (no
+//! increments), the constraints and inverse kinematics as printed there, direct kinematics
+//! by Newton's method with a central-difference Jacobian, followed along a straight path in
+//! joint space from the nominal pose so that it stays on the nominal pose's branch. It never
+//! calls the library's models or solver.
+#![allow(dead_code)]
+
+/// A planar family's geometry, in plain floats.
+#[derive(Clone, Debug)]
+pub enum Planar {
+    /// `3rpr`: base points, platform points.
+    Rpr { a: [[f64; 2]; 3], b: [[f64; 2]; 3] },
+    /// `3rpr-prismatic`: base points, platform points.
+    RprPrismatic { a: [[f64; 2]; 3], b: [[f64; 2]; 3] },
+    /// `3prr`: guide origins, guide directions (any length), link lengths, platform points,
+    /// modes.
+    Prr {
+        g: [[f64; 2]; 3],
+        t: [[f64; 2]; 3],
+        l: [f64; 3],
+        c: [[f64; 2]; 3],
+        s: [f64; 3],
+    },
+    /// `3rrr`: base joints, proximal and distal lengths, platform joints, modes.
+    Rrr {
+        a: [[f64; 2]; 3],
+        l1: [f64; 3],
+        l2: [f64; 3],
+        b: [[f64; 2]; 3],
+        s: [f64; 3],
+    },
+}
+
+fn plat(p: &[f64; 3], b: [f64; 2]) -> [f64; 2] {
+    let (s, c) = p[2].sin_cos();
+    [p[0] + c * b[0] - s * b[1], p[1] + s * b[0] + c * b[1]]
+}
+
+fn unit(t: [f64; 2]) -> [f64; 2] {
+    let n = t[0].hypot(t[1]);
+    [t[0] / n, t[1] / n]
+}
+
+impl Planar {
+    /// Inverse kinematics (MODELS.md's formulas); `None` where the leg cannot reach.
+    pub fn ik(&self, p: &[f64; 3]) -> Option<[f64; 3]> {
+        let mut q = [0.0; 3];
+        for i in 0..3 {
+            q[i] = match self {
+                Planar::Rpr { a, b } => {
+                    let bb = plat(p, b[i]);
+                    (bb[1] - a[i][1]).atan2(bb[0] - a[i][0])
+                }
+                Planar::RprPrismatic { a, b } => {
+                    let bb = plat(p, b[i]);
+                    (bb[0] - a[i][0]).hypot(bb[1] - a[i][1])
+                }
+                Planar::Prr { g, t, l, c, s } => {
+                    let th = unit(t[i]);
+                    let nh = [-th[1], th[0]];
+                    let cc = plat(p, c[i]);
+                    let d = [cc[0] - g[i][0], cc[1] - g[i][1]];
+                    let nd = nh[0] * d[0] + nh[1] * d[1];
+                    let disc = l[i] * l[i] - nd * nd;
+                    if disc < 0.0 {
+                        return None;
+                    }
+                    th[0] * d[0] + th[1] * d[1] + s[i] * disc.sqrt()
+                }
+                Planar::Rrr { a, l1, l2, b, s } => {
+                    let bb = plat(p, b[i]);
+                    let d = [bb[0] - a[i][0], bb[1] - a[i][1]];
+                    let dn = d[0].hypot(d[1]);
+                    let c = (dn * dn + l1[i] * l1[i] - l2[i] * l2[i]) / (2.0 * l1[i] * dn);
+                    if c.abs() > 1.0 {
+                        return None;
+                    }
+                    let mut q = d[1].atan2(d[0]) + s[i] * c.acos();
+                    if q > std::f64::consts::PI {
+                        q -= std::f64::consts::TAU;
+                    } else if q <= -std::f64::consts::PI {
+                        q += std::f64::consts::TAU;
+                    }
+                    q
+                }
+            };
+        }
+        Some(q)
+    }
+
+    /// The constraints `F(p, q) = 0` in absolute coordinates.
+    pub fn constraints(&self, p: &[f64; 3], q: &[f64; 3]) -> [f64; 3] {
+        std::array::from_fn(|i| match self {
+            Planar::Rpr { a, b } => {
+                let bb = plat(p, b[i]);
+                let (sq, cq) = q[i].sin_cos();
+                (bb[0] - a[i][0]) * sq - (bb[1] - a[i][1]) * cq
+            }
+            Planar::RprPrismatic { a, b } => {
+                let bb = plat(p, b[i]);
+                let (dx, dy) = (bb[0] - a[i][0], bb[1] - a[i][1]);
+                dx * dx + dy * dy - q[i] * q[i]
+            }
+            Planar::Prr { g, t, l, c, .. } => {
+                let th = unit(t[i]);
+                let cc = plat(p, c[i]);
+                let (dx, dy) = (
+                    cc[0] - g[i][0] - q[i] * th[0],
+                    cc[1] - g[i][1] - q[i] * th[1],
+                );
+                dx * dx + dy * dy - l[i] * l[i]
+            }
+            Planar::Rrr { a, l1, l2, b, .. } => {
+                let bb = plat(p, b[i]);
+                let (sq, cq) = q[i].sin_cos();
+                let (dx, dy) = (
+                    bb[0] - a[i][0] - l1[i] * cq,
+                    bb[1] - a[i][1] - l1[i] * sq,
+                );
+                dx * dx + dy * dy - l2[i] * l2[i]
+            }
+        })
+    }
+
+    /// Newton's method for `F(p, q) = 0` from `p`, with a central-difference Jacobian.
+    pub fn newton(&self, q: &[f64; 3], mut p: [f64; 3]) -> Option<[f64; 3]> {
+        for _ in 0..30 {
+            let f = self.constraints(&p, q);
+            let mut j = [[0.0; 3]; 3];
+            for k in 0..3 {
+                let h = 1e-7;
+                let (mut pp, mut pm) = (p, p);
+                pp[k] += h;
+                pm[k] -= h;
+                let (fp, fm) = (self.constraints(&pp, q), self.constraints(&pm, q));
+                for i in 0..3 {
+                    j[i][k] = (fp[i] - fm[i]) / (2.0 * h);
+                }
+            }
+            let dp = solve3(j, f)?;
+            for k in 0..3 {
+                p[k] -= dp[k];
+            }
+            if dp.iter().all(|x| x.abs() < 1e-17) {
+                break;
+            }
+        }
+        let f = self.constraints(&p, q);
+        f.iter().all(|x| x.abs() < 1e-13).then_some(p)
+    }
+
+    /// Direct kinematics at joints `q0 + t` on the branch through the nominal pose `p0`:
+    /// Newton continued along `q0 + s·t`, `s = 1/4, 1/2, 3/4, 1`.
+    pub fn dk(&self, p0: &[f64; 3], q0: &[f64; 3], t: &[f64; 3]) -> Option<[f64; 3]> {
+        let mut p = *p0;
+        for step in 1..=4 {
+            let s = step as f64 / 4.0;
+            let q: [f64; 3] = std::array::from_fn(|k| q0[k] + s * t[k]);
+            p = self.newton(&q, p)?;
+        }
+        Some(p)
+    }
+
+    /// `(position error, orientation error)` at offsets `t` (MODELS.md's measures).
+    pub fn errors(&self, p0: &[f64; 3], q0: &[f64; 3], t: &[f64; 3]) -> Option<[f64; 2]> {
+        let p = self.dk(p0, q0, t)?;
+        Some([(p[0] - p0[0]).hypot(p[1] - p0[1]), (p[2] - p0[2]).abs()])
+    }
+}
+
+/// Gaussian elimination with partial pivoting.
+fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
+    for c in 0..3 {
+        let piv = (c..3).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[piv][c].abs() < 1e-300 {
+            return None;
+        }
+        a.swap(c, piv);
+        b.swap(c, piv);
+        for r in c + 1..3 {
+            let f = a[r][c] / a[c][c];
+            for k in c..3 {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; 3];
+    for r in (0..3).rev() {
+        let s: f64 = (r + 1..3).map(|k| a[r][k] * x[k]).sum();
+        x[r] = (b[r] - s) / a[r][r];
+    }
+    Some(x)
+}
