@@ -163,14 +163,19 @@ mod tests {
         for (s, v) in cases {
             let r = eval(s).unwrap_or_else(|| panic!("{s}"));
             assert!((r.f - v).abs() <= 1e-15, "{s}: {} vs {v}", r.f);
-            assert!(r.iv.inf() <= v.next_up() && r.iv.sup() >= v.next_down(), "{s}");
+            assert!(
+                r.iv.inf() <= v.next_up() && r.iv.sup() >= v.next_down(),
+                "{s}"
+            );
             assert!(r.iv.wid() < 1e-15, "{s}");
         }
         // 0.1 is enclosed exactly (not rounded): 0.1 lies strictly inside the enclosure's
         // rational span, so the enclosure has two distinct ends.
         let r = eval("0.1").unwrap();
         assert!(r.iv.inf() < r.iv.sup());
-        for bad in ["", "sqrt(-1)", "1/0", "1/(1-1)", "abc", "1+", "((1)", "1 2", "--"] {
+        for bad in [
+            "", "sqrt(-1)", "1/0", "1/(1-1)", "abc", "1+", "((1)", "1 2", "--",
+        ] {
             assert!(eval(bad).is_none(), "{bad}");
         }
         assert!(eval(&"(".repeat(100)).is_none());

@@ -103,9 +103,7 @@ impl Family {
         match self {
             Family::Rpr3 | Family::Rrr3 => Real::decimal("2e-4").expect("literal"),
             Family::Rpr3Prismatic | Family::Prr3 => Real::decimal("1e-5").expect("literal"),
-            Family::Spherical3rrr => Real::decimal("0.01")
-                .expect("literal")
-                .scaled(Real::deg()),
+            Family::Spherical3rrr => Real::decimal("0.01").expect("literal").scaled(Real::deg()),
         }
     }
 
@@ -223,11 +221,13 @@ fn expected<T>(n: &Node, path: &str, what: impl Into<String>) -> R<T> {
 /// The nearest of `names` to `s` by edit distance, if it is near (at most a third of the
 /// length, at least 2 edits allowed).
 fn nearest(s: &str, names: &[&str]) -> Option<String> {
+    // Ties go to the longer common prefix (`3rr` → `3rrr`, not `3rpr`).
+    let prefix = |n: &str| s.chars().zip(n.chars()).take_while(|(a, b)| a == b).count();
     names
         .iter()
         .map(|n| (strsim::levenshtein(s, n), *n))
         .filter(|(d, n)| *d <= (n.len() / 3).max(2))
-        .min_by_key(|(d, _)| *d)
+        .min_by_key(|(d, n)| (*d, usize::MAX - prefix(n)))
         .map(|(_, n)| n.to_string())
 }
 
@@ -674,7 +674,11 @@ fn build(root: &Node) -> R<Design> {
     );
     let legs_m = entries
         .iter()
-        .map(|es| es.iter().map(|e| (e.key.clone(), mirror(&e.node))).collect())
+        .map(|es| {
+            es.iter()
+                .map(|e| (e.key.clone(), mirror(&e.node)))
+                .collect()
+        })
         .collect();
     Ok(Design {
         family,
@@ -748,7 +752,9 @@ fn spherical(top: &[Entry], entries: &[&[Entry]], legs: &[Node]) -> R<Srrr3Param
             return fail(
                 &zero_n.span,
                 &p("zero"),
-                DesignErrorKind::Degenerate("the zero direction is parallel to the base axis".into()),
+                DesignErrorKind::Degenerate(
+                    "the zero direction is parallel to the base axis".into(),
+                ),
             );
         }
         out.push(Srrr3Leg {

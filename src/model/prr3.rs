@@ -55,7 +55,12 @@ impl Default for Prr3 {
     /// The robot of the planar accuracy paper.
     fn default() -> Self {
         let d = |s| Real::decimal(s).expect("literal");
-        Prr3::radial(d("0.35"), d("0.10"), d("0.40"), Some([d("-0.26"), d("0.50")]))
+        Prr3::radial(
+            d("0.35"),
+            d("0.10"),
+            d("0.40"),
+            Some([d("-0.26"), d("0.50")]),
+        )
     }
 }
 

@@ -11,8 +11,8 @@
 
 use crate::measure::Measure;
 use crate::model::{
-    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, rotate,
-    Model, PoseError, PLANAR_LABELS,
+    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, rotate, Model,
+    PoseError, PLANAR_LABELS,
 };
 use crate::scalar::{Base, Real, Scalar};
 
@@ -134,8 +134,7 @@ impl Model<3> for Rpr3Prismatic {
             let dl = platform_increment(d, cm1, sn, lift2(nom.rb[i]));
             let l0: [S; 2] = lift2(nom.l0[i]);
             let q0 = S::lift(nom.q0[i]);
-            dl[0] * (two * l0[0] + dl[0]) + dl[1] * (two * l0[1] + dl[1])
-                - t[i] * (two * q0 + t[i])
+            dl[0] * (two * l0[0] + dl[0]) + dl[1] * (two * l0[1] + dl[1]) - t[i] * (two * q0 + t[i])
         })
     }
 
@@ -162,10 +161,7 @@ impl Model<3> for Rpr3Prismatic {
 
     fn condition_name(&self, k: usize) -> String {
         if k < 3 {
-            return format!(
-                "leg {} length stays positive (A{0} = B{0} excluded)",
-                k + 1
-            );
+            return format!("leg {} length stays positive (A{0} = B{0} excluded)", k + 1);
         }
         match self.stroke_conditions().nth(k - 3) {
             Some((i, false)) => format!("leg {} stays above its lower stroke limit", i + 1),

@@ -19,8 +19,8 @@
 use crate::interval::Interval;
 use crate::measure::Measure;
 use crate::model::{
-    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, rotate,
-    Model, PoseError, PLANAR_LABELS,
+    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, rotate, Model,
+    PoseError, PLANAR_LABELS,
 };
 use crate::scalar::{Base, Real, Scalar};
 
@@ -151,10 +151,7 @@ impl Model<3> for Rrr3 {
                 -sg2.sqrt()
             };
             // u0 = Rot(s_i γ_i) d̂_i
-            let u0 = [
-                (cg * d[0] - sg * d[1]) / dn,
-                (sg * d[0] + cg * d[1]) / dn,
-            ];
+            let u0 = [(cg * d[0] - sg * d[1]) / dn, (sg * d[0] + cg * d[1]) / dn];
             let e0 = [d[0] - l1 * u0[0], d[1] - l1 * u0[1]];
             let mut q = d[1].atan2(d[0]) + sg.atan2(cg);
             // into (−π, π]
@@ -216,7 +213,11 @@ impl Model<3> for Rrr3 {
                 u0[1] + u0[1] * vt + u0[0] * st,
             ];
             let cross = u[0] * e[1] - u[1] * e[0];
-            out.push(if self.legs[i].mode >= 0 { -cross } else { cross });
+            out.push(if self.legs[i].mode >= 0 {
+                -cross
+            } else {
+                cross
+            });
         }
         for (i, upper) in self.stroke_conditions() {
             if let Some([lo, hi]) = nom.stroke[i] {

@@ -114,10 +114,7 @@ impl Planar {
             Planar::Rrr { a, l1, l2, b, .. } => {
                 let bb = plat(p, b[i]);
                 let (sq, cq) = q[i].sin_cos();
-                let (dx, dy) = (
-                    bb[0] - a[i][0] - l1[i] * cq,
-                    bb[1] - a[i][1] - l1[i] * sq,
-                );
+                let (dx, dy) = (bb[0] - a[i][0] - l1[i] * cq, bb[1] - a[i][1] - l1[i] * sq);
                 dx * dx + dy * dy - l2[i] * l2[i]
             }
         })

@@ -60,12 +60,17 @@ mod tests {
     fn contains(r: &Option<PoseReport>, key: &str, value: f64) {
         let m = r.as_ref().unwrap().measure(key).unwrap();
         let (l, u) = (m.lower.unwrap(), m.upper.unwrap());
-        assert!(l <= value * (1.0 + 1e-14) && u >= value * (1.0 - 1e-14), "{key}: [{l}, {u}] vs {value}");
+        assert!(
+            l <= value * (1.0 + 1e-14) && u >= value * (1.0 - 1e-14),
+            "{key}: [{l}, {u}] vs {value}"
+        );
     }
 
     #[test]
     fn builtin_3rpr_design_gives_todays_certificates() {
-        let Geometry::Rpr3(new) = Design::from_toml_str(builtin("3rpr").unwrap()).unwrap().geometry
+        let Geometry::Rpr3(new) = Design::from_toml_str(builtin("3rpr").unwrap())
+            .unwrap()
+            .geometry
         else {
             panic!("3rpr design is not a 3rpr")
         };
@@ -81,7 +86,10 @@ mod tests {
         ];
         for (k, p) in poses.iter().enumerate() {
             for method in [Method::Both, Method::Certify] {
-                let (a, b) = (run(&old, *p, d("2e-4"), method), run(&new, *p, d("2e-4"), method));
+                let (a, b) = (
+                    run(&old, *p, d("2e-4"), method),
+                    run(&new, *p, d("2e-4"), method),
+                );
                 same(&a, &b, &format!("3rpr pose {k} {method:?}"));
                 if k == 0 {
                     contains(&b, "position", 8.12693516563121e-05);
@@ -97,7 +105,9 @@ mod tests {
 
     #[test]
     fn builtin_3prr_design_gives_todays_certificates() {
-        let Geometry::Prr3(new) = Design::from_toml_str(builtin("3prr").unwrap()).unwrap().geometry
+        let Geometry::Prr3(new) = Design::from_toml_str(builtin("3prr").unwrap())
+            .unwrap()
+            .geometry
         else {
             panic!("3prr design is not a 3prr")
         };
@@ -112,7 +122,10 @@ mod tests {
         ];
         for (k, p) in poses.iter().enumerate() {
             for method in [Method::Both, Method::Certify] {
-                let (a, b) = (run(&old, *p, d("1e-5"), method), run(&new, *p, d("1e-5"), method));
+                let (a, b) = (
+                    run(&old, *p, d("1e-5"), method),
+                    run(&new, *p, d("1e-5"), method),
+                );
                 same(&a, &b, &format!("3prr pose {k} {method:?}"));
                 if k == 0 {
                     contains(&b, "position", 1.27912400782152e-05);
