@@ -765,14 +765,15 @@ fn error_messages_verbatim() {
             dir.join("x.yaml").display()
         )
     );
-    // A pose the legs cannot reach (at certify time): a clean setup error naming the leg.
+    // A pose the legs cannot reach (at certify time): a clean setup error naming the leg
+    // (B1 = (0.5, 0.1), A1 = (0, 0.4): sqrt(0.34) = 0.583095 m > l1 + l2 = 0.5 m).
     let r = Robot::from_design(Design::from_toml_str(&good).unwrap()).unwrap();
     let e = r
         .certify(&request([q("0.5"), q("0"), q("0deg")], r.default_eps()))
         .unwrap_err();
     assert_eq!(
         e.to_string(),
-        "pose is not reachable: leg 1 cannot reach: B1 is 0.640312 m from A1, the links reach [0, 0.5] m"
+        "pose is not reachable: leg 1 cannot reach: B1 is 0.583095 m from A1, the links reach [0, 0.5] m"
     );
     std::fs::remove_dir_all(&dir).ok();
 }
