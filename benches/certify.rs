@@ -10,7 +10,9 @@
 //! - `fastpath_nodiag`: [`Problem::new`] + [`analyse`] without the direction diagnostic: the
 //!   fast path's certificate alone, without the report that `Robot::certify` builds around it.
 //!
-//! All inputs are fixed: the poses are exact decimals and ε is the robot's reference ε.
+//! Robots: the built-ins, and one example design per planar family (`design-<family>`, from
+//! `examples/designs/`). All inputs are fixed: the poses are exact decimals and ε is the
+//! robot's reference ε (a design's `eps`).
 //! Before timing, every certify configuration is run once and its status printed to
 //! stderr, so that a fast time cannot hide a failed certificate.
 //!
@@ -100,11 +102,43 @@ fn cases() -> Vec<Case> {
             label: "0,0,60deg",
             pose: [deg("0"), deg("0"), deg("60")],
         },
+        // One design per planar family (examples/designs/), at its documented pose.
+        Case {
+            robot: "design-3rpr",
+            label: "0.05,-0.03,10deg",
+            pose: [d("0.05"), d("-0.03"), deg("10")],
+        },
+        Case {
+            robot: "design-3rpr-prismatic",
+            label: "0.18,0.12,5deg",
+            pose: [d("0.18"), d("0.12"), deg("5")],
+        },
+        Case {
+            robot: "design-3prr",
+            label: "0.02,0.01,5deg",
+            pose: [d("0.02"), d("0.01"), deg("5")],
+        },
+        Case {
+            robot: "design-3rrr",
+            label: "0.02,-0.01,5deg",
+            pose: [d("0.02"), d("-0.01"), deg("5")],
+        },
     ]
 }
 
+/// A built-in robot by name, or for `design-<family>` the example design file of that family.
 fn robot(c: &Case) -> Robot {
-    Robot::by_name(c.robot, None).expect("built-in robot")
+    match c.robot.strip_prefix("design-") {
+        Some(family) => Robot::resolve(
+            &format!(
+                "{}/examples/designs/{family}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            ),
+            None,
+        )
+        .expect("example design"),
+        None => Robot::by_name(c.robot, None).expect("built-in robot"),
+    }
 }
 
 fn request(r: &Robot, c: &Case, method: Method, rel_tol: f64, diag: bool) -> Request<3> {

@@ -138,4 +138,66 @@ mod tests {
             }
         }
     }
+
+    /// Cost of a certificate through the design against the hand-written model of before,
+    /// interleaved in one process (min of 15 rounds of 100 certificates each).
+    #[test]
+    #[ignore = "timing: cargo test --lib legacy_vs_design_timing -- --ignored --nocapture"]
+    #[allow(clippy::print_stderr)]
+    fn legacy_vs_design_timing() {
+        fn time<M: Model<3>>(m: &M, p: [Real; 3], eps: Real) -> f64 {
+            let t = std::time::Instant::now();
+            for _ in 0..100 {
+                std::hint::black_box(run(m, p, eps, Method::Both));
+            }
+            t.elapsed().as_secs_f64() / 100.0
+        }
+        let Geometry::Rpr3(rn) = Design::from_toml_str(builtin("3rpr").unwrap())
+            .unwrap()
+            .geometry
+        else {
+            panic!()
+        };
+        let Geometry::Prr3(pn) = Design::from_toml_str(builtin("3prr").unwrap())
+            .unwrap()
+            .geometry
+        else {
+            panic!()
+        };
+        let (ro, po) = (super::rpr3::Rpr3::default(), super::prr3::Prr3::default());
+        for (name, p) in [
+            ("3rpr 0.05,0.02,0", pose("0.05", "0.02", "0")),
+            ("3rpr -0.1,-0.1,10", pose("-0.1", "-0.1", "10")),
+            ("3rpr 0.2,0.05,0", pose("0.2", "0.05", "0")),
+        ] {
+            let (mut a, mut b) = (f64::MAX, f64::MAX);
+            for _ in 0..15 {
+                a = a.min(time(&ro, p, d("2e-4")));
+                b = b.min(time(&rn, p, d("2e-4")));
+            }
+            eprintln!(
+                "{name}: before {:.1} us, design {:.1} us, ratio {:.3}",
+                a * 1e6,
+                b * 1e6,
+                b / a
+            );
+        }
+        for (name, p) in [
+            ("3prr 0.1,0,0", pose("0.1", "0", "0")),
+            ("3prr -0.05,0.15,10", pose("-0.05", "0.15", "10")),
+            ("3prr 0,0,0", pose("0", "0", "0")),
+        ] {
+            let (mut a, mut b) = (f64::MAX, f64::MAX);
+            for _ in 0..15 {
+                a = a.min(time(&po, p, d("1e-5")));
+                b = b.min(time(&pn, p, d("1e-5")));
+            }
+            eprintln!(
+                "{name}: before {:.1} us, design {:.1} us, ratio {:.3}",
+                a * 1e6,
+                b * 1e6,
+                b / a
+            );
+        }
+    }
 }
