@@ -100,13 +100,16 @@ fn planar_of(d: &Design) -> Planar {
     }
 }
 
+/// Nominal joints, and the poses at sample offsets (`None` where the float DK failed).
+type JointsAndPoses = ([f64; 3], Vec<Option<[f64; 3]>>);
+
 /// Library float nominal joints and float DK (pose increments → poses) at offsets `t`.
 fn library_ik_dk<M: Model<3>>(
     m: &M,
     pose: &[Real; 3],
     eps: f64,
     ts: &[[f64; 3]],
-) -> Option<([f64; 3], Vec<Option<[f64; 3]>>)> {
+) -> Option<JointsAndPoses> {
     let nom = m.nominal::<f64>(pose).ok()?;
     let q0 = m.nominal_joints(&nom);
     let fk = FloatKinematics::new(m, pose, &[Real::from_f64(eps); 3]).ok()?;
@@ -117,12 +120,7 @@ fn library_ik_dk<M: Model<3>>(
     Some((q0, poses))
 }
 
-fn robot_ik_dk(
-    r: &Robot,
-    pose: &[Real; 3],
-    eps: f64,
-    ts: &[[f64; 3]],
-) -> Option<([f64; 3], Vec<Option<[f64; 3]>>)> {
+fn robot_ik_dk(r: &Robot, pose: &[Real; 3], eps: f64, ts: &[[f64; 3]]) -> Option<JointsAndPoses> {
     match r {
         Robot::Rpr3(m) => library_ik_dk(m, pose, eps, ts),
         Robot::Rpr3Prismatic(m) => library_ik_dk(m, pose, eps, ts),

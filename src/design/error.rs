@@ -94,8 +94,8 @@ pub struct DesignError {
     pub position: Option<(usize, usize)>,
     /// Key path of the offending value (empty for file-level errors).
     pub path: String,
-    /// What is wrong.
-    pub kind: DesignErrorKind,
+    /// What is wrong (boxed: the error stays small).
+    pub kind: Box<DesignErrorKind>,
 }
 
 impl fmt::Display for DesignError {

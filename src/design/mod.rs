@@ -133,6 +133,7 @@ impl Family {
 
 /// The geometry of a design, as the input of its family's model.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // built once per design file
 pub enum Geometry {
     /// `3rpr`.
     Rpr3(Rpr3),
@@ -189,14 +190,14 @@ struct Fail {
     kind: DesignErrorKind,
 }
 
-type R<T> = Result<T, Fail>;
+type R<T> = Result<T, Box<Fail>>;
 
 fn fail<T>(node_span: &Option<Range<usize>>, path: &str, kind: DesignErrorKind) -> R<T> {
-    Err(Fail {
+    Err(Box::new(Fail {
         span: node_span.clone(),
         path: path.to_string(),
         kind,
-    })
+    }))
 }
 
 fn found(n: &Node) -> String {
@@ -271,13 +272,15 @@ fn require<'a>(
     key: &str,
     what: &str,
 ) -> R<&'a Node> {
-    get(entries, key).ok_or_else(|| Fail {
-        span: table.span.clone(),
-        path: path.to_string(),
-        kind: DesignErrorKind::MissingKey {
-            key: key.to_string(),
-            expected: what.to_string(),
-        },
+    get(entries, key).ok_or_else(|| {
+        Box::new(Fail {
+            span: table.span.clone(),
+            path: path.to_string(),
+            kind: DesignErrorKind::MissingKey {
+                key: key.to_string(),
+                expected: what.to_string(),
+            },
+        })
     })
 }
 
@@ -832,7 +835,7 @@ impl Design {
             file: file.clone(),
             position: None,
             path: String::new(),
-            kind,
+            kind: Box::new(kind),
         };
         let ext = path
             .extension()
@@ -855,16 +858,16 @@ impl Design {
             file: file.clone(),
             position: span.map(|s| node::line_col(text, s.start)),
             path: String::new(),
-            kind: DesignErrorKind::Syntax {
+            kind: Box::new(DesignErrorKind::Syntax {
                 format: "TOML",
                 message: message.trim().to_string(),
-            },
+            }),
         })?;
         build(&root).map_err(|f| DesignError {
             file,
             position: f.span.map(|s| node::line_col(text, s.start)),
             path: f.path,
-            kind: f.kind,
+            kind: Box::new(f.kind),
         })
     }
 
@@ -873,16 +876,16 @@ impl Design {
             file: file.clone(),
             position: (line > 0).then_some((line, col)),
             path: String::new(),
-            kind: DesignErrorKind::Syntax {
+            kind: Box::new(DesignErrorKind::Syntax {
                 format: "JSON",
                 message,
-            },
+            }),
         })?;
         build(&root).map_err(|f| DesignError {
             file,
             position: None,
             path: f.path,
-            kind: f.kind,
+            kind: Box::new(f.kind),
         })
     }
 
