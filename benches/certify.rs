@@ -110,8 +110,8 @@ fn cases() -> Vec<Case> {
         },
         Case {
             robot: "design-3rpr-prismatic",
-            label: "0.18,0.12,5deg",
-            pose: [d("0.18"), d("0.12"), deg("5")],
+            label: "0.05,-0.03,10deg",
+            pose: [d("0.05"), d("-0.03"), deg("10")],
         },
         Case {
             robot: "design-3prr",

@@ -246,7 +246,7 @@ fn load(name: &str) -> Design {
 /// The example designs and their documented poses.
 const EXAMPLES: [(&str, [&str; 3]); 4] = [
     ("3rpr.toml", ["0.05", "-0.03", "10deg"]),
-    ("3rpr-prismatic.toml", ["180mm", "120mm", "5deg"]),
+    ("3rpr-prismatic.toml", ["0.05", "-0.03", "10deg"]),
     ("3prr.toml", ["0.02", "0.01", "5deg"]),
     ("3rrr.toml", ["20mm", "-10mm", "5deg"]),
 ];
@@ -307,18 +307,19 @@ fn check_values_of_the_families() {
         assert!((qi / DEG - want).abs() < 1e-12, "{} vs {want}", qi / DEG);
     }
     assert!((q0[0] / DEG - (-36.869897645844)).abs() < 1e-9);
-    // 3rpr-prismatic example at (180mm, 120mm, 0): q_i = |B_i − A_i| by hand.
+    // 3rpr-prismatic example at home: |0.1 u(a − 60°) − 0.35 u(a)|² = 0.01 + 0.1225 −
+    // 2·0.035·cos 60° = 0.0975 on every leg; at (0.05, 0, 0) leg 1 (a = 90°):
+    // b1 = 0.1 (cos 30°, sin 30°) = (0.05·√3, 0.05), so B1 − A1 = (0.05 + 0.05·√3, 0.05 − 0.35).
     let d = load("3rpr-prismatic.toml");
     let r = Robot::from_design(d).unwrap();
-    let (q0, _) = robot_ik_dk(&r, &[q("180mm"), q("120mm"), q("0deg")], 1e-5, &[]).unwrap();
-    let want = [
-        (0.13f64).hypot(0.09),
-        (0.24f64 - 0.4).hypot(0.09),
-        (0.18f64 - 0.15).hypot(0.18 - 0.35),
-    ];
-    for k in 0..3 {
-        assert!((q0[k] - want[k]).abs() < 1e-15, "{q0:?} vs {want:?}");
-    }
+    let (q0, _) = robot_ik_dk(&r, &[q("0"), q("0"), q("0deg")], 1e-5, &[]).unwrap();
+    assert!(
+        q0.iter().all(|x| (x - 0.0975f64.sqrt()).abs() < 1e-15),
+        "{q0:?}"
+    );
+    let (q0, _) = robot_ik_dk(&r, &[q("0.05"), q("0"), q("0deg")], 1e-5, &[]).unwrap();
+    let want = (0.05 + 0.05 * 3f64.sqrt()).hypot(0.05 - 0.35);
+    assert!((q0[0] - want).abs() < 1e-15, "{q0:?} vs {want}");
     // 3prr example at (0.02, 0.01, 0): leg 3's guide (3, −1)/√10 from (−0.3, 0.4).
     let d = load("3prr.toml");
     let r = Robot::from_design(d).unwrap();
@@ -988,4 +989,46 @@ fn cli_design_files_and_robots_commands() {
     let (code, _, err) = cli(&["pose", "--robot", &file, "--pose", "0.5,0,0"]);
     assert_eq!(code, 2, "{err}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Cost of a certificate of each example design against its own float corner path (the
+/// paper's method: float nominal data and the 8 corners), min of 40 interleaved rounds.
+#[test]
+#[ignore = "timing: cargo test --test designs design_timing -- --ignored --nocapture"]
+fn design_timing() {
+    fn corners<M: Model<3>>(m: &M, p: &[Real; 3], e: &[Real; 3]) -> usize {
+        let fk = FloatKinematics::new(m, p, e).unwrap();
+        fk.corners(m.measures()).len()
+    }
+    for (file, pose) in EXAMPLES {
+        let r = Robot::from_design(load(file)).unwrap();
+        let p = pose.map(q);
+        let e = r.default_eps();
+        let req = request(p, e);
+        let (mut tc, mut tf) = (f64::MAX, f64::MAX);
+        for _ in 0..40 {
+            let t = std::time::Instant::now();
+            for _ in 0..50 {
+                std::hint::black_box(r.certify(&req).unwrap());
+            }
+            tc = tc.min(t.elapsed().as_secs_f64() / 50.0);
+            let t = std::time::Instant::now();
+            for _ in 0..50 {
+                std::hint::black_box(match &r {
+                    Robot::Rpr3(m) => corners(m, &p, &e),
+                    Robot::Rpr3Prismatic(m) => corners(m, &p, &e),
+                    Robot::Prr3(m) => corners(m, &p, &e),
+                    Robot::Rrr3(m) => corners(m, &p, &e),
+                    Robot::AgileEye(m) => corners(m, &p, &e),
+                });
+            }
+            tf = tf.min(t.elapsed().as_secs_f64() / 50.0);
+        }
+        eprintln!(
+            "{file}: certificate {:.1} us, float corners {:.1} us, ratio {:.2}",
+            tc * 1e6,
+            tf * 1e6,
+            tc / tf
+        );
+    }
 }

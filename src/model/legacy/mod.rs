@@ -140,17 +140,17 @@ mod tests {
     }
 
     /// Cost of a certificate through the design against the hand-written model of before,
-    /// interleaved in one process (min of 15 rounds of 100 certificates each).
+    /// interleaved in one process (min of 60 rounds of 40 certificates each).
     #[test]
     #[ignore = "timing: cargo test --lib legacy_vs_design_timing -- --ignored --nocapture"]
     #[allow(clippy::print_stderr)]
     fn legacy_vs_design_timing() {
         fn time<M: Model<3>>(m: &M, p: [Real; 3], eps: Real) -> f64 {
             let t = std::time::Instant::now();
-            for _ in 0..100 {
+            for _ in 0..40 {
                 std::hint::black_box(run(m, p, eps, Method::Both));
             }
-            t.elapsed().as_secs_f64() / 100.0
+            t.elapsed().as_secs_f64() / 40.0
         }
         let Geometry::Rpr3(rn) = Design::from_toml_str(builtin("3rpr").unwrap())
             .unwrap()
@@ -171,7 +171,7 @@ mod tests {
             ("3rpr 0.2,0.05,0", pose("0.2", "0.05", "0")),
         ] {
             let (mut a, mut b) = (f64::MAX, f64::MAX);
-            for _ in 0..15 {
+            for _ in 0..60 {
                 a = a.min(time(&ro, p, d("2e-4")));
                 b = b.min(time(&rn, p, d("2e-4")));
             }
@@ -188,7 +188,7 @@ mod tests {
             ("3prr 0,0,0", pose("0", "0", "0")),
         ] {
             let (mut a, mut b) = (f64::MAX, f64::MAX);
-            for _ in 0..15 {
+            for _ in 0..60 {
                 a = a.min(time(&po, p, d("1e-5")));
                 b = b.min(time(&pn, p, d("1e-5")));
             }
