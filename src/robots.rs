@@ -31,7 +31,7 @@ pub const ROBOT_NAMES: &[&str] = &["3rpr", "3prr", "agile-eye"];
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum RobotError {
     /// Unknown name.
-    #[error("unknown robot '{0}' (known: 3rpr, 3prr, agile-eye)")]
+    #[error("unknown robot '{0}' (known: 3rpr, 3prr, agile-eye; or a design file ending in .toml or .json)")]
     Unknown(String),
     /// Bad working mode.
     #[error("invalid working mode '{0}': expected three signs such as +,+,+ or +,-,+")]

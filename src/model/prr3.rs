@@ -29,8 +29,10 @@ pub struct Prr3Leg {
     pub guide_origin: [Real; 2],
     /// Guide direction `t_i` (any non-zero length; normalised by the model).
     pub guide_direction: [Real; 2],
-    /// Whether `guide_direction` is exactly a unit vector (given by its polar angle), so that
-    /// it is used as it is instead of being normalised in intervals.
+    /// Whether `guide_direction` is *exactly* a unit vector (given by a polar angle with exact
+    /// `cos`/`sin`), so that it is used as it is instead of being normalised in intervals
+    /// (which would widen the built-in's enclosures). Set it only for exactly unit vectors;
+    /// one whose squared length certainly differs from 1 is normalised anyway.
     pub direction_is_unit: bool,
     /// Link length `L_i` (m).
     pub length: Real,
@@ -151,7 +153,10 @@ impl Model<3> for Prr3 {
         for (i, leg) in self.legs.iter().enumerate() {
             let g = leg.guide_origin.map(B::real);
             let raw = leg.guide_direction.map(B::real);
-            let tg = if leg.direction_is_unit {
+            // A direction flagged unit is used as it is only if its squared length may be 1
+            // (a safety net: the flag promises an exactly unit vector, e.g. exact cos/sin).
+            let len2 = raw[0].sqr() + raw[1].sqr();
+            let tg = if leg.direction_is_unit && (len2 - B::cst(1.0)).maybe_zero(1e-12) {
                 raw
             } else {
                 let len = (raw[0].sqr() + raw[1].sqr()).sqrt();
