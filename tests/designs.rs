@@ -1032,3 +1032,52 @@ fn design_timing() {
         );
     }
 }
+
+/// Strokes are proved on the branch: a stroke well around q0 certifies, one that excludes q0
+/// is an unreachable pose, one that q0 + t can cross inside the box is not certified (for
+/// 3rrr, whose stroke is an angle, and 3prr).
+#[test]
+fn strokes_are_proved_on_the_branch() {
+    // 3rrr example at (20mm, −10mm, 5°): q1 = −36.31954° = −0.6338956 rad (leg 1), ε = 2e-4
+    // rad = 0.0115°.
+    let base = example("3rrr.toml");
+    let with = |stroke: &str| {
+        let t = base.replacen(
+            "mode = \"+\"\n",
+            &format!("mode = \"+\"\nstroke = {stroke}\n"),
+            1,
+        );
+        Robot::from_design(Design::from_toml_str(&t).unwrap()).unwrap()
+    };
+    let p = [q("20mm"), q("-10mm"), q("5deg")];
+    let r = with("[\"-40deg\", \"-30deg\"]");
+    let rep = r.certify(&request(p, r.default_eps())).unwrap();
+    assert_eq!(rep.status, Status::Certified);
+    let r = with("[\"-36.3deg\", \"0deg\"]");
+    let e = r
+        .certify(&request(p, r.default_eps()))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(
+            "pose is not reachable: joint 1 would be at q = -0.633896 rad, outside its stroke"
+        ),
+        "{e}"
+    );
+    let r = with("[\"-36.3196deg\", \"0deg\"]");
+    let rep = r.certify(&request(p, r.default_eps())).unwrap();
+    assert!(!rep.branch_proved, "{:?}", rep.branch_reason);
+    let why = rep.branch_reason.unwrap_or_default();
+    assert!(
+        why.contains("joint 1 stays above its lower stroke limit"),
+        "{why}"
+    );
+    assert!(rep.measures.iter().all(|m| m.upper.is_none()));
+    // 3prr example: leg 1 has a stroke [−0.2, 0.7] m, proved along with the rest.
+    let r = Robot::from_design(load("3prr.toml")).unwrap();
+    let p = [q("0.02"), q("0.01"), q("5deg")];
+    assert_eq!(
+        r.certify(&request(p, r.default_eps())).unwrap().status,
+        Status::Certified
+    );
+}

@@ -69,7 +69,8 @@ pub struct Rrr3Nominal<B> {
     e0: [[B; 2]; 3],
     /// Proximal lengths.
     l1: [B; 3],
-    /// Nominal joint angles (in `(−π, π]`; enclosures where a stroke needs them).
+    /// Nominal joint angles (in `(−π, π]`; in intervals only for legs with a stroke, zero
+    /// otherwise: the intervals' nominal data never reports joints).
     q0: [B; 3],
     stroke: [Option<[B; 2]>; 3],
     pose: [f64; 3],
@@ -153,6 +154,15 @@ impl Model<3> for Rrr3 {
             // u0 = Rot(s_i γ_i) d̂_i
             let u0 = [(cg * d[0] - sg * d[1]) / dn, (sg * d[0] + cg * d[1]) / dn];
             let e0 = [d[0] - l1 * u0[0], d[1] - l1 * u0[1]];
+            // q_i0 itself: an estimate for reports, and an enclosure only where a stroke needs
+            // it (interval atan2 calls MPFR: the costliest step of the set-up otherwise).
+            if B::RIGOROUS && leg.stroke.is_none() {
+                nom.rb[i] = rb;
+                nom.u0[i] = u0;
+                nom.e0[i] = e0;
+                nom.l1[i] = l1;
+                continue;
+            }
             let mut q = d[1].atan2(d[0]) + sg.atan2(cg);
             // into (−π, π]
             let turns = (q.estimate() / std::f64::consts::TAU).round();
