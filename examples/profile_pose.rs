@@ -4,7 +4,7 @@
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::corners::FloatKinematics;
 use robacc_verify::model::Model;
-use robacc_verify::robots::Robot;
+use robacc_verify::robots::{Kinematics, Robot};
 use robacc_verify::Real;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -61,9 +61,11 @@ fn float_corners(r: &Robot, pose: &[Real; 3], eps: &[Real; 3]) -> usize {
         let fk = FloatKinematics::new(m, pose, eps).expect("float kinematics");
         fk.corners(m.measures()).len()
     }
-    match r {
-        Robot::Rpr3(m) => run(m, pose, eps),
-        Robot::Prr3(m) => run(m, pose, eps),
-        Robot::AgileEye(m) => run(m, pose, eps),
+    match r.kinematics() {
+        Kinematics::Rpr3(m) => run(m, pose, eps),
+        Kinematics::Prr3(m) => run(m, pose, eps),
+        Kinematics::Rpr3Prismatic(m) => run(m, pose, eps),
+        Kinematics::Rrr3(m) => run(m, pose, eps),
+        Kinematics::Srrr3(m) => run(m, pose, eps),
     }
 }

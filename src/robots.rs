@@ -1,71 +1,206 @@
-//! The built-in robots by name: the only place that lists them.
+//! The robots: every robot is a design ([`crate::design`]): the built-ins are embedded design
+//! files ([`Robot::by_name`]), a user's robot is a design file ([`Robot::from_design`],
+//! [`Robot::resolve`]).
 
 use crate::certify::{certify_pose, PoseReport, Request};
-use crate::model::{agile_eye::AgileEye, prr3::Prr3, rpr3::Rpr3, Model};
+use crate::design::{builtin, Design, DesignError, Family, Geometry};
+use crate::model::{
+    prr3::Prr3, rpr3::Rpr3, rpr3_prismatic::Rpr3Prismatic, rrr3::Rrr3, srrr3::Srrr3, Model,
+};
 use crate::problem::SetupError;
 use crate::scalar::Real;
 
-/// A built-in robot.
+/// The model of a robot, by family: what the solver runs.
 #[derive(Clone, Debug)]
-pub enum Robot {
-    /// 3-RPR planar robot.
+pub enum Kinematics {
+    /// 3-RPR planar robot, actuated base revolutes.
     Rpr3(Rpr3),
+    /// 3-RPR planar robot, actuated leg lengths.
+    Rpr3Prismatic(Rpr3Prismatic),
     /// 3-PRR planar robot.
     Prr3(Prr3),
-    /// Agile Eye spherical wrist.
-    AgileEye(AgileEye),
+    /// 3-RRR planar robot.
+    Rrr3(Rrr3),
+    /// Spherical 3-RRR (the Agile Eye is one).
+    Srrr3(Srrr3),
 }
 
-/// Names accepted by [`Robot::by_name`].
+/// A robot: a validated design and its model.
+#[derive(Clone, Debug)]
+pub struct Robot {
+    kinematics: Kinematics,
+    /// The design it was built from (`None` only for [`Robot::from_kinematics`]).
+    design: Option<Box<Design>>,
+    /// The name reported: the built-in's name, or the design's `name` (else its family).
+    label: String,
+}
+
+/// Names accepted by [`Robot::by_name`] (see also [`crate::design::BUILTIN`]).
 pub const ROBOT_NAMES: &[&str] = &["3rpr", "3prr", "agile-eye"];
 
 /// Why a robot could not be built.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum RobotError {
     /// Unknown name.
-    #[error("unknown robot '{0}' (known: 3rpr, 3prr, agile-eye)")]
+    #[error(
+        "unknown robot '{0}' (known: 3rpr, 3prr, agile-eye; or a design file ending in .toml \
+         or .json)"
+    )]
     Unknown(String),
     /// Bad working mode.
     #[error("invalid working mode '{0}': expected three signs such as +,+,+ or +,-,+")]
     WorkingMode(String),
     /// The robot has a single working mode.
-    #[error("robot '{0}' has a single working mode; --working-mode applies to agile-eye")]
+    #[error(
+        "robot '{0}' has a single working mode; --working-mode applies to the families with a \
+         mode per leg (3prr, 3rrr, spherical-3rrr)"
+    )]
     NoWorkingModes(String),
+    /// A design file that cannot be read or is invalid.
+    #[error("{0}")]
+    Design(#[from] DesignError),
+    /// A design whose geometry the family's model rejects (e.g. a degenerate axis).
+    #[error("{0}")]
+    Geometry(String),
 }
 
 macro_rules! dispatch {
     ($self:expr, $m:ident => $e:expr) => {
-        match $self {
-            Robot::Rpr3($m) => $e,
-            Robot::Prr3($m) => $e,
-            Robot::AgileEye($m) => $e,
+        match &$self.kinematics {
+            Kinematics::Rpr3($m) => $e,
+            Kinematics::Rpr3Prismatic($m) => $e,
+            Kinematics::Prr3($m) => $e,
+            Kinematics::Rrr3($m) => $e,
+            Kinematics::Srrr3($m) => $e,
         }
     };
 }
 
 impl Robot {
-    /// Builds a robot by name, with an optional working mode (`+,+,+`).
+    /// A built-in robot by name (`3rpr`, `3prr`, `agile-eye`), from its embedded design file,
+    /// with an optional working mode (`+,-,+`: one sign per leg, for the families that have
+    /// a mode per leg).
     pub fn by_name(name: &str, working_mode: Option<&str>) -> Result<Robot, RobotError> {
-        let r = match name.to_ascii_lowercase().as_str() {
-            "3rpr" | "3-rpr" => Robot::Rpr3(Rpr3::default()),
-            "3prr" | "3-prr" => Robot::Prr3(Prr3::default()),
-            "agile-eye" | "agileeye" | "agile_eye" => Robot::AgileEye(AgileEye::default()),
+        let key = match name.trim().to_ascii_lowercase().as_str() {
+            "3rpr" | "3-rpr" => "3rpr",
+            "3prr" | "3-prr" => "3prr",
+            "agile-eye" | "agileeye" | "agile_eye" => "agile-eye",
             _ => return Err(RobotError::Unknown(name.to_string())),
         };
-        match (r, working_mode) {
-            (Robot::AgileEye(_), Some(w)) => {
-                let mode = AgileEye::parse_mode(w)
-                    .ok_or_else(|| RobotError::WorkingMode(w.to_string()))?;
-                Ok(Robot::AgileEye(AgileEye { mode }))
-            }
-            (_, Some(_)) => Err(RobotError::NoWorkingModes(name.to_string())),
-            (r, None) => Ok(r),
+        let text = builtin(key).ok_or_else(|| RobotError::Unknown(name.to_string()))?;
+        let mut r = Robot::from_design(Design::from_toml_str(text)?)?;
+        r.label = key.to_string();
+        if let Kinematics::Srrr3(m) = &r.kinematics {
+            r.kinematics = Kinematics::Srrr3(m.clone().with_name("agile-eye"));
+        }
+        match working_mode {
+            Some(w) => r.with_working_mode(w),
+            None => Ok(r),
         }
     }
 
-    /// Short name.
-    pub fn name(&self) -> &'static str {
-        dispatch!(self, m => m.name())
+    /// The robot of a design.
+    pub fn from_design(design: Design) -> Result<Robot, RobotError> {
+        let kinematics = match &design.geometry {
+            Geometry::Rpr3(m) => Kinematics::Rpr3(m.clone()),
+            Geometry::Rpr3Prismatic(m) => Kinematics::Rpr3Prismatic(m.clone()),
+            Geometry::Prr3(m) => Kinematics::Prr3(m.clone()),
+            Geometry::Rrr3(m) => Kinematics::Rrr3(m.clone()),
+            Geometry::Spherical3rrr(p) => Kinematics::Srrr3(
+                Srrr3::new(p.clone())
+                    .map_err(|e| RobotError::Geometry(format!("{}: {e}", design_label(&design))))?
+                    .with_reference_eps(design.default_eps()[0]),
+            ),
+        };
+        let label = design_label(&design);
+        Ok(Robot {
+            kinematics,
+            design: Some(Box::new(design)),
+            label,
+        })
+    }
+
+    /// A robot from a model built in code (no design file behind it: `design` is reported
+    /// as `null` and the working mode cannot be changed). For tests and studies over
+    /// generated geometries.
+    #[doc(hidden)]
+    pub fn from_kinematics(kinematics: Kinematics, name: &str) -> Robot {
+        Robot {
+            kinematics,
+            design: None,
+            label: name.to_string(),
+        }
+    }
+
+    /// A built-in robot by name, or the robot of a design file (a path ending in `.toml` or
+    /// `.json`), with an optional working mode (`+,-,+`).
+    pub fn resolve(name_or_path: &str, working_mode: Option<&str>) -> Result<Robot, RobotError> {
+        let t = name_or_path.trim();
+        let lower = t.to_ascii_lowercase();
+        if lower.ends_with(".toml") || lower.ends_with(".json") {
+            let r = Robot::from_design(Design::load(t)?)?;
+            return match working_mode {
+                Some(w) => r.with_working_mode(w),
+                None => Ok(r),
+            };
+        }
+        Robot::by_name(t, working_mode)
+    }
+
+    /// The same robot in another working mode (`+,-,+`: the IK root of each leg), for the
+    /// families with a mode per leg (`3prr`, `3rrr`, `spherical-3rrr`).
+    pub fn with_working_mode(self, text: &str) -> Result<Robot, RobotError> {
+        let Some(design) = self.design.as_deref().filter(|d| {
+            matches!(
+                d.family,
+                Family::Prr3 | Family::Rrr3 | Family::Spherical3rrr
+            )
+        }) else {
+            return Err(RobotError::NoWorkingModes(self.label.clone()));
+        };
+        let modes = parse_mode(text).ok_or_else(|| RobotError::WorkingMode(text.to_string()))?;
+        let design = design.with_modes(modes)?;
+        let mut r = Robot::from_design(design)?;
+        r.label = self.label;
+        if let (Kinematics::Srrr3(new), Kinematics::Srrr3(old)) = (&r.kinematics, &self.kinematics)
+        {
+            r.kinematics = Kinematics::Srrr3(new.clone().with_name(old.name()));
+        }
+        Ok(r)
+    }
+
+    /// The model, by family (for code that runs the solver on it directly).
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
+    }
+
+    /// The design that is certified (`None` for a robot built from a model in code).
+    pub fn design(&self) -> Option<&Design> {
+        self.design.as_deref()
+    }
+
+    /// The default ε of each joint (the design's `eps`, or the family's reference value).
+    pub fn default_eps(&self) -> [Real; 3] {
+        match &self.design {
+            Some(d) => d.default_eps(),
+            None => [dispatch!(self, m => m.reference_eps()); 3],
+        }
+    }
+
+    /// The name reported: a built-in's name, a design's `name`, or its family.
+    pub fn name(&self) -> &str {
+        &self.label
+    }
+    /// The family's name (`3rpr`, `spherical-3rrr`, …).
+    pub fn family(&self) -> &'static str {
+        match &self.kinematics {
+            Kinematics::Rpr3(_) => Family::Rpr3,
+            Kinematics::Rpr3Prismatic(_) => Family::Rpr3Prismatic,
+            Kinematics::Prr3(_) => Family::Prr3,
+            Kinematics::Rrr3(_) => Family::Rrr3,
+            Kinematics::Srrr3(_) => Family::Spherical3rrr,
+        }
+        .name()
     }
     /// Pose coordinate names.
     pub fn pose_labels(&self) -> [&'static str; 3] {
@@ -79,44 +214,64 @@ impl Robot {
     pub fn joint_is_angle(&self) -> [bool; 3] {
         dispatch!(self, m => m.joint_is_angle())
     }
-    /// The robot's reference ε.
+    /// The robot's reference ε (the first joint's default ε).
     pub fn reference_eps(&self) -> Real {
-        dispatch!(self, m => m.reference_eps())
+        self.default_eps()[0]
     }
-    /// Working mode text, if the robot has several.
+    /// Working mode text (`+,-,+`), for the families with a mode per leg.
     pub fn working_mode(&self) -> Option<String> {
-        match self {
-            Robot::AgileEye(a) => Some(
-                a.mode
-                    .iter()
-                    .map(|s| if *s > 0 { "+" } else { "-" })
-                    .collect::<Vec<_>>()
-                    .join(","),
-            ),
-            _ => None,
-        }
+        let modes = match &self.kinematics {
+            Kinematics::Prr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
+            Kinematics::Rrr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
+            Kinematics::Srrr3(m) => Some(m.params().legs.each_ref().map(|l| l.mode)),
+            Kinematics::Rpr3(_) | Kinematics::Rpr3Prismatic(_) => None,
+        };
+        modes.map(|m| {
+            m.iter()
+                .map(|s| if *s > 0 { "+" } else { "-" })
+                .collect::<Vec<_>>()
+                .join(",")
+        })
     }
 
     /// The design that is certified, as reported in JSON: `{"name", "family",
-    /// "working_mode"}` (the working mode `null` for robots with a single one).
+    /// "working_mode", "file"}`, `file` being the design file (TOML text) that reproduces it.
     pub fn design_json(&self) -> serde_json::Value {
-        let family = match self {
-            Robot::Rpr3(_) => "3rpr",
-            Robot::Prr3(_) => "3prr",
-            Robot::AgileEye(_) => "spherical-3rrr",
-        };
         serde_json::json!({
             "name": self.name(),
-            "family": family,
+            "family": self.family(),
             "working_mode": self.working_mode(),
+            "file": self.design.as_ref().map(|d| d.to_toml_string()),
         })
     }
 
     /// Certifies one pose (see [`certify_pose`] for what is an error and what a report).
     pub fn certify(&self, req: &Request<3>) -> Result<PoseReport, SetupError> {
         let mut r = dispatch!(self, m => certify_pose(m, req))?;
+        r.robot = self.label.clone();
         r.working_mode = self.working_mode();
         r.design = self.design_json();
         Ok(r)
     }
+}
+
+/// The reported name of a design: its `name`, or its family.
+fn design_label(d: &Design) -> String {
+    d.name
+        .clone()
+        .unwrap_or_else(|| d.family.name().to_string())
+}
+
+/// Parses a working mode such as `+,-,+` (or `+-+`).
+fn parse_mode(text: &str) -> Option<[i8; 3]> {
+    let signs: Vec<i8> = text
+        .chars()
+        .filter(|c| !c.is_whitespace() && *c != ',')
+        .map(|c| match c {
+            '+' => Some(1),
+            '-' => Some(-1),
+            _ => None,
+        })
+        .collect::<Option<_>>()?;
+    (signs.len() == 3).then(|| [signs[0], signs[1], signs[2]])
 }

@@ -27,7 +27,7 @@ use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use robacc_verify::bnb::Status;
 use robacc_verify::certify::{Method, PoseReport};
 use robacc_verify::model::{prr3::Prr3, rpr3::Rpr3};
-use robacc_verify::robots::Robot;
+use robacc_verify::robots::{Kinematics, Robot};
 use robacc_verify::Real;
 
 /// A runner with a fixed seed unless `PROPTEST_RNG_SEED` is set, and no regression files.
@@ -301,11 +301,8 @@ fn rpr_random_designs() {
         let r = 0.97 * circle * u.sqrt();
         let th = 2.0 * std::f64::consts::PI * v;
         let p = [r * th.cos(), r * th.sin(), phi];
-        let model = Rpr3 {
-            base_radius: Real::from_f64(base),
-            platform_radius: Real::from_f64(plat),
-        };
-        let robot = Robot::Rpr3(model);
+        let model = Rpr3::radial(Real::from_f64(base), Real::from_f64(plat));
+        let robot = Robot::from_kinematics(Kinematics::Rpr3(model), "3rpr");
         let dims = [Dd::f(base), Dd::f(plat), Dd::ZERO];
         let s =
             PlanarDd::new(PlanarKind::Rpr, dims, p.map(Dd::f)).map_err(TestCaseError::reject)?;
@@ -425,13 +422,13 @@ fn prr_random_designs() {
         {
             return Err(TestCaseError::reject("outside the stroke"));
         }
-        let model = Prr3 {
-            base_radius: Real::from_f64(base),
-            platform_radius: Real::from_f64(plat),
-            link: Real::from_f64(link),
-            ..Prr3::default()
-        };
-        let robot = Robot::Prr3(model);
+        let model = Prr3::radial(
+            Real::from_f64(base),
+            Real::from_f64(plat),
+            Real::from_f64(link),
+            Prr3::default().legs[0].stroke,
+        );
+        let robot = Robot::from_kinematics(Kinematics::Prr3(model), "3prr");
         check_case(
             &robot,
             p.map(Real::from_f64),
