@@ -12,6 +12,7 @@ use crate::scalar::Real;
 
 /// The model of a robot, by family: what the solver runs.
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // built once per robot, read in place
 pub enum Kinematics {
     /// 3-RPR planar robot, actuated base revolutes.
     Rpr3(Rpr3),
