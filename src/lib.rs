@@ -12,11 +12,13 @@ pub mod interval;
 pub mod linalg;
 pub mod measure;
 pub mod model;
+pub mod output;
 pub mod problem;
 pub mod quantity;
 pub mod report;
 pub mod robots;
 pub mod scalar;
+pub mod study;
 
 pub use interval::Interval;
 pub use scalar::{Real, Scalar};

@@ -21,6 +21,8 @@ use robacc_verify::report;
 use robacc_verify::robots::{Robot, RobotError};
 use robacc_verify::Real;
 
+mod cli_map;
+
 /// The exit codes, shown by `--help` (keep in step with the README).
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -56,6 +58,11 @@ enum Command {
     /// Certify the worst-case accuracy at one nominal pose.
     #[command(long_about = POSE_ABOUT, after_help = EXIT_CODES)]
     Pose(PoseArgs),
+    /// Certified accuracy map of a workspace (a grid of poses).
+    #[command(long_about = cli_map::MAP_ABOUT, after_help = EXIT_CODES)]
+    Map(cli_map::MapArgs),
+    /// Join the shards of a map (`map --shard K/N`) into one map and its plots.
+    Merge(cli_map::MergeArgs),
 }
 
 /// The flags of `pose`, as written (validated by [`PoseConfig::from_args`]).
@@ -385,6 +392,8 @@ impl From<InputError> for Failure {
 fn run(cli: Cli) -> Result<Outcome, Failure> {
     match cli.command {
         Command::Pose(args) => run_pose(&args),
+        Command::Map(args) => cli_map::run_map(&args),
+        Command::Merge(args) => cli_map::run_merge(&args),
     }
 }
 

@@ -1,0 +1,102 @@
+//! Writing a map: `nodes.csv` ([`csv`]), `map.json` ([`map_json`]) and the plots
+//! ([`plot`]). Nothing here computes a bound.
+
+pub mod csv;
+pub mod plot;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use serde_json::json;
+
+use crate::study::map::{write_atomic, Map, MapError, Refusal};
+
+/// The version tag of `map.json`.
+pub const MAP_FORMAT: &str = "robacc-verify map 1";
+
+/// Why the files of a map could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// Writing a file failed.
+    #[error(transparent)]
+    Map(#[from] MapError),
+    /// Drawing a plot failed.
+    #[error(transparent)]
+    Plot(#[from] plot::PlotError),
+    /// The JSON could not be serialised (a bug).
+    #[error("cannot serialise map.json: {0}")]
+    Json(String),
+}
+
+/// `map.json`: parameters, shard, columns of the CSV, summary, the reproducing command and
+/// the plot files. Deterministic (no timing, no paths).
+pub fn map_json(map: &Map, plots: &[String]) -> Result<String, OutputError> {
+    let mut refused = serde_json::Map::new();
+    for r in [
+        Refusal::Unreachable,
+        Refusal::Singular,
+        Refusal::NotFinite,
+        Refusal::Eps,
+    ] {
+        let n = map.nodes.iter().filter(|n| n.refused == Some(r)).count();
+        refused.insert(r.as_str().into(), json!(n));
+    }
+    let nm = map.params.measures.len();
+    let certified_all = map
+        .nodes
+        .iter()
+        .filter(|r| {
+            r.refused.is_none()
+                && r.measures.len() == nm
+                && r.measures
+                    .iter()
+                    .all(|c| c.status == crate::bnb::Status::Certified)
+        })
+        .count();
+    let columns: Vec<_> = csv::columns(&map.params)
+        .into_iter()
+        .map(|(name, unit, meaning)| json!({"name": name, "unit": unit, "meaning": meaning}))
+        .collect();
+    let v = json!({
+        "format": MAP_FORMAT,
+        "parameters": map.params,
+        "shard": map.shard.text(),
+        "total_nodes": map.total_nodes,
+        "nodes": map.nodes.len(),
+        "csv": "nodes.csv",
+        "columns": columns,
+        "summary": {
+            "nodes_all_certified": certified_all,
+            "certified_share": certified_all as f64 / map.nodes.len().max(1) as f64,
+            "refused": refused,
+            "layers": map.summary(),
+        },
+        "command": map.params.command,
+        "plots": plots,
+    });
+    serde_json::to_string_pretty(&v)
+        .map(|s| s + "\n")
+        .map_err(|e| OutputError::Json(e.to_string()))
+}
+
+/// Writes `nodes.csv`, the plots (when `plots`) and `map.json` (last) into `dir`; returns
+/// the paths written.
+pub fn write_map(map: &Map, dir: &Path, plots: bool) -> Result<Vec<PathBuf>, OutputError> {
+    fs::create_dir_all(dir).map_err(|source| MapError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let csv_path = dir.join("nodes.csv");
+    write_atomic(&csv_path, csv::csv_text(&map.params, &map.nodes).as_bytes())?;
+    let mut out = vec![csv_path];
+    let plot_files = if plots {
+        plot::plot_map(map, dir)?
+    } else {
+        Vec::new()
+    };
+    out.extend(plot_files.iter().map(|f| dir.join(f)));
+    let jpath = dir.join("map.json");
+    write_atomic(&jpath, map_json(map, &plot_files)?.as_bytes())?;
+    out.push(jpath);
+    Ok(out)
+}

@@ -1,0 +1,1293 @@
+//! Certified accuracy maps: the certificate of every measure at every node of a grid over a
+//! workspace region (planar robots) or a Tilt-and-Torsion polar grid (spherical robots).
+//!
+//! [`run`] computes a map in memory; [`run_in_dir`] computes it with a journal in a directory
+//! (finished chunks of nodes are written as they complete, so an interrupted run leaves a
+//! valid partial result that [`run_in_dir`] with `resume` completes without recomputing
+//! them); [`load`] reads a finished map back and [`merge`] joins the shards of a map
+//! ([`Shard`]) into the map the unsharded run gives. Writing the files and drawing the plots
+//! are separate steps ([`crate::output`]).
+//!
+//! Every node is certified by [`Robot::certify`] with the map's request at the node's pose,
+//! which is the double written in the CSV (exactly that value, not a decimal near it): a
+//! node's bounds are bit for bit the single-pose certificate of that pose. A node whose pose
+//! is refused (unreachable, on a singularity) is recorded as refused, never as a bound.
+//!
+//! Determinism: nodes are numbered in a fixed order (layer, then row, then column); results
+//! are collected in that order whatever the number of threads, and no timing enters the
+//! output, so the files are byte-identical for any thread count, shard split or resume. The
+//! one exception is the branch and bound's wall-time budget (`max_time`): a node that hits it
+//! could end differently on a loaded machine; the box budget (`max_boxes`) normally binds
+//! first.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::bnb::{Options, Status};
+use crate::certify::{Agreement, Method, PoseReport, Request};
+use crate::model::PoseError;
+use crate::output::csv;
+use crate::problem::SetupError;
+use crate::quantity::{parse_quantity, Kind};
+use crate::robots::Robot;
+use crate::scalar::Real;
+
+/// Number of nodes per journal chunk (the unit of incremental writing and of resuming).
+pub const CHUNK: usize = 2048;
+
+/// Why a map could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    /// A malformed region, grid, layer list or shard.
+    #[error("{0}")]
+    Spec(String),
+    /// The region or grid does not fit the robot (planar region for a spherical robot...).
+    #[error("{0}")]
+    Robot(String),
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The failure.
+        source: std::io::Error,
+    },
+    /// A file of a map or journal is not what this version writes.
+    #[error("{path}: {message}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// `resume` or `merge` found parameters that differ from the run's.
+    #[error("{0}")]
+    Mismatch(String),
+    /// The run was interrupted; the finished chunks are in the journal.
+    #[error("interrupted after {done} of {total} nodes; rerun with --resume to complete it")]
+    Interrupted {
+        /// Nodes finished (journaled).
+        done: usize,
+        /// Nodes of this shard.
+        total: usize,
+    },
+    /// A thread pool could not be built.
+    #[error("cannot start {0} threads")]
+    Threads(usize),
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> MapError + '_ {
+    move |source| MapError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Serde helpers writing doubles as their shortest round-trip text (`"0.245"`), parsed back
+/// by Rust's correctly rounded parser: parameters survive a file round trip bit for bit.
+mod f64_text {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&format!("{x:?}"))
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        let t = String::deserialize(d)?;
+        t.parse().map_err(serde::de::Error::custom)
+    }
+
+    pub mod vec {
+        use serde::{Deserialize, Deserializer, Serializer};
+
+        pub fn serialize<S: Serializer>(x: &[f64], s: S) -> Result<S::Ok, S::Error> {
+            s.collect_seq(x.iter().map(|v| format!("{v:?}")))
+        }
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+            let t = Vec::<String>::deserialize(d)?;
+            t.iter()
+                .map(|s| s.parse().map_err(serde::de::Error::custom))
+                .collect()
+        }
+    }
+}
+
+/// A planar workspace region (metres).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Region {
+    /// The disk of radius `r` about `(cx, cy)`.
+    Disk {
+        /// Radius.
+        r: f64,
+        /// Centre x.
+        cx: f64,
+        /// Centre y.
+        cy: f64,
+    },
+    /// The box `[x0, x1] × [y0, y1]`.
+    Rect {
+        /// Lower x.
+        x0: f64,
+        /// Upper x.
+        x1: f64,
+        /// Lower y.
+        y0: f64,
+        /// Upper y.
+        y1: f64,
+    },
+    /// A simple polygon (vertices in order; closed implicitly).
+    Polygon(Vec<[f64; 2]>),
+}
+
+impl Region {
+    /// Parses `disk:R[@x,y]`, `box:x0,x1,y0,y1` or `polygon:x,y;x,y;...` (lengths with
+    /// optional units: `0.245`, `245mm`).
+    pub fn parse(text: &str) -> Result<Region, MapError> {
+        let t = text.trim();
+        let bad = |m: String| MapError::Spec(format!("--region {t:?}: {m}"));
+        let len = |s: &str| -> Result<f64, MapError> {
+            let r = parse_quantity(s.trim(), Kind::Length).map_err(|e| bad(e.to_string()))?;
+            Ok(r.f)
+        };
+        let (kind, rest) = t.split_once(':').ok_or_else(|| {
+            bad("expected disk:R[@x,y], box:x0,x1,y0,y1 or polygon:x,y;...".into())
+        })?;
+        let region = match kind.trim() {
+            "disk" => {
+                let (r, c) = match rest.split_once('@') {
+                    Some((r, c)) => (r, Some(c)),
+                    None => (rest, None),
+                };
+                let r = len(r)?;
+                let (cx, cy) = match c {
+                    None => (0.0, 0.0),
+                    Some(c) => {
+                        let v: Vec<&str> = c.split(',').collect();
+                        if v.len() != 2 {
+                            return Err(bad("the centre is x,y".into()));
+                        }
+                        (len(v[0])?, len(v[1])?)
+                    }
+                };
+                if !(r > 0.0) {
+                    return Err(bad("the radius must be positive".into()));
+                }
+                Region::Disk { r, cx, cy }
+            }
+            "box" => {
+                let v = rest.split(',').map(len).collect::<Result<Vec<_>, _>>()?;
+                if v.len() != 4 {
+                    return Err(bad("expected box:x0,x1,y0,y1".into()));
+                }
+                if !(v[0] < v[1] && v[2] < v[3]) {
+                    return Err(bad("expected x0 < x1 and y0 < y1".into()));
+                }
+                Region::Rect {
+                    x0: v[0],
+                    x1: v[1],
+                    y0: v[2],
+                    y1: v[3],
+                }
+            }
+            "polygon" => {
+                let mut pts = Vec::new();
+                for p in rest.split(';').filter(|s| !s.trim().is_empty()) {
+                    let v: Vec<&str> = p.split(',').collect();
+                    if v.len() != 2 {
+                        return Err(bad(format!("vertex {p:?} is not x,y")));
+                    }
+                    pts.push([len(v[0])?, len(v[1])?]);
+                }
+                if pts.len() < 3 {
+                    return Err(bad("a polygon needs at least 3 vertices".into()));
+                }
+                let (b0, b1) = bbox_of(&pts);
+                if !(b0[0] < b1[0] && b0[1] < b1[1]) {
+                    return Err(bad("the polygon is degenerate".into()));
+                }
+                Region::Polygon(pts)
+            }
+            k => return Err(bad(format!("unknown region kind {k:?}"))),
+        };
+        let (lo, hi) = region.bbox();
+        if !(lo.iter().chain(&hi).all(|v| v.is_finite())) {
+            return Err(bad("coordinates must be finite".into()));
+        }
+        Ok(region)
+    }
+
+    /// The canonical text (SI, round-trip doubles): `Region::parse(r.text()) == r`.
+    pub fn text(&self) -> String {
+        match self {
+            Region::Disk { r, cx, cy } if *cx == 0.0 && *cy == 0.0 => format!("disk:{r:?}"),
+            Region::Disk { r, cx, cy } => format!("disk:{r:?}@{cx:?},{cy:?}"),
+            Region::Rect { x0, x1, y0, y1 } => format!("box:{x0:?},{x1:?},{y0:?},{y1:?}"),
+            Region::Polygon(p) => {
+                let v: Vec<String> = p.iter().map(|[x, y]| format!("{x:?},{y:?}")).collect();
+                format!("polygon:{}", v.join(";"))
+            }
+        }
+    }
+
+    /// The bounding box `([x0, y0], [x1, y1])`.
+    pub fn bbox(&self) -> ([f64; 2], [f64; 2]) {
+        match self {
+            Region::Disk { r, cx, cy } => ([cx - r, cy - r], [cx + r, cy + r]),
+            Region::Rect { x0, x1, y0, y1 } => ([*x0, *y0], [*x1, *y1]),
+            Region::Polygon(p) => bbox_of(p),
+        }
+    }
+
+    /// Whether `(x, y)` is in the region (closed; a float test that only selects nodes).
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        match self {
+            Region::Disk { r, cx, cy } => (x - cx).powi(2) + (y - cy).powi(2) <= r * r,
+            Region::Rect { x0, x1, y0, y1 } => *x0 <= x && x <= *x1 && *y0 <= y && y <= *y1,
+            Region::Polygon(p) => in_polygon(p, x, y),
+        }
+    }
+}
+
+fn bbox_of(p: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for v in p {
+        for k in 0..2 {
+            lo[k] = lo[k].min(v[k]);
+            hi[k] = hi[k].max(v[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Point in polygon: on an edge (to a relative 1e-12 of the size) counts as inside, else the
+/// even-odd rule.
+fn in_polygon(p: &[[f64; 2]], x: f64, y: f64) -> bool {
+    let (lo, hi) = bbox_of(p);
+    let tol = 1e-12 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let mut inside = false;
+    for k in 0..p.len() {
+        let [ax, ay] = p[k];
+        let [bx, by] = p[(k + 1) % p.len()];
+        let (dx, dy) = (bx - ax, by - ay);
+        let l2 = dx * dx + dy * dy;
+        let s = (((x - ax) * dx + (y - ay) * dy) / l2).clamp(0.0, 1.0);
+        if (x - ax - s * dx).hypot(y - ay - s * dy) <= tol {
+            return true;
+        }
+        if (ay > y) != (by > y) && x < ax + (y - ay) / (by - ay) * dx {
+            inside = !inside;
+        }
+    }
+    inside
+}
+
+/// The grid's domain.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Domain {
+    /// Planar robots: an `n × n` grid over the region's bounding box, nodes inside the
+    /// region, one layer per orientation `phi` (rad).
+    Planar {
+        /// The region.
+        region: Region,
+        /// Orientations (rad), one layer each.
+        phi: Vec<f64>,
+    },
+    /// Spherical robots: a Tilt-and-Torsion polar grid, `theta_j = theta_max · j / (n − 1)`
+    /// (`j = 0..n`) and `phi_i = 2π i / n` (`i = 0..n`; one node at `theta = 0`), one layer
+    /// per torsion `sigma` (rad).
+    Polar {
+        /// Largest tilt θ (rad).
+        theta_max: f64,
+        /// Torsions σ (rad), one layer each.
+        sigma: Vec<f64>,
+    },
+}
+
+impl Domain {
+    /// The layer values (rad).
+    pub fn layers(&self) -> &[f64] {
+        match self {
+            Domain::Planar { phi, .. } => phi,
+            Domain::Polar { sigma, .. } => sigma,
+        }
+    }
+    /// The layer coordinate's name (`phi` or `sigma`).
+    pub fn layer_name(&self) -> &'static str {
+        match self {
+            Domain::Planar { .. } => "phi",
+            Domain::Polar { .. } => "sigma",
+        }
+    }
+}
+
+/// The domain as stored (floats as round-trip text).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum DomainRecord {
+    Planar {
+        region: String,
+        #[serde(with = "f64_text::vec")]
+        phi_rad: Vec<f64>,
+    },
+    Polar {
+        #[serde(with = "f64_text")]
+        theta_max_rad: f64,
+        #[serde(with = "f64_text::vec")]
+        sigma_rad: Vec<f64>,
+    },
+}
+
+/// What to map.
+#[derive(Clone, Debug)]
+pub struct MapSpec {
+    /// Where the nodes are.
+    pub domain: Domain,
+    /// Nodes per side (planar) or per polar coordinate; at least 2.
+    pub grid: usize,
+    /// Input error bound per joint (exact values).
+    pub eps: [Real; 3],
+    /// Branch-and-bound options (`direction_diagnostic` asks for the direction diagnostic).
+    pub options: Options,
+    /// Which computations run at each node.
+    pub method: Method,
+    /// The command that reproduces the map (recorded in `map.json`; without `--out`,
+    /// `--shard`, `--threads`).
+    pub command: String,
+}
+
+/// The run's parameters as recorded in the journal and in `map.json` (SI; doubles as
+/// round-trip text).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Parameters {
+    /// Robot name.
+    pub robot: String,
+    /// Working mode, for robots that have several.
+    pub working_mode: Option<String>,
+    /// Pose coordinate names.
+    pub pose_labels: Vec<String>,
+    /// Measure keys, in CSV order.
+    pub measures: Vec<String>,
+    /// SI unit of each measure (`m` or `rad`).
+    pub measure_units: Vec<String>,
+    #[serde(rename = "domain")]
+    domain_record: DomainRecord,
+    /// Grid size.
+    pub grid: usize,
+    /// ε per joint (the double nearest the exact value).
+    #[serde(with = "f64_text::vec")]
+    pub eps: Vec<f64>,
+    /// Relative tolerance.
+    #[serde(with = "f64_text")]
+    pub rel_tol: f64,
+    /// Absolute tolerance.
+    #[serde(with = "f64_text")]
+    pub abs_tol: f64,
+    /// Box budget per measure.
+    pub max_boxes: usize,
+    /// Time budget per measure (s).
+    #[serde(with = "f64_text")]
+    pub max_time_s: f64,
+    /// Whether the direction diagnostic was computed.
+    pub direction: bool,
+    /// Method (`corners`, `certify`, `both`).
+    pub method: String,
+    /// The reproducing command.
+    pub command: String,
+}
+
+impl Parameters {
+    /// The domain.
+    pub fn domain(&self) -> Result<Domain, MapError> {
+        Ok(match &self.domain_record {
+            DomainRecord::Planar { region, phi_rad } => Domain::Planar {
+                region: Region::parse(region)?,
+                phi: phi_rad.clone(),
+            },
+            DomainRecord::Polar {
+                theta_max_rad,
+                sigma_rad,
+            } => Domain::Polar {
+                theta_max: *theta_max_rad,
+                sigma: sigma_rad.clone(),
+            },
+        })
+    }
+}
+
+/// The spelling of a method in files.
+pub fn method_str(m: Method) -> &'static str {
+    match m {
+        Method::Corners => "corners",
+        Method::Certify => "certify",
+        Method::Both => "both",
+    }
+}
+
+/// The measures of a robot: keys and SI units (planar: position, orientation; spherical:
+/// tilt, torsion).
+fn measures_of(robot: &Robot) -> (Vec<&'static str>, Vec<&'static str>) {
+    if robot.pose_is_angle()[0] {
+        (vec!["tilt", "torsion"], vec!["rad", "rad"])
+    } else {
+        (vec!["position", "orientation"], vec!["m", "rad"])
+    }
+}
+
+impl MapSpec {
+    /// Checks the spec against the robot and records its parameters.
+    pub fn parameters(&self, robot: &Robot) -> Result<Parameters, MapError> {
+        if self.grid < 2 {
+            return Err(MapError::Spec("--grid must be at least 2".into()));
+        }
+        if self.grid > 100_000 {
+            return Err(MapError::Spec("--grid must be at most 100000".into()));
+        }
+        let angles = robot.pose_is_angle();
+        let domain_record = match &self.domain {
+            Domain::Planar { region, phi } => {
+                if angles != [false, false, true] {
+                    return Err(MapError::Robot(format!(
+                        "robot {} is not planar (x, y, phi): use --sigma and --theta-max",
+                        robot.name()
+                    )));
+                }
+                DomainRecord::Planar {
+                    region: region.text(),
+                    phi_rad: phi.clone(),
+                }
+            }
+            Domain::Polar { theta_max, sigma } => {
+                if angles != [true, true, true] {
+                    return Err(MapError::Robot(format!(
+                        "robot {} is not spherical: use --region and --phi",
+                        robot.name()
+                    )));
+                }
+                if !(*theta_max > 0.0 && theta_max.is_finite()) {
+                    return Err(MapError::Spec("--theta-max must be positive".into()));
+                }
+                DomainRecord::Polar {
+                    theta_max_rad: *theta_max,
+                    sigma_rad: sigma.clone(),
+                }
+            }
+        };
+        let layers = self.domain.layers();
+        if layers.is_empty() || layers.iter().any(|v| !v.is_finite()) {
+            return Err(MapError::Spec(format!(
+                "--{} needs at least one finite value",
+                self.domain.layer_name()
+            )));
+        }
+        let (measures, units) = measures_of(robot);
+        Ok(Parameters {
+            robot: robot.name().to_string(),
+            working_mode: robot.working_mode(),
+            pose_labels: robot.pose_labels().iter().map(|s| s.to_string()).collect(),
+            measures: measures.iter().map(|s| s.to_string()).collect(),
+            measure_units: units.iter().map(|s| s.to_string()).collect(),
+            domain_record,
+            grid: self.grid,
+            eps: self.eps.iter().map(|e| e.f).collect(),
+            rel_tol: self.options.rel_tol,
+            abs_tol: self.options.abs_tol,
+            max_boxes: self.options.max_boxes,
+            max_time_s: self.options.max_time.as_secs_f64(),
+            direction: self.options.direction_diagnostic,
+            method: method_str(self.method).to_string(),
+            command: self.command.clone(),
+        })
+    }
+}
+
+/// A deterministic part of a map: the nodes whose number `i` has `i mod n == k − 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// This part, 1-based.
+    pub k: usize,
+    /// Number of parts.
+    pub n: usize,
+}
+
+impl Default for Shard {
+    fn default() -> Shard {
+        Shard { k: 1, n: 1 }
+    }
+}
+
+impl Shard {
+    /// Parses `K/N` with `1 <= K <= N`.
+    pub fn parse(text: &str) -> Result<Shard, MapError> {
+        let bad = || MapError::Spec(format!("--shard {text:?}: expected K/N with 1 <= K <= N"));
+        let (k, n) = text.trim().split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        if k == 0 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+    /// Whether node `index` is in this shard.
+    pub fn has(&self, index: usize) -> bool {
+        index % self.n == self.k - 1
+    }
+    /// `K/N`.
+    pub fn text(&self) -> String {
+        format!("{}/{}", self.k, self.n)
+    }
+}
+
+/// A grid node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Node {
+    /// Number of the node in the whole map (fixed order: layer, row, column).
+    pub index: usize,
+    /// Layer (index into the `phi` or `sigma` list).
+    pub layer: usize,
+    /// Column: x index (planar) or phi index (polar).
+    pub i: usize,
+    /// Row: y index (planar) or theta index (polar).
+    pub j: usize,
+    /// The pose certified (SI, exactly these doubles).
+    pub pose: [f64; 3],
+}
+
+/// Grid coordinate `k` of `n` between `a` and `b` (exact at both ends, symmetric).
+fn lerp(a: f64, b: f64, k: usize, n: usize) -> f64 {
+    let m = (n - 1) as f64;
+    (a * (m - k as f64) + b * k as f64) / m
+}
+
+/// All nodes of a domain, in map order.
+pub fn nodes(domain: &Domain, grid: usize) -> Vec<Node> {
+    let mut out = Vec::new();
+    let n = grid.max(2);
+    match domain {
+        Domain::Planar { region, phi } => {
+            let (lo, hi) = region.bbox();
+            for (layer, &ph) in phi.iter().enumerate() {
+                for j in 0..n {
+                    let y = lerp(lo[1], hi[1], j, n);
+                    for i in 0..n {
+                        let x = lerp(lo[0], hi[0], i, n);
+                        if region.contains(x, y) {
+                            out.push(Node {
+                                index: out.len(),
+                                layer,
+                                i,
+                                j,
+                                pose: [x, y, ph],
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        Domain::Polar { theta_max, sigma } => {
+            for (layer, &s) in sigma.iter().enumerate() {
+                for j in 0..n {
+                    let theta = lerp(0.0, *theta_max, j, n);
+                    for i in 0..n {
+                        if j == 0 && i > 0 {
+                            break;
+                        }
+                        let phi = std::f64::consts::TAU * (i as f64) / (n as f64);
+                        out.push(Node {
+                            index: out.len(),
+                            layer,
+                            i,
+                            j,
+                            pose: [phi, theta, s],
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Why a node's pose was refused (no certificate attempted).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Refusal {
+    /// The pose is out of reach (no inverse kinematics in the working mode).
+    Unreachable,
+    /// The pose is, or may be within rounding, on a singularity.
+    Singular,
+    /// A pose coordinate is not finite.
+    NotFinite,
+    /// ε is not usable.
+    Eps,
+}
+
+impl Refusal {
+    /// The CSV spelling.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Refusal::Unreachable => "unreachable",
+            Refusal::Singular => "singular",
+            Refusal::NotFinite => "not_finite",
+            Refusal::Eps => "eps",
+        }
+    }
+    /// Parses the CSV spelling.
+    pub fn parse(s: &str) -> Option<Refusal> {
+        [
+            Refusal::Unreachable,
+            Refusal::Singular,
+            Refusal::NotFinite,
+            Refusal::Eps,
+        ]
+        .into_iter()
+        .find(|r| r.as_str() == s)
+    }
+}
+
+/// The certificate of one measure at one node (what the CSV holds).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeasureCell {
+    /// Guaranteed lower bound of the maximum (SI), when computed.
+    pub lower: Option<f64>,
+    /// Guaranteed upper bound of the maximum (SI), when proved.
+    pub upper: Option<f64>,
+    /// Status of the bound.
+    pub status: Status,
+    /// Fast-path verdict.
+    pub verdict: Agreement,
+    /// The float corner maximum (the papers' method; an estimate, not a bound).
+    pub corner: Option<f64>,
+    /// Direction diagnostic: the largest over the joints of the certified upper bound of the
+    /// variation of the direction of `∂X/∂q_k` (deg); infinite when some joint has none;
+    /// `None` when not computed.
+    pub direction_deg: Option<f64>,
+}
+
+impl MeasureCell {
+    /// The value drawn on a map: the certified upper bound, when it is proved (certified or
+    /// budget exhausted).
+    pub fn plotted(&self) -> Option<f64> {
+        match self.status {
+            Status::NotCertified => None,
+            _ => self.upper,
+        }
+    }
+}
+
+/// The result at one node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeResult {
+    /// The node.
+    pub node: Node,
+    /// Why the pose was refused, if it was.
+    pub refused: Option<Refusal>,
+    /// Whether the solution branch was proved (false when refused).
+    pub branch_proved: bool,
+    /// One per measure, in [`Parameters::measures`] order (empty when refused).
+    pub measures: Vec<MeasureCell>,
+}
+
+fn cell_of(m: &crate::certify::MeasureReport) -> MeasureCell {
+    MeasureCell {
+        lower: m.lower,
+        upper: m.upper,
+        status: m.status,
+        verdict: m.fast_path.verdict,
+        corner: m.corner.as_ref().map(|c| c.value),
+        direction_deg: m.fast_path.direction_variation_deg.as_ref().map(|v| {
+            v.iter()
+                .map(|d| d.unwrap_or(f64::INFINITY))
+                .fold(0.0, f64::max)
+        }),
+    }
+}
+
+/// The node's result from a single-pose report (or refusal).
+pub fn node_result(
+    node: Node,
+    report: Result<PoseReport, SetupError>,
+    measures: &[String],
+) -> Result<NodeResult, MapError> {
+    let refused = |r| NodeResult {
+        node,
+        refused: Some(r),
+        branch_proved: false,
+        measures: Vec::new(),
+    };
+    Ok(match report {
+        Err(SetupError::Pose(PoseError::Unreachable(_))) => refused(Refusal::Unreachable),
+        Err(SetupError::Pose(PoseError::Singular(_))) => refused(Refusal::Singular),
+        Err(SetupError::Pose(PoseError::NotFinite { .. })) => refused(Refusal::NotFinite),
+        Err(SetupError::Eps { .. }) => refused(Refusal::Eps),
+        Ok(r) => {
+            let cells = measures
+                .iter()
+                .map(|k| {
+                    r.measure(k).map(cell_of).ok_or_else(|| {
+                        MapError::Robot(format!("robot {} has no measure {k}", r.robot))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            NodeResult {
+                node,
+                refused: None,
+                branch_proved: r.branch_proved,
+                measures: cells,
+            }
+        }
+    })
+}
+
+/// Certifies one node.
+pub fn certify_node(
+    robot: &Robot,
+    spec: &MapSpec,
+    measures: &[String],
+    node: Node,
+) -> Result<NodeResult, MapError> {
+    let req = Request {
+        pose: node.pose.map(Real::from_f64),
+        eps: spec.eps,
+        options: spec.options.clone(),
+        method: spec.method,
+        edges: None,
+    };
+    node_result(node, robot.certify(&req), measures)
+}
+
+/// A map: its parameters and the results at its nodes, in node order.
+#[derive(Clone, Debug)]
+pub struct Map {
+    /// The parameters.
+    pub params: Parameters,
+    /// The shard these nodes are (the whole map: `1/1`).
+    pub shard: Shard,
+    /// Number of nodes of the whole map (all shards).
+    pub total_nodes: usize,
+    /// The results of this shard's nodes, in node order.
+    pub nodes: Vec<NodeResult>,
+}
+
+/// Progress of a run.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Nodes finished (including those resumed from the journal).
+    pub done: usize,
+    /// Nodes of this shard.
+    pub total: usize,
+}
+
+/// How to run a map.
+#[derive(Clone, Copy, Default)]
+pub struct RunOptions<'a> {
+    /// Worker threads (`None`: all cores).
+    pub threads: Option<usize>,
+    /// Which part of the nodes to compute.
+    pub shard: Shard,
+    /// Set to stop after the chunk in progress ([`MapError::Interrupted`]).
+    pub cancel: Option<&'a AtomicBool>,
+    /// Called after each chunk.
+    pub progress: Option<&'a (dyn Fn(Progress) + Sync)>,
+}
+
+fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, MapError> {
+    let n = threads.unwrap_or(0);
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|_| MapError::Threads(n))
+}
+
+fn compute_chunk(
+    robot: &Robot,
+    spec: &MapSpec,
+    measures: &[String],
+    chunk: &[Node],
+) -> Result<Vec<NodeResult>, MapError> {
+    chunk
+        .par_iter()
+        .map(|n| certify_node(robot, spec, measures, *n))
+        .collect()
+}
+
+/// Computes a map (this shard's nodes) in memory.
+pub fn run(robot: &Robot, spec: &MapSpec, opts: &RunOptions) -> Result<Map, MapError> {
+    let params = spec.parameters(robot)?;
+    let all = nodes(&spec.domain, spec.grid);
+    let total_nodes = all.len();
+    let mine: Vec<Node> = all
+        .into_iter()
+        .filter(|n| opts.shard.has(n.index))
+        .collect();
+    let pool = pool(opts.threads)?;
+    let mut out = Vec::with_capacity(mine.len());
+    for chunk in mine.chunks(CHUNK) {
+        if opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(MapError::Interrupted {
+                done: out.len(),
+                total: mine.len(),
+            });
+        }
+        out.extend(pool.install(|| compute_chunk(robot, spec, &params.measures, chunk))?);
+        if let Some(p) = opts.progress {
+            p(Progress {
+                done: out.len(),
+                total: mine.len(),
+            });
+        }
+    }
+    Ok(Map {
+        params,
+        shard: opts.shard,
+        total_nodes,
+        nodes: out,
+    })
+}
+
+/// The journal's header: parameters, shard and chunk size (a resumed run must match it).
+#[derive(Serialize, Deserialize)]
+struct JournalHeader {
+    format: String,
+    parameters: Parameters,
+    shard: String,
+    chunk: usize,
+}
+
+const JOURNAL_FORMAT: &str = "robacc-verify map journal 1";
+
+/// The journal directory of an output directory.
+pub fn journal_dir(dir: &Path) -> PathBuf {
+    dir.join("journal")
+}
+
+fn chunk_path(dir: &Path, c: usize) -> PathBuf {
+    journal_dir(dir).join(format!("chunk-{c:06}.csv"))
+}
+
+/// Writes `text` to `path` atomically (a temporary file renamed over it).
+pub fn write_atomic(path: &Path, text: &[u8]) -> Result<(), MapError> {
+    let tmp = path.with_extension("tmp");
+    let mut f = fs::File::create(&tmp).map_err(io_err(&tmp))?;
+    f.write_all(text).map_err(io_err(&tmp))?;
+    f.sync_data().map_err(io_err(&tmp))?;
+    drop(f);
+    fs::rename(&tmp, path).map_err(io_err(path))
+}
+
+fn header_text(params: &Parameters, shard: Shard) -> Result<String, MapError> {
+    let h = JournalHeader {
+        format: JOURNAL_FORMAT.into(),
+        parameters: params.clone(),
+        shard: shard.text(),
+        chunk: CHUNK,
+    };
+    serde_json::to_string_pretty(&h)
+        .map(|s| s + "\n")
+        .map_err(|e| MapError::Spec(format!("cannot serialise the parameters: {e}")))
+}
+
+/// Reads a finished chunk; `None` when it is missing or does not hold exactly `expect`.
+fn read_chunk(path: &Path, expect: &[Node], n_measures: usize) -> Option<Vec<NodeResult>> {
+    let text = fs::read_to_string(path).ok()?;
+    let rows: Vec<NodeResult> = text
+        .lines()
+        .map(|l| csv::parse_row(l, n_measures))
+        .collect::<Result<_, _>>()
+        .ok()?;
+    let same = rows.len() == expect.len()
+        && rows
+            .iter()
+            .zip(expect)
+            .all(|(r, n)| r.node.index == n.index && r.node.pose == n.pose);
+    same.then_some(rows)
+}
+
+/// Computes a map (this shard's nodes) with a journal in `dir/journal/`: each finished chunk
+/// of [`CHUNK`] nodes is written at once, so an interrupted or killed run leaves its
+/// finished chunks. With `resume`, chunks already in the journal are read instead of
+/// recomputed (the parameters and shard must be those of the journal); without it, an
+/// existing journal is an error. The files of the map itself are written by
+/// [`crate::output::write_map`].
+pub fn run_in_dir(
+    robot: &Robot,
+    spec: &MapSpec,
+    opts: &RunOptions,
+    dir: &Path,
+    resume: bool,
+) -> Result<Map, MapError> {
+    let params = spec.parameters(robot)?;
+    let jdir = journal_dir(dir);
+    let head = header_text(&params, opts.shard)?;
+    let head_path = jdir.join("spec.json");
+    if head_path.exists() {
+        if !resume {
+            return Err(MapError::Mismatch(format!(
+                "{} holds a map already: use --resume to complete it, or another --out",
+                dir.display()
+            )));
+        }
+        let old = fs::read_to_string(&head_path).map_err(io_err(&head_path))?;
+        if old != head {
+            return Err(MapError::Mismatch(format!(
+                "--resume: the parameters or shard differ from those of the run in {} \
+                 (see {})",
+                dir.display(),
+                head_path.display()
+            )));
+        }
+    } else {
+        fs::create_dir_all(&jdir).map_err(io_err(&jdir))?;
+        write_atomic(&head_path, head.as_bytes())?;
+    }
+    let all = nodes(&spec.domain, spec.grid);
+    let total_nodes = all.len();
+    let mine: Vec<Node> = all
+        .into_iter()
+        .filter(|n| opts.shard.has(n.index))
+        .collect();
+    let nm = params.measures.len();
+    let pool = pool(opts.threads)?;
+    let mut out = Vec::with_capacity(mine.len());
+    for (c, chunk) in mine.chunks(CHUNK).enumerate() {
+        let path = chunk_path(dir, c);
+        if let Some(rows) = resume.then(|| read_chunk(&path, chunk, nm)).flatten() {
+            out.extend(rows);
+        } else {
+            if opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Err(MapError::Interrupted {
+                    done: out.len(),
+                    total: mine.len(),
+                });
+            }
+            let rows = pool.install(|| compute_chunk(robot, spec, &params.measures, chunk))?;
+            let text = pool.install(|| csv::write_rows(&rows, nm));
+            write_atomic(&path, text.as_bytes())?;
+            out.extend(rows);
+        }
+        if let Some(p) = opts.progress {
+            p(Progress {
+                done: out.len(),
+                total: mine.len(),
+            });
+        }
+    }
+    Ok(Map {
+        params,
+        shard: opts.shard,
+        total_nodes,
+        nodes: out,
+    })
+}
+
+/// Reads the map written in `dir` (its `map.json` and `nodes.csv`).
+pub fn load(dir: &Path) -> Result<Map, MapError> {
+    let jpath = dir.join("map.json");
+    let text = fs::read_to_string(&jpath).map_err(io_err(&jpath))?;
+    let fmt = |m: String| MapError::Format {
+        path: jpath.clone(),
+        message: m,
+    };
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| fmt(e.to_string()))?;
+    let params: Parameters = serde_json::from_value(v["parameters"].clone())
+        .map_err(|e| fmt(format!("parameters: {e}")))?;
+    let shard =
+        Shard::parse(v["shard"].as_str().unwrap_or("1/1")).map_err(|e| fmt(e.to_string()))?;
+    let total_nodes = v["total_nodes"]
+        .as_u64()
+        .ok_or_else(|| fmt("no total_nodes".into()))? as usize;
+    let cpath = dir.join("nodes.csv");
+    let nodes = csv::read_csv(&cpath, &params)?;
+    Ok(Map {
+        params,
+        shard,
+        total_nodes,
+        nodes,
+    })
+}
+
+/// Joins the shards of one map into the whole map (every shard `1/N..N/N` exactly once,
+/// with the same parameters).
+pub fn merge(parts: Vec<Map>) -> Result<Map, MapError> {
+    let first = parts
+        .first()
+        .ok_or_else(|| MapError::Mismatch("merge: no map given".into()))?;
+    let n = first.shard.n;
+    let params = first.params.clone();
+    let total = first.total_nodes;
+    let mut seen = vec![false; n];
+    for p in &parts {
+        if p.params != params {
+            return Err(MapError::Mismatch(
+                "merge: the maps have different parameters".into(),
+            ));
+        }
+        if p.shard.n != n || p.total_nodes != total {
+            return Err(MapError::Mismatch(format!(
+                "merge: shard {} does not belong to a split in {n}",
+                p.shard.text()
+            )));
+        }
+        if std::mem::replace(&mut seen[p.shard.k - 1], true) {
+            return Err(MapError::Mismatch(format!(
+                "merge: shard {} given twice",
+                p.shard.text()
+            )));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(MapError::Mismatch(format!(
+            "merge: shard {}/{n} missing",
+            k + 1
+        )));
+    }
+    let mut nodes: Vec<NodeResult> = parts.into_iter().flat_map(|p| p.nodes).collect();
+    nodes.sort_by_key(|r| r.node.index);
+    let expect = crate::study::map::nodes(&params.domain()?, params.grid);
+    if nodes.len() != expect.len()
+        || nodes
+            .iter()
+            .zip(&expect)
+            .any(|(r, e)| r.node.index != e.index || r.node.pose != e.pose)
+    {
+        return Err(MapError::Mismatch(
+            "merge: the shards do not hold exactly the map's nodes (an unfinished shard?)".into(),
+        ));
+    }
+    Ok(Map {
+        params,
+        shard: Shard::default(),
+        total_nodes: total,
+        nodes,
+    })
+}
+
+/// Summary of one measure on one layer.
+#[derive(Clone, Debug, Serialize)]
+pub struct LayerSummary {
+    /// Measure key.
+    pub measure: String,
+    /// Layer value (rad).
+    pub layer_rad: f64,
+    /// Nodes of the layer in this map.
+    pub nodes: usize,
+    /// Nodes refused (unreachable, singular...).
+    pub refused: usize,
+    /// Nodes with status certified.
+    pub certified: usize,
+    /// Nodes whose bounds are proved but not to the tolerance.
+    pub budget_exhausted: usize,
+    /// Nodes computed but not certified.
+    pub not_certified: usize,
+    /// `certified / nodes`.
+    pub certified_share: f64,
+    /// Smallest certified upper bound (SI).
+    pub upper_min: Option<f64>,
+    /// Largest certified upper bound (SI): the layer's worst case is at most this, over the
+    /// nodes with a proved bound.
+    pub upper_max: Option<f64>,
+    /// The pose (SI) of `upper_max`.
+    pub upper_max_pose: Option<[f64; 3]>,
+    /// Largest guaranteed lower bound (SI).
+    pub lower_max: Option<f64>,
+    /// Nodes per fast-path verdict.
+    pub corners_exact: usize,
+    /// See [`Agreement::CornersAgree`].
+    pub corners_agree: usize,
+    /// See [`Agreement::CornersUnderestimate`].
+    pub corners_underestimate: usize,
+    /// See [`Agreement::Unverified`].
+    pub unverified: usize,
+    /// Largest direction diagnostic (deg), when computed.
+    pub direction_max_deg: Option<f64>,
+}
+
+impl Map {
+    /// Per measure and layer: counts and extremes.
+    pub fn summary(&self) -> Vec<LayerSummary> {
+        let layers = self
+            .params
+            .domain()
+            .map(|d| d.layers().to_vec())
+            .unwrap_or_default();
+        let mut out = Vec::new();
+        for (mi, key) in self.params.measures.iter().enumerate() {
+            for (li, &lv) in layers.iter().enumerate() {
+                let mut s = LayerSummary {
+                    measure: key.clone(),
+                    layer_rad: lv,
+                    nodes: 0,
+                    refused: 0,
+                    certified: 0,
+                    budget_exhausted: 0,
+                    not_certified: 0,
+                    certified_share: 0.0,
+                    upper_min: None,
+                    upper_max: None,
+                    upper_max_pose: None,
+                    lower_max: None,
+                    corners_exact: 0,
+                    corners_agree: 0,
+                    corners_underestimate: 0,
+                    unverified: 0,
+                    direction_max_deg: None,
+                };
+                for r in self.nodes.iter().filter(|r| r.node.layer == li) {
+                    s.nodes += 1;
+                    let Some(c) = r.measures.get(mi) else {
+                        s.refused += 1;
+                        continue;
+                    };
+                    match c.status {
+                        Status::Certified => s.certified += 1,
+                        Status::BudgetExhausted => s.budget_exhausted += 1,
+                        Status::NotCertified => s.not_certified += 1,
+                    }
+                    match c.verdict {
+                        Agreement::CornersExact => s.corners_exact += 1,
+                        Agreement::CornersAgree => s.corners_agree += 1,
+                        Agreement::CornersUnderestimate => s.corners_underestimate += 1,
+                        Agreement::Unverified => s.unverified += 1,
+                    }
+                    if let Some(u) = c.plotted() {
+                        s.upper_min = Some(s.upper_min.map_or(u, |m| m.min(u)));
+                        if s.upper_max.is_none_or(|m| u > m) {
+                            s.upper_max = Some(u);
+                            s.upper_max_pose = Some(r.node.pose);
+                        }
+                    }
+                    if let Some(l) = c.lower.filter(|_| c.status != Status::NotCertified) {
+                        s.lower_max = Some(s.lower_max.map_or(l, |m| m.max(l)));
+                    }
+                    if let Some(d) = c.direction_deg {
+                        s.direction_max_deg = Some(s.direction_max_deg.map_or(d, |m| m.max(d)));
+                    }
+                }
+                s.certified_share = if s.nodes > 0 {
+                    s.certified as f64 / s.nodes as f64
+                } else {
+                    0.0
+                };
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// Whether every node of the map is certified in every measure.
+    pub fn all_certified(&self) -> bool {
+        self.nodes.iter().all(|r| {
+            r.refused.is_none() && r.measures.iter().all(|c| c.status == Status::Certified)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regions_parse_and_round_trip() {
+        let d = Region::parse("disk:245mm").unwrap();
+        assert_eq!(
+            d,
+            Region::Disk {
+                r: 0.245,
+                cx: 0.0,
+                cy: 0.0
+            }
+        );
+        for t in [
+            "disk:0.1@0.02,-0.03",
+            "box:-0.1,0.2,-0.05,0.05",
+            "polygon:0,0.3;-0.26,-0.15;0.26,-0.15",
+        ] {
+            let r = Region::parse(t).unwrap();
+            assert_eq!(Region::parse(&r.text()).unwrap(), r, "{t}");
+        }
+        for bad in [
+            "disk:-1",
+            "disk:0",
+            "box:1,0,0,1",
+            "polygon:0,0;1,1",
+            "circle:1",
+            "disk",
+            "disk:1@2",
+            "box:0,1,0",
+            "disk:nan",
+        ] {
+            assert!(Region::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn polygon_membership() {
+        // The unit square as a polygon agrees with the box on a dense grid.
+        let sq = Region::parse("polygon:0,0;1,0;1,1;0,1").unwrap();
+        let bx = Region::parse("box:0,1,0,1").unwrap();
+        for a in -5..=25 {
+            for b in -5..=25 {
+                let (x, y) = (a as f64 / 20.0, b as f64 / 20.0);
+                assert_eq!(sq.contains(x, y), bx.contains(x, y), "({x}, {y})");
+            }
+        }
+        // A triangle: the centroid is in, a point past a vertex is out.
+        let t = Region::parse("polygon:0,0.3;-0.26,-0.15;0.26,-0.15").unwrap();
+        assert!(t.contains(0.0, 0.0));
+        assert!(!t.contains(0.0, 0.31));
+        assert!(!t.contains(0.2, 0.2));
+    }
+
+    #[test]
+    fn disk_grid_counts_nodes_inside() {
+        // 11 × 11 grid over [-1, 1]²: nodes at multiples of 0.2; inside the unit disk are the
+        // integer points (a, b) with a² + b² <= 25: 81 of them (counted independently).
+        let d = Domain::Planar {
+            region: Region::parse("disk:1").unwrap(),
+            phi: vec![0.0, 0.1],
+        };
+        let n = nodes(&d, 11);
+        let mut count = 0;
+        for a in -5i32..=5 {
+            for b in -5i32..=5 {
+                if a * a + b * b <= 25 {
+                    count += 1;
+                }
+            }
+        }
+        assert_eq!(count, 81);
+        assert_eq!(n.len(), 2 * count);
+        assert!(n.iter().enumerate().all(|(k, v)| v.index == k));
+        assert_eq!(n[count].layer, 1);
+        // Symmetric and exact: the centre node is (0, 0).
+        assert!(n.iter().any(|v| v.pose == [0.0, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn polar_grid_has_one_centre_node() {
+        let d = Domain::Polar {
+            theta_max: 1.0,
+            sigma: vec![0.5],
+        };
+        let n = nodes(&d, 4);
+        assert_eq!(n.len(), 1 + 3 * 4);
+        assert_eq!(n[0].pose, [0.0, 0.0, 0.5]);
+        assert_eq!(n.last().unwrap().pose[1], 1.0);
+    }
+
+    #[test]
+    fn shards_partition_the_nodes() {
+        assert!(Shard::parse("0/3").is_err());
+        assert!(Shard::parse("4/3").is_err());
+        assert!(Shard::parse("3").is_err());
+        let s: Vec<Shard> = (1..=3)
+            .map(|k| Shard::parse(&format!("{k}/3")).unwrap())
+            .collect();
+        for i in 0..100 {
+            assert_eq!(s.iter().filter(|s| s.has(i)).count(), 1);
+        }
+    }
+}
