@@ -223,7 +223,7 @@ fn frame(domain: &Domain) -> ([f64; 2], [f64; 2]) {
             )
         }
         Domain::Polar { theta_max, .. } => {
-            let t = theta_max.to_degrees() * 1.04;
+            let t = theta_max.to_degrees() * 1.1;
             ([-t, -t], [t, t])
         }
     }
@@ -269,7 +269,7 @@ fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
 }
 
 /// Size of the plots (pixels).
-pub const SIZE: (u32, u32) = (820, 640);
+pub const SIZE: (u32, u32) = (760, 640);
 
 /// Draws every plot of `map` into `dir` as PNG and SVG; returns the file names written.
 pub fn plot_map(map: &Map, dir: &Path) -> Result<Vec<String>, PlotError> {
@@ -278,7 +278,12 @@ pub fn plot_map(map: &Map, dir: &Path) -> Result<Vec<String>, PlotError> {
     for s in plot_specs(map)? {
         let png = dir.join(format!("{}.png", s.stem));
         let root = BitMapBackend::new(&png, SIZE).into_drawing_area();
-        draw(map, &s, root, 1, &png)?;
+        // Polar cells are wedges: a 2-pixel raster keeps the PNGs small.
+        let px = match map.params.domain() {
+            Ok(Domain::Polar { .. }) => 2,
+            _ => 1,
+        };
+        draw(map, &s, root, px, &png)?;
         let svg = dir.join(format!("{}.svg", s.stem));
         let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
         draw(map, &s, root, 3, &svg)?;
@@ -345,7 +350,7 @@ impl Scale {
         out
     }
     fn step(&self) -> f64 {
-        let raw = (self.vmax - self.vmin) / 6.0;
+        let raw = (self.vmax - self.vmin) / 8.0;
         let p = 10f64.powf(raw.log10().floor());
         [1.0, 2.0, 5.0, 10.0]
             .into_iter()
@@ -368,11 +373,27 @@ impl Scale {
     }
 }
 
-/// Axis tick labels without a negative zero.
-fn axis_label(v: &f64) -> String {
-    let t = format!("{v:.2}");
-    if t == "-0.00" {
-        "0.00".into()
+/// `part / whole` in percent, two decimals, never rounded up to 100 (or down to 0).
+fn share_pct(part: usize, whole: usize) -> String {
+    let p = 100.0 * part as f64 / whole.max(1) as f64;
+    let t = format!("{p:.2}");
+    if part < whole && t == "100.00" {
+        "99.99".into()
+    } else if part > 0 && t == "0.00" {
+        "0.01".into()
+    } else {
+        t
+    }
+}
+
+/// Axis tick labels (`dec` decimals) without a negative zero.
+fn axis_label(v: f64, dec: usize) -> String {
+    let t = format!("{v:.dec$}");
+    if t.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        t.trim_start_matches('-').to_string()
     } else {
         t
     }
@@ -388,6 +409,7 @@ fn draw<DB: DrawingBackend>(
     path: &Path,
 ) -> Result<(), PlotError> {
     let err = draw_err(path);
+    let is_svg = path.extension().is_some_and(|e| e == "svg");
     let domain = map
         .params
         .domain()
@@ -443,8 +465,8 @@ fn draw<DB: DrawingBackend>(
         .titled(&title, (FAMILY, 19).into_font())
         .map_err(&err)?;
     let foot = format!(
-        "{nodes_here} nodes, {certified} certified ({:.1}%); hatched: no proved bound ({uncert}); light grey: unreachable{}",
-        100.0 * certified as f64 / nodes_here.max(1) as f64,
+        "{nodes_here} nodes, {certified} certified ({}%); hatched: no proved bound ({uncert}); light grey: unreachable{}",
+        share_pct(certified, nodes_here),
         if map.params.robot == "3rpr" && matches!(domain, Domain::Planar { .. }) {
             "; red: Type 2 singularity circle"
         } else {
@@ -455,12 +477,19 @@ fn draw<DB: DrawingBackend>(
     bottom
         .draw_text(&foot, &(FAMILY, 13).into_text_style(&bottom), (12, 14))
         .map_err(&err)?;
-    let (left, right) = main.split_horizontally(SIZE.0 as i32 - 150);
+    // A square plotting area: the left part is as wide as the plot is high, plus the labels.
+    let main_h = main.dim_in_pixel().1 as i32;
+    let (left, right) = main.split_horizontally((main_h + 20).min(SIZE.0 as i32 - 150));
     let (lo, hi) = frame(&domain);
     let (xd, yd) = match domain {
         Domain::Planar { .. } => ("x (m)", "y (m)"),
         Domain::Polar { .. } => ("θ cos φ (deg)", "θ sin φ (deg)"),
     };
+    let axis_dec = match domain {
+        Domain::Planar { .. } => 2,
+        Domain::Polar { .. } => 0,
+    };
+    let axis_fmt = |v: &f64| axis_label(*v, axis_dec);
     let mut chart = ChartBuilder::on(&left)
         .margin(10)
         .x_label_area_size(40)
@@ -472,8 +501,8 @@ fn draw<DB: DrawingBackend>(
         .disable_mesh()
         .x_desc(xd)
         .y_desc(yd)
-        .x_label_formatter(&axis_label)
-        .y_label_formatter(&axis_label)
+        .x_label_formatter(&axis_fmt)
+        .y_label_formatter(&axis_fmt)
         .label_style((FAMILY, 13))
         .axis_desc_style((FAMILY, 14))
         .draw()
@@ -490,7 +519,7 @@ fn draw<DB: DrawingBackend>(
         let flush = |run: Option<(i32, RGBColor)>, end: i32| -> Result<(), PlotError> {
             if let Some((start, c)) = run {
                 let (x0, y0) = (xr.start + start * px - base.0, row_y - base.1);
-                if px == 1 && end - start == 1 {
+                if !is_svg && px == 1 && end - start == 1 {
                     root.draw_pixel((x0, y0), &c).map_err(&err)?;
                 } else {
                     root.draw(&Rectangle::new(
@@ -515,8 +544,10 @@ fn draw<DB: DrawingBackend>(
                 }
                 Shade::Value(v) => {
                     let t = scale.t(v * factor);
-                    // SVG: 64 levels, so that rows merge into few rectangles.
-                    let t = if px > 1 { (t * 63.0).round() / 63.0 } else { t };
+                    // Quantised (SVG: 64 levels, so that rows merge into few rectangles;
+                    // PNG: 128, so that the files stay small).
+                    let levels = if is_svg { 63.0 } else { 127.0 };
+                    let t = (t * levels).round() / levels;
                     Some(colour(t))
                 }
             };
@@ -563,12 +594,15 @@ fn draw<DB: DrawingBackend>(
                         grey.stroke_width(1),
                     ))
                     .map_err(&err)?;
-                let (lx, ly) = (1.0 * tm * a.cos(), 1.0 * tm * a.sin());
+                let (lx, ly) = (1.055 * tm * a.cos(), 1.055 * tm * a.sin());
                 chart
                     .draw_series(std::iter::once(Text::new(
                         format!("{}°", 30 * k),
                         (lx, ly),
-                        (FAMILY, 12).into_font().color(&grey),
+                        (FAMILY, 12)
+                            .into_font()
+                            .color(&grey)
+                            .pos(Pos::new(HPos::Center, VPos::Center)),
                     )))
                     .map_err(&err)?;
             }
@@ -580,7 +614,7 @@ fn draw<DB: DrawingBackend>(
     let (x0, x1) = (12i32, 42i32);
     let (y0, y1) = (40i32, bh as i32 - 40);
     let _ = bw;
-    let steps = if px > 1 { 128 } else { y1 - y0 };
+    let steps = if is_svg { 128 } else { y1 - y0 };
     for k in 0..steps {
         let ya = y1 - (k + 1) * (y1 - y0) / steps;
         let yb = y1 - k * (y1 - y0) / steps;
@@ -644,7 +678,7 @@ mod tests {
     fn scales_and_ticks() {
         let s = Scale::new(11.2, 17.3);
         assert!(!s.log);
-        assert_eq!(s.ticks(), vec![12.0, 14.0, 16.0]);
+        assert_eq!(s.ticks(), vec![12.0, 13.0, 14.0, 15.0, 16.0, 17.0]);
         assert_eq!(s.label(12.0), "12");
         assert_eq!(s.t(11.2), 0.0);
         assert_eq!(s.t(17.3), 1.0);
@@ -657,7 +691,16 @@ mod tests {
         assert!((l.t(40.0 * (5500.0f64 / 40.0).sqrt()) - 0.5).abs() < 1e-12);
         let z = Scale::new(-0.001, 0.0021);
         assert!(z.ticks().contains(&0.0));
-        assert_eq!(z.label(0.0), "0.000");
+        assert_eq!(z.label(0.0), "0.0000");
+    }
+
+    #[test]
+    fn shares_never_round_to_all_or_nothing() {
+        assert_eq!(share_pct(6479, 6481), "99.97");
+        assert_eq!(share_pct(99_999, 100_000), "99.99");
+        assert_eq!(share_pct(1, 100_000), "0.01");
+        assert_eq!(share_pct(5, 5), "100.00");
+        assert_eq!(share_pct(0, 0), "0.00");
     }
 
     #[test]
