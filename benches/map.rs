@@ -3,7 +3,7 @@
 //! run; then the CSV and the plots.
 //!
 //! `cargo bench --bench map` (grid 1001, about 790,000 nodes; `MAP_GRID=301` for a quick
-//! run, `MAP_THREADS=K`). Prints wall and CPU time (the machine may be shared), nodes per
+//! run, `MAP_THREADS=K`, `MAP_REGION=disk:0.2` for another region). Prints wall and CPU time (the machine may be shared), nodes per
 //! second and the ratio. Peak memory: run the bench binary under `/usr/bin/time -v`.
 
 use std::time::Instant;
@@ -39,13 +39,14 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1001);
+    let region = std::env::var("MAP_REGION").unwrap_or_else(|_| "disk:0.245".into());
     let threads: Option<usize> = std::env::var("MAP_THREADS")
         .ok()
         .and_then(|v| v.parse().ok());
     let robot = Robot::by_name("3rpr", None).expect("built-in");
     let spec = MapSpec {
         domain: Domain::Planar {
-            region: Region::parse("disk:0.245").expect("region"),
+            region: Region::parse(&region).expect("region"),
             phi: vec![0.0],
         },
         grid,
@@ -122,7 +123,19 @@ fn main() {
                 && r.refused.is_none()
         })
         .count();
-    println!("grid {grid}: {n} nodes inside the disk, {certified} certified in both measures");
+    let bnb = m
+        .nodes
+        .iter()
+        .filter(|r| {
+            r.measures
+                .iter()
+                .any(|c| c.verdict != robacc_verify::certify::Agreement::CornersExact)
+        })
+        .count();
+    println!(
+        "{region}, grid {grid}: {n} nodes inside, {certified} certified in both measures, \
+         {bnb} of them by branch and bound in some measure"
+    );
     println!(
         "float corner map:  {t_float:.3} s wall, {c_float:.2} s CPU, {:.0} nodes/s (max {float_max:.3e})",
         n as f64 / t_float
