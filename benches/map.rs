@@ -104,9 +104,10 @@ fn main() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("dir");
     let t2 = Instant::now();
-    let csv = output::csv::csv_text(&m.params, &m.nodes);
-    std::fs::write(dir.join("nodes.csv"), &csv).expect("csv");
+    let csv_path = dir.join("nodes.csv");
+    output::csv::write_csv(&csv_path, &m.params, &m.nodes).expect("csv");
     let t_csv = t2.elapsed().as_secs_f64();
+    let csv_len = std::fs::metadata(&csv_path).map(|m| m.len()).unwrap_or(0);
     let t3 = Instant::now();
     let plots = output::plot::plot_map(&m, &dir).expect("plots");
     let t_plot = t3.elapsed().as_secs_f64();
@@ -151,7 +152,7 @@ fn main() {
     );
     println!(
         "nodes.csv: {t_csv:.3} s ({:.1} MB); plots ({} files, PNG + SVG): {t_plot:.3} s",
-        csv.len() as f64 / 1e6,
+        csv_len as f64 / 1e6,
         plots.len()
     );
 }

@@ -253,6 +253,30 @@ pub fn csv_text(params: &Parameters, nodes: &[NodeResult]) -> String {
     s
 }
 
+/// Writes the whole file to `path` atomically (a temporary file renamed over it), formatting
+/// and writing it in pieces so that the text of a large map is never all in memory.
+pub fn write_csv(path: &Path, params: &Parameters, nodes: &[NodeResult]) -> Result<(), MapError> {
+    use std::io::Write;
+    let tmp = path.with_extension("tmp");
+    let io = |p: &Path| {
+        let p = p.to_path_buf();
+        move |source| MapError::Io { path: p, source }
+    };
+    let f = fs::File::create(&tmp).map_err(io(&tmp))?;
+    let mut w = std::io::BufWriter::new(f);
+    let mut head = header(params);
+    head.push('\n');
+    w.write_all(head.as_bytes()).map_err(io(&tmp))?;
+    for piece in nodes.chunks(1 << 16) {
+        w.write_all(write_rows(piece, params.measures.len()).as_bytes())
+            .map_err(io(&tmp))?;
+    }
+    let f = w.into_inner().map_err(|e| io(&tmp)(e.into_error()))?;
+    f.sync_data().map_err(io(&tmp))?;
+    drop(f);
+    fs::rename(&tmp, path).map_err(io(path))
+}
+
 /// Reads `nodes.csv` of a map with these parameters.
 pub fn read_csv(path: &Path, params: &Parameters) -> Result<Vec<NodeResult>, MapError> {
     let text = fs::read_to_string(path).map_err(|source| MapError::Io {

@@ -87,7 +87,7 @@ pub fn write_map(map: &Map, dir: &Path, plots: bool) -> Result<Vec<PathBuf>, Out
         source,
     })?;
     let csv_path = dir.join("nodes.csv");
-    write_atomic(&csv_path, csv::csv_text(&map.params, &map.nodes).as_bytes())?;
+    csv::write_csv(&csv_path, &map.params, &map.nodes)?;
     let mut out = vec![csv_path];
     let plot_files = if plots {
         plot::plot_map(map, dir)?
