@@ -389,9 +389,13 @@ fn plots_are_produced_and_not_trivial() {
         let colours: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
         assert!(colours.len() > 50, "{stem}: {} colours", colours.len());
         // The hatching of uncertified nodes beyond the singularity circle (r = 0.25).
+        // (Some 20 nodes of ~17 × 17 pixels, half of them dark: thousands of pixels; text
+        // anti-aliasing gives a few grey pixels at most.)
+        let count = |c: [u8; 3]| img.pixels().filter(|p| p.0 == c).count();
+        let (dark, light) = (count([110, 110, 110]), count([205, 205, 205]));
         assert!(
-            img.pixels().any(|p| p.0 == [110, 110, 110]),
-            "{stem}: no hatching"
+            dark > 1000 && light > 1000,
+            "{stem}: no hatching ({dark}, {light})"
         );
         let svg = fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
         assert!(svg.starts_with("<svg"), "{stem}");
