@@ -240,7 +240,7 @@ fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
             ))
         }
     };
-    let grid = parse_count(&a.grid, "--grid", 100_000)?;
+    let grid = parse_count(&a.grid, "--grid", map::MAX_GRID)?;
     let eps = match &a.eps {
         Some(t) => parse_eps(robot, t)?,
         None => [robot.reference_eps(); 3],
@@ -284,6 +284,16 @@ fn map_failure(e: MapError, arg: &'static str) -> Failure {
         }
         e => Failure::Internal(e.to_string()),
     }
+}
+
+/// The flag a message starts with (`--grid must be ...`), and the rest.
+fn flag_of(m: &str) -> (&'static str, String) {
+    for f in ["--grid", "--phi", "--sigma", "--theta-max", "--region"] {
+        if let Some(rest) = m.strip_prefix(f) {
+            return (f, rest.trim_start_matches([' ', ':']).to_string());
+        }
+    }
+    ("--region", m.to_string())
 }
 
 fn out_failure(e: OutputError) -> Failure {
@@ -348,9 +358,15 @@ pub fn run_map(a: &MapArgs) -> Result<Outcome, Failure> {
         Some(s) => Shard::parse(s).map_err(|e| InputError::new("--shard", e))?,
         None => Shard::default(),
     };
-    // Validate before starting anything.
-    spec.parameters(&robot)
-        .map_err(|e| map_failure(e, "--region"))?;
+    // Validate before starting anything (the messages name their flag).
+    spec.parameters(&robot).map_err(|e| match e {
+        MapError::Robot(m) => Failure::Input(InputError::new("--robot", m)),
+        MapError::Spec(m) => {
+            let (flag, rest) = flag_of(&m);
+            Failure::Input(InputError::new(flag, rest))
+        }
+        e => map_failure(e, "--out"),
+    })?;
     let _ = ctrlc::set_handler(|| CANCEL.store(true, Ordering::SeqCst));
     let show = !a.quiet && std::io::stderr().is_terminal();
     let bar = indicatif::ProgressBar::hidden();
@@ -358,9 +374,15 @@ pub fn run_map(a: &MapArgs) -> Result<Outcome, Failure> {
         bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
         bar.set_style(
             indicatif::ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:40}] {pos}/{len} nodes, {per_sec}, ETA {eta}",
+                "{elapsed_precise} [{bar:40}] {pos}/{len} nodes, {rate}, ETA {eta}",
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .with_key(
+                "rate",
+                |st: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{:.0} nodes/s", st.per_sec());
+                },
+            )
             .progress_chars("=> "),
         );
     }

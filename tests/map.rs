@@ -524,6 +524,8 @@ fn cli_map_shards_and_merge() {
         (vec!["--region", "disk:-1"], "--region"),
         (vec!["--region", "disk:0.1", "--shard", "3/2"], "--shard"),
         (vec!["--sigma", "0deg"], "--robot"),
+        (vec!["--region", "disk:0.1", "--grid", "1"], "--grid"),
+        (vec!["--region", "disk:0.1", "--phi", "5parsec"], "--phi"),
     ] {
         let d = tmp("cli-bad");
         let out = bin()
@@ -534,7 +536,7 @@ fn cli_map_shards_and_merge() {
             .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(arg) || arg == "--robot", "{args:?}: {err}");
+        assert!(err.contains(&format!("error: {arg}:")), "{args:?}: {err}");
     }
     for d in [whole, merged].iter().chain(&dirs) {
         let _ = fs::remove_dir_all(d);

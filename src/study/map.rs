@@ -37,6 +37,9 @@ use crate::quantity::{parse_quantity, Kind};
 use crate::robots::Robot;
 use crate::scalar::Real;
 
+/// Largest grid size (10,001² ≈ 10⁸ nodes per layer: a CSV of some 25 GB).
+pub const MAX_GRID: usize = 10_001;
+
 /// Number of nodes per journal chunk (the unit of incremental writing and of resuming).
 pub const CHUNK: usize = 2048;
 
@@ -148,7 +151,7 @@ impl Region {
     /// optional units: `0.245`, `245mm`).
     pub fn parse(text: &str) -> Result<Region, MapError> {
         let t = text.trim();
-        let bad = |m: String| MapError::Spec(format!("--region {t:?}: {m}"));
+        let bad = |m: String| MapError::Spec(format!("{t:?}: {m}"));
         let len = |s: &str| -> Result<f64, MapError> {
             let r = parse_quantity(s.trim(), Kind::Length).map_err(|e| bad(e.to_string()))?;
             Ok(r.f)
@@ -347,7 +350,7 @@ enum DomainRecord {
 pub struct MapSpec {
     /// Where the nodes are.
     pub domain: Domain,
-    /// Nodes per side (planar) or per polar coordinate; at least 2.
+    /// Nodes per side (planar) or per polar coordinate; 2 to [`MAX_GRID`].
     pub grid: usize,
     /// Input error bound per joint (exact values).
     pub eps: [Real; 3],
@@ -444,8 +447,8 @@ impl MapSpec {
         if self.grid < 2 {
             return Err(MapError::Spec("--grid must be at least 2".into()));
         }
-        if self.grid > 100_000 {
-            return Err(MapError::Spec("--grid must be at most 100000".into()));
+        if self.grid > MAX_GRID {
+            return Err(MapError::Spec(format!("--grid must be at most {MAX_GRID}")));
         }
         let angles = robot.pose_is_angle();
         let domain_record = match &self.domain {
