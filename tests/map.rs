@@ -449,6 +449,34 @@ fn svg_texts(svg: &str) -> Vec<String> {
         .collect()
 }
 
+#[test]
+fn polar_plots_of_the_agile_eye() {
+    let robot = Robot::by_name("agile-eye", None).unwrap();
+    let mut spec = planar(&robot, "disk:1", &[0.0], 7);
+    spec.domain = Domain::Polar {
+        theta_max: 60f64.to_radians(),
+        sigma: vec![30f64.to_radians()],
+    };
+    let dir = tmp("polar");
+    let m = run_to(&robot, &spec, &RunOptions::default(), &dir);
+    assert_eq!(m.nodes.len(), 1 + 6 * 7);
+    for stem in ["tilt_sigma30deg", "torsion_sigma30deg"] {
+        let img = image::open(dir.join(format!("{stem}.png")))
+            .unwrap()
+            .to_rgb8();
+        let colours: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+        assert!(colours.len() > 20, "{stem}: {} colours", colours.len());
+        let texts = svg_texts(&fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap());
+        for t in ["90°", "180°", "deg", "θ cos φ (deg)"] {
+            assert!(
+                texts.iter().any(|x| x == t),
+                "{stem}: no {t:?} in {texts:?}"
+            );
+        }
+    }
+    let _ = fs::remove_dir_all(dir);
+}
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_robacc-verify"))
 }
