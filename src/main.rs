@@ -21,6 +21,8 @@ use robacc_verify::report;
 use robacc_verify::robots::{Robot, RobotError};
 use robacc_verify::Real;
 
+mod cli_map;
+
 /// The exit codes, shown by `--help` (keep in step with the README).
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -69,6 +71,11 @@ enum Command {
         #[command(subcommand)]
         what: RobotsCommand,
     },
+    /// Certified accuracy map of a workspace (a grid of poses).
+    #[command(long_about = cli_map::MAP_ABOUT, after_help = EXIT_CODES)]
+    Map(Box<cli_map::MapArgs>),
+    /// Join the shards of a map (`map --shard K/N`) into one map and its plots.
+    Merge(cli_map::MergeArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -484,6 +491,8 @@ fn run(cli: Cli) -> Result<Outcome, Failure> {
     match cli.command {
         Command::Pose(args) => run_pose(&args),
         Command::Robots { what } => run_robots(&what),
+        Command::Map(args) => cli_map::run_map(&args),
+        Command::Merge(args) => cli_map::run_merge(&args),
     }
 }
 

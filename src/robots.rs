@@ -32,7 +32,8 @@ pub struct Robot {
     kinematics: Kinematics,
     /// The design it was built from (`None` only for [`Robot::from_kinematics`]).
     design: Option<Box<Design>>,
-    /// The name reported: the built-in's name, or the design's `name` (else its family).
+    /// The name reported: the built-in's name, or the design's `name` (else
+    /// `<family> design`).
     label: String,
 }
 
@@ -256,11 +257,12 @@ impl Robot {
     }
 }
 
-/// The reported name of a design: its `name`, or its family.
+/// The reported name of a design: its `name`, or `<family> design` (never a built-in's
+/// name, which outputs may rely on, e.g. to draw the built-in 3-RPR's singular circle).
 fn design_label(d: &Design) -> String {
     d.name
         .clone()
-        .unwrap_or_else(|| d.family.name().to_string())
+        .unwrap_or_else(|| format!("{} design", d.family.name()))
 }
 
 /// Parses a working mode such as `+,-,+` (or `+-+`).
