@@ -4,11 +4,19 @@
 //! interval that contains every exact result obtainable from points of the operands
 //! (inari rounds each bound outward). Nothing here ever returns a value that is only an
 //! estimate, except the explicitly named [`Interval::mid`].
+//!
+//! inari is used without its `gmp` feature (no C build): the decimal input (`decimal.rs`) and
+//! the elementary functions `sin`, `cos`, `atan`, `asin`, `atan2` (`elementary.rs`) are
+//! enclosures of this crate's own, built on inari's outward-rounded `+ − × ÷ √` and, for
+//! exact comparisons and the reduction of huge angles, integer arithmetic.
 
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use inari::Interval as Ia;
+
+mod decimal;
+mod elementary;
 
 /// A closed interval of real numbers `[inf, sup]`, possibly empty, with outward rounding.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -19,7 +27,7 @@ impl Interval {
     pub const EMPTY: Interval = Interval(Ia::EMPTY);
     /// The whole real line.
     pub const ENTIRE: Interval = Interval(Ia::ENTIRE);
-    /// An enclosure of π.
+    /// An enclosure of π (the two doubles around it).
     pub const PI: Interval = Interval(Ia::PI);
     /// `[0, 0]`.
     pub const ZERO: Interval = Interval(inari::const_interval!(0.0, 0.0));
@@ -43,23 +51,14 @@ impl Interval {
         Ia::try_from((lo, hi)).ok().map(Interval)
     }
 
-    /// The tightest enclosure of a decimal number written as text (`"0.35"`, `"2e-4"`),
-    /// or `None` if the text is not a finite decimal number.
+    /// The tightest enclosure of the exact value of a decimal number written as text
+    /// (`"0.35"`, `"-2e-4"`, `".5"`, `"1.E+3"`): `[x, x]` when the decimal is exactly the double
+    /// `x`, else `[down, up]` with `down` and `up` the two neighbouring doubles around it.
+    /// Syntax: optional sign, digits with an optional point (at least one digit), optional
+    /// exponent `e`/`E` with optional sign. `None` for anything else (`nan`, `inf`, hex) and
+    /// for values beyond the largest double (`1e400`).
     pub fn from_decimal(text: &str) -> Option<Interval> {
-        let t = text.trim();
-        if t.is_empty()
-            || !t
-                .chars()
-                .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-'))
-            || !t.chars().any(|c| c.is_ascii_digit())
-        {
-            return None;
-        }
-        let x: Ia = format!("[{t}]").parse().ok()?;
-        if x.is_empty() || !x.inf().is_finite() || !x.sup().is_finite() {
-            return None;
-        }
-        Some(Interval(x))
+        decimal::enclose(text)
     }
 
     /// Lower bound (rounded down). `+∞` for the empty set.
@@ -142,112 +141,23 @@ impl Interval {
     pub fn min(self, other: Interval) -> Interval {
         Interval(self.0.min(other.0))
     }
-    /// Enclosure of `sin x` (MPFR: about a microsecond; keep out of hot loops).
-    pub fn sin(self) -> Interval {
-        Interval(self.0.sin())
-    }
-    /// Enclosure of `cos x` (MPFR).
-    pub fn cos(self) -> Interval {
-        Interval(self.0.cos())
-    }
-    /// Enclosure of `atan x` (MPFR).
-    pub fn atan(self) -> Interval {
-        Interval(self.0.atan())
-    }
-    /// Enclosure of `asin x` (MPFR).
-    pub fn asin(self) -> Interval {
-        Interval(self.0.asin())
-    }
-    /// Enclosure of `atan2(self, x)` (MPFR), the angle of the point `(x, self)`.
-    pub fn atan2(self, x: Interval) -> Interval {
-        Interval(self.0.atan2(x.0))
-    }
-    /// Enclosures of `(sin x, cos x)` without MPFR for narrow arguments (width ≤ 1e-6,
-    /// |x| ≤ 1e5): reduction by the nearest multiple `k` of π/2 with an interval π, then
-    /// Taylor polynomials of degree 19/18 on `r = x − k·π/2` (|r| ≤ 0.8) with Lagrange
-    /// remainders `|r|²¹/21!` and `r²⁰/20!` (below 5e-21). Wider or larger arguments use MPFR.
-    pub fn sin_cos(self) -> (Interval, Interval) {
-        if self.is_empty() || !(self.wid() <= 1e-6) || !(self.mag() <= 1e5) {
-            return (self.sin(), self.cos());
-        }
-        // Cody–Waite: π/2 = P1 + P2 + P3 with P1, P2 of 33 significant bits (so k·P1 and k·P2
-        // are exact for |k| < 2²⁰) and P3 enclosed from its exact decimal expansion.
-        const P1: f64 = 1.570_796_326_734_125_6;
-        const P2: f64 = 6.077_100_506_303_966e-11;
-        // P3 = 2.02226624879595073239968462009475771647620240390820…e-21, bracketed.
-        let p3 = Interval::new(2.022_266_248_795_950_3e-21, 2.022_266_248_795_951e-21)
-            .unwrap_or(Interval::ENTIRE);
-        let k = (self.mid() / std::f64::consts::FRAC_PI_2).round();
-        let kk = Interval::point(k);
-        let r = self - kk * Interval::point(P1) - kk * Interval::point(P2) - kk * p3;
-        if !(r.mag() <= 0.8) {
-            return (self.sin(), self.cos());
-        }
-        let tab = &*SIN_COS_TABLE;
-        let r2 = r.sqr();
-        // Horner: sin r = r(1 − r²/(2·3)(1 − r²/(4·5)(1 − …))), cos r = 1 − r²/(1·2)(1 − …),
-        // with the enclosed reciprocals of the table.
-        let mut s = Interval::ONE;
-        let mut c = Interval::ONE;
-        for n in (0..SIN_COS_TERMS).rev() {
-            s = Interval::ONE - r2 * s * tab.sin[n];
-            c = Interval::ONE - r2 * c * tab.cos[n];
-        }
-        let m2 = Interval::point(r.mag()).sqr();
-        let m4 = m2.sqr();
-        let m20 = m4.sqr().sqr() * m4;
-        let rem_c = (m20 * tab.inv_fact20).sup();
-        let rem_s = (m20 * Interval::point(r.mag()) * tab.inv_fact21).sup();
-        let sin_r = r * s + Interval::new(-rem_s, rem_s).unwrap_or(Interval::ENTIRE);
-        let cos_r = c + Interval::new(-rem_c, rem_c).unwrap_or(Interval::ENTIRE);
-        let (sn, cs) = match (k as i64).rem_euclid(4) {
-            0 => (sin_r, cos_r),
-            1 => (cos_r, -sin_r),
-            2 => (-sin_r, -cos_r),
-            _ => (-cos_r, sin_r),
-        };
-        (sn.intersect(Interval::UNIT), cs.intersect(Interval::UNIT))
-    }
-
     /// The interval widened by `r ≥ 0` on both sides (outward rounded).
     pub fn inflate(self, r: f64) -> Interval {
         self + Interval::new(-r, r).unwrap_or(Interval::ENTIRE)
     }
 }
 
-/// Number of Horner steps of [`Interval::sin_cos`] (degrees 19 and 18).
-const SIN_COS_TERMS: usize = 9;
-
-/// Enclosed constants of [`Interval::sin_cos`].
-struct SinCosTable {
-    /// `1/((2n)(2n+1))`, `n = 1..=9`.
-    sin: [Interval; SIN_COS_TERMS],
-    /// `1/((2n−1)(2n))`, `n = 1..=9`.
-    cos: [Interval; SIN_COS_TERMS],
-    /// `1/20!` and `1/21!`.
-    inv_fact20: Interval,
-    inv_fact21: Interval,
+/// `(m, e)` with `x = m·2^e` exactly, for a finite double `x ≥ 0` (`m < 2⁵³`).
+fn decompose(x: f64) -> (u64, i32) {
+    let bits = x.to_bits();
+    let exp = ((bits >> 52) & 0x7ff) as i32;
+    let frac = bits & ((1u64 << 52) - 1);
+    if exp == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1u64 << 52), exp - 1075)
+    }
 }
-
-static SIN_COS_TABLE: std::sync::LazyLock<SinCosTable> = std::sync::LazyLock::new(|| {
-    let recip = |x: f64| Interval::ONE / Interval::point(x);
-    let mut fact = Interval::ONE;
-    for i in 2..=20 {
-        fact = fact * Interval::point(f64::from(i));
-    }
-    SinCosTable {
-        sin: std::array::from_fn(|i| {
-            let n = 2.0 * (i + 1) as f64;
-            recip(n * (n + 1.0))
-        }),
-        cos: std::array::from_fn(|i| {
-            let n = 2.0 * (i + 1) as f64;
-            recip((n - 1.0) * n)
-        }),
-        inv_fact20: Interval::ONE / fact,
-        inv_fact21: Interval::ONE / (fact * Interval::point(21.0)),
-    }
-});
 
 impl Default for Interval {
     fn default() -> Self {
@@ -312,30 +222,6 @@ mod tests {
         assert!(Interval::from_decimal("nan").is_none());
         assert!(Interval::from_decimal("1e400").is_none());
         assert!(Interval::from_decimal("").is_none());
-    }
-
-    #[test]
-    fn fast_sin_cos_agrees_with_mpfr() {
-        let mut x = -12.0;
-        while x < 12.0 {
-            for iv in [Interval::point(x), Interval::new(x, x + 1e-9).unwrap()] {
-                let (s, c) = iv.sin_cos();
-                let (ms, mc) = (iv.sin(), iv.cos());
-                assert!(
-                    ms.subset(s.inflate(0.0)) || (s.inf() <= ms.inf() && ms.sup() <= s.sup()),
-                    "sin {x}: {s} vs {ms}"
-                );
-                assert!(mc.subset(c), "cos {x}: {c} vs {mc}");
-                let slack = 1e-15 + iv.wid();
-                assert!(
-                    s.wid() <= ms.wid() + slack && c.wid() <= mc.wid() + slack,
-                    "{x}: {s} {c}"
-                );
-            }
-            x += 0.0137;
-        }
-        let (s, c) = Interval::point(std::f64::consts::FRAC_PI_2).sin_cos();
-        assert!(s.contains(1.0) && c.inf() > 0.0 && c.sup() < 1e-15);
     }
 
     #[test]

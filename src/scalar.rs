@@ -138,7 +138,8 @@ pub trait Base: Scalar<Base = Self> {
     const RIGOROUS: bool;
     /// The double estimate for `f64`, the enclosure for [`Interval`].
     fn from_real(r: Real) -> Self;
-    /// `(sin x, cos x)` for any `x` (intervals call MPFR: setup only, not hot loops).
+    /// `(sin x, cos x)` for any `x` (for intervals: fast below width 1e-6 and `|x| ≤ 1e5`,
+    /// see [`Interval::sin_cos`]; wider or larger arguments cost more: setup only).
     fn sin_cos(self) -> (Self, Self);
     /// `atan2(self, x)`.
     fn atan2(self, x: Self) -> Self;
@@ -238,7 +239,7 @@ impl Scalar for Interval {
     /// (`|x| ≤ 10⁻⁵`: `sin x ∈ x − x³/3! ± m⁵/5!` and `cos x − 1 ∈ −x²/2! + [0, x⁴/4!]`, as
     /// `cos ξ > 0`; `10⁻³`: two more terms; `10⁻²`: two more), each with both remainders
     /// below the rounding error of `x` itself (`2⁻⁵³·|x|`), so no transcendental call and no
-    /// wider residuals; larger arguments use MPFR. The remainder bounds are products of
+    /// wider residuals; larger arguments use [`Interval::sin`] and [`Interval::cos`]. The remainder bounds are products of
     /// non-negative floats rounded up (`mul_up`), the tier's bound on `m` folded into a
     /// constant rounded up: `xⁿ/n! ≤ m·m_tierⁿ⁻¹/n!` (sine), `≤ x²·m_tierⁿ⁻²/n!` (versine).
     fn sin_vers_small(self) -> (Interval, Interval) {
@@ -327,18 +328,35 @@ mod tests {
         assert!(v.contains(0.0) && v.inf() <= (3e-4f64).cos() - 1.0);
     }
 
-    /// Against 256-bit MPFR values: every tier, both sides of every tier boundary, points
-    /// and intervals, and the width claim (remainders below the rounding of `x`). The
-    /// versine remainders are visible here (a bound 10× too small fails); the sine remainders
-    /// lie below the rounding of the polynomial, so no value test can see them.
+    /// Against 256-bit reference values (astro-float; the versine as `−2·sin²(x/2)`, exact to
+    /// 256 bits even where `cos x − 1` cancels): every tier, both sides of every tier
+    /// boundary, points and intervals, and the width claim (remainders below the rounding
+    /// of `x`). The versine remainders are visible here (a bound 10× too small fails); the
+    /// sine remainders lie below the rounding of the polynomial, so no value test can see
+    /// them.
     #[test]
     fn small_angle_enclosures_contain_the_exact_values() {
-        use rug::Float;
-        let exact = |x: f64| {
-            let f = Float::with_val(256, x);
-            (f.clone().sin(), f.cos() - 1u32)
+        use astro_float::{BigFloat, Consts, Radix, RoundingMode};
+        const P: usize = 256;
+        const RM: RoundingMode = RoundingMode::ToEven;
+        let mut cc = Consts::new().expect("astro-float constants");
+        let mut exact = |x: f64| {
+            let f = BigFloat::from_f64(x, P);
+            let h = f.div(&BigFloat::from_f64(2.0, P), P, RM).sin(P, RM, &mut cc);
+            let vers = h.mul(&h, P, RM).mul(&BigFloat::from_f64(-2.0, P), P, RM);
+            (f.sin(P, RM, &mut cc), vers)
         };
-        let contains = |iv: Interval, v: &Float| *v >= iv.inf() && *v <= iv.sup();
+        let big = |x: f64| BigFloat::from_f64(x, P);
+        let ge = |a: &BigFloat, b: &BigFloat| a.cmp(b).is_some_and(|c| c >= 0);
+        let contains = |iv: Interval, v: &BigFloat| ge(v, &big(iv.inf())) && ge(&big(iv.sup()), v);
+        // A double near a reference value (for a tolerance only), through its decimal text.
+        let to_f64 = |v: &BigFloat| -> f64 {
+            let mut cc = Consts::new().expect("astro-float constants");
+            let s = v.format(Radix::Dec, RM, &mut cc).expect("format");
+            s.parse().unwrap_or_else(|_| panic!("{s}"))
+        };
+        assert_eq!(to_f64(&big(-3.25e-7)), -3.25e-7);
+        assert_eq!(to_f64(&big(0.1)), 0.1);
         let mut xs: Vec<f64> = vec![0.0, 1e-300, 1e-12, 3.3e-9];
         for b in [1e-5f64, 1e-3, 1e-2] {
             for f in [0.3, 0.7, 0.999_999] {
@@ -369,16 +387,16 @@ mod tests {
             for x in [a, -a] {
                 let (s, v) = Interval::point(x).sin_vers_small();
                 let (es, ev) = exact(x);
-                assert!(contains(s, &es), "sin {x:e}: {s:?} misses {es}");
-                assert!(contains(v, &ev), "vers {x:e}: {v:?} misses {ev}");
+                assert!(contains(s, &es), "sin {x:e}: {s:?} misses {es:?}");
+                assert!(contains(v, &ev), "vers {x:e}: {v:?} misses {ev:?}");
                 let ulp = f64::EPSILON / 2.0 * x.abs();
                 assert!(
                     s.wid() <= 20.0 * ulp + 1e-300,
                     "sin {x:e}: width {:e}",
                     s.wid()
                 );
-                let vf = ev.to_f64().abs();
-                // (Above 10⁻², MPFR's `cos x − 1` is only absolutely tight.)
+                let vf = to_f64(&ev).abs();
+                // (Above 10⁻², the enclosures come from `cos x − 1`: only absolutely tight.)
                 assert!(
                     x.abs() > 1e-2 || v.wid() <= ulp + 5.0 * f64::EPSILON * vf + 1e-300,
                     "vers {x:e}: width {:e}",
