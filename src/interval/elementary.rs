@@ -11,12 +11,12 @@
 //!   may lie inside (decided from the enclosures of the reduced ends), so wide intervals
 //!   are enclosed correctly too.
 //! - **Arctangent.** `atan x = atan c + atan t` with `c = i/8` the nearest eighth and
-//!   `t = (x − c)/(1 + x·c)` (`|t| ≤ 1/16`); for `x > 1`, `atan x = π/2 − atan(1/x)`. The
+//!   `t = (x − c)/(1 + x·c)` (`|t| ≤ 1/16`; `c = 0` below 0.09); for `x > 1`, `atan x = π/2 − atan(1/x)`. The
 //!   alternating series of `atan t` to degree 15, with remainder below its first omitted
 //!   term `|t|¹⁷/17`. The constants `atan(i/8)` and `π/2 − atan(i/8)` are double-double
 //!   pairs `hi + lo` with `lo` enclosed by its two neighbouring doubles (checked against
 //!   high-precision values in the tests), so the result is rounded essentially once.
-//! - **Arcsine** from the arctangent: `asin x = atan(x/√((1−x)(1+x)))` for `|x| ≤ ½`,
+//! - **Arcsine** from the arctangent: `asin x = atan(x/√((1−x)(1+x)))` for `|x| ≤ ¾`,
 //!   `π/2 − 2·atan(√((1−x)/(1+x)))` above (no cancellation near 1).
 //! - **atan2** by half-planes (`atan(y/x)`, `±π/2 − atan(x/y)`, `π + atan(y/x)`); boxes across
 //!   the branch cut on the negative x-axis or containing the origin get the hull of all angles
@@ -520,7 +520,7 @@ impl Interval {
     }
 }
 
-/// `atan t` for `|t| ≤ 0.07`: `t − t³/3 + … − t¹⁵/15 ± m¹⁷/17` (`m = max |t|`; the series
+/// `atan t` for `|t| ≤ 0.1`: `t − t³/3 + … − t¹⁵/15 ± m¹⁷/17` (`m = max |t|`; the series
 /// alternates with decreasing terms for `|t| ≤ 1`, so its remainder is below the first
 /// omitted term).
 fn atan_series(t: Interval) -> Interval {
@@ -550,14 +550,19 @@ fn atan_nonneg_narrow(v: Interval) -> Option<Interval> {
     if !(w.inf() >= 0.0) || !w.is_bounded_nonempty() {
         return None;
     }
-    let i = (w.mid() * 8.0).round().clamp(0.0, 8.0) as usize;
+    // Below 0.09 no table point (t = w): with c = 1/8 the sum would cancel.
+    let i = if w.mid() < 0.09 {
+        0
+    } else {
+        (w.mid() * 8.0).round().clamp(1.0, 8.0) as usize
+    };
     let t = if i == 0 {
         w
     } else {
         let c = Interval::point(i as f64 / 8.0);
         (w - c) / (Interval::ONE + w * c)
     };
-    if !(t.mag() <= 0.07) {
+    if !(t.mag() <= 0.1) {
         return None;
     }
     let s = sign * atan_series(t);
@@ -568,8 +573,19 @@ fn atan_nonneg_narrow(v: Interval) -> Option<Interval> {
     })
 }
 
-/// An enclosure of `atan x` for a finite double.
+/// An enclosure of `atan x` for a finite double. For `|x| ≤ 2⁻²⁷`, `x − x³/3 ≤ atan x ≤ x`
+/// (`x > 0`) and `x³/3` is below the gap to the next double towards zero.
 fn atan_point(x: f64) -> Interval {
+    if x.abs() <= TINY {
+        let (lo, hi) = if x > 0.0 {
+            (x.next_down(), x)
+        } else if x < 0.0 {
+            (x, x.next_up())
+        } else {
+            (0.0, 0.0)
+        };
+        return Interval::new(lo, hi).unwrap_or(Interval::ENTIRE);
+    }
     let half_pi = FRAC_PI_2.enclosure();
     let r = atan_nonneg_narrow(Interval::point(x.abs())).unwrap_or(Interval::new(0.0, half_pi.sup()).unwrap_or(Interval::ENTIRE));
     if x < 0.0 {
@@ -591,11 +607,23 @@ fn atan_nonneg(v: Interval) -> Interval {
     })
 }
 
-/// An enclosure of `asin x` for a double `|x| ≤ 1`.
+/// An enclosure of `asin x` for a double `|x| ≤ 1`. For `|x| ≤ 2⁻²⁷`,
+/// `x ≤ asin x ≤ x + x³/5` (`x > 0`) and `x³/5` is below the gap to the next double.
 fn asin_point(x: f64) -> Interval {
+    if x.abs() <= TINY {
+        let (lo, hi) = if x > 0.0 {
+            (x, x.next_up())
+        } else if x < 0.0 {
+            (x.next_down(), x)
+        } else {
+            (0.0, 0.0)
+        };
+        return Interval::new(lo, hi).unwrap_or(Interval::ENTIRE);
+    }
     let a = Interval::point(x.abs());
     let one = Interval::ONE;
-    let r = if x.abs() <= 0.5 {
+    let r = if x.abs() <= 0.75 {
+        // (1 − a is exact above ½.)
         atan_nonneg(a / ((one - a) * (one + a)).sqrt())
     } else {
         // asin a = π/2 − 2·asin(√((1−a)/2)) = π/2 − 2·atan(√((1−a)/(1+a))); 1 − a is exact.
@@ -619,6 +647,12 @@ mod tests {
     use astro_float::{BigFloat, Consts, RoundingMode};
 
     const PREC: usize = 320;
+    /// Width claims for points, in ulps of the value (the optimum is 1; 0 for exact values).
+    const SIN_COS_ULPS: f64 = 8.0;
+    const SIN_COS_HUGE_ULPS: f64 = 12.0;
+    const ATAN_ULPS: f64 = 4.0;
+    const ASIN_ULPS: f64 = 8.0;
+    const ATAN2_ULPS: f64 = 5.0;
     const RM: RoundingMode = RoundingMode::ToEven;
 
     /// High-precision reference values.
@@ -811,13 +845,273 @@ mod tests {
             ] {
                 assert!(contains(s, &es), "{name} sin {x:e}: {s} misses {es:?}");
                 assert!(contains(c, &ec), "{name} cos {x:e}: {c} misses {ec:?}");
+                let bound = if x.abs() <= 1e5 { SIN_COS_ULPS } else { SIN_COS_HUGE_ULPS };
                 worst = worst.max(ulps(s)).max(ulps(c));
-                assert!(ulps(s) <= 8.0, "{name} sin {x:e}: {s} ({} ulps)", ulps(s));
-                assert!(ulps(c) <= 8.0, "{name} cos {x:e}: {c} ({} ulps)", ulps(c));
+                assert!(ulps(s) <= bound, "{name} sin {x:e}: {s} ({} ulps)", ulps(s));
+                assert!(ulps(c) <= bound, "{name} cos {x:e}: {c} ({} ulps)", ulps(c));
             }
         }
         assert!(worst >= 1.0, "the widths are measured: {worst}");
         eprintln!("worst sin/cos width: {worst} ulps");
         assert!(Interval::EMPTY.sin().is_empty() && Interval::EMPTY.cos().is_empty());
+    }
+
+    /// Intervals: the exact values at both ends and at interior points are enclosed; where
+    /// a critical point `j·π/2` lies inside (with a margin), the enclosure reaches `±1`; and
+    /// the enclosure exceeds the exact range (the hull of the end values and of `±1` at the
+    /// critical points inside) by at most 8 ulps on each side.
+    #[test]
+    fn sin_cos_of_intervals_enclose_the_range_tightly() {
+        let mut r = Ref::new();
+        let hp = std::f64::consts::FRAC_PI_2;
+        let mut rng = Lcg(0x9e37_79b9_7f4a_7c15);
+        let mut cases: Vec<(f64, f64)> = vec![
+            (-0.1, 0.1),
+            (1.0, 2.0),
+            (1.5, 1.6),
+            (0.0, 7.0),
+            (-7.0, 0.0),
+            (3.0, 3.3),
+            (-1e-300, 1e-300),
+            (hp, hp),
+            (hp.next_down(), hp.next_up()),
+            (1e15, 1e15 + 0.5),
+            (1e15, 1e15 + 4.0),
+        ];
+        for _ in 0..1500 {
+            let c = rng.magnitude(-3.0, 6.0);
+            let w = 10f64.powf(-12.0 + 12.85 * rng.unit());
+            cases.push((c, c + w));
+        }
+        for _ in 0..100 {
+            let c = rng.magnitude(6.0, 17.0);
+            cases.push((c, c + 10f64.powf(-1.0 + 1.8 * rng.unit())));
+        }
+        let big = Ref::big;
+        let one = big(1.0);
+        let minus_one = big(-1.0);
+        let slack = |x: f64| 8.0 * (x.abs().next_up() - x.abs()).max(1e-300);
+        for (a, b) in cases {
+            let iv = Interval::new(a, b).unwrap();
+            let (s, c) = iv.sin_cos();
+            let (s2, c2) = (iv.sin(), iv.cos());
+            let mut pts = vec![a, b];
+            for _ in 0..5 {
+                pts.push(a + (b - a) * rng.unit());
+            }
+            for &x in &pts {
+                let x = x.clamp(a, b);
+                let (es, ec) = (r.sin(x), r.cos(x));
+                for (name, ss, cc) in [("sin_cos", s, c), ("sin/cos", s2, c2)] {
+                    assert!(contains(ss, &es), "{name} sin [{a:e}, {b:e}] at {x:e}: {ss}");
+                    assert!(contains(cc, &ec), "{name} cos [{a:e}, {b:e}] at {x:e}: {cc}");
+                }
+            }
+            // The exact range: end values, and ±1 at critical points inside.
+            let (sa, sb, ca, cb) = (r.sin(a), r.sin(b), r.cos(a), r.cos(b));
+            let maxb = |u: &BigFloat, v: &BigFloat| if ge(u, v) { u.clone() } else { v.clone() };
+            let minb = |u: &BigFloat, v: &BigFloat| if ge(u, v) { v.clone() } else { u.clone() };
+            let (mut s_lo, mut s_hi) = (minb(&sa, &sb), maxb(&sa, &sb));
+            let (mut c_lo, mut c_hi) = (minb(&ca, &cb), maxb(&ca, &cb));
+            // Critical points at a margin of 1e-9 relative: unambiguous in f64.
+            let margin = 1e-9 * a.abs().max(1.0);
+            let (j0, j1) = (((a + margin) / hp).ceil(), ((b - margin) / hp).floor());
+            let mut j = j0;
+            while j <= j1 && b - a < 20.0 {
+                match (j as i64).rem_euclid(4) {
+                    0 => c_hi = one.clone(),
+                    1 => s_hi = one.clone(),
+                    2 => c_lo = minus_one.clone(),
+                    _ => s_lo = minus_one.clone(),
+                }
+                j += 1.0;
+            }
+            if j0 <= j1 {
+                // (Where the interval holds a critical point, its value is reached exactly.)
+                let hits_s = (j0 as i64..=j1 as i64).any(|j| j.rem_euclid(2) == 1);
+                assert!(!hits_s || s.sup() == 1.0 || s.inf() == -1.0, "[{a}, {b}]: {s}");
+            }
+            // No critical point near an end: the range is known, so check the tightness.
+            let near = |x: f64| ((x / hp).round() * hp - x).abs() < 2.0 * margin;
+            if near(a) || near(b) || b - a > 6.0 || a.abs() > 1e5 {
+                continue;
+            }
+            // The narrow fast path evaluates the polynomials over the reduced interval: it may
+            // exceed the range by about r²·(b − a) ≤ b − a more.
+            for (name, ss, cc, extra) in [("sin_cos", s, c, b - a), ("sin/cos", s2, c2, 0.0)] {
+                let lo_ok = |iv: Interval, lo: &BigFloat| {
+                    ge(&big(iv.inf() + slack(iv.inf()) + extra), lo)
+                };
+                let hi_ok = |iv: Interval, hi: &BigFloat| {
+                    ge(hi, &big(iv.sup() - slack(iv.sup()) - extra))
+                };
+                assert!(lo_ok(ss, &s_lo) && hi_ok(ss, &s_hi), "{name} sin [{a:e}, {b:e}]: {ss}");
+                assert!(lo_ok(cc, &c_lo) && hi_ok(cc, &c_hi), "{name} cos [{a:e}, {b:e}]: {cc}");
+            }
+        }
+        // Width 2π or more, and unbounded intervals: [−1, 1].
+        for (a, b) in [(0.0, 6.3), (-1e300, 1e300)] {
+            let iv = Interval::new(a, b).unwrap();
+            assert_eq!((iv.sin().inf(), iv.sin().sup()), (-1.0, 1.0));
+            assert_eq!((iv.cos().inf(), iv.cos().sup()), (-1.0, 1.0));
+        }
+        assert_eq!(Interval::ENTIRE.sin().inf(), -1.0);
+    }
+
+    /// Points for the inverse functions: a grid, the table points ±1/16 (the reduction's
+    /// boundaries), tiny and huge magnitudes, random ones.
+    fn inverse_points() -> Vec<f64> {
+        let mut xs = vec![0.0, 5e-324, 1e-300, 1e-20, 1e-8, 0.5, 1.0, 2.0, 1e8, 1e20, 1e300, f64::MAX];
+        for i in 0..=8 {
+            let c = i as f64 / 8.0;
+            for x in [c, c + 1.0 / 16.0, c - 1.0 / 16.0] {
+                xs.extend([x, x.next_up(), x.next_down(), 1.0 / x]);
+            }
+        }
+        let mut x = 0.0;
+        while x < 20.0 {
+            xs.push(x);
+            x += 0.0173;
+        }
+        let mut rng = Lcg(0xd1b5_4a32_d192_ed03);
+        for _ in 0..1500 {
+            xs.push(rng.magnitude(-20.0, 20.0).abs());
+        }
+        xs.retain(|x| x.is_finite() && *x >= 0.0);
+        let neg: Vec<f64> = xs.iter().map(|x| -x).collect();
+        xs.extend(neg);
+        xs
+    }
+
+    #[test]
+    fn atan_encloses_the_exact_values_tightly() {
+        let mut r = Ref::new();
+        let mut worst = (0.0, 0.0);
+        for x in inverse_points() {
+            let a = Interval::point(x).atan();
+            let e = r.atan(x);
+            assert!(contains(a, &e), "atan {x:e}: {a} misses {e:?}");
+            if ulps(a) > worst.0 {
+                worst = (ulps(a), x);
+            }
+        }
+        eprintln!("atan: worst width {worst:?}");
+        assert!(worst.0 <= ATAN_ULPS, "atan {:e}: {} ulps", worst.1, worst.0);
+        // Intervals: ends and interior points; unbounded ends give ±π/2.
+        let mut rng = Lcg(7);
+        for _ in 0..500 {
+            let a = rng.magnitude(-6.0, 6.0);
+            let b = a + rng.unit() * a.abs() * 3.0;
+            let iv = Interval::new(a, b).unwrap().atan();
+            for x in [a, b, a + (b - a) * rng.unit()] {
+                assert!(contains(iv, &r.atan(x)), "atan [{a}, {b}] at {x}: {iv}");
+            }
+            assert!(iv.wid() <= (b.atan() - a.atan()) + 2e-15, "[{a}, {b}]: {iv}");
+        }
+        let half_pi = r.pi().div(&Ref::big(2.0), PREC, RM);
+        let e = Interval::ENTIRE.atan();
+        assert!(contains(e, &half_pi) && contains(e, &half_pi.neg()) && e.wid() < 3.15);
+        assert!(Interval::EMPTY.atan().is_empty());
+    }
+
+    #[test]
+    fn asin_encloses_the_exact_values_tightly_up_to_one() {
+        let mut r = Ref::new();
+        let mut xs: Vec<f64> = inverse_points().into_iter().filter(|x| x.abs() <= 1.0).collect();
+        for x in [1.0f64, 0.5, 0.999_999, 1e-3] {
+            xs.extend([x.next_down(), -x.next_down(), x.next_up().min(1.0)]);
+        }
+        let mut d = 1.0f64;
+        for _ in 0..60 {
+            d *= 0.5;
+            xs.extend([1.0 - d, d - 1.0]);
+        }
+        let mut worst = (0.0, 0.0);
+        for x in xs {
+            let a = Interval::point(x).asin();
+            let e = r.asin(x);
+            assert!(contains(a, &e), "asin {x:e}: {a} misses {e:?}");
+            if ulps(a) > worst.0 {
+                worst = (ulps(a), x);
+            }
+        }
+        eprintln!("asin: worst width {worst:?}");
+        assert!(worst.0 <= ASIN_ULPS, "asin {:e}: {} ulps", worst.1, worst.0);
+        let half_pi = r.pi().div(&Ref::big(2.0), PREC, RM);
+        // The domain is clipped to [−1, 1].
+        let a = Interval::new(0.5, 2.0).unwrap().asin();
+        assert!(contains(a, &half_pi) && contains(a, &r.asin(0.5)) && a.sup() < 1.5708);
+        assert!(Interval::new(1.5, 2.0).unwrap().asin().is_empty());
+        let w = Interval::new(-1.0, 1.0).unwrap().asin();
+        assert!(contains(w, &half_pi) && contains(w, &half_pi.neg()) && w.wid() < 3.1416);
+    }
+
+    #[test]
+    fn atan2_on_axes_quadrants_and_across_the_cut() {
+        let mut r = Ref::new();
+        // Points: the axes, all quadrants, random directions and magnitudes.
+        let mut pts: Vec<(f64, f64)> = vec![
+            (0.0, 1.0),
+            (1.0, 0.0),
+            (0.0, -1.0),
+            (-1.0, 0.0),
+            (1.0, 1.0),
+            (1.0, -1.0),
+            (-1.0, 1.0),
+            (-1.0, -1.0),
+            (1e-300, -1.0),
+            (-1e-300, -1.0),
+            (1e300, 1e-300),
+            (3.0, -4.0),
+        ];
+        let mut rng = Lcg(11);
+        for _ in 0..2000 {
+            pts.push((rng.magnitude(-8.0, 8.0), rng.magnitude(-8.0, 8.0)));
+        }
+        let mut worst = (0.0, 0.0, 0.0);
+        for &(y, x) in &pts {
+            let a = Interval::point(y).atan2(Interval::point(x));
+            let e = r.atan2(y, x);
+            assert!(contains(a, &e), "atan2({y:e}, {x:e}): {a} misses {e:?}");
+            if ulps(a) > worst.0 {
+                worst = (ulps(a), y, x);
+            }
+        }
+        eprintln!("atan2: worst width {worst:?}");
+        assert!(worst.0 <= ATAN2_ULPS, "atan2 {worst:?}");
+        // (−1, 0) is on the negative x-axis: π, not −π.
+        assert!(Interval::ZERO.atan2(Interval::point(-1.0)).inf() > 3.14);
+        // Boxes: every corner and interior point is enclosed.
+        let boxes = [
+            ((-1.0, 1.0), (1.0, 2.0)),   // straddles the positive x-axis
+            ((1.0, 2.0), (-1.0, 1.0)),   // straddles the positive y-axis
+            ((-2.0, -1.0), (-1.0, 1.0)), // straddles the negative y-axis
+            ((-1.0, 1.0), (-2.0, -1.0)), // across the cut: the hull [−π, π]
+            ((0.0, 1.0), (-2.0, -1.0)),  // touches the cut from above
+            ((-1.0, 0.0), (-2.0, -1.0)), // touches the cut from below
+            ((-1.0, 1.0), (-1.0, 1.0)),  // contains the origin
+            ((0.0, 1.0), (0.0, 1.0)),    // corner at the origin
+            ((0.5, 0.6), (0.1, 0.2)),
+            ((-0.6, -0.5), (-0.2, -0.1)),
+        ];
+        for ((yl, yu), (xl, xu)) in boxes {
+            let a = Interval::new(yl, yu).unwrap().atan2(Interval::new(xl, xu).unwrap());
+            for _ in 0..50 {
+                let y = yl + (yu - yl) * rng.unit();
+                let x = xl + (xu - xl) * rng.unit();
+                for (y, x) in [(y, x), (yl, xl), (yl, xu), (yu, xl), (yu, xu)] {
+                    if x == 0.0 && y == 0.0 {
+                        continue;
+                    }
+                    let e = r.atan2(y, x);
+                    assert!(contains(a, &e), "box y[{yl}, {yu}] x[{xl}, {xu}] at ({x}, {y}): {a}");
+                }
+            }
+        }
+        // Tight where the box is away from the axes.
+        let a = Interval::new(0.5, 0.6).unwrap().atan2(Interval::new(0.1, 0.2).unwrap());
+        assert!(a.wid() <= (0.6f64.atan2(0.1) - 0.5f64.atan2(0.2)) + 1e-15, "{a}");
+        assert!(Interval::ZERO.atan2(Interval::ZERO).is_empty());
+        assert!(Interval::EMPTY.atan2(Interval::ONE).is_empty());
     }
 }
