@@ -148,3 +148,177 @@ pub(super) fn enclose(text: &str) -> Option<Interval> {
         Interval::new(lo, hi)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Checked with exact rationals (num-rational): the enclosure contains the exact decimal,
+    //! its ends are doubles with nothing between them (width 0 or one ulp), and it is a
+    //! point exactly when the decimal is a double.
+
+    use super::*;
+    use num_bigint::{BigInt, BigUint};
+    use num_rational::BigRational;
+    use proptest::prelude::*;
+
+    /// The exact value of a decimal `±digits·10^exp` (digits as text).
+    fn exact(negative: bool, digits: &str, exp: i32) -> BigRational {
+        let m = BigInt::parse_bytes(digits.as_bytes(), 10).unwrap();
+        let m = if negative { -m } else { m };
+        let ten = BigInt::from(10);
+        if exp >= 0 {
+            BigRational::from_integer(m * ten.pow(exp as u32))
+        } else {
+            BigRational::new(m, ten.pow((-exp) as u32))
+        }
+    }
+
+    fn rat(x: f64) -> BigRational {
+        BigRational::from_float(x).unwrap()
+    }
+
+    /// The exact decimal expansion of a double (every double is a finite decimal).
+    fn expansion(x: f64) -> String {
+        let r = rat(x.abs());
+        // x = n/2^k = n·5^k/10^k.
+        let k = r.denom().bits() - 1;
+        let n = r.numer() * BigInt::from(5).pow(k as u32);
+        format!("{}{}e-{k}", if x < 0.0 { "-" } else { "" }, n)
+    }
+
+    /// The claims for one decimal: contains it, tightest, point iff exact.
+    fn check(text: &str, value: &BigRational) {
+        let iv = Interval::from_decimal(text).unwrap_or_else(|| panic!("{text} rejected"));
+        let (lo, hi) = (iv.inf(), iv.sup());
+        assert!(rat(lo) <= *value && *value <= rat(hi), "{text}: {iv} misses it");
+        if rat(lo) == *value {
+            assert_eq!(lo, hi, "{text} is a double: a point");
+        } else {
+            assert!(rat(lo) < *value && *value < rat(hi), "{text}: {iv}");
+            assert_eq!(lo.next_up(), hi, "{text}: {iv} is not one ulp");
+        }
+    }
+
+    #[test]
+    fn exact_doubles_are_points_and_others_one_ulp() {
+        for (text, neg, digits, exp) in [
+            ("0.25", false, "25", -2),
+            ("-2", true, "2", 0),
+            ("0.1", false, "1", -1),
+            ("1e-300", false, "1", -300),
+            ("9007199254740992", false, "9007199254740992", 0),
+            ("9007199254740993", false, "9007199254740993", 0),
+            ("1.7976931348623157e308", false, "17976931348623157", 292),
+            ("2.2250738585072014e-308", false, "22250738585072014", -324),
+            ("4.9406564584124654e-324", false, "49406564584124654", -340),
+            ("+.5E1", false, "5", 0),
+            ("5.", false, "5", 0),
+            ("1e+5", false, "1", 5),
+            ("0003.1400e-0002", false, "314", -4),
+            ("-0.000000000000000000000000000001234", true, "1234", -33),
+        ] {
+            check(text, &exact(neg, digits, exp));
+        }
+        let x = Interval::from_decimal("0.1").unwrap();
+        assert!(x.inf() == 0.1 || x.sup() == 0.1);
+        // Below half the smallest subnormal: [0, 5e-324]; zero in any form is a point.
+        let t = Interval::from_decimal("1e-99999999999999999999").unwrap();
+        assert_eq!((t.inf(), t.sup()), (0.0, 5e-324));
+        let t = Interval::from_decimal("-3e-330").unwrap();
+        assert_eq!((t.inf(), t.sup()), (-5e-324, 0.0));
+        for z in ["0", "-0", "0.000", "0e999999999999999999999", ".0e-5"] {
+            let t = Interval::from_decimal(z).unwrap();
+            assert!(t.inf() == 0.0 && t.sup() == 0.0, "{z}");
+        }
+    }
+
+    #[test]
+    fn exact_expansions_halfway_cases_and_long_digit_strings() {
+        let mut seed = 0x0123_4567_89ab_cdefu64;
+        let mut xs = vec![0.1, 1.0 / 3.0, 5e-324, f64::MIN_POSITIVE, f64::MAX, 1e22, 1e23];
+        for _ in 0..300 {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let x = f64::from_bits(seed >> 1);
+            if x.is_finite() && x != 0.0 {
+                xs.push(x);
+            }
+        }
+        for x in xs {
+            // The exact expansion (up to ~770 digits) is the double itself.
+            let e = expansion(x);
+            let t = Interval::from_decimal(&e).unwrap();
+            assert!(t.inf() == x && t.sup() == x, "{e}: {t}");
+            check(&e, &rat(x));
+            // Halfway to the next double: strictly between, so the ulp around it.
+            let up = x.abs().next_up();
+            if up.is_finite() {
+                let mid = (rat(x.abs()) + rat(up)) / BigRational::from_integer(BigInt::from(2));
+                let k = mid.denom().bits() - 1;
+                let n = mid.numer() * BigInt::from(5).pow(k as u32);
+                let text = format!("{n}e-{k}");
+                check(&text, &mid);
+                let t = Interval::from_decimal(&text).unwrap();
+                assert!(t.inf() == x.abs() && t.sup() == up, "{text}: {t}");
+                // A digit appended just above / the expansion with its last digit lowered.
+                check(&format!("{n}1e-{}", k + 1), &exact(false, &format!("{n}1"), -(k as i32) - 1));
+            }
+        }
+        // 800 digits.
+        let long: String = std::iter::repeat("31415926535897932384").take(40).collect();
+        check(&format!("0.{long}"), &exact(false, &long, -800));
+        check(&format!("{long}e-790"), &exact(false, &long, -790));
+    }
+
+    #[test]
+    fn rejects_what_is_not_a_finite_decimal() {
+        for t in [
+            "", " ", "abc", "nan", "NaN", "inf", "-inf", "infinity", "1e", "e5", ".", "+", "-",
+            "1.2.3", "0x10", "1e5.5", "--1", "1_0", "1,5", "1e400", "-1e400", "1 2",
+            "1.7976931348623159e308", "[1]", "1/2",
+        ] {
+            assert!(Interval::from_decimal(t).is_none(), "{t:?} accepted");
+        }
+        // Just above the largest double, yet rounding to it: the upper end would be ∞.
+        assert!(Interval::from_decimal("1.7976931348623158e308").is_none());
+        // Whitespace around is ignored.
+        assert!(Interval::from_decimal("  0.5\n").is_some_and(|x| x.inf() == 0.5 && x.sup() == 0.5));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        /// Random significands (1–40 digits, a point anywhere), exponents across the double
+        /// range and beyond, both signs, both exponent letters.
+        #[test]
+        fn decimal_enclosure_is_exact_and_tightest(
+            digits in "[0-9]{1,40}",
+            point in 0usize..41,
+            exp in -360i32..330,
+            neg in any::<bool>(),
+            upper_e in any::<bool>(),
+        ) {
+            let point = point.min(digits.len());
+            let (int, frac) = digits.split_at(point);
+            let text = format!(
+                "{}{int}.{frac}{}{exp}",
+                if neg { "-" } else { "" },
+                if upper_e { "E" } else { "e" },
+            );
+            let value = exact(neg, &digits, exp - frac.len() as i32);
+            let max = rat(f64::MAX);
+            let abs = if neg { -value.clone() } else { value.clone() };
+            if abs > max {
+                prop_assert!(Interval::from_decimal(&text).is_none(), "{}", text);
+            } else {
+                check(&text, &value);
+            }
+        }
+    }
+
+    #[test]
+    fn parse_strips_leading_and_trailing_zeros() {
+        let d = Decimal::parse("00012.34000e3").unwrap();
+        assert_eq!(d.significand(), BigUint::from(1234u32));
+        assert_eq!(d.exp, 1);
+    }
+}
