@@ -342,7 +342,9 @@ mod tests {
         let mut cc = Consts::new().expect("astro-float constants");
         let mut exact = |x: f64| {
             let f = BigFloat::from_f64(x, P);
-            let h = f.div(&BigFloat::from_f64(2.0, P), P, RM).sin(P, RM, &mut cc);
+            let h = f
+                .div(&BigFloat::from_f64(2.0, P), P, RM)
+                .sin(P, RM, &mut cc);
             let vers = h.mul(&h, P, RM).mul(&BigFloat::from_f64(-2.0, P), P, RM);
             (f.sin(P, RM, &mut cc), vers)
         };

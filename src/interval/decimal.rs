@@ -189,7 +189,10 @@ mod tests {
     fn check(text: &str, value: &BigRational) {
         let iv = Interval::from_decimal(text).unwrap_or_else(|| panic!("{text} rejected"));
         let (lo, hi) = (iv.inf(), iv.sup());
-        assert!(rat(lo) <= *value && *value <= rat(hi), "{text}: {iv} misses it");
+        assert!(
+            rat(lo) <= *value && *value <= rat(hi),
+            "{text}: {iv} misses it"
+        );
         if rat(lo) == *value {
             assert_eq!(lo, hi, "{text} is a double: a point");
         } else {
@@ -234,7 +237,15 @@ mod tests {
     #[test]
     fn exact_expansions_halfway_cases_and_long_digit_strings() {
         let mut seed = 0x0123_4567_89ab_cdefu64;
-        let mut xs = vec![0.1, 1.0 / 3.0, 5e-324, f64::MIN_POSITIVE, f64::MAX, 1e22, 1e23];
+        let mut xs = vec![
+            0.1,
+            1.0 / 3.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            1e22,
+            1e23,
+        ];
         for _ in 0..300 {
             seed = seed
                 .wrapping_mul(6364136223846793005)
@@ -261,11 +272,14 @@ mod tests {
                 let t = Interval::from_decimal(&text).unwrap();
                 assert!(t.inf() == x.abs() && t.sup() == up, "{text}: {t}");
                 // A digit appended just above / the expansion with its last digit lowered.
-                check(&format!("{n}1e-{}", k + 1), &exact(false, &format!("{n}1"), -(k as i32) - 1));
+                check(
+                    &format!("{n}1e-{}", k + 1),
+                    &exact(false, &format!("{n}1"), -(k as i32) - 1),
+                );
             }
         }
         // 800 digits.
-        let long: String = std::iter::repeat("31415926535897932384").take(40).collect();
+        let long = "31415926535897932384".repeat(40);
         check(&format!("0.{long}"), &exact(false, &long, -800));
         check(&format!("{long}e-790"), &exact(false, &long, -790));
     }
@@ -273,9 +287,31 @@ mod tests {
     #[test]
     fn rejects_what_is_not_a_finite_decimal() {
         for t in [
-            "", " ", "abc", "nan", "NaN", "inf", "-inf", "infinity", "1e", "e5", ".", "+", "-",
-            "1.2.3", "0x10", "1e5.5", "--1", "1_0", "1,5", "1e400", "-1e400", "1 2",
-            "1.7976931348623159e308", "[1]", "1/2",
+            "",
+            " ",
+            "abc",
+            "nan",
+            "NaN",
+            "inf",
+            "-inf",
+            "infinity",
+            "1e",
+            "e5",
+            ".",
+            "+",
+            "-",
+            "1.2.3",
+            "0x10",
+            "1e5.5",
+            "--1",
+            "1_0",
+            "1,5",
+            "1e400",
+            "-1e400",
+            "1 2",
+            "1.7976931348623159e308",
+            "[1]",
+            "1/2",
         ] {
             assert!(Interval::from_decimal(t).is_none(), "{t:?} accepted");
         }

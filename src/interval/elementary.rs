@@ -94,7 +94,7 @@ const ATAN_EIGHTHS: [Dd; 9] = [
         lo: -2.147_838_844_445_698_3e-17,
     },
     Dd {
-        hi: 0.785_398_163_397_448_3,
+        hi: std::f64::consts::FRAC_PI_4,
         lo: 3.061_616_997_868_383e-17,
     },
 ];
@@ -131,7 +131,7 @@ const ACOT_EIGHTHS: [Dd; 9] = [
         lo: -2.831_157_406_069_101e-17,
     },
     Dd {
-        hi: 0.785_398_163_397_448_3,
+        hi: std::f64::consts::FRAC_PI_4,
         lo: 3.061_616_997_868_383e-17,
     },
 ];
@@ -209,9 +209,8 @@ static SIN_COS_TABLE: LazyLock<SinCosTable> = LazyLock::new(|| {
 });
 
 /// `1/(2k+1)`, `k = 1..=7`, enclosed.
-static ATAN_TABLE: LazyLock<[Interval; 7]> = LazyLock::new(|| {
-    std::array::from_fn(|k| Interval::ONE / Interval::point((2 * k + 3) as f64))
-});
+static ATAN_TABLE: LazyLock<[Interval; 7]> =
+    LazyLock::new(|| std::array::from_fn(|k| Interval::ONE / Interval::point((2 * k + 3) as f64)));
 
 /// `[−r, r]` (`r ≥ 0`).
 fn sym(r: f64) -> Interval {
@@ -225,7 +224,8 @@ const P2: f64 = 6.077_100_506_303_966e-11;
 
 /// P3 = 2.02226624879595073239968462009475771647620240390820…e-21, bracketed.
 fn p3() -> Interval {
-    Interval::new(2.022_266_248_795_950_3e-21, 2.022_266_248_795_951e-21).unwrap_or(Interval::ENTIRE)
+    Interval::new(2.022_266_248_795_950_3e-21, 2.022_266_248_795_951e-21)
+        .unwrap_or(Interval::ENTIRE)
 }
 
 /// An enclosure of `x − k·π/2` for every `x` of the interval, for an integer `|k| < 2²⁰`.
@@ -322,7 +322,11 @@ fn sin_cos_reduced(r: Interval) -> (Interval, Interval) {
         let (a, b) = (r.inf(), r.sup());
         let lo = if a > 0.0 { a.next_down() } else { a };
         let hi = if b < 0.0 { b.next_up() } else { b };
-        let c = if r.mag() == 0.0 { 1.0 } else { 1f64.next_down() };
+        let c = if r.mag() == 0.0 {
+            1.0
+        } else {
+            1f64.next_down()
+        };
         return (
             Interval::new(lo, hi).unwrap_or(Interval::UNIT),
             Interval::new(c, 1.0).unwrap_or(Interval::UNIT),
@@ -398,8 +402,8 @@ impl Interval {
         if self.is_empty() {
             return (Interval::EMPTY, Interval::EMPTY);
         }
-        // `wid` is rounded up: below 6.28 < 2π the interval misses some critical point.
-        if !self.is_bounded_nonempty() || !(self.wid() <= 6.28) {
+        // `wid` is rounded up: below 6.25 < 2π the interval misses some critical point.
+        if !self.is_bounded_nonempty() || !(self.wid() <= 6.25) {
             return (Interval::UNIT, Interval::UNIT);
         }
         let (a, b) = (self.inf(), self.sup());
@@ -587,7 +591,8 @@ fn atan_point(x: f64) -> Interval {
         return Interval::new(lo, hi).unwrap_or(Interval::ENTIRE);
     }
     let half_pi = FRAC_PI_2.enclosure();
-    let r = atan_nonneg_narrow(Interval::point(x.abs())).unwrap_or(Interval::new(0.0, half_pi.sup()).unwrap_or(Interval::ENTIRE));
+    let r = atan_nonneg_narrow(Interval::point(x.abs()))
+        .unwrap_or(Interval::new(0.0, half_pi.sup()).unwrap_or(Interval::ENTIRE));
     if x < 0.0 {
         -r
     } else {
@@ -775,7 +780,13 @@ mod tests {
             p,
             RM,
         );
-        let c = BigFloat::parse(&TWO_OVER_PI.to_string(), astro_float::Radix::Dec, p, RM, &mut cc);
+        let c = BigFloat::parse(
+            &TWO_OVER_PI.to_string(),
+            astro_float::Radix::Dec,
+            p,
+            RM,
+            &mut cc,
+        );
         let frac = scaled.sub(&c, p, RM);
         assert!(ge(&frac, &BigFloat::from_f64(1e-6, p)), "C too large");
         assert!(ge(&BigFloat::from_f64(1.0 - 1e-6, p), &frac), "C too small");
@@ -845,14 +856,17 @@ mod tests {
             ] {
                 assert!(contains(s, &es), "{name} sin {x:e}: {s} misses {es:?}");
                 assert!(contains(c, &ec), "{name} cos {x:e}: {c} misses {ec:?}");
-                let bound = if x.abs() <= 1e5 { SIN_COS_ULPS } else { SIN_COS_HUGE_ULPS };
+                let bound = if x.abs() <= 1e5 {
+                    SIN_COS_ULPS
+                } else {
+                    SIN_COS_HUGE_ULPS
+                };
                 worst = worst.max(ulps(s)).max(ulps(c));
                 assert!(ulps(s) <= bound, "{name} sin {x:e}: {s} ({} ulps)", ulps(s));
                 assert!(ulps(c) <= bound, "{name} cos {x:e}: {c} ({} ulps)", ulps(c));
             }
         }
         assert!(worst >= 1.0, "the widths are measured: {worst}");
-        eprintln!("worst sin/cos width: {worst} ulps");
         assert!(Interval::EMPTY.sin().is_empty() && Interval::EMPTY.cos().is_empty());
     }
 
@@ -903,8 +917,14 @@ mod tests {
                 let x = x.clamp(a, b);
                 let (es, ec) = (r.sin(x), r.cos(x));
                 for (name, ss, cc) in [("sin_cos", s, c), ("sin/cos", s2, c2)] {
-                    assert!(contains(ss, &es), "{name} sin [{a:e}, {b:e}] at {x:e}: {ss}");
-                    assert!(contains(cc, &ec), "{name} cos [{a:e}, {b:e}] at {x:e}: {cc}");
+                    assert!(
+                        contains(ss, &es),
+                        "{name} sin [{a:e}, {b:e}] at {x:e}: {ss}"
+                    );
+                    assert!(
+                        contains(cc, &ec),
+                        "{name} cos [{a:e}, {b:e}] at {x:e}: {cc}"
+                    );
                 }
             }
             // The exact range: end values, and ±1 at critical points inside.
@@ -929,7 +949,10 @@ mod tests {
             if j0 <= j1 {
                 // (Where the interval holds a critical point, its value is reached exactly.)
                 let hits_s = (j0 as i64..=j1 as i64).any(|j| j.rem_euclid(2) == 1);
-                assert!(!hits_s || s.sup() == 1.0 || s.inf() == -1.0, "[{a}, {b}]: {s}");
+                assert!(
+                    !hits_s || s.sup() == 1.0 || s.inf() == -1.0,
+                    "[{a}, {b}]: {s}"
+                );
             }
             // No critical point near an end: the range is known, so check the tightness.
             let near = |x: f64| ((x / hp).round() * hp - x).abs() < 2.0 * margin;
@@ -939,14 +962,18 @@ mod tests {
             // The narrow fast path evaluates the polynomials over the reduced interval: it may
             // exceed the range by about r²·(b − a) ≤ b − a more.
             for (name, ss, cc, extra) in [("sin_cos", s, c, b - a), ("sin/cos", s2, c2, 0.0)] {
-                let lo_ok = |iv: Interval, lo: &BigFloat| {
-                    ge(&big(iv.inf() + slack(iv.inf()) + extra), lo)
-                };
-                let hi_ok = |iv: Interval, hi: &BigFloat| {
-                    ge(hi, &big(iv.sup() - slack(iv.sup()) - extra))
-                };
-                assert!(lo_ok(ss, &s_lo) && hi_ok(ss, &s_hi), "{name} sin [{a:e}, {b:e}]: {ss}");
-                assert!(lo_ok(cc, &c_lo) && hi_ok(cc, &c_hi), "{name} cos [{a:e}, {b:e}]: {cc}");
+                let lo_ok =
+                    |iv: Interval, lo: &BigFloat| ge(&big(iv.inf() + slack(iv.inf()) + extra), lo);
+                let hi_ok =
+                    |iv: Interval, hi: &BigFloat| ge(hi, &big(iv.sup() - slack(iv.sup()) - extra));
+                assert!(
+                    lo_ok(ss, &s_lo) && hi_ok(ss, &s_hi),
+                    "{name} sin [{a:e}, {b:e}]: {ss}"
+                );
+                assert!(
+                    lo_ok(cc, &c_lo) && hi_ok(cc, &c_hi),
+                    "{name} cos [{a:e}, {b:e}]: {cc}"
+                );
             }
         }
         // Width 2π or more, and unbounded intervals: [−1, 1].
@@ -961,7 +988,20 @@ mod tests {
     /// Points for the inverse functions: a grid, the table points ±1/16 (the reduction's
     /// boundaries), tiny and huge magnitudes, random ones.
     fn inverse_points() -> Vec<f64> {
-        let mut xs = vec![0.0, 5e-324, 1e-300, 1e-20, 1e-8, 0.5, 1.0, 2.0, 1e8, 1e20, 1e300, f64::MAX];
+        let mut xs = vec![
+            0.0,
+            5e-324,
+            1e-300,
+            1e-20,
+            1e-8,
+            0.5,
+            1.0,
+            2.0,
+            1e8,
+            1e20,
+            1e300,
+            f64::MAX,
+        ];
         for i in 0..=8 {
             let c = i as f64 / 8.0;
             for x in [c, c + 1.0 / 16.0, c - 1.0 / 16.0] {
@@ -995,7 +1035,6 @@ mod tests {
                 worst = (ulps(a), x);
             }
         }
-        eprintln!("atan: worst width {worst:?}");
         assert!(worst.0 <= ATAN_ULPS, "atan {:e}: {} ulps", worst.1, worst.0);
         // Intervals: ends and interior points; unbounded ends give ±π/2.
         let mut rng = Lcg(7);
@@ -1006,7 +1045,10 @@ mod tests {
             for x in [a, b, a + (b - a) * rng.unit()] {
                 assert!(contains(iv, &r.atan(x)), "atan [{a}, {b}] at {x}: {iv}");
             }
-            assert!(iv.wid() <= (b.atan() - a.atan()) + 2e-15, "[{a}, {b}]: {iv}");
+            assert!(
+                iv.wid() <= (b.atan() - a.atan()) + 2e-15,
+                "[{a}, {b}]: {iv}"
+            );
         }
         let half_pi = r.pi().div(&Ref::big(2.0), PREC, RM);
         let e = Interval::ENTIRE.atan();
@@ -1017,7 +1059,10 @@ mod tests {
     #[test]
     fn asin_encloses_the_exact_values_tightly_up_to_one() {
         let mut r = Ref::new();
-        let mut xs: Vec<f64> = inverse_points().into_iter().filter(|x| x.abs() <= 1.0).collect();
+        let mut xs: Vec<f64> = inverse_points()
+            .into_iter()
+            .filter(|x| x.abs() <= 1.0)
+            .collect();
         for x in [1.0f64, 0.5, 0.999_999, 1e-3] {
             xs.extend([x.next_down(), -x.next_down(), x.next_up().min(1.0)]);
         }
@@ -1035,15 +1080,22 @@ mod tests {
                 worst = (ulps(a), x);
             }
         }
-        eprintln!("asin: worst width {worst:?}");
         assert!(worst.0 <= ASIN_ULPS, "asin {:e}: {} ulps", worst.1, worst.0);
         let half_pi = r.pi().div(&Ref::big(2.0), PREC, RM);
         // The domain is clipped to [−1, 1].
         let a = Interval::new(0.5, 2.0).unwrap().asin();
-        assert!(contains(a, &half_pi) && contains(a, &r.asin(0.5)) && a.sup() < 1.5708);
+        assert!(
+            contains(a, &half_pi)
+                && contains(a, &r.asin(0.5))
+                && a.sup() < std::f64::consts::FRAC_PI_2 + 1e-15
+        );
         assert!(Interval::new(1.5, 2.0).unwrap().asin().is_empty());
         let w = Interval::new(-1.0, 1.0).unwrap().asin();
-        assert!(contains(w, &half_pi) && contains(w, &half_pi.neg()) && w.wid() < 3.1416);
+        assert!(
+            contains(w, &half_pi)
+                && contains(w, &half_pi.neg())
+                && w.wid() < std::f64::consts::PI + 1e-15
+        );
     }
 
     #[test]
@@ -1077,10 +1129,10 @@ mod tests {
                 worst = (ulps(a), y, x);
             }
         }
-        eprintln!("atan2: worst width {worst:?}");
         assert!(worst.0 <= ATAN2_ULPS, "atan2 {worst:?}");
         // (−1, 0) is on the negative x-axis: π, not −π.
-        assert!(Interval::ZERO.atan2(Interval::point(-1.0)).inf() > 3.14);
+        let pi = Interval::ZERO.atan2(Interval::point(-1.0));
+        assert!(contains(pi, &r.pi()) && pi.inf() > 3.0);
         // Boxes: every corner and interior point is enclosed.
         let boxes = [
             ((-1.0, 1.0), (1.0, 2.0)),   // straddles the positive x-axis
@@ -1095,7 +1147,9 @@ mod tests {
             ((-0.6, -0.5), (-0.2, -0.1)),
         ];
         for ((yl, yu), (xl, xu)) in boxes {
-            let a = Interval::new(yl, yu).unwrap().atan2(Interval::new(xl, xu).unwrap());
+            let a = Interval::new(yl, yu)
+                .unwrap()
+                .atan2(Interval::new(xl, xu).unwrap());
             for _ in 0..50 {
                 let y = yl + (yu - yl) * rng.unit();
                 let x = xl + (xu - xl) * rng.unit();
@@ -1104,13 +1158,21 @@ mod tests {
                         continue;
                     }
                     let e = r.atan2(y, x);
-                    assert!(contains(a, &e), "box y[{yl}, {yu}] x[{xl}, {xu}] at ({x}, {y}): {a}");
+                    assert!(
+                        contains(a, &e),
+                        "box y[{yl}, {yu}] x[{xl}, {xu}] at ({x}, {y}): {a}"
+                    );
                 }
             }
         }
         // Tight where the box is away from the axes.
-        let a = Interval::new(0.5, 0.6).unwrap().atan2(Interval::new(0.1, 0.2).unwrap());
-        assert!(a.wid() <= (0.6f64.atan2(0.1) - 0.5f64.atan2(0.2)) + 1e-15, "{a}");
+        let a = Interval::new(0.5, 0.6)
+            .unwrap()
+            .atan2(Interval::new(0.1, 0.2).unwrap());
+        assert!(
+            a.wid() <= (0.6f64.atan2(0.1) - 0.5f64.atan2(0.2)) + 1e-15,
+            "{a}"
+        );
         assert!(Interval::ZERO.atan2(Interval::ZERO).is_empty());
         assert!(Interval::EMPTY.atan2(Interval::ONE).is_empty());
     }
