@@ -409,6 +409,10 @@ impl Interval {
         let (a, b) = (self.inf(), self.sup());
         let (ka, ra) = reduce_point(a);
         let (kb, rb) = if a == b { (ka, ra) } else { reduce_point(b) };
+        // The critical-point logic below needs |r| < π/2 (always so: |r| ≤ π/4 + rounding).
+        if !(ra.mag() <= 0.8 && rb.mag() <= 0.8) {
+            return (Interval::UNIT, Interval::UNIT);
+        }
         let (sa, ca) = rotate(ka, sin_cos_reduced(ra));
         let (sb, cb) = rotate(kb, sin_cos_reduced(rb));
         let (mut s, mut c) = (sa.hull(sb), ca.hull(cb));
