@@ -309,7 +309,7 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
             return false;
         }
         // Cheap float screen first (an estimate, never trusted alone): only when it says the
-        // gap is nearly met is the rigorous interval check (MPFR) done.
+        // gap is nearly met is the rigorous interval check (the general interval functions) done.
         let (uf, lf) = (self.m.value_f64(ub), self.m.value_f64(self.best_l));
         let abs_tol = self.opts.abs_tol_of(&self.m);
         if uf - lf > 2.0 * (self.opts.rel_tol * uf).max(abs_tol) + 1e-300 {

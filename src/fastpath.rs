@@ -823,7 +823,7 @@ fn angle_of(x: Interval, y: Interval) -> Option<Interval> {
     if !(x.inf() > 0.0) {
         return None;
     }
-    // The angle is atan(z) with z = y/x, and atan(z) ∈ z + [−1, 1]·|z|³/3: no MPFR call.
+    // The angle is atan(z) with z = y/x, and atan(z) ∈ z + [−1, 1]·|z|³/3: no general atan call.
     let z = y / x;
     let m = z.mag();
     if !(m < 0.5) {

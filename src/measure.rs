@@ -152,8 +152,8 @@ impl Measure {
 }
 
 /// Enclosure of `atan z` for `z ≥ 0`. For small `z` the alternating Taylor series gives
-/// `p(z) − z⁷/7 ≤ atan z ≤ p(z)` with `p(z) = z − z³/3 + z⁵/5` (no MPFR call); where that
-/// enclosure would be wider than a few ulps, MPFR.
+/// `p(z) − z⁷/7 ≤ atan z ≤ p(z)` with `p(z) = z − z³/3 + z⁵/5` (no general atan call); where that
+/// enclosure would be wider than a few ulps, the general enclosure of `Interval::atan`.
 fn atan_nonneg(z: Interval) -> Interval {
     if !(z.sup() <= 0.01) {
         return z.atan();
@@ -176,8 +176,8 @@ fn atan_nonneg(z: Interval) -> Interval {
 
 /// Enclosure of `asin z` for `0 ≤ z ≤ 1`. The Taylor coefficients of `asin` are positive and
 /// decreasing (1, 1/6, 3/40, 5/112, …), so with `p(z) = z + z³/6 + 3z⁵/40`,
-/// `p(z) ≤ asin z ≤ p(z) + (5/112)·z⁷/(1 − z²)` (no MPFR call); where that enclosure would be
-/// wider than a few ulps, MPFR.
+/// `p(z) ≤ asin z ≤ p(z) + (5/112)·z⁷/(1 − z²)` (no general asin call); where that enclosure would be
+/// wider than a few ulps, the general enclosure of `Interval::asin`.
 fn asin_nonneg(z: Interval) -> Interval {
     if !(z.sup() <= 0.01) {
         return z.asin();
@@ -216,7 +216,7 @@ mod tests {
     }
 
     #[test]
-    fn series_enclosures_contain_mpfr_values() {
+    fn series_enclosures_contain_the_reference_values() {
         use super::{asin_nonneg, atan_nonneg};
         for z in [0.0, 1e-9, 3e-4, 2e-3, 0.0099, 0.2, 0.7] {
             let iz = Interval::point(z);

@@ -155,7 +155,7 @@ impl Model<3> for Rrr3 {
             let u0 = [(cg * d[0] - sg * d[1]) / dn, (sg * d[0] + cg * d[1]) / dn];
             let e0 = [d[0] - l1 * u0[0], d[1] - l1 * u0[1]];
             // q_i0 itself: an estimate for reports, and an enclosure only where a stroke needs
-            // it (interval atan2 calls MPFR: the costliest step of the set-up otherwise).
+            // it (the interval atan2 is the costliest step of the set-up otherwise).
             if B::RIGOROUS && leg.stroke.is_none() {
                 nom.rb[i] = rb;
                 nom.u0[i] = u0;
