@@ -42,6 +42,28 @@ pub struct Request<const N: usize> {
     pub edges: Option<usize>,
 }
 
+impl<const N: usize> Request<N> {
+    /// A request with the default options (relative tolerance 1e-6, no absolute tolerance,
+    /// budgets of 200 000 boxes and 30 s per measure), the default method
+    /// ([`Method::Both`]: the corner fast path, branch and bound where it cannot prove the
+    /// corners exact) and no edge sampling.
+    ///
+    /// ```
+    /// use robacc_verify::{Real, Request};
+    /// let req = Request::new([Real::decimal("0.05").unwrap(); 3], [Real::decimal("2e-4").unwrap(); 3]);
+    /// assert_eq!(req.options.rel_tol, 1e-6);
+    /// ```
+    pub fn new(pose: [Real; N], eps: [Real; N]) -> Request<N> {
+        Request {
+            pose,
+            eps,
+            options: Options::default(),
+            method: Method::default(),
+            edges: None,
+        }
+    }
+}
+
 /// A point of the input-error box and the verified value there.
 ///
 /// **`offset` is authoritative**: the witness is the point `q = q0 + offset` with `q0` the

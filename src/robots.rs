@@ -248,6 +248,20 @@ impl Robot {
     }
 
     /// Certifies one pose (see [`certify_pose`] for what is an error and what a report).
+    ///
+    /// ```
+    /// use robacc_verify::{Real, Request, Robot, Status};
+    ///
+    /// let robot = Robot::by_name("agile-eye", Some("+,-,+")).unwrap();
+    /// // Tilt-and-Torsion angles (φ, θ, σ) of the symmetric frame.
+    /// let pose = [30.0, 20.0, 60.0].map(Real::degrees);
+    /// let report = robot.certify(&Request::new(pose, robot.default_eps())).unwrap();
+    /// let tilt = report.measure("tilt").unwrap();
+    /// assert_eq!(tilt.status, Status::Certified);
+    /// // The witness: the joint offsets where the lower bound is attained, inside the box.
+    /// let w = tilt.witness.as_ref().unwrap();
+    /// assert!(w.offset.iter().zip(&report.eps_per_joint).all(|(t, e)| t.abs() <= *e));
+    /// ```
     pub fn certify(&self, req: &Request<3>) -> Result<PoseReport, SetupError> {
         let mut r = dispatch!(self, m => certify_pose(m, req))?;
         r.robot = self.label.clone();

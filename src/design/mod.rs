@@ -817,6 +817,23 @@ fn write_value(v: &Mv, out: &mut String) {
 
 impl Design {
     /// Parses and validates a TOML design file.
+    ///
+    /// ```
+    /// use robacc_verify::quantity::{parse_list, Kind};
+    /// use robacc_verify::{Design, Request, Robot, Status};
+    ///
+    /// let text = include_str!("../../examples/designs/3rrr.toml");
+    /// let robot = Robot::from_design(Design::from_toml_str(text).unwrap()).unwrap();
+    /// let pose = parse_list("20mm,-10mm,5deg", &[Kind::Length, Kind::Length, Kind::Angle]).unwrap();
+    /// let req = Request::new([pose[0], pose[1], pose[2]], robot.default_eps());
+    /// let report = robot.certify(&req).unwrap();
+    /// assert!(report.measures.iter().all(|m| m.status == Status::Certified));
+    ///
+    /// // A broken file: one message with the line, the column and the key.
+    /// let bad = text.replacen("distal = \"0.25\"", "distal = \"10deg\"", 1);
+    /// let err = Design::from_toml_str(&bad).unwrap_err().to_string();
+    /// assert!(err.starts_with("line 11, column 10: leg[1].distal: expected a length"), "{err}");
+    /// ```
     pub fn from_toml_str(text: &str) -> Result<Design, DesignError> {
         Design::parse_toml(text, None)
     }
