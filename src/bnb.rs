@@ -330,7 +330,7 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
     }
 
     fn offer_lower(&mut self, s: Interval, at: [f64; N]) {
-        if s.inf() > self.best_l {
+        if s.certainly_above(self.best_l) {
             let inside = (0..N).all(|k| at[k].abs() <= self.p.eps_inner[k]);
             if inside {
                 self.best_l = s.inf();
@@ -385,7 +385,8 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
             for k in 0..N {
                 mv = mv + g[k] * (node.t[k] - tw_box[k]);
             }
-            if mv.sup() < ub {
+            // An empty or unbounded mean-value form bounds nothing: keep `ub`.
+            if mv.certainly_below(ub) {
                 ub = mv.sup();
             }
         }
@@ -404,11 +405,11 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
             if fixed[k] {
                 continue;
             }
-            if g[k].inf() >= 0.0 {
+            if g[k].certainly_nonnegative() {
                 t[k] = self.fix(&node.t, k, true);
                 fixed[k] = true;
                 any = true;
-            } else if g[k].sup() <= 0.0 {
+            } else if g[k].certainly_nonpositive() {
                 t[k] = self.fix(&node.t, k, false);
                 fixed[k] = true;
                 any = true;
@@ -432,7 +433,7 @@ impl<M: Model<N>, const N: usize> Search<'_, '_, M, N> {
                 .filter(|&k| !fixed[k])
                 .filter(|&k| {
                     p.merit_second_derivative(&self.m, &x, &node.t, jac, k)
-                        .is_some_and(|v| v.inf() >= 0.0)
+                        .is_some_and(|v| v.certainly_nonnegative())
                 })
                 .collect();
             if !convex.is_empty() {

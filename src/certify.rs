@@ -239,7 +239,7 @@ pub struct PoseReport {
     pub robot: String,
     /// The design that was certified (name, family, working mode), as JSON; `Null` when
     /// certified from a bare model (set by [`crate::robots::Robot::certify`]).
-    pub design: serde_json::Value,
+    pub design: std::sync::Arc<serde_json::Value>,
     /// Working mode, for robots that have several.
     pub working_mode: Option<String>,
     /// Names of the pose coordinates.
@@ -593,7 +593,7 @@ fn base_report<M: Model<N>, const N: usize>(
     }
     PoseReport {
         robot: model.name().to_string(),
-        design: serde_json::Value::Null,
+        design: std::sync::Arc::new(serde_json::Value::Null),
         working_mode: None,
         pose_labels: labels.to_vec(),
         pose_is_angle: model.pose_is_angle().to_vec(),

@@ -366,7 +366,7 @@ fn ends_dominate<const N: usize>(
         )
     });
     let gamma = m.merit(&slope).d1.mag();
-    (Interval::point(eps) * Interval::point(q) - Interval::point(gamma)).inf() > 0.0
+    (Interval::point(eps) * Interval::point(q) - Interval::point(gamma)).certainly_positive()
 }
 
 fn analyse_measure<M: Model<N>, const N: usize>(
@@ -385,7 +385,8 @@ fn analyse_measure<M: Model<N>, const N: usize>(
     let monotone: PerJoint = (0..N)
         .map(|k| {
             Check::of(
-                grads.iter().all(|g| g[k].inf() >= 0.0) || grads.iter().all(|g| g[k].sup() <= 0.0),
+                grads.iter().all(|g| g[k].certainly_nonnegative())
+                    || grads.iter().all(|g| g[k].certainly_nonpositive()),
             )
         })
         .collect();
@@ -410,8 +411,8 @@ fn analyse_measure<M: Model<N>, const N: usize>(
             let signed: PerJoint = (0..N)
                 .map(|k| {
                     Check::of(
-                        all_cells(&|d| d.jac.j[idx][k].inf() > 0.0)
-                            || all_cells(&|d| d.jac.j[idx][k].sup() < 0.0),
+                        all_cells(&|d| d.jac.j[idx][k].certainly_positive())
+                            || all_cells(&|d| d.jac.j[idx][k].certainly_negative()),
                     )
                 })
                 .collect();
@@ -456,7 +457,8 @@ fn analyse_measure<M: Model<N>, const N: usize>(
             .map(|d| {
                 std::array::from_fn(|k| {
                     d.w.as_ref().and_then(|w| w[k].as_ref()).is_some_and(|w| {
-                        merit_second_along(m, &d.x, &d.jac, k, w).is_some_and(|v| v.inf() >= 0.0)
+                        merit_second_along(m, &d.x, &d.jac, k, w)
+                            .is_some_and(|v| v.certainly_nonnegative())
                     })
                 })
             })
@@ -486,7 +488,7 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                             .zip(&irrelevant)
                             .all(|((d, c), irr)| {
                                 let u = d.jac.j[idx][k];
-                                *irr || c[k] || u.inf() > 0.0 || u.sup() < 0.0
+                                *irr || c[k] || u.certainly_positive() || u.certainly_negative()
                             }),
                     )
                 })
@@ -545,7 +547,7 @@ fn irrelevant_cells<M: Model<N>, const N: usize>(
         })
         .fold(f64::NEG_INFINITY, f64::max);
     data.iter()
-        .map(|d| m.merit(&d.x).sup() < corner_lower)
+        .map(|d| m.merit(&d.x).certainly_below(corner_lower))
         .collect()
 }
 
@@ -820,7 +822,7 @@ fn mean_value_columns<M: Model<N>, const N: usize>(
 
 /// Enclosure of `atan2(y, x)` for `x > 0` (radians); `None` if `x` may be `≤ 0`.
 fn angle_of(x: Interval, y: Interval) -> Option<Interval> {
-    if !(x.inf() > 0.0) {
+    if !x.certainly_positive() {
         return None;
     }
     // The angle is atan(z) with z = y/x, and atan(z) ∈ z + [−1, 1]·|z|³/3: no general atan call.

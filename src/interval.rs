@@ -97,6 +97,34 @@ impl Interval {
     pub fn is_bounded_nonempty(self) -> bool {
         !self.is_empty() && self.inf().is_finite() && self.sup().is_finite()
     }
+    /// Whether every point of the interval is `> 0`. False for an empty or unbounded
+    /// interval: the one-sided tests that prove something go through these `certainly_*`
+    /// helpers, so that an operand that encloses nothing (an empty result of an operation
+    /// whose preconditions failed, a NaN) never passes vacuously (`inf()` of the empty set is
+    /// `+∞`, `sup()` is `−∞`).
+    pub fn certainly_positive(self) -> bool {
+        self.is_bounded_nonempty() && self.inf() > 0.0
+    }
+    /// Whether every point is `≥ 0` (false for an empty or unbounded interval).
+    pub fn certainly_nonnegative(self) -> bool {
+        self.is_bounded_nonempty() && self.inf() >= 0.0
+    }
+    /// Whether every point is `< 0` (false for an empty or unbounded interval).
+    pub fn certainly_negative(self) -> bool {
+        self.is_bounded_nonempty() && self.sup() < 0.0
+    }
+    /// Whether every point is `≤ 0` (false for an empty or unbounded interval).
+    pub fn certainly_nonpositive(self) -> bool {
+        self.is_bounded_nonempty() && self.sup() <= 0.0
+    }
+    /// Whether every point is `< b` (false for an empty or unbounded interval).
+    pub fn certainly_below(self, b: f64) -> bool {
+        self.is_bounded_nonempty() && self.sup() < b
+    }
+    /// Whether every point is `> b` (false for an empty or unbounded interval).
+    pub fn certainly_above(self, b: f64) -> bool {
+        self.is_bounded_nonempty() && self.inf() > b
+    }
     /// Whether `x` lies in the interval.
     pub fn contains(self, x: f64) -> bool {
         self.0.contains(x)
@@ -222,6 +250,28 @@ mod tests {
         assert!(Interval::from_decimal("nan").is_none());
         assert!(Interval::from_decimal("1e400").is_none());
         assert!(Interval::from_decimal("").is_none());
+    }
+
+    /// The proving tests never pass on an operand that encloses nothing: before these
+    /// helpers, `inf() > 0` held for the empty set (`inf` = +∞) and `sup() < b` too (−∞).
+    #[test]
+    fn certainly_tests_refuse_empty_and_unbounded_operands() {
+        for x in [
+            Interval::EMPTY,
+            Interval::ENTIRE,
+            Interval::point(f64::NAN),
+            Interval::new(1.0, f64::INFINITY).unwrap(),
+            Interval::new(f64::NEG_INFINITY, -1.0).unwrap(),
+        ] {
+            assert!(!x.certainly_positive() && !x.certainly_nonnegative(), "{x}");
+            assert!(!x.certainly_negative() && !x.certainly_nonpositive(), "{x}");
+            assert!(!x.certainly_below(0.0) && !x.certainly_above(0.0), "{x}");
+        }
+        let p = Interval::new(1e-300, 2.0).unwrap();
+        assert!(p.certainly_positive() && p.certainly_nonnegative() && p.certainly_below(2.5));
+        assert!(!p.certainly_below(2.0) && p.certainly_above(0.0) && !p.certainly_above(1e-300));
+        let z = Interval::new(-1.0, 0.0).unwrap();
+        assert!(z.certainly_nonpositive() && !z.certainly_negative() && !z.certainly_positive());
     }
 
     #[test]

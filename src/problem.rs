@@ -357,7 +357,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         for (j, pc) in pieces.iter().enumerate() {
             let conds = self.model.conditions(&self.nom_i, &pc.x, &pc.t);
             for (k, v) in conds.iter().enumerate() {
-                if !(v.inf() > 0.0) {
+                if !v.certainly_positive() {
                     return Err(BranchFailure::Condition {
                         name: self.model.condition_name(k),
                         index: k,

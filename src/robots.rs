@@ -35,6 +35,8 @@ pub struct Robot {
     /// The name reported: the built-in's name, or the design's `name` (else
     /// `<family> design`).
     label: String,
+    /// [`Robot::design_json`], made once (every report shares it).
+    design_json: std::sync::Arc<serde_json::Value>,
 }
 
 /// Names accepted by [`Robot::by_name`] (see also [`crate::design::BUILTIN`]).
@@ -95,6 +97,7 @@ impl Robot {
         if let Kinematics::Srrr3(m) = &r.kinematics {
             r.kinematics = Kinematics::Srrr3(m.clone().with_name("agile-eye"));
         }
+        let r = r.with_design_json();
         match working_mode {
             Some(w) => r.with_working_mode(w),
             None => Ok(r),
@@ -119,7 +122,9 @@ impl Robot {
             kinematics,
             design: Some(Box::new(design)),
             label,
-        })
+            design_json: Default::default(),
+        }
+        .with_design_json())
     }
 
     /// A robot from a model built in code (no design file behind it: `design` is reported
@@ -131,7 +136,20 @@ impl Robot {
             kinematics,
             design: None,
             label: name.to_string(),
+            design_json: Default::default(),
         }
+        .with_design_json()
+    }
+
+    /// Fills the cached [`Robot::design_json`] (after any change of label, mode or design).
+    fn with_design_json(mut self) -> Robot {
+        self.design_json = std::sync::Arc::new(serde_json::json!({
+            "name": self.name(),
+            "family": self.family(),
+            "working_mode": self.working_mode(),
+            "file": self.design.as_ref().map(|d| d.to_toml_string()),
+        }));
+        self
     }
 
     /// A built-in robot by name, or the robot of a design file (a path ending in `.toml` or
@@ -168,7 +186,7 @@ impl Robot {
         {
             r.kinematics = Kinematics::Srrr3(new.clone().with_name(old.name()));
         }
-        Ok(r)
+        Ok(r.with_design_json())
     }
 
     /// The model, by family (for code that runs the solver on it directly).
@@ -238,13 +256,8 @@ impl Robot {
 
     /// The design that is certified, as reported in JSON: `{"name", "family",
     /// "working_mode", "file"}`, `file` being the design file (TOML text) that reproduces it.
-    pub fn design_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "name": self.name(),
-            "family": self.family(),
-            "working_mode": self.working_mode(),
-            "file": self.design.as_ref().map(|d| d.to_toml_string()),
-        })
+    pub fn design_json(&self) -> &serde_json::Value {
+        &self.design_json
     }
 
     /// Certifies one pose (see [`certify_pose`] for what is an error and what a report).
@@ -266,7 +279,7 @@ impl Robot {
         let mut r = dispatch!(self, m => certify_pose(m, req))?;
         r.robot = self.label.clone();
         r.working_mode = self.working_mode();
-        r.design = self.design_json();
+        r.design = self.design_json.clone();
         Ok(r)
     }
 }

@@ -295,7 +295,7 @@ impl Base for Interval {
         Interval::atan2(self, x)
     }
     fn certainly_positive(self) -> bool {
-        self.inf() > 0.0
+        Interval::certainly_positive(self)
     }
     fn maybe_zero(self, _tiny: f64) -> bool {
         self.is_empty() || self.contains(0.0) || !self.is_bounded_nonempty()

@@ -378,8 +378,8 @@ fn derive<B: Base>(p: &Srrr3Params) -> Result<Derived<B>, GeometryError> {
             let pi = Interval::PI;
             if !(a.f > 0.0
                 && a.f < std::f64::consts::PI
-                && a.iv.inf() > 0.0
-                && a.iv.sup() < pi.inf())
+                && a.iv.certainly_positive()
+                && a.iv.certainly_below(pi.inf()))
             {
                 return Err(GeometryError::LinkAngle {
                     leg: i,
