@@ -65,13 +65,12 @@ pub fn inf_norm_upper<const N: usize>(a: &Mat<Interval, N>) -> f64 {
     for row in a {
         let mut s = Interval::ZERO;
         for x in row {
-            if !x.is_bounded_nonempty() {
-                return f64::INFINITY;
-            }
+            // `mag` is NaN for the empty set (then `point` is empty, and so is the sum) and
+            // +∞ for an unbounded entry: both make the row's sum non-finite, below.
             s = s + Interval::point(x.mag());
         }
         let sup = s.sup();
-        if !sup.is_finite() {
+        if !(s.is_bounded_nonempty() && sup.is_finite()) {
             return f64::INFINITY;
         }
         best = best.max(sup);
@@ -98,7 +97,9 @@ pub fn solve_near_identity<const N: usize>(
     y.iter().all(|v| v.is_bounded_nonempty()).then_some(y)
 }
 
-/// The first enclosure of [`solve_near_identity`], `b + e·[−β, β]ⁿ`, without the refinement
+/// The first enclosure of [`solve_near_identity`], `b + e·[−β, β]ⁿ` (`e_norm` an upper bound
+/// of `‖e‖∞` from [`inf_norm_upper`], finite only when every entry of `e` is bounded and
+/// non-empty), without the refinement
 /// step: as tight when `b` is tiny (a correction of an accurate estimate), where the
 /// refinement only costs time.
 pub fn near_identity_ball<const N: usize>(
@@ -122,8 +123,9 @@ pub fn near_identity_ball<const N: usize>(
     }
     let ball = Interval::new(-beta, beta)?;
     let r = mat_vec(e, &[ball; N]);
-    let x: [Interval; N] = std::array::from_fn(|i| b[i] + r[i]);
-    x.iter().all(|v| v.is_bounded_nonempty()).then_some(x)
+    // Never empty: `b` is bounded and non-empty (checked above), and so is every entry of `e`
+    // (the caller's `e_norm` is finite only then, see `inf_norm_upper`).
+    Some(std::array::from_fn(|i| b[i] + r[i]))
 }
 
 /// Inverse of a float matrix, with nalgebra's fixed-size (stack-allocated) matrices: closed
@@ -219,6 +221,7 @@ mod tests {
         let mut bad = e;
         bad[0][0] = Interval::EMPTY;
         let b = [Interval::ONE; 3];
-        assert!(near_identity_ball(&bad, 0.03, &b).is_none());
+        // The norm of such a matrix is never small, so the solves refuse it.
+        assert!(near_identity_ball(&bad, inf_norm_upper(&bad), &b).is_none());
     }
 }
