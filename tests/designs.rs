@@ -1111,3 +1111,45 @@ fn strokes_are_proved_on_the_branch() {
         Status::Certified
     );
 }
+
+/// `--working-mode` on a design with a mode per leg: the flipped leg takes the other IK root
+/// (mirror image about the direction A_2 → B_2, computed here independently), the others keep
+/// theirs; a family with a single mode refuses it.
+#[test]
+fn working_mode_of_a_design_flips_the_leg_root() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/designs/3rrr.toml");
+    let plus = Robot::resolve(file, None).unwrap();
+    let minus = Robot::resolve(file, Some("+,-,+")).unwrap();
+    assert_eq!(minus.working_mode().as_deref(), Some("+,-,+"));
+    let dg = common::deg;
+    let pose = [common::d("0.02"), common::d("-0.01"), dg("5")];
+    let (a, b) = (
+        plus.certify(&request(pose, plus.default_eps())).unwrap(),
+        minus.certify(&request(pose, minus.default_eps())).unwrap(),
+    );
+    assert_eq!(a.status, Status::Certified);
+    assert_eq!(b.status, Status::Certified);
+    // Leg 2: A = 0.4 (cos 210°, sin 210°), B = P + Rot(5°) 0.1 (cos 210°, sin 210°).
+    let (c, s) = (210f64.to_radians().cos(), 210f64.to_radians().sin());
+    let ph = 5f64.to_radians();
+    let bx = 0.02 + 0.1 * (ph.cos() * c - ph.sin() * s) - 0.4 * c;
+    let by = -0.01 + 0.1 * (ph.sin() * c + ph.cos() * s) - 0.4 * s;
+    let mid = by.atan2(bx);
+    let wrap = |x: f64| {
+        (x + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+    };
+    assert!(
+        wrap(a.q0[1] + b.q0[1] - 2.0 * mid).abs() < 1e-12,
+        "{:?} {:?}",
+        a.q0,
+        b.q0
+    );
+    assert!(wrap(a.q0[1] - b.q0[1]).abs() > 0.1, "the root changed");
+    for k in [0, 2] {
+        assert_eq!(a.q0[k], b.q0[k]);
+    }
+    assert!(matches!(
+        Robot::by_name("3rpr", Some("+,+,+")),
+        Err(robacc_verify::RobotError::NoWorkingModes(_))
+    ));
+}
