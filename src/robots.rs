@@ -37,6 +37,8 @@ pub struct Robot {
     label: String,
     /// [`Robot::design_json`], made once (every report shares it).
     design_json: std::sync::Arc<serde_json::Value>,
+    /// [`Robot::working_mode`], made once.
+    mode_text: Option<String>,
 }
 
 /// Names accepted by [`Robot::by_name`] (see also [`crate::design::BUILTIN`]).
@@ -123,6 +125,7 @@ impl Robot {
             design: Some(Box::new(design)),
             label,
             design_json: Default::default(),
+            mode_text: None,
         }
         .with_design_json())
     }
@@ -137,12 +140,14 @@ impl Robot {
             design: None,
             label: name.to_string(),
             design_json: Default::default(),
+            mode_text: None,
         }
         .with_design_json()
     }
 
     /// Fills the cached [`Robot::design_json`] (after any change of label, mode or design).
     fn with_design_json(mut self) -> Robot {
+        self.mode_text = self.mode_from_model();
         self.design_json = std::sync::Arc::new(serde_json::json!({
             "name": self.name(),
             "family": self.family(),
@@ -240,6 +245,10 @@ impl Robot {
     }
     /// Working mode text (`+,-,+`), for the families with a mode per leg.
     pub fn working_mode(&self) -> Option<String> {
+        self.mode_text.clone()
+    }
+
+    fn mode_from_model(&self) -> Option<String> {
         let modes = match &self.kinematics {
             Kinematics::Prr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
             Kinematics::Rrr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
@@ -277,8 +286,8 @@ impl Robot {
     /// ```
     pub fn certify(&self, req: &Request<3>) -> Result<PoseReport, SetupError> {
         let mut r = dispatch!(self, m => certify_pose(m, req))?;
-        r.robot = self.label.clone();
-        r.working_mode = self.working_mode();
+        r.robot.clone_from(&self.label);
+        r.working_mode.clone_from(&self.mode_text);
         r.design = self.design_json.clone();
         Ok(r)
     }
