@@ -15,7 +15,7 @@
 //! `r33 = 1 − 2(x²+y²)` gives `sin²(α/2) = (g1²+g2²)/(1+|g|²)`, and
 //! `r21 − r12 = 4wz`, `r11 + r22 = 2(w² − z²)` give
 //! `atan2(r21 − r12, r11 + r22) = 2·atan2(z, w) = 2·atan(g3)`: exactly the torsion of
-//! `../shared/MODELS.md`, with no division by `sin α`.
+//! the README ("The robots and their conventions"), with no division by `sin α`.
 
 use serde::Serialize;
 

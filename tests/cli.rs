@@ -199,7 +199,7 @@ fn json_shape_agile_eye() {
     r.check(v["working_mode"] == "+,-,+", "working mode");
 }
 
-/// `../shared/REFERENCE-VALUES.md`: a certificate `[lower, upper]` must satisfy
+/// the independent reference values (README, "Reference values"): a certificate `[lower, upper]` must satisfy
 /// `lower <= value (1 + 1e-9)` and `upper >= value (1 - 1e-12)`.
 ///
 /// Erratum: for 3prr at (−0.05, 0.15, 10°) the table's sampled values are misrounded in

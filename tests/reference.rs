@@ -1,4 +1,4 @@
-//! Every row of `../shared/REFERENCE-VALUES.md`: the certified interval must be consistent
+//! Every row of the independent reference values (README, "Reference values"): the certified interval must be consistent
 //! with the independently computed maxima (`lower ≤ value·(1+1e-9)`,
 //! `upper ≥ value·(1−1e-12)`), overlap the IBEX enclosure where one is given, and be attained
 //! at the table's worst corner.

@@ -621,7 +621,7 @@ fn decimal_frame_certifies_like_the_exact_frame() {
     same_certificate(&a, &b, "decimal frame", 1e-9).unwrap();
 }
 
-/// The reference values of `../shared/REFERENCE-VALUES.md` (50-digit maxima, computed outside
+/// The reference values of the independent reference values (README, "Reference values") (50-digit maxima, computed outside
 /// this project) are contained in the general model's certificates of the Agile Eye design.
 #[test]
 fn agile_eye_design_contains_the_reference_values() {

@@ -1,4 +1,4 @@
-//! Design files: a user's robot as data (`../shared/MODELS.md`, "Design files").
+//! Design files: a user's robot as data (the README, "Your own robot: design files").
 //!
 //! A design file is TOML (or the same structure in JSON) with the top-level keys `family`,
 //! optional `name`, optional `eps` (one quantity or a list of three: the default ε of the

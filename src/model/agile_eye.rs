@@ -1,5 +1,5 @@
 //! The Agile Eye (3-RRR spherical wrist, all adjacent axes orthogonal) — `agile-eye` — as in
-//! `../shared/MODELS.md`.
+//! the README ("The robots and their conventions").
 //!
 //! Frame A: base axes `u_i = e_i`; intermediate axes
 //! `w_i = cos q_i u_(i−1) − sin q_i u_(i+1)`; platform axes `v_i = R_A v_i'` with

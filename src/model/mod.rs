@@ -192,7 +192,7 @@ pub(crate) fn half_angle_rotation<S: Scalar>(tau: S) -> (S, S) {
 
 #[cfg(test)]
 mod tests {
-    //! The check values of `../shared/MODELS.md`, through the generic models (float estimates
+    //! The check values of the README ("The robots and their conventions"), through the generic models (float estimates
     //! and interval enclosures), independently of `crate::kin`.
     use super::agile_eye::AgileEye;
     use super::prr3::Prr3;

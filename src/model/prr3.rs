@@ -1,5 +1,5 @@
 //! The `3prr` family: planar 3-PRR robots with actuated sliders on fixed guides
-//! (`../shared/MODELS.md`, "Design files"): guide origins `G_i`, guide directions `t_i`
+//! (the README, "Your own robot: design files"): guide origins `G_i`, guide directions `t_i`
 //! (normalised here, in intervals), sliders `P_i = G_i + q_i t̂_i` (`q_i` in metres), platform
 //! joints `C_i = P + Rot(φ) c_i`, links `|P_i C_i| = L_i`, working mode `s_i = ±1` per leg,
 //! optional stroke per slider. The built-in `3prr` of the planar accuracy paper is the design

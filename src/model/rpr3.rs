@@ -1,5 +1,5 @@
 //! The `3rpr` family: planar 3-RPR robots with actuated base revolute joints, any base points
-//! `A_i` and platform points `b_i` (`../shared/MODELS.md`, "Design files"). `q_i` is the
+//! `A_i` and platform points `b_i` (the README, "Your own robot: design files"). `q_i` is the
 //! direction angle of the line `A_i → B_i`, `B_i = P + Rot(φ) b_i`; passive prismatic joint
 //! along the line, passive revolute at `B_i`; working mode: leg length `ρ_i > 0`; optional
 //! stroke: the range of the passive leg length `ρ_i`. The built-in `3rpr` of the planar

@@ -1,6 +1,6 @@
 //! The `3rpr-prismatic` family: planar 3-RPR robots with actuated leg lengths and passive
 //! revolutes at the base points `A_i` and the platform points `B_i = P + Rot(φ) b_i`
-//! (`../shared/MODELS.md`, "Design files"). `q_i = ‖B_i − A_i‖` (m); the direct kinematics
+//! (the README, "Your own robot: design files"). `q_i = ‖B_i − A_i‖` (m); the direct kinematics
 //! has up to six assembly modes, and the one certified is the branch through the nominal
 //! pose (proved by [`crate::problem`]). Validity: every leg length stays positive (the leg
 //! direction is defined), and within its optional stroke.

@@ -1,5 +1,5 @@
 //! The `3rrr` family: planar 3-RRR robots with actuated base revolutes
-//! (`../shared/MODELS.md`, "Design files"). Leg `i`: base joint `A_i`, proximal link `l1_i`,
+//! (the README, "Your own robot: design files"). Leg `i`: base joint `A_i`, proximal link `l1_i`,
 //! elbow `M_i = A_i + l1_i (cos q_i, sin q_i)`, distal link `l2_i` to the platform joint
 //! `B_i = P + Rot(φ) b_i`; `q_i` is the angle of the proximal link (rad). Inverse kinematics
 //! with elbow mode `s_i = ±1`: `q_i = atan2(d_i) + s_i·acos((‖d_i‖² + l1_i² − l2_i²) /

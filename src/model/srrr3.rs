@@ -1,5 +1,5 @@
 //! The general spherical 3-RRR with actuated base revolutes — `spherical-3rrr` — as in
-//! `../shared/MODELS.md`; the Agile Eye is one of its designs ([`Srrr3Params::agile_eye`]).
+//! the README ("The robots and their conventions"); the Agile Eye is one of its designs ([`Srrr3Params::agile_eye`]).
 //!
 //! # Geometry
 //! All axes pass through the centre of rotation. Leg `i`: base axis `û_i`, zero direction

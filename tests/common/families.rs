@@ -1,5 +1,5 @@
 //! Independent plain-f64 kinematics of the planar design families, written from the formulas
-//! of `../shared/MODELS.md` ("Design files") and nothing else: absolute coordinates (no
+//! of the README ("The robots and their conventions") ("Design files") and nothing else: absolute coordinates (no
 //! increments), the constraints and inverse kinematics as printed there, direct kinematics
 //! by Newton's method with a central-difference Jacobian, followed along a straight path in
 //! joint space from the nominal pose so that it stays on the nominal pose's branch. It never

@@ -3,7 +3,7 @@
 //!
 //! The samplers use only `kin` (plain-f64 kinematics written separately from
 //! the generic models: branch selection and a first solution) and the constraint equations
-//! and inverse kinematics written here from `../shared/MODELS.md` (Newton polish in
+//! and inverse kinematics written here from the README ("The robots and their conventions") (Newton polish in
 //! double-double, nominal joints in double-double); they never call the library's solver.
 //! Their values are estimates accurate to about 1e-16 relative (checked against 50-digit
 //! mpmath computations for the three robots).

@@ -8,7 +8,7 @@ pub mod rpr3;
 mod tests {
     //! The built-ins through their embedded design files against the hand-written models of
     //! before: the same certificates, bit for bit, at the test poses (including those of
-    //! `../shared/REFERENCE-VALUES.md`, whose values they must contain), for both methods.
+    //! the independent reference values (README, "Reference values"), whose values they must contain), for both methods.
     use crate::bnb::Options;
     use crate::certify::{certify_pose, Method, PoseReport, Request};
     use crate::design::{builtin, Design, Geometry};

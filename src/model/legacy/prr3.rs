@@ -1,5 +1,5 @@
 //! 3-PRR planar robot with actuated prismatic joints (`3prr`), as in
-//! `../shared/MODELS.md`: guide points `A_i = 0.35 n_i`, clockwise guide directions
+//! the README ("The robots and their conventions"): guide points `A_i = 0.35 n_i`, clockwise guide directions
 //! `t_i = (sin a_i, −cos a_i)`, sliders `B_i = A_i + q_i t_i`, platform joints
 //! `C_i = P + Rot(φ) 0.10 n_i`, links `|B_i C_i| = 0.40`, working mode "+", stroke
 //! `q_i ∈ [−0.26, 0.50]` m.

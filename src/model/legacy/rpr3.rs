@@ -1,5 +1,5 @@
 //! 3-RPR planar robot with actuated base revolute joints (`3rpr`), as in
-//! `../shared/MODELS.md`: base points `A_i = 0.35 (cos a_i, sin a_i)`, platform points
+//! the README ("The robots and their conventions"): base points `A_i = 0.35 (cos a_i, sin a_i)`, platform points
 //! `b_i = 0.10 (cos a_i, sin a_i)`, `a_i = 90°, 210°, 330°`; `q_i` is the direction angle
 //! of the line `A_i → B_i`; working mode: leg length `ρ_i > 0`.
 //!
