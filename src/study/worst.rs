@@ -1,0 +1,270 @@
+//! The certified worst case over a set of nominal poses: a whole workspace region
+//! ([`PoseSet::Planar`], [`PoseSet::Polar`]) or a continuous path ([`PoseSet::Path`]).
+//!
+//! A map ([`crate::study::map`]) certifies its nodes; between nodes nothing is proved.
+//! [`certify_worst`] certifies `[lower, upper]` of each measure's maximum over *every* nominal
+//! pose of the set and every joint error in its box, with the worst nominal pose and joint
+//! errors found as the witness of `lower`.
+//!
+//! Interface status: the types and the parsing here are the contract shared by the region
+//! engine, the `region`/`path` commands and the accuracy gate ([`crate::study`]); the engine
+//! fills in [`certify_worst`].
+
+use crate::bnb::{Options, Status};
+use crate::quantity::{parse_quantity, Kind};
+use crate::robots::Robot;
+use crate::scalar::Real;
+use crate::study::map::Region;
+
+/// Why a worst-case study could not be run (bad input; a failed proof is not an error).
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum WorstError {
+    /// A malformed region, range, path or option.
+    #[error("{0}")]
+    Spec(String),
+    /// The set does not fit the robot (a planar region for a spherical robot...).
+    #[error("{0}")]
+    Robot(String),
+}
+
+/// A set of nominal poses (SI units: metres, radians).
+#[derive(Clone, Debug, PartialEq)]
+pub enum PoseSet {
+    /// Planar robots: positions `(x, y)` in `region`, orientation `φ ∈ [phi[0], phi[1]]`.
+    Planar {
+        /// The positions.
+        region: Region,
+        /// The orientation range (rad), `phi[0] ≤ phi[1]` (equal: a single orientation).
+        phi: [f64; 2],
+    },
+    /// Spherical robots: Tilt-and-Torsion orientations with tilt `θ ≤ theta_max`, any
+    /// azimuth `φ ∈ [0, 2π)` and torsion `σ ∈ [sigma[0], sigma[1]]`.
+    Polar {
+        /// Largest tilt (rad), in `(0, π)`.
+        theta_max: f64,
+        /// The torsion range (rad).
+        sigma: [f64; 2],
+    },
+    /// A polyline in pose space: straight segments between consecutive vertices (the robot's
+    /// user-facing pose coordinates), at least two vertices.
+    Path {
+        /// The vertices.
+        vertices: Vec<[f64; 3]>,
+    },
+}
+
+impl PoseSet {
+    /// The set of a region description, as the `region` command and the gate's requirements
+    /// write it: planar robots take `region` (`disk:R[@x,y]`, `box:x0,x1,y0,y1`,
+    /// `polygon:x,y;...`) and `phi` (`a..b` or a single angle; default `0`); spherical
+    /// robots take `theta_max` (an angle) and `sigma` (`a..b` or a single angle; default
+    /// `0`). Angles and lengths take the usual unit suffixes.
+    pub fn from_texts(
+        robot: &Robot,
+        region: Option<&str>,
+        phi: Option<&str>,
+        theta_max: Option<&str>,
+        sigma: Option<&str>,
+    ) -> Result<PoseSet, WorstError> {
+        let angles = robot.pose_is_angle();
+        let spec = WorstError::Spec;
+        if angles == [false, false, true] {
+            if theta_max.is_some() || sigma.is_some() {
+                return Err(WorstError::Robot(format!(
+                    "robot {} is planar: give a region and phi, not theta_max/sigma",
+                    robot.name()
+                )));
+            }
+            let region = region.ok_or_else(|| {
+                spec(
+                    "a region is required (disk:R[@x,y], box:x0,x1,y0,y1 or polygon:x,y;...)"
+                        .into(),
+                )
+            })?;
+            let region = Region::parse(region).map_err(|e| spec(e.to_string()))?;
+            let phi = match phi {
+                Some(t) => parse_range(t, Kind::Angle, "phi")?,
+                None => [0.0, 0.0],
+            };
+            Ok(PoseSet::Planar { region, phi })
+        } else if angles == [true, true, true] {
+            if region.is_some() || phi.is_some() {
+                return Err(WorstError::Robot(format!(
+                    "robot {} is spherical: give theta_max and sigma, not a region/phi",
+                    robot.name()
+                )));
+            }
+            let tm = theta_max.ok_or_else(|| spec("theta_max is required (e.g. 60deg)".into()))?;
+            let tm_v = parse_quantity(tm, Kind::Angle)
+                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?
+                .f;
+            if !(tm_v > 0.0 && tm_v < std::f64::consts::PI) {
+                return Err(spec(format!(
+                    "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
+                )));
+            }
+            let sigma = match sigma {
+                Some(t) => parse_range(t, Kind::Angle, "sigma")?,
+                None => [0.0, 0.0],
+            };
+            Ok(PoseSet::Polar {
+                theta_max: tm_v,
+                sigma,
+            })
+        } else {
+            Err(WorstError::Robot(format!(
+                "robot {}: worst-case studies are for the planar and spherical families",
+                robot.name()
+            )))
+        }
+    }
+}
+
+/// Parses a range `a..b` (or a single value `a`, the range `[a, a]`) of quantities of `kind`
+/// into SI; `a ≤ b` is required. `what` names the field in errors.
+pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[f64; 2], WorstError> {
+    let one = |s: &str| -> Result<f64, WorstError> {
+        let v = parse_quantity(s.trim(), kind)
+            .map_err(|e| WorstError::Spec(format!("{what} {text:?}: {e}")))?
+            .f;
+        Ok(v)
+    };
+    let r = match text.split_once("..") {
+        Some((a, b)) => [one(a)?, one(b)?],
+        None => {
+            let v = one(text)?;
+            [v, v]
+        }
+    };
+    if !(r[0] <= r[1]) {
+        return Err(WorstError::Spec(format!(
+            "{what} {text:?}: expected a..b with a ≤ b"
+        )));
+    }
+    Ok(r)
+}
+
+/// What to certify.
+#[derive(Clone, Debug)]
+pub struct WorstSpec {
+    /// The nominal poses.
+    pub set: PoseSet,
+    /// Input error bound per joint (exact values).
+    pub eps: [Real; 3],
+    /// Relative gap: certified when `upper − lower ≤ gap · upper` (default 1e-4).
+    pub gap: f64,
+    /// Budgets (`max_boxes` counts the cells of nominal poses processed, `max_time` the wall
+    /// time of the whole study) and the options of the single-pose machinery.
+    pub options: Options,
+    /// The measure keys to certify (`None`: every measure of the robot).
+    pub measures: Option<Vec<String>>,
+}
+
+/// Where along a path ([`PoseSet::Path`]) a witness lies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathPosition {
+    /// Index of the segment (0-based: between vertices `segment` and `segment + 1`).
+    pub segment: usize,
+    /// Fraction along the segment, in `[0, 1]`.
+    pub fraction: f64,
+}
+
+/// A verified worst case: the nominal pose and joint errors at which the error `value` was
+/// evaluated (in verified arithmetic: `value` is a lower bound of the true error there).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorstWitness {
+    /// The nominal pose (user-facing coordinates, SI), inside the set.
+    pub pose: [f64; 3],
+    /// The joint offsets `t = q − q0` (SI), inside their boxes.
+    pub offsets: [f64; 3],
+    /// The certified lower end of the error at that point (the measure's `lower`).
+    pub value: f64,
+    /// Where along the path, for paths.
+    pub along: Option<PathPosition>,
+}
+
+/// The certificate of one measure's maximum over the set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorstMeasure {
+    /// Measure key (`position`, `orientation`, `tilt`, `torsion`).
+    pub key: String,
+    /// Lower bound of the maximum (attained by `witness`); `None` if no pose was evaluated.
+    pub lower: Option<f64>,
+    /// Upper bound of the maximum over the certified part of the set (every nominal pose
+    /// outside [`WorstReport::failed`]); `None` when no part was certified.
+    pub upper: Option<f64>,
+    /// `Certified` (the whole set proved and the gap met), `BudgetExhausted` (the whole set
+    /// proved, the gap not met), `NotCertified` (some part failed: see `failed`; `upper`
+    /// covers the rest only).
+    pub status: Status,
+    /// Why the status is not `Certified`, in a designer's terms.
+    pub reason: Option<String>,
+    /// The worst verified point.
+    pub witness: Option<WorstWitness>,
+}
+
+/// A part of the set for which no bound is claimed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FailedPart {
+    /// Its extent: a box `[lo, hi]` per pose coordinate (SI) containing the failed nominal
+    /// poses (for paths: the sub-segment's box).
+    pub extent: [[f64; 2]; 3],
+    /// For paths: the segment and the fraction range `[f0, f1]` along it.
+    pub along: Option<(usize, [f64; 2])>,
+    /// Why (e.g. a singularity may lie within reach).
+    pub reason: String,
+}
+
+/// The result of [`certify_worst`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorstReport {
+    /// One entry per measure, in the robot's report order.
+    pub measures: Vec<WorstMeasure>,
+    /// Parts of the set no bound is claimed for (empty when the whole set was proved).
+    pub failed: Vec<FailedPart>,
+    /// Cells of nominal poses processed.
+    pub cells: usize,
+    /// Wall time (s).
+    pub elapsed_s: f64,
+}
+
+/// Certifies the maximum of each measure over every nominal pose of the set and every joint
+/// error in its box.
+pub fn certify_worst(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstError> {
+    let _ = (robot, spec);
+    Err(WorstError::Spec(
+        "the worst-case engine is not implemented yet".into(),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_parse_with_units_and_refuse_reversed_ends() {
+        let r = parse_range("0deg..10deg", Kind::Angle, "phi").unwrap();
+        assert_eq!(r[0], 0.0);
+        assert!((r[1] - 10f64.to_radians()).abs() < 1e-16);
+        assert_eq!(
+            parse_range("5mm", Kind::Length, "x").unwrap(),
+            [0.005, 0.005]
+        );
+        let e = parse_range("10deg..0deg", Kind::Angle, "phi").unwrap_err();
+        assert!(e.to_string().contains("a ≤ b"), "{e}");
+        assert!(parse_range("1..x", Kind::Angle, "phi").is_err());
+    }
+
+    #[test]
+    fn sets_follow_the_robot_kind() {
+        let planar = Robot::by_name("3rpr", None).unwrap();
+        let s = PoseSet::from_texts(&planar, Some("disk:0.2"), Some("0..10deg"), None, None);
+        assert!(matches!(s, Ok(PoseSet::Planar { .. })));
+        assert!(PoseSet::from_texts(&planar, None, None, Some("60deg"), None).is_err());
+        let eye = Robot::by_name("agile-eye", None).unwrap();
+        let s = PoseSet::from_texts(&eye, None, None, Some("60deg"), Some("0..120deg"));
+        assert!(matches!(s, Ok(PoseSet::Polar { .. })), "{s:?}");
+        assert!(PoseSet::from_texts(&eye, None, None, Some("190deg"), None).is_err());
+        assert!(PoseSet::from_texts(&eye, Some("disk:0.1"), None, None, None).is_err());
+    }
+}
