@@ -40,13 +40,18 @@
 //! **Cell by cell.** The lemma only needs, for each joint `k`, that every line along `t_k`
 //! through a *global* maximum point has its maximum at an end (then move one joint at a time
 //! from a global maximum point to a corner). Split the box into cells (the pieces of the branch
-//! proof, refined up to 2³ times each) and ask, cell by cell: `∂²s/∂t_k² ≥ 0` on the cell, or
-//! (for `s = u²`) `∂u/∂t_k` of one sign on the cell, or the cell's merit certainly below a
-//! verified corner value (no global maximum point can lie there). On such a line, a maximum
-//! point interior to the line cannot lie in a sign-definite cell (there `∂s/∂t_k = 2u·∂u/∂t_k`
-//! vanishes only where `u = 0`, the minimum), nor in a low cell; within a run of convex cells
-//! the maximum is at an end of the run, and an end shared with a sign-definite cell would again
-//! need `∂s/∂t_k = 0` there. So the maximum of the line is at one of its ends.
+//! proof, refined up to 2³ times each) and ask, cell by cell (closed cells): (i) `∂s/∂t_k` of
+//! strict sign on the cell, or (for `s = u²`) `∂u/∂t_k` of strict sign (then `∂s/∂t_k`
+//! vanishes only where `u = 0`, the minimum, not a maximum point unless `s ≡ 0` on the line),
+//! or (ii) `∂²s/∂t_k² ≥ 0` on the cell, or (iii) the cell's merit certainly below a verified
+//! corner value `L` (no global maximum point can lie there). *Proof* that then every line along
+//! `t_k` through a global maximum point (value `M ≥ L`) has its maximum at an end: otherwise let
+//! `a` be the smallest point of the line where `s = M`; it is interior, so `∂s/∂t_k(a) = 0`,
+//! and no cell containing `a` is of kind (i) or (iii). The line meets a cell `C` containing `a`
+//! in a segment `[c, a']` with `c < a` (finitely many closed cells cover a left neighbourhood
+//! of `a`), and `C` is of kind (ii): if `a < a'`, the convex function has an interior maximum on
+//! `[c, a']` and is constant there; if `a = a'`, convexity and `∂s/∂t_k(a) = 0` give
+//! `s(h) ≥ s(a) = M` on `[c, a]`. Either way `s(c) = M` with `c < a`: a contradiction. ∎
 //!
 //! All derivatives are enclosed over `X × T` (the proved branch enclosure times the box) with
 //! the implicit-function theorem and Taylor jets (see [`crate::problem`]). Where the conditions
@@ -449,9 +454,12 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                       of d(delta)/dq over the box: eps*q > gamma)",
         per_joint: ends,
     });
-    // The tests that need the second derivatives, once they are computed.
-    if data.iter().all(|d| d.w.is_some()) {
-        // Per cell and joint: the merit is convex along the joint on the cell.
+    // The cell-by-cell tests: where the tests above leave a joint unproved, or once the second
+    // derivatives are computed (before that, no cell is known convex).
+    let second = data.iter().all(|d| d.w.is_some());
+    if second || !per_joint.iter().all(|b| *b) {
+        // Per cell and joint: the merit is convex along the joint on the cell (false where the
+        // second derivatives are not computed).
         let conv: Vec<[bool; N]> = data
             .iter()
             .map(|d| {
@@ -474,44 +482,50 @@ fn analyse_measure<M: Model<N>, const N: usize>(
         for k in 0..N {
             per_joint[k] |= conv.iter().zip(&irrelevant).all(|(c, irr)| *irr || c[k]);
         }
-        // Signed measures (s = u²): on a cell where ∂u/∂t_k has one sign, s has no interior
-        // critical point along t_k except where u = 0 (its minimum); on a cell where s is
-        // convex along t_k it has no strict interior maximum. If every cell is one or the
-        // other, every line along t_k has its maximum at an end (a plateau would need
-        // ∂s/∂t_k = 0 at a boundary point of a sign-definite cell, where s > 0: impossible).
-        let cell_signed: Option<PerJoint> = signed_idx.map(|idx| {
-            (0..N)
-                .map(|k| {
-                    Check::of(
-                        data.iter()
-                            .zip(&conv)
-                            .zip(&irrelevant)
-                            .all(|((d, c), irr)| {
-                                let u = d.jac.j[idx][k];
-                                *irr || c[k] || u.certainly_positive() || u.certainly_negative()
-                            }),
-                    )
-                })
-                .collect()
-        });
-        conditions.push(Condition {
-            name: "convex",
-            description: "the merit's second derivative along the joint is >= 0 over the box \
-                          (no maximum inside an edge)",
-            per_joint: convex,
-        });
-        if let Some(e) = cell_signed {
-            for k in 0..N {
-                per_joint[k] |= e[k] == Check::Proved;
-            }
+        // Cell by cell (see the module documentation): on a cell where `∂s/∂t_k` has a strict
+        // sign, no point is critical along `t_k`; for a signed measure (`s = u²`), on a cell
+        // where `∂u/∂t_k` has one sign, the only critical points along `t_k` are where
+        // `u = 0` (the minimum); on a cell where `s` is convex along `t_k` it has no strict
+        // interior maximum. If every relevant cell is one of these, every line along `t_k`
+        // through a global maximum point has its maximum at an end (a plateau would need
+        // `∂s/∂t_k = 0` at a boundary point of a cell of the first two kinds, or a convex
+        // cell whose maximum is not at its ends).
+        let cell_wise: PerJoint = (0..N)
+            .map(|k| {
+                Check::of(data.iter().zip(&grads).zip(&conv).zip(&irrelevant).all(
+                    |(((d, g), c), irr)| {
+                        let signed = signed_idx.is_some_and(|idx| {
+                            let u = d.jac.j[idx][k];
+                            u.certainly_positive() || u.certainly_negative()
+                        });
+                        *irr || c[k]
+                            || signed
+                            || g[k].certainly_positive()
+                            || g[k].certainly_negative()
+                    },
+                ))
+            })
+            .collect();
+        if second {
             conditions.push(Condition {
-                name: "no_interior_max_along_joint",
-                description: "cell by cell, the signed error is monotone along the joint or the \
-                              merit is convex along it (a parallel-wrench configuration inside \
-                              the box is then a minimum, as the paper argues for the 3-RPR)",
-                per_joint: e,
+                name: "convex",
+                description: "the merit's second derivative along the joint is >= 0 over the box \
+                          (no maximum inside an edge)",
+                per_joint: convex,
             });
         }
+        for k in 0..N {
+            per_joint[k] |= cell_wise[k] == Check::Proved;
+        }
+        conditions.push(Condition {
+            name: "no_interior_max_along_joint",
+            description: "cell by cell, the merit (or the signed error) is strictly monotone \
+                          along the joint, or the merit is convex along it, or the cell is \
+                          certainly below a verified corner value (a parallel-wrench \
+                          configuration inside the box is then a minimum, as the paper argues \
+                          for the 3-RPR)",
+            per_joint: cell_wise,
+        });
     }
     let exact = per_joint.iter().all(|b| *b);
     conditions.push(Condition {
