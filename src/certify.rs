@@ -519,7 +519,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
 /// The largest guaranteed lower bound of `m` over the `2ⁿ` corners of the exact box (at
 /// `±eps_inner`), with its offsets; `None` if no corner can be enclosed. The enclosures are
 /// the problem's memoised vertex enclosures, shared with the branch and bound.
-fn best_verified_corner<M: Model<N>, const N: usize>(
+pub(crate) fn best_verified_corner<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     m: &Measure,
 ) -> Option<(f64, [f64; N])> {

@@ -145,6 +145,7 @@ pub mod problem;
 pub mod robots;
 #[doc(hidden)]
 pub mod scalar;
+pub mod summary;
 
 pub use bnb::{Options, Stats, Status};
 pub use certify::{Agreement, FastPathReport, MeasureReport, Method, PoseReport, Request, Witness};

@@ -78,6 +78,52 @@ fn run_to(robot: &Robot, spec: &MapSpec, opts: &RunOptions, dir: &Path) -> map::
     m
 }
 
+/// Every node of the map of `spec` equals the single-pose report of [`Robot::certify`] at its
+/// pose: refusals, branch, and per measure the bounds (bit for bit), status, verdict, float
+/// corner value and direction diagnostic. Returns the number of (non-refused) nodes compared
+/// and of those certified by branch and bound in some measure.
+fn compare_with_reports(robot: &Robot, spec: &MapSpec) -> (usize, usize) {
+    let m = map::run(robot, spec, &RunOptions::default()).unwrap();
+    assert_eq!(m.nodes.len(), m.total_nodes);
+    assert!(m.nodes.len() > 5);
+    let (mut computed, mut by_bnb) = (0, 0);
+    for r in &m.nodes {
+        let req = Request {
+            pose: r.node.pose.map(Real::from_f64),
+            eps: spec.eps,
+            options: spec.options.clone(),
+            method: spec.method,
+            edges: None,
+        };
+        match robot.certify(&req) {
+            Err(_) => assert!(r.refused.is_some(), "{:?}", r.node),
+            Ok(rep) => {
+                computed += 1;
+                assert!(r.refused.is_none());
+                assert_eq!(r.branch_proved, rep.branch_proved);
+                assert_eq!(r.measures.len(), rep.measures.len());
+                by_bnb += usize::from(rep.measures.iter().any(|m| m.stats.boxes > 0));
+                for (k, c) in m.params.measures.iter().zip(&r.measures) {
+                    let mr = rep.measure(k).unwrap();
+                    let bits = |v: Option<f64>| v.map(f64::to_bits);
+                    assert_eq!(bits(c.lower), bits(mr.lower), "{k} {:?}", r.node);
+                    assert_eq!(bits(c.upper), bits(mr.upper), "{k} {:?}", r.node);
+                    assert_eq!(c.status, mr.status, "{k} {:?}", r.node);
+                    assert_eq!(c.verdict, mr.fast_path.verdict, "{k} {:?}", r.node);
+                    assert_eq!(bits(c.corner), bits(mr.corner.as_ref().map(|c| c.value)));
+                    let dir = mr.fast_path.direction_variation_deg.as_ref().map(|v| {
+                        v.iter()
+                            .map(|d| d.unwrap_or(f64::INFINITY))
+                            .fold(0.0, f64::max)
+                    });
+                    assert_eq!(bits(c.direction_deg), bits(dir), "{k} {:?}", r.node);
+                }
+            }
+        }
+    }
+    (computed, by_bnb)
+}
+
 #[test]
 fn nodes_equal_single_pose_certificates() {
     let cases: Vec<(Robot, MapSpec)> = {
@@ -100,36 +146,7 @@ fn nodes_equal_single_pose_certificates() {
         vec![(r, s), (p, sp), (a, sa)]
     };
     for (robot, spec) in &cases {
-        let m = map::run(robot, spec, &RunOptions::default()).unwrap();
-        assert_eq!(m.nodes.len(), m.total_nodes);
-        assert!(m.nodes.len() > 5);
-        let mut computed = 0;
-        for r in &m.nodes {
-            let req = Request {
-                pose: r.node.pose.map(Real::from_f64),
-                eps: spec.eps,
-                options: spec.options.clone(),
-                method: spec.method,
-                edges: None,
-            };
-            match robot.certify(&req) {
-                Err(_) => assert!(r.refused.is_some(), "{:?}", r.node),
-                Ok(rep) => {
-                    computed += 1;
-                    assert!(r.refused.is_none());
-                    assert_eq!(r.branch_proved, rep.branch_proved);
-                    for (k, c) in m.params.measures.iter().zip(&r.measures) {
-                        let mr = rep.measure(k).unwrap();
-                        let bits = |v: Option<f64>| v.map(f64::to_bits);
-                        assert_eq!(bits(c.lower), bits(mr.lower), "{k} {:?}", r.node);
-                        assert_eq!(bits(c.upper), bits(mr.upper), "{k} {:?}", r.node);
-                        assert_eq!(c.status, mr.status);
-                        assert_eq!(c.verdict, mr.fast_path.verdict);
-                        assert_eq!(bits(c.corner), bits(mr.corner.as_ref().map(|c| c.value)));
-                    }
-                }
-            }
-        }
+        let (computed, _) = compare_with_reports(robot, spec);
         assert!(computed > 0, "{}", robot.name());
     }
     // The 3-RPR disk of radius 0.26 crosses the singularity circle (r = 0.25 at phi = 0):
@@ -141,6 +158,35 @@ fn nodes_equal_single_pose_certificates() {
         .measures
         .first()
         .is_some_and(|c| c.direction_deg.is_some())));
+}
+
+/// The map's lean certificate near the 3-RPR's singular circle (0.25 m at φ = 0; these nodes
+/// are 4.5–8.5 mm from it, where the branch proof needs many pieces and the fast path its
+/// cell-by-cell tests; `examples/near_circle_stages.rs` counts them), for every method, with the direction diagnostic, and with a box budget
+/// so small that the branch and bound runs out (its bound then keeps the best verified corner).
+#[test]
+fn lean_nodes_equal_reports_near_the_singular_circle_for_every_method() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let mut spec = planar(&robot, "box:-0.002,0.002,-0.2455,-0.2415", &[0.0], 4);
+    spec.options.direction_diagnostic = true;
+    for method in [Method::Both, Method::Corners, Method::Certify] {
+        spec.method = method;
+        let (computed, bnb) = compare_with_reports(&robot, &spec);
+        assert_eq!(computed, 12, "{method:?}");
+        if method == Method::Certify {
+            assert_eq!(bnb, 12);
+        }
+    }
+    spec.method = Method::Certify;
+    spec.options.max_boxes = 2;
+    spec.options.direction_diagnostic = false;
+    let (computed, _) = compare_with_reports(&robot, &spec);
+    assert_eq!(computed, 12);
+    let m = map::run(&robot, &spec, &RunOptions::default()).unwrap();
+    assert!(m.nodes.iter().any(|r| r
+        .measures
+        .iter()
+        .any(|c| c.status == robacc_verify::bnb::Status::BudgetExhausted)));
 }
 
 #[test]

@@ -8,7 +8,8 @@
 //! ([`Shard`]) into the map the unsharded run gives. Writing the files and drawing the plots
 //! are separate steps ([`crate::output`]).
 //!
-//! Every node is certified by [`Robot::certify`] with the map's request at the node's pose,
+//! Every node is certified by [`crate::summary::certify_summary`] (the computations of
+//! [`Robot::certify`] without its report) with the map's request at the node's pose,
 //! which is the double written in the CSV (exactly that value, not a decimal near it): a
 //! node's bounds are bit for bit the single-pose certificate of that pose. A node whose pose
 //! is refused (unreachable, on a singularity) is recorded as refused, never as a bound.
@@ -709,6 +710,16 @@ fn cell_of(m: &crate::certify::MeasureReport) -> MeasureCell {
     }
 }
 
+/// The refusal a setup error stands for.
+fn refusal_of(e: &SetupError) -> Refusal {
+    match e {
+        SetupError::Pose(PoseError::Unreachable(_)) => Refusal::Unreachable,
+        SetupError::Pose(PoseError::Singular(_)) => Refusal::Singular,
+        SetupError::Pose(PoseError::NotFinite { .. }) => Refusal::NotFinite,
+        SetupError::Eps { .. } => Refusal::Eps,
+    }
+}
+
 /// The node's result from a single-pose report (or refusal).
 pub fn node_result(
     node: Node,
@@ -722,10 +733,7 @@ pub fn node_result(
         measures: Vec::new(),
     };
     Ok(match report {
-        Err(SetupError::Pose(PoseError::Unreachable(_))) => refused(Refusal::Unreachable),
-        Err(SetupError::Pose(PoseError::Singular(_))) => refused(Refusal::Singular),
-        Err(SetupError::Pose(PoseError::NotFinite { .. })) => refused(Refusal::NotFinite),
-        Err(SetupError::Eps { .. }) => refused(Refusal::Eps),
+        Err(e) => refused(refusal_of(&e)),
         Ok(r) => {
             let cells = measures
                 .iter()
@@ -745,13 +753,16 @@ pub fn node_result(
     })
 }
 
-/// Certifies one node.
+/// Certifies one node: the lean certificate of [`crate::summary::certify_summary`] (the
+/// bounds, statuses and verdicts of [`Robot::certify`] bit for bit, without its report).
 pub fn certify_node(
     robot: &Robot,
     spec: &MapSpec,
     measures: &[String],
     node: Node,
 ) -> Result<NodeResult, MapError> {
+    use crate::robots::Kinematics;
+    use crate::summary::certify_summary;
     let req = Request {
         pose: node.pose.map(Real::from_f64),
         eps: spec.eps,
@@ -759,7 +770,44 @@ pub fn certify_node(
         method: spec.method,
         edges: None,
     };
-    node_result(node, robot.certify(&req), measures)
+    let summary = match robot.kinematics() {
+        Kinematics::Rpr3(m) => certify_summary(m, &req),
+        Kinematics::Rpr3Prismatic(m) => certify_summary(m, &req),
+        Kinematics::Prr3(m) => certify_summary(m, &req),
+        Kinematics::Rrr3(m) => certify_summary(m, &req),
+        Kinematics::Srrr3(m) => certify_summary(m, &req),
+    };
+    let refused = |r| NodeResult {
+        node,
+        refused: Some(r),
+        branch_proved: false,
+        measures: Vec::new(),
+    };
+    Ok(match summary {
+        Err(e) => refused(refusal_of(&e)),
+        Ok(s) => {
+            let mut cells = Vec::with_capacity(measures.len());
+            for k in measures {
+                let c = s.measure(k).ok_or_else(|| {
+                    MapError::Robot(format!("robot {} has no measure {k}", robot.name()))
+                })?;
+                cells.push(MeasureCell {
+                    lower: c.lower,
+                    upper: c.upper,
+                    status: c.status,
+                    verdict: c.verdict,
+                    corner: c.corner,
+                    direction_deg: c.direction_deg,
+                });
+            }
+            NodeResult {
+                node,
+                refused: None,
+                branch_proved: s.branch_proved,
+                measures: cells,
+            }
+        }
+    })
 }
 
 /// A map: its parameters and the results at its nodes, in node order.
