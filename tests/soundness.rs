@@ -533,6 +533,54 @@ fn rpr_between_the_studied_disk_and_the_type2_circle() {
     );
 }
 
+/// The map's hardest nodes (issue 12): 4–6 mm inside the Type 2 circle at the map's ε
+/// (2e-4 rad) and tolerance (1e-6), where the fast path proves the corners with its
+/// cell-by-cell tests over many branch pieces. With `--method corners` nothing but the fast
+/// path can certify, so every certified upper bound there is the fast path's own.
+#[test]
+fn rpr_within_6mm_of_the_circle_at_the_maps_eps() {
+    let tally = RefCell::new(Tally::default());
+    let exact = RefCell::new(0usize);
+    let strat = (unit(), unit(), any::<bool>(), any::<bool>(), any::<u64>());
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let res = runner(100).run(&strat, |(u, v, ten, corners, seed)| {
+        let (phi, phi_dd) = if ten {
+            (deg("10"), Dd::decimal_deg("10"))
+        } else {
+            (d("0"), Dd::ZERO)
+        };
+        let circle = (0.1225f64 + 0.01 - 0.07 * phi.f.cos()).sqrt();
+        let r = circle - 4e-3 - 2e-3 * u;
+        let th = 2.0 * std::f64::consts::PI * v;
+        let p = [r * th.cos(), r * th.sin(), phi.f];
+        let method = if corners { Method::Corners } else { Method::Both };
+        rpr_case(p, (phi, phi_dd), 2e-4, 1e-6, method, seed, &tally)?;
+        let pose = [Real::from_f64(p[0]), Real::from_f64(p[1]), phi];
+        let req = request_with(pose, Real::from_f64(2e-4), 1e-6, method);
+        let rep = robot.certify(&req).unwrap();
+        *exact.borrow_mut() += rep
+            .measures
+            .iter()
+            .filter(|m| m.fast_path.verdict == robacc_verify::Agreement::CornersExact)
+            .count();
+        Ok(())
+    });
+    finish(
+        "3rpr 4-6 mm inside the Type 2 circle",
+        res.map_err(|e| e.to_string()),
+        &tally,
+        0.9,
+    );
+    // Most measures there are proved by the fast path (the property is about it).
+    let t = tally.borrow();
+    assert!(
+        *exact.borrow() as f64 >= 0.8 * t.measures as f64,
+        "{} of {} corners_exact",
+        exact.borrow(),
+        t.measures
+    );
+}
+
 #[test]
 fn agile_eye_near_singularity_curves() {
     let tally = RefCell::new(Tally::default());
