@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use robacc_verify::bnb::Options;
 use robacc_verify::certify::{Agreement, Method, Request};
+use robacc_verify::fastpath::Check;
 use robacc_verify::robots::Robot;
 use robacc_verify::study::map::{nodes, Domain, Region};
 use robacc_verify::Real;
@@ -69,13 +70,7 @@ fn main() {
                         let s: String = c
                             .per_joint
                             .iter()
-                            .map(|p| {
-                                if format!("{p:?}") == "Proved" {
-                                    '1'
-                                } else {
-                                    '0'
-                                }
-                            })
+                            .map(|p| if *p == Check::Proved { '1' } else { '0' })
                             .collect();
                         format!("{}={s}", c.name)
                     })

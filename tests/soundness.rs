@@ -553,7 +553,11 @@ fn rpr_within_6mm_of_the_circle_at_the_maps_eps() {
         let r = circle - 4e-3 - 2e-3 * u;
         let th = 2.0 * std::f64::consts::PI * v;
         let p = [r * th.cos(), r * th.sin(), phi.f];
-        let method = if corners { Method::Corners } else { Method::Both };
+        let method = if corners {
+            Method::Corners
+        } else {
+            Method::Both
+        };
         rpr_case(p, (phi, phi_dd), 2e-4, 1e-6, method, seed, &tally)?;
         let pose = [Real::from_f64(p[0]), Real::from_f64(p[1]), phi];
         let req = request_with(pose, Real::from_f64(2e-4), 1e-6, method);
