@@ -22,6 +22,7 @@ use robacc_verify::robots::{Robot, RobotError};
 use robacc_verify::Real;
 
 mod cli_map;
+mod cli_worst;
 
 /// The exit codes, shown by `--help` (keep in step with the README).
 const EXIT_CODES: &str = "\
@@ -76,6 +77,12 @@ enum Command {
     Map(Box<cli_map::MapArgs>),
     /// Join the shards of a map (`map --shard K/N`) into one map and its plots.
     Merge(cli_map::MergeArgs),
+    /// Certified worst case over a whole region of nominal poses.
+    #[command(long_about = cli_worst::REGION_ABOUT, after_help = EXIT_CODES)]
+    Region(Box<cli_worst::RegionArgs>),
+    /// Certified worst case along a continuous path of nominal poses.
+    #[command(long_about = cli_worst::PATH_ABOUT, after_help = EXIT_CODES)]
+    Path(Box<cli_worst::PathArgs>),
 }
 
 #[derive(Subcommand, Debug)]
@@ -493,6 +500,8 @@ fn run(cli: Cli) -> Result<Outcome, Failure> {
         Command::Robots { what } => run_robots(&what),
         Command::Map(args) => cli_map::run_map(&args),
         Command::Merge(args) => cli_map::run_merge(&args),
+        Command::Region(args) => cli_worst::run_region(&args),
+        Command::Path(args) => cli_worst::run_path(&args),
     }
 }
 

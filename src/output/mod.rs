@@ -3,6 +3,7 @@
 
 pub mod csv;
 pub mod plot;
+pub mod worst;
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -6,15 +6,17 @@
 //! pose of the set and every joint error in its box, with the worst nominal pose and joint
 //! errors found as the witness of `lower`.
 //!
-//! Interface status: the types and the parsing here are the contract shared by the region
-//! engine, the `region`/`path` commands and the accuracy gate ([`crate::study`]); the engine
-//! fills in [`certify_worst`].
+//! The types and the parsing here are the contract shared by the region engine, the
+//! `region`/`path` commands and the accuracy gate ([`crate::study`]).
 
 use crate::bnb::{Options, Status};
 use crate::quantity::{parse_quantity, Kind};
 use crate::robots::Robot;
 use crate::scalar::Real;
 use crate::study::map::Region;
+
+mod engine;
+pub use engine::{BATCH, FAIL_DEPTH, LENGTH_SCALE};
 
 /// Why a worst-case study could not be run (bad input; a failed proof is not an error).
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
@@ -229,12 +231,123 @@ pub struct WorstReport {
 }
 
 /// Certifies the maximum of each measure over every nominal pose of the set and every joint
-/// error in its box.
+/// error in its box: branch and bound over cells of nominal poses, each cell's upper bound
+/// from one single-pose certificate made with the cell as its (interval) pose, lower bounds
+/// from point certificates at poses of the set. Why a cell's certificate holds at every pose
+/// of the cell, and how the cells are chosen: see the `engine` module's source documentation
+/// (`cargo doc --document-private-items`).
+///
+/// Budgets: `spec.options.max_boxes` counts cells (the run is deterministic given it; the
+/// cells are certified in parallel on the current rayon pool), `spec.options.max_time` the
+/// wall time. Bad input (a gap outside `(0, 1)`, ε not positive, a set that does not fit the
+/// robot, an unknown measure) is an error; a part of the set that cannot be proved is a
+/// report ([`WorstReport::failed`], status `NotCertified`).
+///
+/// ```
+/// use robacc_verify::study::worst::{certify_worst, PoseSet, WorstSpec};
+/// use robacc_verify::{Options, Robot, Status};
+///
+/// let robot = Robot::by_name("3rpr", None).unwrap();
+/// let set = PoseSet::from_texts(&robot, Some("disk:0.02"), Some("0deg"), None, None).unwrap();
+/// let spec = WorstSpec {
+///     set,
+///     eps: robot.default_eps(),
+///     gap: 1e-3,
+///     options: Options::default(),
+///     measures: Some(vec!["position".into()]),
+/// };
+/// let report = certify_worst(&robot, &spec).unwrap();
+/// let position = &report.measures[0];
+/// assert_eq!(position.status, Status::Certified);
+/// let (lower, upper) = (position.lower.unwrap(), position.upper.unwrap());
+/// assert!(lower <= upper && upper - lower <= 1e-3 * upper);
+/// ```
 pub fn certify_worst(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstError> {
-    let _ = (robot, spec);
-    Err(WorstError::Spec(
-        "the worst-case engine is not implemented yet".into(),
-    ))
+    engine::run(robot, spec)
+}
+
+/// Parses a path file: CSV with a header naming the robot's pose coordinates (`x,y,phi`, or
+/// `phi,theta,sigma`, in any order), one vertex per line, values with optional unit suffixes
+/// (bare numbers are SI). Blank lines and lines starting with `#` are skipped. Errors name the
+/// line and the column. At least two vertices are required.
+pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[f64; 3]>, WorstError> {
+    let labels = robot.pose_labels();
+    let angles = robot.pose_is_angle();
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let (hline, header) = lines
+        .next()
+        .ok_or_else(|| WorstError::Spec("the path file is empty".into()))?;
+    let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
+    let mut order = [usize::MAX; 3];
+    for (col, n) in names.iter().enumerate() {
+        match labels.iter().position(|l| l.eq_ignore_ascii_case(n)) {
+            Some(k) if order[k] == usize::MAX => order[k] = col,
+            Some(_) => {
+                return Err(WorstError::Spec(format!(
+                    "line {hline}, column {}: {n:?} appears twice in the header",
+                    col + 1
+                )))
+            }
+            None => {
+                return Err(WorstError::Spec(format!(
+                    "line {hline}, column {}: unknown column {n:?} (expected {})",
+                    col + 1,
+                    labels.join(",")
+                )))
+            }
+        }
+    }
+    if let Some(k) = order.iter().position(|o| *o == usize::MAX) {
+        return Err(WorstError::Spec(format!(
+            "line {hline}: the header must name {} (missing {:?})",
+            labels.join(","),
+            labels[k]
+        )));
+    }
+    let mut out = Vec::new();
+    for (line, l) in lines {
+        let items: Vec<&str> = l.split(',').collect();
+        if items.len() != names.len() {
+            return Err(WorstError::Spec(format!(
+                "line {line}: expected {} values, got {}",
+                names.len(),
+                items.len()
+            )));
+        }
+        let mut v = [0.0; 3];
+        for k in 0..3 {
+            let col = order[k];
+            let q = parse_quantity(items[col].trim(), Kind::of(angles[k])).map_err(|e| {
+                WorstError::Spec(format!("line {line}, column {} ({}): {e}", col + 1, labels[k]))
+            })?;
+            if !q.f.is_finite() {
+                return Err(WorstError::Spec(format!(
+                    "line {line}, column {}: not a finite number",
+                    col + 1
+                )));
+            }
+            v[k] = q.f;
+        }
+        out.push(v);
+    }
+    if out.len() < 2 {
+        return Err(WorstError::Spec(format!(
+            "a path needs at least two vertices, the file has {}",
+            out.len()
+        )));
+    }
+    Ok(out)
+}
+
+/// The pose of a path at a position along it (nearest doubles; the vertices themselves
+/// exactly), e.g. to locate a witness.
+pub fn path_pose(vertices: &[[f64; 3]], at: &PathPosition) -> Option<[f64; 3]> {
+    (at.segment + 1 < vertices.len() && (0.0..=1.0).contains(&at.fraction))
+        .then(|| engine::path_point(vertices, at.segment, at.fraction))
 }
 
 #[cfg(test)]

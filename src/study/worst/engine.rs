@@ -1,0 +1,827 @@
+//! The engine behind [`super::certify_worst`]: branch and bound over cells of nominal poses.
+//!
+//! # Why a wide-pose certificate is sound
+//! A cell is a box `P` of nominal poses (for paths: the box hull of a sub-segment). Its
+//! single-pose certificate is made with the pose coordinates given as [`Real`]s whose
+//! enclosures `iv` are the whole cell (`f`, the estimate, its midpoint). Every model computes
+//! its nominal data with `B::real(pose[k])`, so `Problem::nom_i` then holds interval nominal
+//! data containing the nominal data of *every* pose of the cell (each field enclosed on its
+//! own: the combinations allowed are a superset of the true ones, which only widens).
+//! Every proving step of the single-pose machinery evaluates in intervals from `nom_i`:
+//! - the parametric Krawczyk test (`problem.rs`) then proves, for every parameter in the
+//!   boxes (joint offsets *and* nominal data), a unique solution in `X`; `δ = 0` solves
+//!   `G(δ, 0) = 0` for every nominal pose (the residual is written in increments), so the
+//!   anchor argument is unchanged; the gluing of pieces and the validity conditions are
+//!   interval evaluations over `X × T` with `nom_i`, uniform over the cell;
+//! - the enclosures of sub-boxes and points (`enclose_with`: `δ̃ − C·G(δ̃, t) + E·[−ρ, ρ]`),
+//!   the Jacobians `dδ/dt`, the second derivatives: intervals from `nom_i`, with floats
+//!   (`nom_f`, `centre_f`, the preconditioners) only choosing centres and preconditioners,
+//!   which any value makes valid;
+//! - the fast path (`fastpath.rs`): the monotone, signed, line-lemma and convexity tests are
+//!   sign tests of interval enclosures over the cells of the joint box, hence uniform over
+//!   the poses; the mean-value corner bounds use `δ(0) = 0` (true at every pose); the
+//!   "irrelevant cell" test compares with a verified corner's lower end, a uniform lower
+//!   bound; so for every pose of the cell the maximum is at a corner, and the largest upper
+//!   end of the verified corner enclosures bounds it;
+//! - the branch and bound (`bnb.rs`): its upper bounds are natural and mean-value interval
+//!   forms; its pruning compares with `best_l`, the lower end of a merit enclosure at a point
+//!   `t_w`, which with `nom_i` is a lower bound of the merit at `t_w` for every pose of the
+//!   cell (so pruning a node whose upper is below it loses nothing at any pose), and the
+//!   final upper is at least `best_l`.
+//!
+//! The measures are functions of the increment `δ` alone, so a cell's `upper` bounds the
+//! error at every nominal pose of the cell and every joint error. Its `lower` and witnesses
+//! are *not* lower bounds at a single pose (they are uniform bounds, or midpoint estimates):
+//! lower bounds come only from ordinary point certificates at poses inside the set.
+//!
+//! Not relied upon: the float estimates `Problem::q0`, `nom_f`, `corner_estimate`, the
+//! direction diagnostic (reported by single-pose certificates, not used here).
+//! One caveat found in the audit (not exercised by the built-ins): the 3-RRR model reduces a
+//! joint angle into `(−π, π]` with the turn count of the enclosure's midpoint; over a wide
+//! cell whose joint enclosure straddles `±π`, a stroke check could then see a joint value
+//! shifted by `2π` for part of the cell. Strokes of revolute joints far from `±π` (as
+//! written by designers) are unaffected.
+//!
+//! # The search
+//! Cells are split at the midpoint of their widest scaled coordinate (lengths divided by
+//! [`LENGTH_SCALE`], angles in radians, path fractions as they are). Each round takes the
+//! [`BATCH`] open cells of largest relative excess `(upper − lower/(1 − gap))/upper` over
+//! every measure, splits them, certifies the children (in parallel; results are collected in
+//! order, so the run is deterministic given the cell budget) and certifies a point pose in
+//! every child that is still open (lower bounds and witnesses). A child's upper is the
+//! smaller of its own and its parent's. A cell whose certificate fails is split down to
+//! [`FAIL_DEPTH`] halvings of the widest starting coordinate; then it is reported failed.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::{
+    FailedPart, PathPosition, PoseSet, WorstError, WorstMeasure, WorstReport, WorstSpec,
+    WorstWitness,
+};
+use crate::bnb::{maximise, Options, Status};
+use crate::certify::{certify_pose, Method, Request};
+use crate::fastpath::analyse;
+use crate::interval::Interval;
+use crate::measure::Measure;
+use crate::model::{Model, PoseError};
+use crate::problem::{Problem, SetupError};
+use crate::robots::{Kinematics, Robot};
+use crate::scalar::Real;
+use crate::study::map::Region;
+
+/// The length that counts as one radian when choosing the coordinate to split (m).
+pub const LENGTH_SCALE: f64 = 0.1;
+/// Cells split per round.
+pub const BATCH: usize = 32;
+/// How many halvings (of the widest starting scaled width) a failing cell is split before it
+/// is reported as failed.
+pub const FAIL_DEPTH: i32 = 10;
+/// Branch-and-bound nodes per measure for one cell certificate (when the fast path cannot
+/// prove the corners exact); its upper is sound whatever the budget.
+const CELL_BOXES: usize = 400;
+/// Branch-and-bound nodes per measure of a point certificate (lower bounds).
+const POINT_BOXES: usize = 20_000;
+
+/// A cell of nominal poses.
+#[derive(Clone, Debug)]
+struct Cell {
+    /// The pose box (SI), containing every nominal pose of the cell.
+    lo: [f64; 3],
+    hi: [f64; 3],
+    /// For paths: the segment and the fraction range.
+    seg: Option<(usize, [f64; 2])>,
+    /// Upper bound per measure (`None`: not proved).
+    upper: Option<Vec<f64>>,
+    /// Why the certificate failed.
+    reason: Option<String>,
+}
+
+/// Lower bound, witness pose, offsets and path position of one measure.
+type Best = Option<(f64, [f64; 3], [f64; 3], Option<PathPosition>)>;
+
+/// The result of a cell certificate.
+enum CellCert {
+    Upper(Vec<f64>),
+    Failed(String),
+}
+
+/// Runs the study (see the module documentation).
+pub(super) fn run(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstError> {
+    match robot.kinematics() {
+        Kinematics::Rpr3(m) => run_model(m, robot, spec),
+        Kinematics::Rpr3Prismatic(m) => run_model(m, robot, spec),
+        Kinematics::Prr3(m) => run_model(m, robot, spec),
+        Kinematics::Rrr3(m) => run_model(m, robot, spec),
+        Kinematics::Srrr3(m) => run_model(m, robot, spec),
+    }
+}
+
+/// The measures selected by the spec, in the model's order.
+fn selected(all: &'static [Measure], keys: &Option<Vec<String>>) -> Result<Vec<Measure>, WorstError> {
+    match keys {
+        None => Ok(all.to_vec()),
+        Some(keys) => {
+            for k in keys {
+                if !all.iter().any(|m| m.key() == k) {
+                    let known: Vec<&str> = all.iter().map(|m| m.key()).collect();
+                    return Err(WorstError::Spec(format!(
+                        "unknown measure {k:?} (this robot has {})",
+                        known.join(", ")
+                    )));
+                }
+            }
+            Ok(all
+                .iter()
+                .filter(|m| keys.iter().any(|k| k == m.key()))
+                .copied()
+                .collect())
+        }
+    }
+}
+
+fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
+    if !(spec.gap > 0.0 && spec.gap < 1.0) {
+        return Err(WorstError::Spec(format!(
+            "gap must be in (0, 1), got {}",
+            spec.gap
+        )));
+    }
+    for (joint, e) in spec.eps.iter().enumerate() {
+        if !(e.f > 0.0 && e.f.is_finite() && e.iv.inf() > 0.0 && e.iv.sup().is_finite()) {
+            return Err(WorstError::Spec(format!(
+                "eps for joint {} must be a positive finite number, got {}",
+                joint + 1,
+                e.f
+            )));
+        }
+    }
+    let angles = robot.pose_is_angle();
+    let fin = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    match &spec.set {
+        PoseSet::Planar { region, phi } => {
+            if angles != [false, false, true] {
+                return Err(WorstError::Robot(format!(
+                    "robot {} is not planar: a planar region does not apply",
+                    robot.name()
+                )));
+            }
+            let (lo, hi) = region.bbox();
+            if !(fin(&lo) && fin(&hi) && fin(phi) && phi[0] <= phi[1]) {
+                return Err(WorstError::Spec("the region and phi must be finite".into()));
+            }
+        }
+        PoseSet::Polar { theta_max, sigma } => {
+            if angles != [true, true, true] {
+                return Err(WorstError::Robot(format!(
+                    "robot {} is not spherical: a Tilt-and-Torsion set does not apply",
+                    robot.name()
+                )));
+            }
+            if !(*theta_max > 0.0 && *theta_max < std::f64::consts::PI)
+                || !(fin(sigma) && sigma[0] <= sigma[1])
+            {
+                return Err(WorstError::Spec(
+                    "theta_max must be in (0, π) and sigma a finite range a ≤ b".into(),
+                ));
+            }
+        }
+        PoseSet::Path { vertices } => {
+            if vertices.len() < 2 {
+                return Err(WorstError::Spec("a path needs at least two vertices".into()));
+            }
+            if let Some(i) = vertices.iter().position(|v| !fin(v)) {
+                return Err(WorstError::Spec(format!(
+                    "path vertex {} is not finite",
+                    i + 1
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width.
+fn scaled_widths(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> [f64; 3] {
+    if let Some((_, s)) = c.seg {
+        return [s[1] - s[0], 0.0, 0.0];
+    }
+    let _ = set;
+    std::array::from_fn(|k| {
+        let w = c.hi[k] - c.lo[k];
+        if angles[k] {
+            w
+        } else {
+            w / LENGTH_SCALE
+        }
+    })
+}
+
+/// The box of the sub-segment `[s0, s1]` of segment `seg` (outward: the exact points of the
+/// sub-segment between the double vertices lie inside).
+fn path_box(v: &[[f64; 3]], seg: usize, s: [f64; 2]) -> ([f64; 3], [f64; 3]) {
+    let (a, b) = (v[seg], v[seg + 1]);
+    let mut lo = [0.0; 3];
+    let mut hi = [0.0; 3];
+    for k in 0..3 {
+        let (ai, bi) = (Interval::point(a[k]), Interval::point(b[k]));
+        let at = |t: f64| ai + Interval::point(t) * (bi - ai);
+        let h = at(s[0]).hull(at(s[1]));
+        lo[k] = h.inf();
+        hi[k] = h.sup();
+    }
+    (lo, hi)
+}
+
+/// A point of the path (nearest doubles): `v_seg + s·(v_seg+1 − v_seg)`.
+pub(super) fn path_point(v: &[[f64; 3]], seg: usize, s: f64) -> [f64; 3] {
+    if s == 0.0 {
+        return v[seg];
+    }
+    if s == 1.0 {
+        return v[seg + 1];
+    }
+    std::array::from_fn(|k| v[seg][k] + s * (v[seg + 1][k] - v[seg][k]))
+}
+
+/// Whether the box certainly misses the region (a conservative test: `false` when unsure).
+fn outside_region(region: &Region, lo: [f64; 2], hi: [f64; 2]) -> bool {
+    let (blo, bhi) = region.bbox();
+    let size = (bhi[0] - blo[0]).max(bhi[1] - blo[1]);
+    let m = 1e-9 * size;
+    if lo[0] > bhi[0] + m || hi[0] < blo[0] - m || lo[1] > bhi[1] + m || hi[1] < blo[1] - m {
+        return true;
+    }
+    match region {
+        Region::Rect { .. } => false,
+        Region::Disk { r, cx, cy } => {
+            let dx = (cx.clamp(lo[0], hi[0]) - cx).abs();
+            let dy = (cy.clamp(lo[1], hi[1]) - cy).abs();
+            dx.hypot(dy) > r * (1.0 + 1e-9)
+        }
+        Region::Polygon(p) => {
+            let (l, h) = ([lo[0] - m, lo[1] - m], [hi[0] + m, hi[1] + m]);
+            let inside_box = |q: &[f64; 2]| l[0] <= q[0] && q[0] <= h[0] && l[1] <= q[1] && q[1] <= h[1];
+            if p.iter().any(inside_box) {
+                return false;
+            }
+            for k in 0..p.len() {
+                if segment_meets_box(p[k], p[(k + 1) % p.len()], l, h) {
+                    return false;
+                }
+            }
+            // No edge meets the box: it is wholly inside or wholly outside.
+            let c = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];
+            !region.contains(c[0], c[1])
+        }
+    }
+}
+
+/// Liang–Barsky: whether the segment `ab` meets the box `[l, h]`.
+fn segment_meets_box(a: [f64; 2], b: [f64; 2], l: [f64; 2], h: [f64; 2]) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for k in 0..2 {
+        for (p, q) in [(-d[k], a[k] - l[k]), (d[k], h[k] - a[k])] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return false;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+    }
+    t0 <= t1
+}
+
+/// Whether a pose (a witness candidate) lies in the set: for disks with a relative margin of
+/// 1e-12 inside the radius; boxes exactly; polygons by [`Region::contains`].
+fn in_set(set: &PoseSet, p: &[f64; 3]) -> bool {
+    match set {
+        PoseSet::Planar { region, phi } => {
+            let inside = match region {
+                Region::Disk { r, cx, cy } => (p[0] - cx).hypot(p[1] - cy) <= r * (1.0 - 1e-12),
+                _ => region.contains(p[0], p[1]),
+            };
+            inside && phi[0] <= p[2] && p[2] <= phi[1]
+        }
+        PoseSet::Polar { theta_max, sigma } => {
+            (0.0..=*theta_max).contains(&p[1]) && sigma[0] <= p[2] && p[2] <= sigma[1]
+        }
+        PoseSet::Path { .. } => true,
+    }
+}
+
+/// A pose of the set inside the cell (its centre, or for a disk cut by the boundary the
+/// nearest point of the disk), with its path position; `None` when none is found.
+fn candidate(set: &PoseSet, c: &Cell) -> Option<([f64; 3], Option<PathPosition>)> {
+    if let (PoseSet::Path { vertices }, Some((seg, s))) = (set, c.seg) {
+        let f = 0.5 * (s[0] + s[1]);
+        return Some((
+            path_point(vertices, seg, f),
+            Some(PathPosition {
+                segment: seg,
+                fraction: f,
+            }),
+        ));
+    }
+    let mid: [f64; 3] = std::array::from_fn(|k| 0.5 * (c.lo[k] + c.hi[k]));
+    if in_set(set, &mid) {
+        return Some((mid, None));
+    }
+    if let PoseSet::Planar {
+        region: Region::Disk { r, cx, cy },
+        ..
+    } = set
+    {
+        let (dx, dy) = (mid[0] - cx, mid[1] - cy);
+        let n = dx.hypot(dy);
+        if n > 0.0 {
+            let k = r * (1.0 - 1e-9) / n;
+            let p = [cx + dx * k, cy + dy * k, mid[2]];
+            let in_cell = (0..2).all(|i| c.lo[i] <= p[i] && p[i] <= c.hi[i]);
+            if in_cell && in_set(set, &p) {
+                return Some((p, None));
+            }
+        }
+    }
+    None
+}
+
+/// The starting cells.
+fn initial_cells(set: &PoseSet) -> Vec<Cell> {
+    let cell = |lo: [f64; 3], hi: [f64; 3]| Cell {
+        lo,
+        hi,
+        seg: None,
+        upper: None,
+        reason: None,
+    };
+    let grid = |lo: [f64; 3], hi: [f64; 3], n: [usize; 3]| -> Vec<Cell> {
+        let mut out = Vec::new();
+        let at = |k: usize, j: usize| {
+            if j == 0 {
+                lo[k]
+            } else if j == n[k] {
+                hi[k]
+            } else {
+                lo[k] + (hi[k] - lo[k]) * j as f64 / n[k] as f64
+            }
+        };
+        for i in 0..n[0] {
+            for j in 0..n[1] {
+                for l in 0..n[2] {
+                    out.push(cell(
+                        [at(0, i), at(1, j), at(2, l)],
+                        [at(0, i + 1), at(1, j + 1), at(2, l + 1)],
+                    ));
+                }
+            }
+        }
+        out
+    };
+    match set {
+        PoseSet::Planar { region, phi } => {
+            let (lo, hi) = region.bbox();
+            let nphi = if phi[1] > phi[0] { 2 } else { 1 };
+            grid([lo[0], lo[1], phi[0]], [hi[0], hi[1], phi[1]], [4, 4, nphi])
+                .into_iter()
+                .filter(|c| !outside_region(region, [c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]))
+                .collect()
+        }
+        PoseSet::Polar { theta_max, sigma } => {
+            let ns = if sigma[1] > sigma[0] { 2 } else { 1 };
+            grid(
+                [0.0, 0.0, sigma[0]],
+                [std::f64::consts::TAU, *theta_max, sigma[1]],
+                [8, 2, ns],
+            )
+        }
+        PoseSet::Path { vertices } => (0..vertices.len() - 1)
+            .map(|seg| {
+                let s = [0.0, 1.0];
+                let (lo, hi) = path_box(vertices, seg, s);
+                Cell {
+                    lo,
+                    hi,
+                    seg: Some((seg, s)),
+                    upper: None,
+                    reason: None,
+                }
+            })
+            .collect(),
+    }
+}
+
+/// The two halves of a cell along its widest scaled coordinate (those certainly outside the
+/// set dropped).
+fn split(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> Vec<Cell> {
+    let mut out = Vec::with_capacity(2);
+    if let (PoseSet::Path { vertices }, Some((seg, s))) = (set, c.seg) {
+        let m = 0.5 * (s[0] + s[1]);
+        for h in [[s[0], m], [m, s[1]]] {
+            let (lo, hi) = path_box(vertices, seg, h);
+            out.push(Cell {
+                lo,
+                hi,
+                seg: Some((seg, h)),
+                upper: c.upper.clone(),
+                reason: None,
+            });
+        }
+        return out;
+    }
+    let w = scaled_widths(set, c, angles);
+    let k = (0..3).fold(0, |b, k| if w[k] > w[b] { k } else { b });
+    let m = 0.5 * (c.lo[k] + c.hi[k]);
+    for half in 0..2 {
+        let (mut lo, mut hi) = (c.lo, c.hi);
+        if half == 0 {
+            hi[k] = m;
+        } else {
+            lo[k] = m;
+        }
+        if let PoseSet::Planar { region, .. } = set {
+            if outside_region(region, [lo[0], lo[1]], [hi[0], hi[1]]) {
+                continue;
+            }
+        }
+        out.push(Cell {
+            lo,
+            hi,
+            seg: None,
+            upper: c.upper.clone(),
+            reason: None,
+        });
+    }
+    out
+}
+
+/// The certificate of a cell: an upper bound per measure valid at every nominal pose of the
+/// cell (see the module documentation), or why it failed.
+fn certify_cell<M: Model<3>>(
+    model: &M,
+    c: &Cell,
+    eps: &[Real; 3],
+    measures: &[Measure],
+    gap: f64,
+) -> CellCert {
+    let pose: [Real; 3] = std::array::from_fn(|k| match Interval::new(c.lo[k], c.hi[k]) {
+        Some(iv) => Real { iv, f: iv.mid() },
+        None => Real::from_f64(f64::NAN),
+    });
+    let p = match Problem::new(model, &pose, eps) {
+        Ok(p) => p,
+        Err(SetupError::Pose(e)) => {
+            return CellCert::Failed(match e {
+                PoseError::Unreachable(w) => format!("some poses may be unreachable: {w}"),
+                PoseError::Singular(w) => format!("a singularity may be within the cell: {w}"),
+                PoseError::NotFinite { .. } => e.to_string(),
+            })
+        }
+        Err(e) => return CellCert::Failed(e.to_string()),
+    };
+    if let Err(why) = &p.root {
+        return CellCert::Failed(why.clone());
+    }
+    let opts = Options {
+        rel_tol: gap / 4.0,
+        max_boxes: CELL_BOXES,
+        direction_diagnostic: false,
+        ..Options::default()
+    };
+    let fast = analyse(&p, measures, &opts);
+    let mut out = Vec::with_capacity(measures.len());
+    for (i, m) in measures.iter().enumerate() {
+        let from_fast = fast
+            .as_ref()
+            .and_then(|f| f[i].certified)
+            .filter(|b| b[1].is_finite())
+            .map(|b| b[1]);
+        let u = match from_fast {
+            Some(u) => u,
+            None => {
+                let b = maximise(&p, *m, &opts);
+                if b.status == Status::NotCertified || !b.upper.is_finite() {
+                    return CellCert::Failed(
+                        b.reason
+                            .unwrap_or_else(|| "the branch and bound proved no bound".into()),
+                    );
+                }
+                b.upper
+            }
+        };
+        out.push(u);
+    }
+    CellCert::Upper(out)
+}
+
+/// Point certificate at a pose of the set: per measure its verified lower bound and offsets.
+fn certify_point<M: Model<3>>(
+    model: &M,
+    pose: [f64; 3],
+    eps: &[Real; 3],
+    measures: &[Measure],
+    gap: f64,
+) -> Vec<Option<(f64, [f64; 3])>> {
+    let req = Request {
+        pose: pose.map(Real::from_f64),
+        eps: *eps,
+        options: Options {
+            rel_tol: gap / 8.0,
+            max_boxes: POINT_BOXES,
+            direction_diagnostic: false,
+            ..Options::default()
+        },
+        method: Method::Both,
+        edges: None,
+    };
+    let Ok(rep) = certify_pose(model, &req) else {
+        return vec![None; measures.len()];
+    };
+    measures
+        .iter()
+        .map(|m| {
+            let r = rep.measure(m.key())?;
+            if r.status == Status::NotCertified {
+                return None;
+            }
+            let w = r.witness.as_ref()?;
+            let l = r.lower?;
+            Some((l, [w.offset[0], w.offset[1], w.offset[2]]))
+        })
+        .collect()
+}
+
+/// The relative excess of a cell over the current lower bounds (`> 0`: still open).
+fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64) -> f64 {
+    match &c.upper {
+        None => f64::INFINITY,
+        Some(u) => u
+            .iter()
+            .enumerate()
+            .map(|(i, &u)| {
+                let target = lower[i] / (1.0 - gap);
+                if u <= target {
+                    f64::NEG_INFINITY
+                } else {
+                    (u - target) / top[i].max(f64::MIN_POSITIVE)
+                }
+            })
+            .fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
+fn run_model<M: Model<3>>(
+    model: &M,
+    robot: &Robot,
+    spec: &WorstSpec,
+) -> Result<WorstReport, WorstError> {
+    let start = Instant::now();
+    check_spec(robot, spec)?;
+    let measures = selected(model.measures(), &spec.measures)?;
+    let nm = measures.len();
+    let angles = model.pose_is_angle();
+    let set = &spec.set;
+    let gap = spec.gap;
+    let eps = spec.eps;
+    let max_cells = spec.options.max_boxes.max(1);
+
+    let mut best: Vec<Best> = vec![None; nm];
+    let mut open: Vec<Cell> = initial_cells(set);
+    let start_width = open
+        .iter()
+        .map(|c| scaled_widths(set, c, angles).into_iter().fold(0.0, f64::max))
+        .fold(0.0, f64::max);
+    let min_width = start_width * 0.5f64.powi(FAIL_DEPTH);
+    let mut settled: Vec<Cell> = Vec::new();
+    let mut failed: Vec<Cell> = Vec::new();
+    let mut cells = 0usize;
+    let mut budget: Option<String> = None;
+
+    // Evaluates a batch of fresh cells: certificate, then a point certificate in the cells
+    // that are still open against `lower` (in parallel, results in order).
+    let evaluate = |batch: Vec<Cell>, lower: &[f64]| -> Vec<(Cell, Vec<Option<(f64, [f64; 3])>>, Option<([f64; 3], Option<PathPosition>)>)> {
+        batch
+            .into_par_iter()
+            .map(|mut c| {
+                match certify_cell(model, &c, &eps, &measures, gap) {
+                    CellCert::Upper(u) => {
+                        let u: Vec<f64> = match &c.upper {
+                            Some(parent) => u.iter().zip(parent).map(|(a, b)| a.min(*b)).collect(),
+                            None => u,
+                        };
+                        c.upper = Some(u);
+                        c.reason = None;
+                    }
+                    CellCert::Failed(why) => {
+                        c.upper = None;
+                        c.reason = Some(why);
+                    }
+                }
+                let open = c.upper.as_ref().is_some_and(|u| {
+                    u.iter().zip(lower).any(|(u, l)| *u > l / (1.0 - gap))
+                });
+                let (pts, at) = match candidate(set, &c).filter(|_| open) {
+                    Some((pose, along)) => (
+                        certify_point(model, pose, &eps, &measures, gap),
+                        Some((pose, along)),
+                    ),
+                    None => (vec![None; measures.len()], None),
+                };
+                (c, pts, at)
+            })
+            .collect()
+    };
+    let absorb = |results: Vec<(Cell, Vec<Option<(f64, [f64; 3])>>, Option<([f64; 3], Option<PathPosition>)>)>,
+                  best: &mut Vec<Best>|
+     -> Vec<Cell> {
+        let mut out = Vec::with_capacity(results.len());
+        for (c, pts, at) in results {
+            if let Some((pose, along)) = at {
+                for (i, p) in pts.into_iter().enumerate() {
+                    if let Some((l, t)) = p {
+                        if best[i].as_ref().is_none_or(|b| l > b.0) {
+                            best[i] = Some((l, pose, t, along.clone()));
+                        }
+                    }
+                }
+            }
+            out.push(c);
+        }
+        out
+    };
+    let lowers = |best: &[Best]| -> Vec<f64> {
+        best.iter().map(|b| b.as_ref().map_or(0.0, |b| b.0)).collect()
+    };
+
+    cells += open.len();
+    let first = evaluate(std::mem::take(&mut open), &vec![0.0; nm]);
+    open = absorb(first, &mut best);
+    if let PoseSet::Path { vertices } = set {
+        // The vertices are poses of the path too (often where the worst case is).
+        let at: Vec<(usize, f64)> = (0..vertices.len())
+            .map(|i| if i + 1 < vertices.len() { (i, 0.0) } else { (i - 1, 1.0) })
+            .collect();
+        let pts: Vec<Vec<Option<(f64, [f64; 3])>>> = at
+            .par_iter()
+            .map(|&(seg, f)| certify_point(model, path_point(vertices, seg, f), &eps, &measures, gap))
+            .collect();
+        for (&(seg, f), pt) in at.iter().zip(pts) {
+            for (i, p) in pt.into_iter().enumerate() {
+                if let Some((l, t)) = p {
+                    if best[i].as_ref().is_none_or(|b| l > b.0) {
+                        let along = PathPosition { segment: seg, fraction: f };
+                        best[i] = Some((l, path_point(vertices, seg, f), t, Some(along)));
+                    }
+                }
+            }
+        }
+    }
+
+    loop {
+        let lower = lowers(&best);
+        // Failed cells at the smallest size leave the search.
+        let (small_failed, rest): (Vec<Cell>, Vec<Cell>) = open.into_iter().partition(|c| {
+            c.upper.is_none()
+                && scaled_widths(set, c, angles).into_iter().fold(0.0, f64::max) <= min_width
+        });
+        failed.extend(small_failed);
+        open = rest;
+        let mut top = vec![0.0f64; nm];
+        for c in open.iter().chain(&settled) {
+            if let Some(u) = &c.upper {
+                for i in 0..nm {
+                    top[i] = top[i].max(u[i]);
+                }
+            }
+        }
+        // Settle the cells that meet the gap.
+        let (done, rest): (Vec<Cell>, Vec<Cell>) = open
+            .into_iter()
+            .partition(|c| excess(c, &lower, &top, gap) == f64::NEG_INFINITY);
+        settled.extend(done);
+        open = rest;
+        if open.is_empty() {
+            break;
+        }
+        if cells >= max_cells {
+            budget = Some(format!("cell budget of {max_cells} exhausted"));
+            break;
+        }
+        if start.elapsed() >= spec.options.max_time {
+            budget = Some(format!(
+                "time budget of {:?} exhausted",
+                spec.options.max_time
+            ));
+            break;
+        }
+        let mut order: Vec<(f64, usize)> = open
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (excess(c, &lower, &top, gap), i))
+            .collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let take = BATCH.min(order.len()).min((max_cells - cells).div_ceil(2).max(1));
+        let mut chosen: Vec<usize> = order[..take].iter().map(|x| x.1).collect();
+        chosen.sort_unstable();
+        let mut children = Vec::new();
+        let mut keep = Vec::with_capacity(open.len());
+        let mut next = chosen.iter().peekable();
+        for (i, c) in open.into_iter().enumerate() {
+            if next.peek() == Some(&&i) {
+                next.next();
+                children.extend(split(set, &c, angles));
+            } else {
+                keep.push(c);
+            }
+        }
+        cells += children.len();
+        let results = evaluate(children, &lower);
+        keep.extend(absorb(results, &mut best));
+        open = keep;
+    }
+
+    // The report.
+    let proved: Vec<&Cell> = open
+        .iter()
+        .chain(&settled)
+        .filter(|c| c.upper.is_some())
+        .collect();
+    let unproved: Vec<&Cell> = open
+        .iter()
+        .chain(&failed)
+        .filter(|c| c.upper.is_none())
+        .collect();
+    let failed_parts: Vec<FailedPart> = unproved
+        .iter()
+        .map(|c| FailedPart {
+            extent: std::array::from_fn(|k| [c.lo[k], c.hi[k]]),
+            along: c.seg,
+            reason: c.reason.clone().unwrap_or_else(|| "not proved".into()),
+        })
+        .collect();
+    let lower = lowers(&best);
+    let mut out = Vec::with_capacity(nm);
+    for (i, m) in measures.iter().enumerate() {
+        let upper = proved
+            .iter()
+            .filter_map(|c| c.upper.as_ref().map(|u| u[i]))
+            .fold(None, |a: Option<f64>, u| Some(a.map_or(u, |a| a.max(u))))
+            .map(|u| u.max(lower[i]));
+        let witness = best[i].as_ref().map(|(l, pose, t, along)| WorstWitness {
+            pose: *pose,
+            offsets: *t,
+            value: *l,
+            along: along.clone(),
+        });
+        let lo = best[i].as_ref().map(|b| b.0);
+        let gap_met = match (lo, upper) {
+            (Some(l), Some(u)) => {
+                let g = Interval::point(u) - Interval::point(l);
+                l <= u && g.sup() <= gap * u
+            }
+            _ => false,
+        };
+        let (status, reason) = if !failed_parts.is_empty() {
+            (
+                Status::NotCertified,
+                Some(format!(
+                    "no bound is claimed for {} part(s) of the set ({}); upper covers the rest",
+                    failed_parts.len(),
+                    failed_parts[0].reason
+                )),
+            )
+        } else if gap_met {
+            (Status::Certified, None)
+        } else {
+            (
+                Status::BudgetExhausted,
+                Some(budget.clone().unwrap_or_else(|| {
+                    "the gap is finer than the precision of the point enclosures".into()
+                })),
+            )
+        };
+        out.push(WorstMeasure {
+            key: m.key().to_string(),
+            lower: lo,
+            upper,
+            status,
+            reason,
+            witness,
+        });
+    }
+    Ok(WorstReport {
+        measures: out,
+        failed: failed_parts,
+        cells,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    })
+}
