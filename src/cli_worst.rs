@@ -38,7 +38,11 @@ pub struct Common {
     robot: String,
 
     /// Working mode (three signs such as +,-,+), for the families with a mode per leg.
-    #[arg(long = "working-mode", value_name = "SIGNS", allow_hyphen_values = true)]
+    #[arg(
+        long = "working-mode",
+        value_name = "SIGNS",
+        allow_hyphen_values = true
+    )]
     working_mode: Option<String>,
 
     /// Actuator error bound: one value or three. [default: the robot's reference value]
@@ -46,7 +50,12 @@ pub struct Common {
     eps: Option<String>,
 
     /// Relative gap: certified when upper - lower <= gap * upper (0 < gap < 1).
-    #[arg(long, value_name = "REL", default_value = "1e-4", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "REL",
+        default_value = "1e-4",
+        allow_hyphen_values = true
+    )]
     gap: String,
 
     /// Budget: cells of nominal poses processed (the result is deterministic given it).
@@ -236,7 +245,9 @@ pub fn run_path(a: &PathArgs) -> Result<Outcome, Failure> {
             vec![p.map(|r| r.f), q.map(|r| r.f)]
         }
         _ => {
-            return Err(InputError::new("--path", "give a path file (--path) or --line POSE..POSE").into())
+            return Err(
+                InputError::new("--path", "give a path file (--path) or --line POSE..POSE").into(),
+            )
         }
     };
     let spec = spec_of(&a.common, &robot, PoseSet::Path { vertices })?;

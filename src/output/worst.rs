@@ -1,4 +1,4 @@
-//! The report of a worst-case study ([`crate::study::worst`]) as JSON ([`json`], schema
+//! The report of a worst-case study ([`crate::study::worst`]) as JSON ([`json()`], schema
 //! [`WORST_SCHEMA`]) and as a table ([`table`]). Nothing here computes a bound: certified
 //! numbers are only converted to display units with outward rounding and printed with
 //! directed decimal rounding (a printed lower bound is never above the proved one, a printed
@@ -35,7 +35,11 @@ fn measure_is_angle(key: &str) -> bool {
 pub fn overall_status(r: &WorstReport) -> Status {
     if r.measures.iter().any(|m| m.status == Status::NotCertified) {
         Status::NotCertified
-    } else if r.measures.iter().any(|m| m.status == Status::BudgetExhausted) {
+    } else if r
+        .measures
+        .iter()
+        .any(|m| m.status == Status::BudgetExhausted)
+    {
         Status::BudgetExhausted
     } else {
         Status::Certified
@@ -53,10 +57,7 @@ fn set_json(robot: &Robot, set: &PoseSet) -> Value {
         }),
         PoseSet::Path { vertices } => {
             let labels = robot.pose_labels();
-            let v: Vec<Value> = vertices
-                .iter()
-                .map(|p| pose_json(&labels, p))
-                .collect();
+            let v: Vec<Value> = vertices.iter().map(|p| pose_json(&labels, p)).collect();
             json!({"kind": "path", "vertices": v})
         }
     }

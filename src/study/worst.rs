@@ -16,6 +16,8 @@ use crate::scalar::Real;
 use crate::study::map::Region;
 
 mod engine;
+#[doc(hidden)]
+pub use engine::cell_upper;
 pub use engine::{BATCH, FAIL_DEPTH, LENGTH_SCALE};
 
 /// Why a worst-case study could not be run (bad input; a failed proof is not an error).
@@ -322,7 +324,11 @@ pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[f64; 3]>, WorstE
         for k in 0..3 {
             let col = order[k];
             let q = parse_quantity(items[col].trim(), Kind::of(angles[k])).map_err(|e| {
-                WorstError::Spec(format!("line {line}, column {} ({}): {e}", col + 1, labels[k]))
+                WorstError::Spec(format!(
+                    "line {line}, column {} ({}): {e}",
+                    col + 1,
+                    labels[k]
+                ))
             })?;
             if !q.f.is_finite() {
                 return Err(WorstError::Spec(format!(

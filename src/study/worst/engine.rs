@@ -101,6 +101,13 @@ struct Cell {
 /// Lower bound, witness pose, offsets and path position of one measure.
 type Best = Option<(f64, [f64; 3], [f64; 3], Option<PathPosition>)>;
 
+/// Per measure, a point certificate's lower bound and its joint offsets.
+type PointLowers = Vec<Option<(f64, [f64; 3])>>;
+
+/// An evaluated cell: the cell (with its upper bounds), the point lowers at its candidate pose
+/// and that pose (with its path position).
+type Evaluated = (Cell, PointLowers, Option<([f64; 3], Option<PathPosition>)>);
+
 /// The result of a cell certificate.
 enum CellCert {
     Upper(Vec<f64>),
@@ -119,7 +126,10 @@ pub(super) fn run(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstE
 }
 
 /// The measures selected by the spec, in the model's order.
-fn selected(all: &'static [Measure], keys: &Option<Vec<String>>) -> Result<Vec<Measure>, WorstError> {
+fn selected(
+    all: &'static [Measure],
+    keys: &Option<Vec<String>>,
+) -> Result<Vec<Measure>, WorstError> {
     match keys {
         None => Ok(all.to_vec()),
         Some(keys) => {
@@ -179,8 +189,10 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
                     robot.name()
                 )));
             }
-            if !(*theta_max > 0.0 && *theta_max < std::f64::consts::PI)
-                || !(fin(sigma) && sigma[0] <= sigma[1])
+            if !(*theta_max > 0.0
+                && *theta_max < std::f64::consts::PI
+                && fin(sigma)
+                && sigma[0] <= sigma[1])
             {
                 return Err(WorstError::Spec(
                     "theta_max must be in (0, π) and sigma a finite range a ≤ b".into(),
@@ -189,7 +201,9 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
         }
         PoseSet::Path { vertices } => {
             if vertices.len() < 2 {
-                return Err(WorstError::Spec("a path needs at least two vertices".into()));
+                return Err(WorstError::Spec(
+                    "a path needs at least two vertices".into(),
+                ));
             }
             if let Some(i) = vertices.iter().position(|v| !fin(v)) {
                 return Err(WorstError::Spec(format!(
@@ -262,7 +276,8 @@ fn outside_region(region: &Region, lo: [f64; 2], hi: [f64; 2]) -> bool {
         }
         Region::Polygon(p) => {
             let (l, h) = ([lo[0] - m, lo[1] - m], [hi[0] + m, hi[1] + m]);
-            let inside_box = |q: &[f64; 2]| l[0] <= q[0] && q[0] <= h[0] && l[1] <= q[1] && q[1] <= h[1];
+            let inside_box =
+                |q: &[f64; 2]| l[0] <= q[0] && q[0] <= h[0] && l[1] <= q[1] && q[1] <= h[1];
             if p.iter().any(inside_box) {
                 return false;
             }
@@ -523,6 +538,42 @@ fn certify_cell<M: Model<3>>(
     CellCert::Upper(out)
 }
 
+/// The certificate of one cell of nominal poses `[lo, hi]` (SI, per pose coordinate): per
+/// measure of the robot (report order), an upper bound of the error valid at every nominal
+/// pose of the cell and every joint error (see the module documentation), or why it could
+/// not be proved. For tests and studies of the wide-pose argument.
+pub fn cell_upper(
+    robot: &Robot,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    eps: &[Real; 3],
+    gap: f64,
+) -> Result<Vec<f64>, String> {
+    fn go<M: Model<3>>(m: &M, c: &Cell, eps: &[Real; 3], gap: f64) -> Result<Vec<f64>, String> {
+        match certify_cell(m, c, eps, m.measures(), gap) {
+            CellCert::Upper(u) => Ok(u),
+            CellCert::Failed(why) => Err(why),
+        }
+    }
+    if (0..3).any(|k| !(lo[k] <= hi[k])) {
+        return Err("expected lo ≤ hi in every coordinate".into());
+    }
+    let c = Cell {
+        lo,
+        hi,
+        seg: None,
+        upper: None,
+        reason: None,
+    };
+    match robot.kinematics() {
+        Kinematics::Rpr3(m) => go(m, &c, eps, gap),
+        Kinematics::Rpr3Prismatic(m) => go(m, &c, eps, gap),
+        Kinematics::Prr3(m) => go(m, &c, eps, gap),
+        Kinematics::Rrr3(m) => go(m, &c, eps, gap),
+        Kinematics::Srrr3(m) => go(m, &c, eps, gap),
+    }
+}
+
 /// Point certificate at a pose of the set: per measure its verified lower bound and offsets.
 fn certify_point<M: Model<3>>(
     model: &M,
@@ -598,7 +649,11 @@ fn run_model<M: Model<3>>(
     let mut open: Vec<Cell> = initial_cells(set);
     let start_width = open
         .iter()
-        .map(|c| scaled_widths(set, c, angles).into_iter().fold(0.0, f64::max))
+        .map(|c| {
+            scaled_widths(set, c, angles)
+                .into_iter()
+                .fold(0.0, f64::max)
+        })
         .fold(0.0, f64::max);
     let min_width = start_width * 0.5f64.powi(FAIL_DEPTH);
     let mut settled: Vec<Cell> = Vec::new();
@@ -608,7 +663,7 @@ fn run_model<M: Model<3>>(
 
     // Evaluates a batch of fresh cells: certificate, then a point certificate in the cells
     // that are still open against `lower` (in parallel, results in order).
-    let evaluate = |batch: Vec<Cell>, lower: &[f64]| -> Vec<(Cell, Vec<Option<(f64, [f64; 3])>>, Option<([f64; 3], Option<PathPosition>)>)> {
+    let evaluate = |batch: Vec<Cell>, lower: &[f64]| -> Vec<Evaluated> {
         batch
             .into_par_iter()
             .map(|mut c| {
@@ -626,9 +681,10 @@ fn run_model<M: Model<3>>(
                         c.reason = Some(why);
                     }
                 }
-                let open = c.upper.as_ref().is_some_and(|u| {
-                    u.iter().zip(lower).any(|(u, l)| *u > l / (1.0 - gap))
-                });
+                let open = c
+                    .upper
+                    .as_ref()
+                    .is_some_and(|u| u.iter().zip(lower).any(|(u, l)| *u > l / (1.0 - gap)));
                 let (pts, at) = match candidate(set, &c).filter(|_| open) {
                     Some((pose, along)) => (
                         certify_point(model, pose, &eps, &measures, gap),
@@ -640,9 +696,7 @@ fn run_model<M: Model<3>>(
             })
             .collect()
     };
-    let absorb = |results: Vec<(Cell, Vec<Option<(f64, [f64; 3])>>, Option<([f64; 3], Option<PathPosition>)>)>,
-                  best: &mut Vec<Best>|
-     -> Vec<Cell> {
+    let absorb = |results: Vec<Evaluated>, best: &mut Vec<Best>| -> Vec<Cell> {
         let mut out = Vec::with_capacity(results.len());
         for (c, pts, at) in results {
             if let Some((pose, along)) = at {
@@ -659,7 +713,9 @@ fn run_model<M: Model<3>>(
         out
     };
     let lowers = |best: &[Best]| -> Vec<f64> {
-        best.iter().map(|b| b.as_ref().map_or(0.0, |b| b.0)).collect()
+        best.iter()
+            .map(|b| b.as_ref().map_or(0.0, |b| b.0))
+            .collect()
     };
 
     cells += open.len();
@@ -668,17 +724,28 @@ fn run_model<M: Model<3>>(
     if let PoseSet::Path { vertices } = set {
         // The vertices are poses of the path too (often where the worst case is).
         let at: Vec<(usize, f64)> = (0..vertices.len())
-            .map(|i| if i + 1 < vertices.len() { (i, 0.0) } else { (i - 1, 1.0) })
+            .map(|i| {
+                if i + 1 < vertices.len() {
+                    (i, 0.0)
+                } else {
+                    (i - 1, 1.0)
+                }
+            })
             .collect();
-        let pts: Vec<Vec<Option<(f64, [f64; 3])>>> = at
+        let pts: Vec<PointLowers> = at
             .par_iter()
-            .map(|&(seg, f)| certify_point(model, path_point(vertices, seg, f), &eps, &measures, gap))
+            .map(|&(seg, f)| {
+                certify_point(model, path_point(vertices, seg, f), &eps, &measures, gap)
+            })
             .collect();
         for (&(seg, f), pt) in at.iter().zip(pts) {
             for (i, p) in pt.into_iter().enumerate() {
                 if let Some((l, t)) = p {
                     if best[i].as_ref().is_none_or(|b| l > b.0) {
-                        let along = PathPosition { segment: seg, fraction: f };
+                        let along = PathPosition {
+                            segment: seg,
+                            fraction: f,
+                        };
                         best[i] = Some((l, path_point(vertices, seg, f), t, Some(along)));
                     }
                 }
@@ -691,7 +758,10 @@ fn run_model<M: Model<3>>(
         // Failed cells at the smallest size leave the search.
         let (small_failed, rest): (Vec<Cell>, Vec<Cell>) = open.into_iter().partition(|c| {
             c.upper.is_none()
-                && scaled_widths(set, c, angles).into_iter().fold(0.0, f64::max) <= min_width
+                && scaled_widths(set, c, angles)
+                    .into_iter()
+                    .fold(0.0, f64::max)
+                    <= min_width
         });
         failed.extend(small_failed);
         open = rest;
@@ -729,7 +799,9 @@ fn run_model<M: Model<3>>(
             .map(|(i, c)| (excess(c, &lower, &top, gap), i))
             .collect();
         order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        let take = BATCH.min(order.len()).min((max_cells - cells).div_ceil(2).max(1));
+        let take = BATCH
+            .min(order.len())
+            .min((max_cells - cells).div_ceil(2).max(1));
         let mut chosen: Vec<usize> = order[..take].iter().map(|x| x.1).collect();
         chosen.sort_unstable();
         let mut children = Vec::new();
@@ -762,10 +834,23 @@ fn run_model<M: Model<3>>(
         .collect();
     let failed_parts: Vec<FailedPart> = unproved
         .iter()
-        .map(|c| FailedPart {
-            extent: std::array::from_fn(|k| [c.lo[k], c.hi[k]]),
-            along: c.seg,
-            reason: c.reason.clone().unwrap_or_else(|| "not proved".into()),
+        .map(|c| {
+            let why = c.reason.clone().unwrap_or_else(|| "not proved".into());
+            // A cell still open when a budget ran out was not split to the smallest size.
+            let small = scaled_widths(set, c, angles)
+                .into_iter()
+                .fold(0.0, f64::max)
+                <= min_width;
+            FailedPart {
+                extent: std::array::from_fn(|k| [c.lo[k], c.hi[k]]),
+                along: c.seg,
+                reason: match (&budget, small) {
+                    (Some(b), false) => {
+                        format!("{b} before this part could be split further: {why}")
+                    }
+                    _ => why,
+                },
+            }
         })
         .collect();
     let lower = lowers(&best);

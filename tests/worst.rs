@@ -1,0 +1,647 @@
+//! The certified worst case over a region and along a path (`study::worst`):
+//! - the wide-pose argument: a cell certificate's upper bound is ≥ the error at dense samples
+//!   of (nominal pose in the cell) × (joint offsets: corners, edges, faces, interior), errors
+//!   from the independent float kinematics of `tests/common` (3-RPR, 3-PRR, a random 3-RRR
+//!   design, the Agile Eye);
+//! - regions: upper ≥ every map node's lower bound and every dense sample; the lower bound is
+//!   attained by the witness (re-certified as a point pose) and the witness lies in the set;
+//! - refusal where the region touches a singularity;
+//! - paths: the bound contains a fine sampling along the path; the witness's `along` is
+//!   consistent with its pose;
+//! - the command line: JSON, exit codes, a bad option named.
+
+// Negated comparisons are deliberate: a NaN must fail every check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod common;
+#[path = "common/families.rs"]
+mod families;
+
+use std::process::Command;
+
+use common::{ae_mode, box_points, AeDd, Dd, Rng};
+use families::Planar;
+use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::{Method, Request};
+use robacc_verify::design::{Design, Geometry};
+use robacc_verify::robots::Robot;
+use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
+use robacc_verify::study::worst::{
+    cell_upper, certify_worst, parse_path_csv, path_pose, PoseSet, WorstReport, WorstSpec,
+};
+use robacc_verify::Real;
+
+/// Relative slack for the rounding of the independent float kinematics.
+const SLACK: f64 = 1e-9;
+
+/// The independent float geometry of a planar design (from its exact values' estimates).
+fn planar_of(d: &Design) -> Planar {
+    let f2 = |p: [Real; 2]| [p[0].f, p[1].f];
+    match &d.geometry {
+        Geometry::Rpr3(m) => Planar::Rpr {
+            a: m.base.map(f2),
+            b: m.platform.map(f2),
+        },
+        Geometry::Rpr3Prismatic(m) => Planar::RprPrismatic {
+            a: m.base.map(f2),
+            b: m.platform.map(f2),
+        },
+        Geometry::Prr3(m) => Planar::Prr {
+            g: std::array::from_fn(|i| f2(m.legs[i].guide_origin)),
+            t: std::array::from_fn(|i| f2(m.legs[i].guide_direction)),
+            l: std::array::from_fn(|i| m.legs[i].length.f),
+            c: std::array::from_fn(|i| f2(m.legs[i].platform)),
+            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
+        },
+        Geometry::Rrr3(m) => Planar::Rrr {
+            a: std::array::from_fn(|i| f2(m.legs[i].base)),
+            l1: std::array::from_fn(|i| m.legs[i].proximal.f),
+            l2: std::array::from_fn(|i| m.legs[i].distal.f),
+            b: std::array::from_fn(|i| f2(m.legs[i].platform)),
+            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
+        },
+        Geometry::Spherical3rrr(_) => panic!("not planar"),
+    }
+}
+
+/// Independent errors (measure order of the robot) at nominal pose `p` and offsets `t`.
+type Errors = Box<dyn Fn(&[f64; 3], &[f64; 3]) -> Option<[f64; 2]>>;
+
+fn independent(robot: &Robot) -> Errors {
+    let d = robot.design().expect("a design").clone();
+    if let Geometry::Spherical3rrr(_) = d.geometry {
+        let mode = ae_mode(&robot.working_mode().expect("a working mode"));
+        return Box::new(move |p, t| AeDd::new(p.map(Dd::f), mode).ok()?.eval(t));
+    }
+    let pl = planar_of(&d);
+    Box::new(move |p, t| {
+        let q0 = pl.ik(p)?;
+        pl.errors(p, &q0, t)
+    })
+}
+
+fn eps_f(robot: &Robot) -> [f64; 3] {
+    robot.default_eps().map(|e| e.iv.inf())
+}
+
+/// A random 3-RRR design (dimensions within ±10% of the example's).
+fn random_rrr(rng: &mut Rng) -> Robot {
+    let mut legs = String::new();
+    let (base, prox, dist, plat) = (
+        0.4 * rng.range(0.95, 1.05),
+        0.25 * rng.range(0.9, 1.1),
+        0.25 * rng.range(0.9, 1.1),
+        0.1 * rng.range(0.9, 1.1),
+    );
+    for a in [90, 210, 330] {
+        legs.push_str(&format!(
+            "[[leg]]\nbase = {{ radius = \"{base:.6}\", angle = \"{a}deg\" }}\nproximal = \
+             \"{prox:.6}\"\ndistal = \"{dist:.6}\"\nplatform = {{ radius = \"{plat:.6}\", angle \
+             = \"{a}deg\" }}\nmode = \"+\"\n\n"
+        ));
+    }
+    let text = format!("family = \"3rrr\"\nname = \"random 3-RRR\"\neps = \"2e-4\"\n\n{legs}");
+    Robot::from_design(Design::from_toml_str(&text).expect("design")).expect("robot")
+}
+
+/// Checks a cell certificate against dense samples; returns the number of samples, or
+/// `None` if the cell was not proved.
+fn check_cell(robot: &Robot, lo: [f64; 3], hi: [f64; 3], rng: &mut Rng) -> Option<usize> {
+    let errors = independent(robot);
+    let upper = cell_upper(robot, lo, hi, &robot.default_eps(), 1e-4).ok()?;
+    let eps = eps_f(robot);
+    let mut poses: Vec<[f64; 3]> = (0..8)
+        .map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { hi[k] } else { lo[k] }))
+        .collect();
+    for _ in 0..4 {
+        poses.push(std::array::from_fn(|k| rng.range(lo[k], hi[k])));
+    }
+    let mut n = 0;
+    for p in &poses {
+        for t in box_points(&eps, 2, 2, 4, rng) {
+            let Some(e) = errors(p, &t) else {
+                panic!(
+                    "{}: independent DK failed at pose {p:?}, t {t:?} of a proved cell",
+                    robot.name()
+                )
+            };
+            for i in 0..2 {
+                assert!(
+                    e[i] <= upper[i] * (1.0 + SLACK),
+                    "{}: measure {i} at pose {p:?}, t {t:?}: {:e} > cell upper {:e} (cell {lo:?}..{hi:?})",
+                    robot.name(),
+                    e[i],
+                    upper[i]
+                );
+            }
+            n += 1;
+        }
+    }
+    Some(n)
+}
+
+fn random_cells(robot: &Robot, centre: impl Fn(&mut Rng) -> [f64; 3], half: [f64; 3], seed: u64) {
+    let mut rng = Rng(seed);
+    let (mut proved, mut samples) = (0, 0);
+    let cases = 12;
+    for _ in 0..cases {
+        let c = centre(&mut rng);
+        let h: [f64; 3] = std::array::from_fn(|k| half[k] * rng.range(0.1, 1.0));
+        let lo = std::array::from_fn(|k| c[k] - h[k]);
+        let hi = std::array::from_fn(|k| c[k] + h[k]);
+        if let Some(n) = check_cell(robot, lo, hi, &mut rng) {
+            proved += 1;
+            samples += n;
+        }
+    }
+    eprintln!(
+        "{}: {proved}/{cases} cells proved, {samples} samples",
+        robot.name()
+    );
+    assert!(samples > 0);
+    assert!(
+        proved * 2 >= cases,
+        "{}: too few cells proved",
+        robot.name()
+    );
+}
+
+#[test]
+fn wide_pose_cells_bound_dense_samples_3rpr() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    random_cells(
+        &robot,
+        |r| {
+            [
+                r.range(-0.15, 0.15),
+                r.range(-0.15, 0.15),
+                r.range(-0.2, 0.2),
+            ]
+        },
+        [0.01, 0.01, 0.05],
+        1,
+    );
+}
+
+#[test]
+fn wide_pose_cells_bound_dense_samples_3prr() {
+    let robot = Robot::by_name("3prr", None).unwrap();
+    random_cells(
+        &robot,
+        |r| {
+            [
+                r.range(-0.06, 0.06),
+                r.range(-0.06, 0.06),
+                r.range(-0.1, 0.1),
+            ]
+        },
+        [0.01, 0.01, 0.05],
+        2,
+    );
+}
+
+#[test]
+fn wide_pose_cells_bound_dense_samples_random_3rrr() {
+    let mut rng = Rng(3);
+    let robot = random_rrr(&mut rng);
+    random_cells(
+        &robot,
+        |r| {
+            [
+                r.range(-0.04, 0.04),
+                r.range(-0.04, 0.04),
+                r.range(-0.1, 0.1),
+            ]
+        },
+        [0.002, 0.002, 0.01],
+        4,
+    );
+}
+
+#[test]
+fn wide_pose_cells_bound_dense_samples_agile_eye() {
+    let robot = Robot::by_name("agile-eye", None).unwrap();
+    random_cells(
+        &robot,
+        |r| {
+            [
+                r.range(0.0, std::f64::consts::TAU),
+                r.range(0.0, 1.0),
+                r.range(-1.0, 1.0),
+            ]
+        },
+        [0.01, 0.01, 0.01],
+        5,
+    );
+}
+
+fn spec(set: PoseSet, robot: &Robot, gap: f64, cells: usize) -> WorstSpec {
+    WorstSpec {
+        set,
+        eps: robot.default_eps(),
+        gap,
+        options: Options {
+            max_boxes: cells,
+            max_time: std::time::Duration::from_secs(600),
+            ..Options::default()
+        },
+        measures: None,
+    }
+}
+
+/// The witness of every measure: inside the set, and its value reproduced by a point
+/// certificate at its pose (the same verified lower bound).
+fn check_witnesses(robot: &Robot, s: &WorstSpec, r: &WorstReport) {
+    for (i, m) in r.measures.iter().enumerate() {
+        let w = m.witness.as_ref().expect("a witness");
+        assert_eq!(Some(w.value), m.lower, "{}", m.key);
+        match &s.set {
+            PoseSet::Planar { region, phi } => {
+                assert!(region.contains(w.pose[0], w.pose[1]), "{w:?}");
+                assert!(phi[0] <= w.pose[2] && w.pose[2] <= phi[1], "{w:?}");
+            }
+            PoseSet::Polar { theta_max, sigma } => {
+                assert!(w.pose[1] >= 0.0 && w.pose[1] <= *theta_max, "{w:?}");
+                assert!(sigma[0] <= w.pose[2] && w.pose[2] <= sigma[1], "{w:?}");
+            }
+            PoseSet::Path { vertices } => {
+                let at = w.along.as_ref().expect("along");
+                assert_eq!(path_pose(vertices, at), Some(w.pose), "{w:?}");
+            }
+        }
+        let eps = eps_f(robot);
+        assert!((0..3).all(|k| w.offsets[k].abs() <= eps[k]), "{w:?}");
+        // Re-certified as a point pose: the witness value is reproduced...
+        let mut req = Request::new(w.pose.map(Real::from_f64), s.eps);
+        req.options.rel_tol = s.gap / 8.0;
+        req.options.max_boxes = 20_000;
+        req.options.direction_diagnostic = false;
+        req.method = Method::Both;
+        let rep = robot.certify(&req).unwrap();
+        let pm = &rep.measures[i];
+        assert_eq!(pm.lower, Some(w.value), "{}", m.key);
+        // ... and the independent error at the witness (pose, offsets) matches it.
+        let e = independent(robot)(&w.pose, &w.offsets).expect("independent DK")[i];
+        assert!(
+            (e - w.value).abs() <= 1e-8 * w.value,
+            "{}: independent {e:e} vs witness {:e}",
+            m.key,
+            w.value
+        );
+    }
+}
+
+#[test]
+fn region_bounds_the_map_and_dense_samples_and_its_witness_is_reproduced() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let region = Region::parse("disk:0.03@0.02,-0.01").unwrap();
+    let s = spec(
+        PoseSet::Planar {
+            region: region.clone(),
+            phi: [0.0, 0.0],
+        },
+        &robot,
+        5e-3,
+        3000,
+    );
+    let r = certify_worst(&robot, &s).unwrap();
+    assert!(r.failed.is_empty(), "{:?}", r.failed);
+    // A map over the region: every node's lower bound is below the region's upper.
+    let m = map::run(
+        &robot,
+        &MapSpec {
+            domain: Domain::Planar {
+                region: region.clone(),
+                phi: vec![0.0],
+            },
+            grid: 9,
+            eps: robot.default_eps(),
+            options: Options::default(),
+            method: Method::Both,
+            command: String::new(),
+        },
+        &RunOptions::default(),
+    )
+    .unwrap();
+    let mut nodes = 0;
+    for n in &m.nodes {
+        for (i, c) in n.measures.iter().enumerate() {
+            let (Some(l), Some(u)) = (c.lower, r.measures[i].upper) else {
+                continue;
+            };
+            assert!(
+                l <= u,
+                "node {:?} measure {i}: {l:e} > region upper {u:e}",
+                n.node.pose
+            );
+            nodes += 1;
+        }
+    }
+    assert!(nodes > 80, "{nodes}");
+    // Dense samples of the region (independent kinematics).
+    let errors = independent(&robot);
+    let mut rng = Rng(11);
+    let eps = eps_f(&robot);
+    for _ in 0..60 {
+        let p = loop {
+            let p = [rng.range(-0.01, 0.05), rng.range(-0.04, 0.02), 0.0];
+            if region.contains(p[0], p[1]) {
+                break p;
+            }
+        };
+        for t in box_points(&eps, 1, 1, 2, &mut rng) {
+            let e = errors(&p, &t).unwrap();
+            for i in 0..2 {
+                let u = r.measures[i].upper.unwrap();
+                assert!(e[i] <= u * (1.0 + SLACK), "{p:?} {t:?}: {:e} > {u:e}", e[i]);
+            }
+        }
+    }
+    for m in &r.measures {
+        assert_ne!(m.status, Status::NotCertified, "{m:?}");
+        let (l, u) = (m.lower.unwrap(), m.upper.unwrap());
+        assert!(l <= u);
+        if m.status == Status::Certified {
+            assert!(u - l <= s.gap * u, "{m:?}");
+        }
+    }
+    check_witnesses(&robot, &s, &r);
+}
+
+#[test]
+fn a_small_region_is_certified() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let s = spec(
+        PoseSet::from_texts(&robot, Some("disk:0.004"), Some("0deg..0.2deg"), None, None).unwrap(),
+        &robot,
+        1e-2,
+        4000,
+    );
+    let r = certify_worst(&robot, &s).unwrap();
+    for m in &r.measures {
+        assert_eq!(m.status, Status::Certified, "{m:?} after {} cells", r.cells);
+    }
+    check_witnesses(&robot, &s, &r);
+}
+
+/// The Tilt-and-Torsion set of the Agile Eye: wide cells in φ near small tilts are hard for
+/// the wide-pose certificate (the rotation `Rz(φ)Ry(θ)Rz(σ − φ)` evaluated over intervals
+/// loses the cancellation of φ), so within a small budget parts stay unproved. Checked: the
+/// report is honest (unproved parts listed, not certified) and the upper bounds every sample
+/// at a pose outside the unproved parts.
+#[test]
+fn agile_eye_polar_set_has_sound_bounds() {
+    let robot = Robot::by_name("agile-eye", None).unwrap();
+    let s = spec(
+        PoseSet::from_texts(&robot, None, None, Some("5deg"), Some("0deg..2deg")).unwrap(),
+        &robot,
+        5e-2,
+        1500,
+    );
+    let r = certify_worst(&robot, &s).unwrap();
+    let errors = independent(&robot);
+    let mut rng = Rng(21);
+    let eps = eps_f(&robot);
+    let in_failed = |p: &[f64; 3]| {
+        r.failed
+            .iter()
+            .any(|f| (0..3).all(|k| f.extent[k][0] <= p[k] && p[k] <= f.extent[k][1]))
+    };
+    let mut checked = 0;
+    for _ in 0..60 {
+        let p = [
+            rng.range(0.0, std::f64::consts::TAU),
+            rng.range(0.0, 0.087),
+            rng.range(0.0, 0.034),
+        ];
+        if in_failed(&p) {
+            continue;
+        }
+        for t in box_points(&eps, 1, 1, 1, &mut rng) {
+            let e = errors(&p, &t).unwrap();
+            for i in 0..2 {
+                let u = r.measures[i]
+                    .upper
+                    .expect("an upper where a pose is proved");
+                assert!(e[i] <= u * (1.0 + SLACK), "{p:?} {t:?}: {:e} > {u:e}", e[i]);
+            }
+            checked += 1;
+        }
+    }
+    eprintln!(
+        "agile-eye T&T set: {} cells, {} unproved parts, {checked} samples outside them",
+        r.cells,
+        r.failed.len()
+    );
+    for m in &r.measures {
+        if r.failed.is_empty() {
+            assert_ne!(m.status, Status::NotCertified);
+        } else {
+            assert_eq!(m.status, Status::NotCertified);
+            assert!(m.reason.as_deref().unwrap().contains("no bound is claimed"));
+        }
+        if let (Some(l), Some(u)) = (m.lower, m.upper) {
+            assert!(l <= u);
+        }
+    }
+    if r.measures.iter().all(|m| m.witness.is_some()) {
+        check_witnesses(&robot, &s, &r);
+    }
+}
+
+#[test]
+fn a_region_touching_the_singular_circle_is_refused_in_part() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let s = spec(
+        PoseSet::from_texts(&robot, Some("disk:0.25"), Some("0deg"), None, None).unwrap(),
+        &robot,
+        0.5,
+        3000,
+    );
+    let r = certify_worst(&robot, &s).unwrap();
+    assert!(
+        !r.failed.is_empty(),
+        "the 0.25 m disk touches the Type 2 circle"
+    );
+    for m in &r.measures {
+        assert_eq!(m.status, Status::NotCertified, "{m:?}");
+        assert!(m.reason.as_deref().unwrap().contains("no bound is claimed"));
+    }
+    // The failed parts lie near the circle (radius 0.25 m, its points at distance ≥ 0.2 m).
+    for f in &r.failed {
+        let far = [
+            f.extent[0][0].abs().max(f.extent[0][1].abs()),
+            f.extent[1][0].abs().max(f.extent[1][1].abs()),
+        ];
+        assert!(far[0].hypot(far[1]) > 0.15, "{f:?}");
+    }
+}
+
+#[test]
+fn path_bound_contains_a_fine_sampling_and_along_matches_the_pose() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let text = "x,y,phi\n0,0,0\n30mm,10mm,2deg\n# a comment\n\n50mm,-20mm,5deg\n";
+    let vertices = parse_path_csv(&robot, text).unwrap();
+    assert_eq!(vertices.len(), 3);
+    let s = spec(
+        PoseSet::Path {
+            vertices: vertices.clone(),
+        },
+        &robot,
+        1e-3,
+        3000,
+    );
+    let r = certify_worst(&robot, &s).unwrap();
+    assert!(r.failed.is_empty());
+    let errors = independent(&robot);
+    let eps = eps_f(&robot);
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { eps[k] } else { -eps[k] }))
+        .collect();
+    let mut best = [0.0f64; 2];
+    for seg in 0..2 {
+        for j in 0..=500 {
+            let f = j as f64 / 500.0;
+            let p: [f64; 3] = std::array::from_fn(|k| {
+                vertices[seg][k] + f * (vertices[seg + 1][k] - vertices[seg][k])
+            });
+            for t in &corners {
+                let e = errors(&p, t).unwrap();
+                for i in 0..2 {
+                    best[i] = best[i].max(e[i]);
+                    let u = r.measures[i].upper.unwrap();
+                    assert!(e[i] <= u * (1.0 + SLACK), "{p:?} {t:?}: {:e} > {u:e}", e[i]);
+                }
+            }
+        }
+    }
+    for (i, m) in r.measures.iter().enumerate() {
+        assert_eq!(m.status, Status::Certified, "{m:?}");
+        // The corners of the sampled poses are near the maximum: the lower bound is at least
+        // the sampled maximum less the gap.
+        assert!(
+            m.lower.unwrap() >= best[i] * (1.0 - 2e-3),
+            "{m:?} vs {}",
+            best[i]
+        );
+    }
+    check_witnesses(&robot, &s, &r);
+}
+
+#[test]
+fn path_files_name_line_and_column() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let e = parse_path_csv(&robot, "x,y,phi\n0,0,0\n1mm,2xx,0\n").unwrap_err();
+    assert!(e.to_string().contains("line 3, column 2"), "{e}");
+    let e = parse_path_csv(&robot, "x,y,psi\n0,0,0\n").unwrap_err();
+    assert!(e.to_string().contains("column 3"), "{e}");
+    let e = parse_path_csv(&robot, "x,y,phi\n0,0,0\n").unwrap_err();
+    assert!(e.to_string().contains("at least two"), "{e}");
+    // Columns in any order, with units.
+    let v = parse_path_csv(&robot, "phi,x,y\n10deg,1mm,2mm\n0,0,0\n").unwrap();
+    assert_eq!(v[0][0], 0.001);
+    assert!((v[0][2] - 10f64.to_radians()).abs() < 1e-15);
+}
+
+fn cli(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_robacc-verify"))
+        .args(args)
+        .output()
+        .expect("run");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn cli_region_and_path_json_and_exit_codes() {
+    let (code, out, err) = cli(&[
+        "region",
+        "--robot",
+        "3rpr",
+        "--region",
+        "disk:0.004",
+        "--phi",
+        "0deg..0.2deg",
+        "--gap",
+        "1e-2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["schema"], "robacc-verify/region/1");
+    assert_eq!(j["status"], "certified");
+    let p = &j["measures"]["position"];
+    let (l, u) = (p["lower"].as_f64().unwrap(), p["upper"].as_f64().unwrap());
+    assert!(l <= u && u - l <= 1e-2 * u);
+    assert!(p["witness"]["pose"]["x"].is_number() && p["witness"]["offset"].is_array());
+    assert!(j["cells"].as_u64().unwrap() > 0 && j["failed"].as_array().unwrap().is_empty());
+    // A budget too small: exit 3, the report still printed.
+    let (code, out, err) = cli(&[
+        "region",
+        "--robot",
+        "3rpr",
+        "--region",
+        "disk:0.02",
+        "--gap",
+        "1e-4",
+        "--max-cells",
+        "20",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        out.contains("budget exhausted") && err.contains("budget"),
+        "{out}\n{err}"
+    );
+    // Refusal: exit 3 with the failed parts.
+    let (code, out, _) = cli(&[
+        "region",
+        "--robot",
+        "3rpr",
+        "--region",
+        "disk:0.25",
+        "--gap",
+        "0.5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 3);
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["status"], "not_certified");
+    assert!(!j["failed"].as_array().unwrap().is_empty());
+    // Bad input: exit 2, the option named.
+    let (code, out, err) = cli(&[
+        "region",
+        "--robot",
+        "3rpr",
+        "--region",
+        "disk:0.1",
+        "--phi",
+        "10deg..0deg",
+    ]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty() && err.contains("--phi"), "{err}");
+    let (code, _, err) = cli(&["region", "--robot", "agile-eye", "--region", "disk:0.1"]);
+    assert_eq!(code, 2, "{err}");
+    // A path given as a line, with `along`.
+    let (code, out, err) = cli(&[
+        "path",
+        "--robot",
+        "3rpr",
+        "--line",
+        "0,0,0..0.02,0.01,2deg",
+        "--gap",
+        "1e-3",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(j["measures"]["orientation"]["witness"]["along"]["segment"].is_u64());
+    let (code, _, err) = cli(&["path", "--robot", "3rpr", "--line", "0,0,0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--line"), "{err}");
+}
