@@ -415,7 +415,8 @@ fn initial_cells(set: &PoseSet) -> Vec<Cell> {
             let ns = if sigma[1] > sigma[0] { 2 } else { 1 };
             grid(
                 [0.0, 0.0, sigma[0]],
-                [std::f64::consts::TAU, *theta_max, sigma[1]],
+                // φ over [0, 2π] (the double after τ: the double τ is below 2π).
+                [std::f64::consts::TAU.next_up(), *theta_max, sigma[1]],
                 [8, 2, ns],
             )
         }
