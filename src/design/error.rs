@@ -71,6 +71,21 @@ pub enum DesignErrorKind {
         /// What was written.
         found: String,
     },
+    /// A name that is not one of the known ones (a measure, a built-in robot).
+    #[error("unknown {what} \"{found}\"; expected one of {expected}{}", suggest(.suggestion))]
+    UnknownName {
+        /// What kind of name (`measure`, `robot`).
+        what: &'static str,
+        /// What was written.
+        found: String,
+        /// The known names.
+        expected: String,
+        /// The nearest known name, if any is near.
+        suggestion: Option<String>,
+    },
+    /// An invalid accuracy requirement (no target, two targets, a malformed region, …).
+    #[error("{0}")]
+    Requirement(String),
     /// A geometry that defines no robot (coincident points, a zero direction, …).
     #[error("degenerate geometry: {0}")]
     Degenerate(String),

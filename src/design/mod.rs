@@ -33,11 +33,13 @@
 mod error;
 mod expr;
 mod node;
+pub mod requirement;
 
 use std::ops::Range;
 use std::path::Path;
 
 pub use error::{DesignError, DesignErrorKind};
+pub use requirement::{Requirement, Target};
 use node::{Entry, Node, V};
 
 use crate::interval::Interval;
@@ -167,19 +169,28 @@ pub struct Design {
     pub eps: Option<[Real; 3]>,
     /// The geometry (its `eps` fields hold `eps` or the family default).
     pub geometry: Geometry,
-    /// Top-level entries other than `leg`, as written (`family` first).
+    /// The accuracy requirements (`[[requirement]]` tables), in file order; empty when the
+    /// file has none.
+    pub requirements: Vec<Requirement>,
+    /// The built-in robot a requirements-only file names (`robot = "3rpr"`).
+    builtin: Option<String>,
+    /// Top-level entries other than `leg` and `requirement`, as written (`family` first).
     top: Vec<(String, Mv)>,
     /// The legs' entries, as written.
     legs: Vec<Vec<(String, Mv)>>,
+    /// The requirements' entries, as written.
+    reqs: Vec<Vec<(String, Mv)>>,
 }
 
 impl PartialEq for Design {
-    /// Same family, name, ε and geometry (exact values; the written form may differ).
+    /// Same family, name, ε, geometry and requirements (exact values; the written form may
+    /// differ).
     fn eq(&self, other: &Design) -> bool {
         self.family == other.family
             && self.name == other.name
             && self.eps == other.eps
             && self.geometry == other.geometry
+            && self.requirements == other.requirements
     }
 }
 
@@ -507,11 +518,63 @@ fn mirror(n: &Node) -> Mv {
     }
 }
 
-const TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "frame"];
-const PLANAR_TOP_KEYS: &[&str] = &["family", "name", "eps", "leg"];
+const TOP_KEYS: &[&str] = &[
+    "family",
+    "name",
+    "eps",
+    "leg",
+    "frame",
+    "requirement",
+    "robot",
+];
+const PLANAR_TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "requirement"];
+/// A requirements-only file: a built-in robot and its requirements.
+const BUILTIN_TOP_KEYS: &[&str] = &["robot", "requirement"];
 
-fn build(root: &Node) -> R<Design> {
+/// Where a file was read from: its directory (requirement paths are relative to it) and
+/// its text (for the line of each requirement).
+struct Source<'a> {
+    dir: Option<&'a Path>,
+    text: Option<&'a str>,
+}
+
+fn build(root: &Node, src: &Source<'_>) -> R<Design> {
     let top = table(root, "", TOP_KEYS)?;
+    let line_of = |span: &Option<Range<usize>>| {
+        src.text
+            .zip(span.as_ref())
+            .map(|(t, s)| node::line_col(t, s.start).0)
+    };
+    if let Some(robot_n) = get(top, "robot") {
+        // `robot = "3rpr"` and requirements: the built-in's design, with the file's
+        // requirements.
+        table(root, "", BUILTIN_TOP_KEYS)?;
+        let names: Vec<&str> = BUILTIN.iter().map(|b| b.0).collect();
+        let V::Str(name) = &robot_n.v else {
+            return expected(robot_n, "robot", "a built-in robot name (a string)");
+        };
+        let Some(text) = builtin(name.trim()) else {
+            return fail(
+                &robot_n.span,
+                "robot",
+                DesignErrorKind::UnknownName {
+                    what: "robot",
+                    found: name.clone(),
+                    expected: names.join(", "),
+                    suggestion: nearest(name.trim(), &names),
+                },
+            );
+        };
+        let inner = node::from_toml(text).expect("built-in designs are valid TOML");
+        let mut d = build(&inner, &Source { dir: None, text: None })
+            .unwrap_or_else(|_| panic!("built-in design {name} is valid"));
+        let (reqs, mirrors) =
+            requirement::parse_all(get(top, "requirement"), d.family, src.dir, &line_of)?;
+        d.requirements = reqs;
+        d.reqs = mirrors;
+        d.builtin = Some(name.trim().to_string());
+        return Ok(d);
+    }
     let fam_node = require(top, root, "", "family", "the robot's family")?;
     let names: Vec<&str> = Family::ALL.iter().map(|f| f.name()).collect();
     let family = match &fam_node.v {
@@ -669,10 +732,12 @@ fn build(root: &Node) -> R<Design> {
         }
         Family::Spherical3rrr => Geometry::Spherical3rrr(spherical(top, &entries, legs)?),
     };
+    let (requirements, reqs) =
+        requirement::parse_all(get(top, "requirement"), family, src.dir, &line_of)?;
     let mut top_m: Vec<(String, Mv)> = vec![("family".into(), mirror(fam_node))];
     top_m.extend(
         top.iter()
-            .filter(|e| e.key != "family" && e.key != "leg")
+            .filter(|e| !matches!(e.key.as_str(), "family" | "leg" | "requirement"))
             .map(|e| (e.key.clone(), mirror(&e.node))),
     );
     let legs_m = entries
@@ -688,8 +753,11 @@ fn build(root: &Node) -> R<Design> {
         name,
         eps,
         geometry,
+        requirements,
+        builtin: None,
         top: top_m,
         legs: legs_m,
+        reqs,
     })
 }
 
@@ -863,14 +931,27 @@ impl Design {
         }
         let text =
             std::fs::read_to_string(path).map_err(|e| err(DesignErrorKind::Io(e.to_string())))?;
+        let dir = path.parent();
         if ext.as_deref() == Some("json") {
-            Design::parse_json(&text, file)
+            Design::parse_json_in(&text, file, dir)
         } else {
-            Design::parse_toml(&text, file)
+            Design::parse_toml_in(&text, file, dir)
         }
     }
 
     fn parse_toml(text: &str, file: Option<String>) -> Result<Design, DesignError> {
+        Design::parse_toml_in(text, file, None)
+    }
+
+    fn parse_json(text: &str, file: Option<String>) -> Result<Design, DesignError> {
+        Design::parse_json_in(text, file, None)
+    }
+
+    fn parse_toml_in(
+        text: &str,
+        file: Option<String>,
+        dir: Option<&Path>,
+    ) -> Result<Design, DesignError> {
         let root = node::from_toml(text).map_err(|(message, span)| DesignError {
             file: file.clone(),
             position: span.map(|s| node::line_col(text, s.start)),
@@ -880,7 +961,11 @@ impl Design {
                 message: message.trim().to_string(),
             }),
         })?;
-        build(&root).map_err(|f| DesignError {
+        let src = Source {
+            dir,
+            text: Some(text),
+        };
+        build(&root, &src).map_err(|f| DesignError {
             file,
             position: f.span.map(|s| node::line_col(text, s.start)),
             path: f.path,
@@ -888,7 +973,11 @@ impl Design {
         })
     }
 
-    fn parse_json(text: &str, file: Option<String>) -> Result<Design, DesignError> {
+    fn parse_json_in(
+        text: &str,
+        file: Option<String>,
+        dir: Option<&Path>,
+    ) -> Result<Design, DesignError> {
         let root = node::from_json(text).map_err(|(message, line, col)| DesignError {
             file: file.clone(),
             position: (line > 0).then_some((line, col)),
@@ -898,7 +987,7 @@ impl Design {
                 message,
             }),
         })?;
-        build(&root).map_err(|f| DesignError {
+        build(&root, &Source { dir, text: None }).map_err(|f| DesignError {
             file,
             position: None,
             path: f.path,
@@ -906,8 +995,9 @@ impl Design {
         })
     }
 
-    /// The design as a TOML design file (values as they were written), which parses back
-    /// to the same design.
+    /// The design as a TOML design file (values as they were written, requirements last),
+    /// which parses back to the same design. A requirements-only file (`robot = "3rpr"`) is
+    /// written out in full: the built-in's design file and the requirements.
     pub fn to_toml_string(&self) -> String {
         let mut out = String::new();
         for (k, v) in &self.top {
@@ -925,7 +1015,21 @@ impl Design {
                 out.push('\n');
             }
         }
+        for req in &self.reqs {
+            out.push_str("\n[[requirement]]\n");
+            for (k, v) in req {
+                out.push_str(k);
+                out.push_str(" = ");
+                write_value(v, &mut out);
+                out.push('\n');
+            }
+        }
         out
+    }
+
+    /// The built-in robot a requirements-only file names (`robot = "3rpr"`), if it is one.
+    pub fn builtin(&self) -> Option<&str> {
+        self.builtin.as_deref()
     }
 
     /// The working mode of each leg (the IK root `s_i = ±1`), for the families that have one
@@ -950,7 +1054,10 @@ impl Design {
                 None => leg.push(("mode".to_string(), v)),
             }
         }
-        Design::from_toml_str(&d.to_toml_string())
+        let mut out = Design::from_toml_str(&d.to_toml_string())?;
+        // Paths of requirements stay relative to the file the design was read from.
+        out.requirements.clone_from(&self.requirements);
+        Ok(out)
     }
 
     /// The default ε of the joints: `eps` of the file, or the family's default.

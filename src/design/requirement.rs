@@ -1,0 +1,535 @@
+//! Accuracy requirements of a design file: the `[[requirement]]` tables that the accuracy gate
+//! (`robacc-verify check`, [`crate::study::gate`]) certifies.
+//!
+//! ```toml
+//! [[requirement]]
+//! name = "position over the working disk"
+//! measure = "position"          # a measure of the robot: position, orientation (planar),
+//!                               # tilt, torsion (spherical)
+//! max = "20um"                  # the largest error allowed, with the measure's kind of unit
+//! region = "disk:0.2"           # exactly one target (see below)
+//! phi = "0deg..10deg"
+//! eps = "2e-4"                  # optional: ε of the joints (default: the design's)
+//! gap = 1e-4                    # optional: relative gap of the certificates (default 1e-4)
+//! ```
+//!
+//! Targets (exactly one):
+//! - `region` (`disk:R[@x,y]`, `box:x0,x1,y0,y1`, `polygon:x,y;...`) with optional `phi`
+//!   (`a..b` or one angle, default `0`): planar robots, every position of the region at
+//!   every orientation of the range;
+//! - `theta_max` (an angle in `(0°, 180°)`) with optional `sigma` (`a..b` or one angle,
+//!   default `0`): spherical robots, every Tilt-and-Torsion orientation with tilt
+//!   `θ ≤ theta_max`, any azimuth and torsion in the range;
+//! - `poses = [["10mm", "0", "5deg"], ...]`: these nominal poses (the robot's pose
+//!   coordinates, as for `pose --pose`);
+//! - `path = "paths/pick.csv"`: the polyline through the poses of a CSV file (one pose per
+//!   line, as for `--pose`; `#` comments, blank lines and a header line naming the pose
+//!   coordinates are skipped; at least two poses), relative to the design file;
+//! - `line = "POSE..POSE"`: the straight segment between two poses (`"0,0,0..50mm,0,10deg"`).
+//!
+//! A requirement holds when the certified maximum of the measure over every nominal pose of
+//! the target and every joint error in its box is at most `max`.
+
+use std::path::{Path, PathBuf};
+
+use super::node::{Node, V};
+use super::{
+    array, expected, fail, found, get, item_path, join, nearest, positive, quantity, require,
+    table, DesignErrorKind, Family, Mv, R,
+};
+use crate::quantity::{parse_list, Kind, ListError, Unit};
+use crate::scalar::Real;
+use crate::study::map::Region;
+use crate::study::worst::parse_range;
+
+/// The default relative gap of the certificates behind a requirement.
+pub const DEFAULT_GAP: f64 = 1e-4;
+
+/// The keys of a `[[requirement]]` table.
+const KEYS: &[&str] = &[
+    "name",
+    "measure",
+    "max",
+    "region",
+    "phi",
+    "theta_max",
+    "sigma",
+    "poses",
+    "path",
+    "line",
+    "eps",
+    "gap",
+];
+
+/// The set of nominal poses a requirement is about.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// Planar robots: every position of `region` at every orientation of `phi` (texts as
+    /// written, validated; [`crate::study::worst::PoseSet::from_texts`] reads them).
+    Region {
+        /// `disk:R[@x,y]`, `box:x0,x1,y0,y1` or `polygon:x,y;...`.
+        region: String,
+        /// `a..b` or one angle; `None`: `0`.
+        phi: Option<String>,
+    },
+    /// Spherical robots: every Tilt-and-Torsion orientation with tilt `θ ≤ theta_max`
+    /// (texts as written, validated).
+    Tilt {
+        /// The largest tilt, an angle in `(0°, 180°)`.
+        theta_max: String,
+        /// `a..b` or one angle; `None`: `0`.
+        sigma: Option<String>,
+    },
+    /// These nominal poses (exact values, the robot's pose coordinates in SI units).
+    Poses(Vec<[Real; 3]>),
+    /// The polyline through the poses of a CSV file ([`parse_path`]), read when the
+    /// requirement is checked.
+    Path {
+        /// The file name as written.
+        file: String,
+        /// The file to read: `file` relative to the design file's directory (when the design
+        /// was loaded from a file), else as written.
+        resolved: PathBuf,
+    },
+    /// The straight segment between two poses (exact values, SI).
+    Line {
+        /// Start.
+        from: [Real; 3],
+        /// End.
+        to: [Real; 3],
+    },
+}
+
+/// One accuracy requirement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Requirement {
+    /// Its name (unique in the file).
+    pub name: String,
+    /// The measure key (`position`, `orientation`, `tilt`, `torsion`).
+    pub measure: &'static str,
+    /// Whether the measure is a length or an angle.
+    pub kind: Kind,
+    /// The largest error allowed: the enclosure of the exact decimal written, in SI units.
+    pub max: Real,
+    /// `max` as written (`"20um"`).
+    pub max_text: String,
+    /// The unit `max` was written in (`None`: a bare SI number).
+    pub max_unit: Option<Unit>,
+    /// The nominal poses.
+    pub target: Target,
+    /// ε of the joints for this requirement (`None`: the design's default).
+    pub eps: Option<[Real; 3]>,
+    /// The relative gap of its certificates (`None`: [`DEFAULT_GAP`]).
+    pub gap: Option<f64>,
+    /// The line of the file its table starts at (TOML files only).
+    pub line: Option<usize>,
+}
+
+impl Requirement {
+    /// The relative gap of its certificates (`gap`, or [`DEFAULT_GAP`]).
+    pub fn gap(&self) -> f64 {
+        self.gap.unwrap_or(DEFAULT_GAP)
+    }
+}
+
+/// The measures of a family: key and kind, in report order.
+pub fn measures_of(family: Family) -> &'static [(&'static str, Kind)] {
+    match family {
+        Family::Spherical3rrr => &[("tilt", Kind::Angle), ("torsion", Kind::Angle)],
+        _ => &[("position", Kind::Length), ("orientation", Kind::Angle)],
+    }
+}
+
+/// The pose coordinates of a family: names and kinds (the `--pose` order).
+pub fn pose_coordinates(family: Family) -> ([&'static str; 3], [Kind; 3]) {
+    match family {
+        Family::Spherical3rrr => (["phi", "theta", "sigma"], [Kind::Angle; 3]),
+        _ => (["x", "y", "phi"], [Kind::Length, Kind::Length, Kind::Angle]),
+    }
+}
+
+/// The unit suffix of a quantity as written (`"20um"` → `um`), if any.
+fn unit_of_text(text: &str) -> Option<Unit> {
+    let t = text.trim();
+    let split = t.find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')))?;
+    Unit::parse(t[split..].trim())
+}
+
+/// A string value.
+fn string<'a>(n: &'a Node, path: &str, what: &str) -> R<&'a str> {
+    match &n.v {
+        V::Str(s) => Ok(s),
+        _ => expected(n, path, what),
+    }
+}
+
+fn invalid<T>(n: &Node, path: &str, message: String) -> R<T> {
+    fail(&n.span, path, DesignErrorKind::Requirement(message))
+}
+
+/// Three quantities of a pose (an array), exact.
+fn pose_array(n: &Node, path: &str, labels: &[&str; 3], kinds: &[Kind; 3]) -> R<[Real; 3]> {
+    let what = format!("a pose: an array of three quantities ({})", labels.join(", "));
+    let items = array(n, path, 3, &what)?;
+    Ok([
+        quantity(&items[0], &item_path(path, 0), kinds[0])?,
+        quantity(&items[1], &item_path(path, 1), kinds[1])?,
+        quantity(&items[2], &item_path(path, 2), kinds[2])?,
+    ])
+}
+
+/// A pose written `x,y,phi` (one quantity per coordinate); the message names the coordinate.
+fn pose_text(text: &str, labels: &[&str; 3], kinds: &[Kind; 3]) -> Result<[Real; 3], String> {
+    let v = parse_list(text, kinds).map_err(|e| match e {
+        ListError::Empty => format!("empty pose; expected {}", labels.join(",")),
+        ListError::Count { expected, found } => format!(
+            "expected {expected} comma-separated values ({}), got {found}",
+            labels.join(",")
+        ),
+        ListError::Item { position, source } => {
+            format!("coordinate {position} ({}): {source}", labels[position - 1])
+        }
+    })?;
+    Ok([v[0], v[1], v[2]])
+}
+
+/// Parses the poses of a path file: one pose per line as for `--pose` (`x,y,phi` or
+/// `phi,theta,sigma`, unit suffixes allowed, bare numbers SI); blank lines, lines starting
+/// with `#` and a first line naming the coordinates (`x,y,phi`) are skipped. At least two
+/// poses. Returns the poses' nearest doubles (SI) or a message `line N: ...`.
+pub fn parse_path(text: &str, family: Family) -> Result<Vec<[f64; 3]>, String> {
+    let (labels, kinds) = pose_coordinates(family);
+    let mut out = Vec::new();
+    let mut first = true;
+    for (k, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        let header = t
+            .split(',')
+            .map(str::trim)
+            .eq(labels.iter().copied());
+        if std::mem::take(&mut first) && header {
+            continue;
+        }
+        let p = pose_text(t, &labels, &kinds).map_err(|e| format!("line {}: {e}", k + 1))?;
+        out.push(p.map(|r| r.f));
+    }
+    if out.len() < 2 {
+        return Err(format!(
+            "a path needs at least two poses ({}), found {}",
+            labels.join(","),
+            out.len()
+        ));
+    }
+    Ok(out)
+}
+
+/// The requirements of a design file (`requirement`: an array of tables), validated for a
+/// robot of `family`; `dir` is the design file's directory (paths are relative to it).
+pub(super) fn parse_all(
+    node: Option<&Node>,
+    family: Family,
+    dir: Option<&Path>,
+    line_of: &dyn Fn(&Option<std::ops::Range<usize>>) -> Option<usize>,
+) -> R<(Vec<Requirement>, Vec<Vec<(String, Mv)>>)> {
+    let Some(node) = node else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let V::Array(tables) = &node.v else {
+        return expected(node, "requirement", "[[requirement]] tables");
+    };
+    let mut out: Vec<Requirement> = Vec::with_capacity(tables.len());
+    let mut mirrors = Vec::with_capacity(tables.len());
+    for (i, t) in tables.iter().enumerate() {
+        let path = format!("requirement[{}]", i + 1);
+        let r = parse_one(t, &path, family, dir, line_of)?;
+        if let Some(j) = out.iter().position(|o| o.name == r.name) {
+            let entries = table(t, &path, KEYS)?;
+            let n = get(entries, "name").unwrap_or(t);
+            return invalid(
+                n,
+                &join(&path, "name"),
+                format!(
+                    "duplicate requirement name \"{}\" (also requirement[{}])",
+                    r.name,
+                    j + 1
+                ),
+            );
+        }
+        out.push(r);
+        let entries = table(t, &path, KEYS)?;
+        mirrors.push(
+            entries
+                .iter()
+                .map(|e| (e.key.clone(), super::mirror(&e.node)))
+                .collect(),
+        );
+    }
+    Ok((out, mirrors))
+}
+
+fn parse_one(
+    t: &Node,
+    path: &str,
+    family: Family,
+    dir: Option<&Path>,
+    line_of: &dyn Fn(&Option<std::ops::Range<usize>>) -> Option<usize>,
+) -> R<Requirement> {
+    let e = table(t, path, KEYS)?;
+    let p = |k: &str| join(path, k);
+    let name_n = require(e, t, path, "name", "the requirement's name")?;
+    let name = string(name_n, &p("name"), "a string")?.to_string();
+    if name.trim().is_empty() {
+        return invalid(name_n, &p("name"), "the name is empty".into());
+    }
+    let measure_n = require(e, t, path, "measure", "a measure of the robot")?;
+    let measures = measures_of(family);
+    let keys: Vec<&str> = measures.iter().map(|m| m.0).collect();
+    let m_text = string(measure_n, &p("measure"), "a measure name (a string)")?;
+    let Some(&(measure, kind)) = measures.iter().find(|m| m.0 == m_text.trim()) else {
+        return fail(
+            &measure_n.span,
+            &p("measure"),
+            DesignErrorKind::UnknownName {
+                what: "measure",
+                found: m_text.to_string(),
+                expected: keys.join(", "),
+                suggestion: nearest(m_text.trim(), &keys),
+            },
+        );
+    };
+    let max_n = require(e, t, path, "max", &format!("the largest error allowed, {kind}"))?;
+    let max = positive(max_n, &p("max"), kind)?;
+    let max_text = match &max_n.v {
+        V::Str(s) | V::Num(s) => s.trim().to_string(),
+        _ => found(max_n),
+    };
+    let max_unit = unit_of_text(&max_text);
+
+    let jkind = Kind::of(family.joint_is_angle());
+    let eps = match get(e, "eps") {
+        None => None,
+        Some(n @ Node { v: V::Array(_), .. }) => {
+            let items = array(n, &p("eps"), 3, "one quantity, or an array of three")?;
+            let q = |k: usize| positive(&items[k], &item_path(&p("eps"), k), jkind);
+            Some([q(0)?, q(1)?, q(2)?])
+        }
+        Some(n) => Some([positive(n, &p("eps"), jkind)?; 3]),
+    };
+    let gap = match get(e, "gap") {
+        None => None,
+        Some(n) => {
+            const WHAT: &str = "a relative gap: a number in (0, 1)";
+            let g = match &n.v {
+                V::Num(s) | V::Str(s) => s.trim().parse::<f64>().ok(),
+                _ => None,
+            };
+            match g {
+                Some(g) if g > 0.0 && g < 1.0 => Some(g),
+                _ => return expected(n, &p("gap"), WHAT),
+            }
+        }
+    };
+
+    // The target: exactly one of region, theta_max, poses, path, line.
+    let spherical = family == Family::Spherical3rrr;
+    let targets: Vec<&str> = ["region", "theta_max", "poses", "path", "line"]
+        .into_iter()
+        .filter(|k| get(e, k).is_some())
+        .collect();
+    let choices = if spherical {
+        "theta_max (with sigma), poses, path or line"
+    } else {
+        "region (with phi), poses, path or line"
+    };
+    match targets.as_slice() {
+        [] => {
+            return invalid(
+                t,
+                path,
+                format!("no target: give exactly one of {choices}"),
+            )
+        }
+        [_] => {}
+        [a, b, ..] => {
+            let n = get(e, b).unwrap_or(t);
+            return invalid(
+                n,
+                &p(b),
+                format!("two targets ({a} and {b}): give exactly one of {choices}"),
+            );
+        }
+    }
+    for (extra, with) in [("phi", "region"), ("sigma", "theta_max")] {
+        if let Some(n) = get(e, extra) {
+            if get(e, with).is_none() {
+                return invalid(n, &p(extra), format!("{extra} goes with {with}"));
+            }
+        }
+    }
+    let text_of = |k: &str| -> R<Option<(&Node, String)>> {
+        match get(e, k) {
+            None => Ok(None),
+            Some(n) => Ok(Some((n, string(n, &p(k), "a string")?.to_string()))),
+        }
+    };
+    let (labels, kinds) = pose_coordinates(family);
+    let target = match targets[0] {
+        "region" | "theta_max" if (targets[0] == "region") == spherical => {
+            let k = targets[0];
+            let n = get(e, k).unwrap_or(t);
+            let msg = if spherical {
+                format!(
+                    "a {} robot is spherical: give theta_max (and sigma), not a region",
+                    family.name()
+                )
+            } else {
+                format!(
+                    "a {} robot is planar: give a region (and phi), not theta_max",
+                    family.name()
+                )
+            };
+            return invalid(n, &p(k), msg);
+        }
+        "region" => {
+            let (rn, region) = text_of("region")?.expect("present");
+            if let Err(err) = Region::parse(&region) {
+                return invalid(rn, &p("region"), err.to_string());
+            }
+            let phi = match text_of("phi")? {
+                None => None,
+                Some((n, s)) => {
+                    if let Err(err) = parse_range(&s, Kind::Angle, "phi") {
+                        return invalid(n, &p("phi"), err.to_string());
+                    }
+                    Some(s)
+                }
+            };
+            Target::Region { region, phi }
+        }
+        "theta_max" => {
+            let (tn, theta_max) = text_of("theta_max")?.expect("present");
+            let v = quantity(tn, &p("theta_max"), Kind::Angle)?;
+            if !(v.iv.inf() > 0.0 && v.iv.sup() < std::f64::consts::PI) {
+                return invalid(
+                    tn,
+                    &p("theta_max"),
+                    format!("the largest tilt must be in (0°, 180°), found \"{theta_max}\""),
+                );
+            }
+            let sigma = match text_of("sigma")? {
+                None => None,
+                Some((n, s)) => {
+                    if let Err(err) = parse_range(&s, Kind::Angle, "sigma") {
+                        return invalid(n, &p("sigma"), err.to_string());
+                    }
+                    Some(s)
+                }
+            };
+            Target::Tilt { theta_max, sigma }
+        }
+        "poses" => {
+            let n = get(e, "poses").expect("present");
+            let what = format!(
+                "an array of poses, each an array of three quantities ({})",
+                labels.join(", ")
+            );
+            let V::Array(items) = &n.v else {
+                return expected(n, &p("poses"), what);
+            };
+            if items.is_empty() {
+                return invalid(n, &p("poses"), "no poses: give at least one".into());
+            }
+            let mut poses = Vec::with_capacity(items.len());
+            for (k, item) in items.iter().enumerate() {
+                poses.push(pose_array(
+                    item,
+                    &item_path(&p("poses"), k),
+                    &labels,
+                    &kinds,
+                )?);
+            }
+            Target::Poses(poses)
+        }
+        "path" => {
+            let (n, file) = text_of("path")?.expect("present");
+            if file.trim().is_empty() {
+                return invalid(n, &p("path"), "the file name is empty".into());
+            }
+            let resolved = match dir {
+                Some(d) => d.join(file.trim()),
+                None => PathBuf::from(file.trim()),
+            };
+            Target::Path { file, resolved }
+        }
+        _ => {
+            let (n, text) = text_of("line")?.expect("present");
+            let Some((a, b)) = text.split_once("..") else {
+                return invalid(
+                    n,
+                    &p("line"),
+                    format!(
+                        "expected two poses POSE..POSE ({0}..{0}), found \"{text}\"",
+                        labels.join(",")
+                    ),
+                );
+            };
+            let end = |s: &str, which: &str| {
+                pose_text(s, &labels, &kinds).or_else(|m| {
+                    invalid(n, &p("line"), format!("{which} pose: {m}"))
+                })
+            };
+            let from = end(a, "first")?;
+            let to = end(b, "second")?;
+            Target::Line { from, to }
+        }
+    };
+    Ok(Requirement {
+        name,
+        measure,
+        kind,
+        max,
+        max_text,
+        max_unit,
+        target,
+        eps,
+        gap,
+        line: line_of(&t.span),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn units_of_max_texts() {
+        assert_eq!(unit_of_text("20um"), Some(Unit::Um));
+        assert_eq!(unit_of_text("0.01 deg"), Some(Unit::Deg));
+        assert_eq!(unit_of_text("30arcsec"), Some(Unit::Arcsec));
+        assert_eq!(unit_of_text("2e-5"), None);
+    }
+
+    #[test]
+    fn path_files_parse_with_header_comments_and_units() {
+        let text = "# pick and place\nx,y,phi\n0,0,0\n\n10mm, -5mm, 5deg\n";
+        let v = parse_path(text, Family::Rpr3).unwrap();
+        assert_eq!(v.len(), 2);
+        assert_eq!(v[1][0], 0.01);
+        assert_eq!(v[1][1], -0.005);
+        assert!((v[1][2] - 5f64.to_radians()).abs() < 1e-16);
+        let e = parse_path("0,0,0\n1,2\n", Family::Rpr3).unwrap_err();
+        assert_eq!(
+            e,
+            "line 2: expected 3 comma-separated values (x,y,phi), got 2"
+        );
+        let e = parse_path("0,0,0\n", Family::Rpr3).unwrap_err();
+        assert_eq!(e, "a path needs at least two poses (x,y,phi), found 1");
+        // A header is only skipped as the first line.
+        assert!(parse_path("0,0,0\nx,y,phi\n1,1,1deg", Family::Rpr3).is_err());
+        let e = parse_path("0,0,0\n0,10mm,0", Family::Spherical3rrr).unwrap_err();
+        assert!(e.starts_with("line 2: coordinate 2 (theta)"), "{e}");
+    }
+}
