@@ -21,6 +21,7 @@ use robacc_verify::report;
 use robacc_verify::robots::{Robot, RobotError};
 use robacc_verify::Real;
 
+mod cli_check;
 mod cli_map;
 
 /// The exit codes, shown by `--help` (keep in step with the README).
@@ -76,6 +77,9 @@ enum Command {
     Map(Box<cli_map::MapArgs>),
     /// Join the shards of a map (`map --shard K/N`) into one map and its plots.
     Merge(cli_map::MergeArgs),
+    /// The accuracy gate: certify and decide the [[requirement]]s of a design file.
+    #[command(long_about = cli_check::CHECK_ABOUT, after_help = cli_check::CHECK_EXIT_CODES)]
+    Check(cli_check::CheckArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -471,6 +475,10 @@ enum Outcome {
     Certified,
     /// Something is not certified (or a budget ran out): why, in one line.
     NotCertified(String),
+    /// `check`: some requirement is proved violated (exit 1): which, in one line.
+    Violated(String),
+    /// `check`: none violated, some undecided (exit 3): which and why, in one line.
+    Undecided(String),
 }
 
 /// Why a run failed.
@@ -493,6 +501,7 @@ fn run(cli: Cli) -> Result<Outcome, Failure> {
         Command::Robots { what } => run_robots(&what),
         Command::Map(args) => cli_map::run_map(&args),
         Command::Merge(args) => cli_map::run_merge(&args),
+        Command::Check(args) => cli_check::run_check(&args),
     }
 }
 
@@ -611,6 +620,14 @@ fn main() -> ExitCode {
         Ok(Ok(Outcome::Certified)) => ExitCode::SUCCESS,
         Ok(Ok(Outcome::NotCertified(why))) => {
             say(&format!("not certified: {why}"));
+            ExitCode::from(3)
+        }
+        Ok(Ok(Outcome::Violated(why))) => {
+            say(&format!("violated: {why}"));
+            ExitCode::from(1)
+        }
+        Ok(Ok(Outcome::Undecided(why))) => {
+            say(&format!("undecided: {why}"));
             ExitCode::from(3)
         }
         Ok(Err(Failure::Input(e))) => {

@@ -39,8 +39,8 @@ use std::ops::Range;
 use std::path::Path;
 
 pub use error::{DesignError, DesignErrorKind};
-pub use requirement::{Requirement, Target};
 use node::{Entry, Node, V};
+pub use requirement::{Requirement, Target};
 
 use crate::interval::Interval;
 use crate::model::exact_unit_deg;
@@ -566,8 +566,14 @@ fn build(root: &Node, src: &Source<'_>) -> R<Design> {
             );
         };
         let inner = node::from_toml(text).expect("built-in designs are valid TOML");
-        let mut d = build(&inner, &Source { dir: None, text: None })
-            .unwrap_or_else(|_| panic!("built-in design {name} is valid"));
+        let mut d = build(
+            &inner,
+            &Source {
+                dir: None,
+                text: None,
+            },
+        )
+        .unwrap_or_else(|_| panic!("built-in design {name} is valid"));
         let (reqs, mirrors) =
             requirement::parse_all(get(top, "requirement"), d.family, src.dir, &line_of)?;
         d.requirements = reqs;

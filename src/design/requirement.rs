@@ -151,7 +151,8 @@ pub fn pose_coordinates(family: Family) -> ([&'static str; 3], [Kind; 3]) {
 /// The unit suffix of a quantity as written (`"20um"` → `um`), if any.
 fn unit_of_text(text: &str) -> Option<Unit> {
     let t = text.trim();
-    let split = t.find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')))?;
+    let split =
+        t.find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')))?;
     Unit::parse(t[split..].trim())
 }
 
@@ -169,7 +170,10 @@ fn invalid<T>(n: &Node, path: &str, message: String) -> R<T> {
 
 /// Three quantities of a pose (an array), exact.
 fn pose_array(n: &Node, path: &str, labels: &[&str; 3], kinds: &[Kind; 3]) -> R<[Real; 3]> {
-    let what = format!("a pose: an array of three quantities ({})", labels.join(", "));
+    let what = format!(
+        "a pose: an array of three quantities ({})",
+        labels.join(", ")
+    );
     let items = array(n, path, 3, &what)?;
     Ok([
         quantity(&items[0], &item_path(path, 0), kinds[0])?,
@@ -206,10 +210,7 @@ pub fn parse_path(text: &str, family: Family) -> Result<Vec<[f64; 3]>, String> {
         if t.is_empty() || t.starts_with('#') {
             continue;
         }
-        let header = t
-            .split(',')
-            .map(str::trim)
-            .eq(labels.iter().copied());
+        let header = t.split(',').map(str::trim).eq(labels.iter().copied());
         if std::mem::take(&mut first) && header {
             continue;
         }
@@ -300,7 +301,13 @@ fn parse_one(
             },
         );
     };
-    let max_n = require(e, t, path, "max", &format!("the largest error allowed, {kind}"))?;
+    let max_n = require(
+        e,
+        t,
+        path,
+        "max",
+        &format!("the largest error allowed, {kind}"),
+    )?;
     let max = positive(max_n, &p("max"), kind)?;
     let max_text = match &max_n.v {
         V::Str(s) | V::Num(s) => s.trim().to_string(),
@@ -345,13 +352,7 @@ fn parse_one(
         "region (with phi), poses, path or line"
     };
     match targets.as_slice() {
-        [] => {
-            return invalid(
-                t,
-                path,
-                format!("no target: give exactly one of {choices}"),
-            )
-        }
+        [] => return invalid(t, path, format!("no target: give exactly one of {choices}")),
         [_] => {}
         [a, b, ..] => {
             let n = get(e, b).unwrap_or(t);
@@ -477,9 +478,8 @@ fn parse_one(
                 );
             };
             let end = |s: &str, which: &str| {
-                pose_text(s, &labels, &kinds).or_else(|m| {
-                    invalid(n, &p("line"), format!("{which} pose: {m}"))
-                })
+                pose_text(s, &labels, &kinds)
+                    .or_else(|m| invalid(n, &p("line"), format!("{which} pose: {m}")))
             };
             let from = end(a, "first")?;
             let to = end(b, "second")?;

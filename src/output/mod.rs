@@ -1,7 +1,9 @@
 //! Writing a map: `nodes.csv` ([`csv`]), `map.json` ([`map_json`]) and the plots
-//! ([`plot`]). Nothing here computes a bound.
+//! ([`plot`]); the accuracy gate's JUnit XML and summary ([`junit`]). Nothing here computes
+//! a bound.
 
 pub mod csv;
+pub mod junit;
 pub mod plot;
 
 use std::fs;
