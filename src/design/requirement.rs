@@ -101,7 +101,7 @@ pub enum Target {
 }
 
 /// One accuracy requirement.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Requirement {
     /// Its name (unique in the file).
     pub name: String,
@@ -123,6 +123,21 @@ pub struct Requirement {
     pub gap: Option<f64>,
     /// The line of the file its table starts at (TOML files only).
     pub line: Option<usize>,
+}
+
+impl PartialEq for Requirement {
+    /// Every field but [`Requirement::line`] (where the table was written).
+    fn eq(&self, o: &Requirement) -> bool {
+        self.name == o.name
+            && self.measure == o.measure
+            && self.kind == o.kind
+            && self.max == o.max
+            && self.max_text == o.max_text
+            && self.max_unit == o.max_unit
+            && self.target == o.target
+            && self.eps == o.eps
+            && self.gap == o.gap
+    }
 }
 
 impl Requirement {
@@ -342,9 +357,11 @@ fn parse_one(
 
     // The target: exactly one of region, theta_max, poses, path, line.
     let spherical = family == Family::Spherical3rrr;
-    let targets: Vec<&str> = ["region", "theta_max", "poses", "path", "line"]
-        .into_iter()
-        .filter(|k| get(e, k).is_some())
+    // In the order written (the second one is reported).
+    let targets: Vec<&str> = e
+        .iter()
+        .map(|x| x.key.as_str())
+        .filter(|k| ["region", "theta_max", "poses", "path", "line"].contains(k))
         .collect();
     let choices = if spherical {
         "theta_max (with sigma), poses, path or line"

@@ -504,7 +504,7 @@ fn check_poses(
                 GateError::Requirement {
                     name: req.name.clone(),
                     message: format!(
-                        "{what} of pose {} ({}): {e}",
+                        "{what} of pose {} {}: {e}",
                         k + 1,
                         pose_text(&pose.map(|c| c.f), robot.pose_is_angle())
                     ),
@@ -533,7 +533,7 @@ fn check_poses(
                 failures += 1;
                 first_failure.get_or_insert_with(|| {
                     format!(
-                        "pose {} ({}) not certified: {}",
+                        "pose {} {} not certified: {}",
                         k + 1,
                         pose_text(&poses[k].map(|c| c.f), robot.pose_is_angle()),
                         m.reason.as_deref().unwrap_or("no reason given")
