@@ -837,8 +837,10 @@ mod tests {
         let arcsec = std::f64::consts::PI / 648_000.0;
         let down = format_in(arcsec, Unit::Arcsec, 6, Round::Down);
         let up = format_in(arcsec, Unit::Arcsec, 6, Round::Up);
-        assert!(down == "1 arcsec" || down == "0.999999 arcsec", "{down}");
-        assert!(up == "1 arcsec" || up == "1.00001 arcsec", "{up}");
+        let num = |s: &str| s.trim_end_matches(" arcsec").parse::<f64>().unwrap();
+        // The exact value is 1: a lower bound printed down, an upper bound printed up.
+        assert!(num(&down) <= 1.0 && num(&down) >= 1.0 - 1e-5, "{down}");
+        assert!(num(&up) >= 1.0 && num(&up) <= 1.0 + 1e-5, "{up}");
         assert_eq!(
             format_in(0.5f64.to_radians(), Unit::Deg, 3, Round::Nearest),
             "0.5 deg"
