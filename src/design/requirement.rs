@@ -242,6 +242,9 @@ pub fn parse_path(text: &str, family: Family) -> Result<Vec<[f64; 3]>, String> {
     Ok(out)
 }
 
+/// The entries of one table, as written.
+type Entries = Vec<(String, Mv)>;
+
 /// The requirements of a design file (`requirement`: an array of tables), validated for a
 /// robot of `family`; `dir` is the design file's directory (paths are relative to it).
 pub(super) fn parse_all(
@@ -249,7 +252,7 @@ pub(super) fn parse_all(
     family: Family,
     dir: Option<&Path>,
     line_of: &dyn Fn(&Option<std::ops::Range<usize>>) -> Option<usize>,
-) -> R<(Vec<Requirement>, Vec<Vec<(String, Mv)>>)> {
+) -> R<(Vec<Requirement>, Vec<Entries>)> {
     let Some(node) = node else {
         return Ok((Vec::new(), Vec::new()));
     };
