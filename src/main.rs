@@ -36,7 +36,9 @@ Exit codes:
   2  invalid input (malformed number or unit, NaN, eps <= 0, an angle no one could mean,
      unknown robot, unreachable pose, bad option); nothing on stdout, one line on stderr
      names the argument
-  1  internal error (a bug)";
+  1  internal error (a bug)
+`check` (the accuracy gate) has its own: 0 passed, 1 violated, 3 undecided, 2 invalid
+input (see `robacc-verify check --help`).";
 
 const POSE_ABOUT: &str = "\
 Certify the worst-case accuracy of a robot at one nominal pose: guaranteed bounds

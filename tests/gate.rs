@@ -15,7 +15,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{box_points, refine_max, sample_max, Dd, PlanarDd, PlanarKind, Rng};
+use common::{box_points, refine_max, sample_max, AeDd, Dd, PlanarDd, PlanarKind, Rng};
 use robacc_verify::design::{Design, Target};
 use robacc_verify::study::gate::{self, GateOptions, Verdict};
 use serde_json::Value;
@@ -767,6 +767,58 @@ fn the_example_gate_files_pass_and_fail_as_documented() {
     // gate-fails.toml: max 100 µm below the 115.85 µm of P2.
     let r = run(&["check", "examples/designs/gate-fails.toml"]);
     r.expect_code(1);
+}
+
+#[test]
+fn spherical_requirements_against_the_independent_agile_eye() {
+    // The reference pose (60°, 25°, 45°) of the Agile Eye, ε = 0.01°: independent maxima of
+    // tilt and torsion by dense sampling of the box and refinement.
+    let k = AeDd::decimal(["60", "25", "45"], "+,+,+").unwrap();
+    let e = [0.01f64.to_radians(); 3];
+    let pts = box_points(&e, 6, 30, 60, &mut Rng(5));
+    let s = sample_max(&pts, &|t| k.eval(t));
+    assert_eq!(s.failures, 0);
+    let m: [f64; 2] = std::array::from_fn(|j| {
+        refine_max(&|t| k.eval(t).map(|v| v[j]), &e, s.at[j])
+            .0
+            .max(s.max[j])
+    });
+    // The reference table's tilt (README, "Reference values").
+    assert!((m[0] - 3.82952832089e-04).abs() < 1e-14, "{}", m[0]);
+    let arcsec = |v: f64| format!("{:.4}arcsec", v.to_degrees() * 3600.0);
+    let pose = "poses = [[\"60deg\", \"25deg\", \"45deg\"]]";
+    let d = dir("eye");
+    let file = write(
+        &d,
+        "eye.toml",
+        &format!(
+            "robot = \"agile-eye\"\n{}{}",
+            req("tilt", "tilt", &arcsec(1.2 * m[0]), pose),
+            req("torsion", "torsion", &arcsec(0.8 * m[1]), pose),
+        ),
+    );
+    let r = run(&["check", &file, "--format", "json", "--threads", "1"]);
+    r.expect_code(1);
+    let j = r.json();
+    assert_eq!(j["robot"], "agile-eye");
+    let t = requirement(&j, "tilt");
+    assert_eq!(t["verdict"], "passed", "{t:#}");
+    assert!(t["upper"].as_f64().unwrap() >= m[0] * (1.0 - 1e-12));
+    let q = requirement(&j, "torsion");
+    assert_eq!(q["verdict"], "violated", "{q:#}");
+    let w = &q["witness"];
+    let off: Vec<f64> = w["offset"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let indep = k.eval(&[off[0], off[1], off[2]]).unwrap()[1];
+    assert!(indep > 0.8 * m[1] && (indep - w["value"].as_f64().unwrap()).abs() <= 1e-9 * indep);
+    // The table shows the bounds in arcsec, as max was written.
+    let r = run(&["check", &file]);
+    r.expect_code(1);
+    assert!(r.stdout().contains("arcsec (max "), "{}", r.context());
 }
 
 // ---------------------------------------------------------------------------------------

@@ -518,15 +518,7 @@ fn mirror(n: &Node) -> Mv {
     }
 }
 
-const TOP_KEYS: &[&str] = &[
-    "family",
-    "name",
-    "eps",
-    "leg",
-    "frame",
-    "requirement",
-    "robot",
-];
+const TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "frame", "requirement"];
 const PLANAR_TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "requirement"];
 /// A requirements-only file: a built-in robot and its requirements.
 const BUILTIN_TOP_KEYS: &[&str] = &["robot", "requirement"];
@@ -539,16 +531,18 @@ struct Source<'a> {
 }
 
 fn build(root: &Node, src: &Source<'_>) -> R<Design> {
-    let top = table(root, "", TOP_KEYS)?;
+    let V::Table(entries) = &root.v else {
+        return expected(root, "", "a table");
+    };
     let line_of = |span: &Option<Range<usize>>| {
         src.text
             .zip(span.as_ref())
             .map(|(t, s)| node::line_col(t, s.start).0)
     };
-    if let Some(robot_n) = get(top, "robot") {
+    if let Some(robot_n) = get(entries, "robot") {
         // `robot = "3rpr"` and requirements: the built-in's design, with the file's
         // requirements.
-        table(root, "", BUILTIN_TOP_KEYS)?;
+        let top = table(root, "", BUILTIN_TOP_KEYS)?;
         let names: Vec<&str> = BUILTIN.iter().map(|b| b.0).collect();
         let V::Str(name) = &robot_n.v else {
             return expected(robot_n, "robot", "a built-in robot name (a string)");
@@ -581,6 +575,7 @@ fn build(root: &Node, src: &Source<'_>) -> R<Design> {
         d.builtin = Some(name.trim().to_string());
         return Ok(d);
     }
+    let top = table(root, "", TOP_KEYS)?;
     let fam_node = require(top, root, "", "family", "the robot's family")?;
     let names: Vec<&str> = Family::ALL.iter().map(|f| f.name()).collect();
     let family = match &fam_node.v {
