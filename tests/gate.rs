@@ -453,6 +453,46 @@ fn each_bad_field_has_its_one_line_error() {
     );
 }
 
+#[test]
+fn the_parser_never_panics_on_mutated_requirement_files() {
+    let full = format!(
+        "{POSES_FILE}{}{}",
+        req(
+            "r",
+            "position",
+            "1mm",
+            "region = \"disk:0.1\"\nphi = \"0..5deg\""
+        ),
+        req(
+            "l",
+            "orientation",
+            "1deg",
+            "line = \"0,0,0..1mm,0,1deg\"\ngap = 0.5"
+        )
+    );
+    let bytes: Vec<char> = full.chars().collect();
+    let mut rng = Rng(99);
+    let junk = [
+        '"', '[', ']', '=', ',', '.', '\n', 'x', '0', '-', ' ', '#', '{',
+    ];
+    for i in 0..600 {
+        let mut c = bytes.clone();
+        let k = (rng.unit() * c.len() as f64) as usize % c.len();
+        match i % 3 {
+            0 => c.truncate(k),
+            1 => c[k] = junk[i % junk.len()],
+            _ => {
+                c.remove(k);
+            }
+        }
+        let text: String = c.into_iter().collect();
+        // Either a design or a one-line error; never a panic.
+        if let Err(e) = Design::from_toml_str(&text) {
+            assert!(!e.to_string().contains('\n'), "{e}\n{text}");
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // Verdicts and exit codes with `poses` requirements
 
@@ -749,6 +789,19 @@ fn exit_2_on_invalid_input() {
         r.context()
     );
     run(&["check", &far, "--threads", "0"]).expect_code(2);
+    let ok = write(&d, "ok.toml", POSES_FILE);
+    let r = run(&[
+        "check",
+        &ok,
+        "--junit",
+        &d.join("no/such/dir/r.xml").display().to_string(),
+    ]);
+    r.expect_code(2);
+    assert!(
+        r.stdout().is_empty() && r.stderr().contains("--junit: cannot write"),
+        "{}",
+        r.context()
+    );
     run(&["check", &far, "--max-time", "soon"]).expect_code(2);
 }
 
