@@ -210,3 +210,27 @@ pub fn summary(report: &GateReport) -> String {
     ));
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn characters_xml_cannot_carry_are_replaced() {
+        assert_eq!(
+            xml_safe("a\u{1}b\tc\nd\u{1f}\u{FFFE}é"),
+            "a\u{FFFD}b\tc\nd\u{FFFD}\u{FFFD}é"
+        );
+    }
+
+    #[test]
+    fn long_texts_wrap_and_names_are_cut() {
+        let w = wrap(&"word ".repeat(60), 11);
+        assert!(w
+            .lines()
+            .all(|l| l.chars().count() <= WIDTH && l.starts_with("           ")));
+        assert_eq!(w.split_whitespace().count(), 60);
+        assert_eq!(fit("abcdef", 4), "abc…");
+        assert_eq!(fit("abc", 4), "abc");
+    }
+}
