@@ -757,7 +757,7 @@ fn exit_2_on_invalid_input() {
     r.expect_code(2);
     assert!(
         r.stderr()
-            .contains("requirement \"far\": pose of pose 1 (5000 mm, 0 mm, 0°)"),
+            .contains("requirement \"far\": pose 1 (5000 mm, 0 mm, 0°): "),
         "{}",
         r.context()
     );

@@ -498,13 +498,13 @@ fn check_poses(
             };
             robot.certify(&request).map_err(|e| {
                 let what = match e {
-                    SetupError::Pose(_) => "pose",
-                    SetupError::Eps { .. } => "eps",
+                    SetupError::Pose(_) => "",
+                    SetupError::Eps { .. } => "eps at ",
                 };
                 GateError::Requirement {
                     name: req.name.clone(),
                     message: format!(
-                        "{what} of pose {} {}: {e}",
+                        "{what}pose {} {}: {e}",
                         k + 1,
                         pose_text(&pose.map(|c| c.f), robot.pose_is_angle())
                     ),
