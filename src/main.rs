@@ -21,6 +21,7 @@ use robacc_verify::report;
 use robacc_verify::robots::{Robot, RobotError};
 use robacc_verify::Real;
 
+mod cli_check;
 mod cli_map;
 mod cli_worst;
 
@@ -36,7 +37,9 @@ Exit codes:
   2  invalid input (malformed number or unit, NaN, eps <= 0, an angle no one could mean,
      unknown robot, unreachable pose, bad option); nothing on stdout, one line on stderr
      names the argument
-  1  internal error (a bug)";
+  1  internal error (a bug)
+`check` (the accuracy gate) has its own: 0 passed, 1 violated, 3 undecided, 2 invalid
+input (see `robacc-verify check --help`).";
 
 const POSE_ABOUT: &str = "\
 Certify the worst-case accuracy of a robot at one nominal pose: guaranteed bounds
@@ -83,6 +86,9 @@ enum Command {
     /// Certified worst case along a continuous path of nominal poses.
     #[command(long_about = cli_worst::PATH_ABOUT, after_help = EXIT_CODES)]
     Path(Box<cli_worst::PathArgs>),
+    /// The accuracy gate: certify and decide the [[requirement]]s of a design file.
+    #[command(long_about = cli_check::CHECK_ABOUT, after_help = cli_check::CHECK_EXIT_CODES)]
+    Check(cli_check::CheckArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -478,6 +484,10 @@ enum Outcome {
     Certified,
     /// Something is not certified (or a budget ran out): why, in one line.
     NotCertified(String),
+    /// `check`: some requirement is proved violated (exit 1): which, in one line.
+    Violated(String),
+    /// `check`: none violated, some undecided (exit 3): which and why, in one line.
+    Undecided(String),
 }
 
 /// Why a run failed.
@@ -502,6 +512,7 @@ fn run(cli: Cli) -> Result<Outcome, Failure> {
         Command::Merge(args) => cli_map::run_merge(&args),
         Command::Region(args) => cli_worst::run_region(&args),
         Command::Path(args) => cli_worst::run_path(&args),
+        Command::Check(args) => cli_check::run_check(&args),
     }
 }
 
@@ -620,6 +631,14 @@ fn main() -> ExitCode {
         Ok(Ok(Outcome::Certified)) => ExitCode::SUCCESS,
         Ok(Ok(Outcome::NotCertified(why))) => {
             say(&format!("not certified: {why}"));
+            ExitCode::from(3)
+        }
+        Ok(Ok(Outcome::Violated(why))) => {
+            say(&format!("violated: {why}"));
+            ExitCode::from(1)
+        }
+        Ok(Ok(Outcome::Undecided(why))) => {
+            say(&format!("undecided: {why}"));
             ExitCode::from(3)
         }
         Ok(Err(Failure::Input(e))) => {
