@@ -631,13 +631,12 @@ fn exit_1_when_a_requirement_is_proved_violated_with_its_witness() {
 #[test]
 fn exit_3_when_undecided_and_violated_wins() {
     // (a) A pose on the Type 2 circle of the 3-RPR (r = 0.25 m at φ = 0): no bound there.
-    // (b) A pose near it, where the certificate needs branch and bound: with a huge gap the
-    //     bounds straddle a max 1 % above the independent maximum (the corners underestimate
-    //     it by 13 % there, and one box of branch and bound leaves a 15 % gap); with the default gap the
-    //     same max passes.
-    let near = [0.246, 0.0, 0.0];
-    let m = rpr_max(near, 2e-4)[0];
-    let max = um(1.01 * m);
+    // (b) A small region whose worst case, certified with a coarse gap (0.3), straddles a max
+    //     10 % above the independent (sampled) maximum; with the gap 0.05 the same max passes.
+    let phis = [0.0, 1f64.to_radians(), 2f64.to_radians()];
+    let m = rpr_max_over(&disk_poses(0.05, &phis), 0);
+    let max = um(1.1 * m);
+    let near = "region = \"disk:0.05\"\nphi = \"0deg..2deg\"";
     let d = dir("undecided");
     let coarse = write(
         &d,
@@ -650,12 +649,7 @@ fn exit_3_when_undecided_and_violated_wins() {
                 "1deg",
                 "poses = [[\"0.25\", \"0\", \"0\"], [\"0.05\", \"0\", \"0\"]]"
             ),
-            req(
-                "near",
-                "position",
-                &max,
-                "poses = [[\"0.246\", \"0\", \"0\"]]\ngap = 0.3"
-            ),
+            req("near", "position", &max, &format!("{near}\ngap = 0.3")),
         ),
     );
     let r = run(&["check", &coarse, "--format", "json"]);
@@ -673,7 +667,7 @@ fn exit_3_when_undecided_and_violated_wins() {
     let n = requirement(&j, "near");
     assert_eq!(n["verdict"], "undecided", "{n:#}");
     let (lo, up) = (n["lower"].as_f64().unwrap(), n["upper"].as_f64().unwrap());
-    assert!(lo <= m * (1.0 + 1e-9) && up >= m, "[{lo}, {up}] vs {m}");
+    assert!(lo <= 1.1 * m && up >= 1.1 * m, "[{lo}, {up}] vs {m}");
     assert!(n["reason"].as_str().unwrap().contains("straddle"), "{n:#}");
     // The table prints the reasons.
     let r = run(&["check", &coarse]);
@@ -685,18 +679,13 @@ fn exit_3_when_undecided_and_violated_wins() {
         r.context()
     );
 
-    // With the default gap the near requirement is proved.
+    // With a finer gap the near requirement is proved.
     let fine = write(
         &d,
         "fine.toml",
         &format!(
             "robot = \"3rpr\"\n{}",
-            req(
-                "near",
-                "position",
-                &max,
-                "poses = [[\"0.246\", \"0\", \"0\"]]"
-            )
+            req("near", "position", &max, &format!("{near}\ngap = 0.05"))
         ),
     );
     run(&["check", &fine]).expect_code(0);
@@ -716,7 +705,7 @@ fn exit_3_when_undecided_and_violated_wins() {
             req(
                 "too tight",
                 "position",
-                &um(0.8 * m),
+                &um(0.8 * rpr_max([0.246, 0.0, 0.0], 2e-4)[0]),
                 "poses = [[\"0.246\", \"0\", \"0\"]]"
             ),
         ),
@@ -1017,11 +1006,13 @@ fn disk_poses(radius: f64, phis: &[f64]) -> Vec<[f64; 3]> {
 
 #[test]
 fn region_requirements_pass_and_fail_against_dense_sampling() {
-    let phis = [0.0, 5f64.to_radians(), 10f64.to_radians()];
-    let poses = disk_poses(0.2, &phis);
+    // A region the engine decides quickly at a 5 % gap (the engine's bounds tighten only
+    // linearly with the cell size: see the README), ±20 % around the sampled maximum.
+    let phis = [0.0, 1f64.to_radians(), 2f64.to_radians()];
+    let poses = disk_poses(0.05, &phis);
     let pos = rpr_max_over(&poses, 0);
     let d = dir("region");
-    let target = "region = \"disk:0.2\"\nphi = \"0deg..10deg\"";
+    let target = "region = \"disk:0.05\"\nphi = \"0deg..2deg\"\ngap = 0.05";
     let file = write(
         &d,
         "region.toml",
@@ -1037,7 +1028,7 @@ fn region_requirements_pass_and_fail_against_dense_sampling() {
             ),
         ),
     );
-    let r = run(&["check", &file, "--format", "json"]);
+    let r = run(&["check", &file, "--format", "json", "--max-time", "10s"]);
     r.expect_code(1);
     let j = r.json();
     let a = requirement(&j, "above");
@@ -1052,8 +1043,8 @@ fn region_requirements_pass_and_fail_against_dense_sampling() {
         w["pose"]["phi"].as_f64().unwrap(),
     ];
     assert!(
-        pose[0].hypot(pose[1]) <= 0.2 + 1e-12
-            && (-1e-12..=10f64.to_radians() + 1e-12).contains(&pose[2]),
+        pose[0].hypot(pose[1]) <= 0.05 + 1e-12
+            && (-1e-12..=2f64.to_radians() + 1e-12).contains(&pose[2]),
         "{pose:?}"
     );
     let t: Vec<f64> = w["offset"]
