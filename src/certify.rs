@@ -1,6 +1,7 @@
 //! Certifying one nominal pose: both measures, the float corner value beside each, and the
 //! cross-check between them. Returns a [`PoseReport`] (serialisable; the binary prints it).
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -118,8 +119,9 @@ impl Agreement {
 /// The corner fast path of one measure, as reported.
 #[derive(Clone, Debug, Serialize)]
 pub struct FastPathReport {
-    /// The float corner maximum (the paper's method).
-    pub corner: Option<SampleMax>,
+    /// The float corner maximum (the paper's method); the same value as
+    /// [`MeasureReport::corner`], shared.
+    pub corner: Option<Arc<SampleMax>>,
     /// The float maximum over edge samples (`--edges N`); boxed, as it is rare (a small
     /// report stays within the allocator's fast path).
     pub edges: Option<Box<SampleMax>>,
@@ -165,8 +167,9 @@ pub struct MeasureReport {
     pub reason_detail: Option<String>,
     /// Where the lower bound is attained.
     pub witness: Option<Witness>,
-    /// The float corner maximum (the paper's method), with its corner.
-    pub corner: Option<SampleMax>,
+    /// The float corner maximum (the paper's method), with its corner (shared with
+    /// [`FastPathReport::corner`]).
+    pub corner: Option<Arc<SampleMax>>,
     /// The corner fast path and its cross-check with the certificate.
     pub fast_path: FastPathReport,
     /// Branch-and-bound counters.
@@ -233,23 +236,28 @@ pub const POSE_SCHEMA: &str = "robacc-verify/pose/1";
 /// proved to underestimate); `not_certified`: no bound is claimed (`lower` and `upper` null),
 /// `reason` says why — also for a pose exactly on a singularity, which is a report, not an
 /// error.
+///
+/// The fields that depend only on the robot (`robot`, `design`, `working_mode`, the labels
+/// and kinds of the pose coordinates and joints) are shared (`Arc`): a robot makes them once
+/// and every report points to them.
 #[derive(Clone, Debug)]
 pub struct PoseReport {
     /// Robot name.
-    pub robot: String,
+    pub robot: Arc<str>,
     /// The design that was certified (name, family, working mode), as JSON; `Null` when
     /// certified from a bare model (set by [`crate::robots::Robot::certify`]).
-    pub design: std::sync::Arc<serde_json::Value>,
+    pub design: Arc<serde_json::Value>,
     /// Working mode, for robots that have several.
-    pub working_mode: Option<String>,
+    pub working_mode: Option<Arc<str>>,
     /// Names of the pose coordinates.
-    pub pose_labels: Vec<&'static str>,
+    pub pose_labels: Arc<[&'static str]>,
     /// Which pose coordinates are angles.
-    pub pose_is_angle: Vec<bool>,
+    pub pose_is_angle: Arc<[bool]>,
     /// Which joints are revolute.
-    pub joint_is_angle: Vec<bool>,
-    /// Nominal pose (SI), by coordinate name.
-    pub pose: serde_json::Map<String, serde_json::Value>,
+    pub joint_is_angle: Arc<[bool]>,
+    /// Nominal pose (SI), per coordinate in the order of `pose_labels` (JSON: an object by
+    /// coordinate name).
+    pub pose: Vec<f64>,
     /// Input error bound (SI) of the first joint (all joints, unless `eps_per_joint` differ).
     pub eps: f64,
     /// Input error bound per joint (SI).
@@ -299,7 +307,7 @@ impl Serialize for PoseReport {
         let pose_units: serde_json::Map<String, serde_json::Value> = self
             .pose_labels
             .iter()
-            .zip(&self.pose_is_angle)
+            .zip(self.pose_is_angle.iter())
             .map(|(l, a)| (l.to_string(), si_unit(*a).into()))
             .collect();
         let joint_units: Vec<&str> = self.joint_is_angle.iter().map(|a| si_unit(*a)).collect();
@@ -313,6 +321,12 @@ impl Serialize for PoseReport {
             "joints": joint_units,
             "measures": measure_units,
         });
+        let pose: serde_json::Map<String, serde_json::Value> = self
+            .pose_labels
+            .iter()
+            .zip(&self.pose)
+            .map(|(l, v)| (l.to_string(), serde_json::Value::from(*v)))
+            .collect();
         let mut map = s.serialize_map(None)?;
         map.serialize_entry("schema", POSE_SCHEMA)?;
         map.serialize_entry("version", env!("CARGO_PKG_VERSION"))?;
@@ -322,7 +336,7 @@ impl Serialize for PoseReport {
             map.serialize_entry("working_mode", w)?;
         }
         map.serialize_entry("units", &units)?;
-        map.serialize_entry("pose", &self.pose)?;
+        map.serialize_entry("pose", &pose)?;
         map.serialize_entry("eps", &self.eps_per_joint)?;
         map.serialize_entry("q0", &(!self.q0.is_empty()).then_some(&self.q0))?;
         map.serialize_entry("rel_tol", &self.rel_tol)?;
@@ -344,6 +358,44 @@ impl PoseReport {
     pub fn measure(&self, key: &str) -> Option<&MeasureReport> {
         self.measures.iter().find(|m| m.key == key)
     }
+
+    /// The nominal pose coordinate `label` (SI), if the robot has it.
+    pub fn pose_value(&self, label: &str) -> Option<f64> {
+        let k = self.pose_labels.iter().position(|l| *l == label)?;
+        self.pose.get(k).copied()
+    }
+}
+
+/// The parts of a [`PoseReport`] that depend only on the robot, made once per robot and
+/// shared by all its reports (cloning it copies pointers, it allocates nothing).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ReportContext {
+    /// [`PoseReport::robot`].
+    pub(crate) robot: Arc<str>,
+    /// [`PoseReport::design`].
+    pub(crate) design: Arc<serde_json::Value>,
+    /// [`PoseReport::working_mode`].
+    pub(crate) working_mode: Option<Arc<str>>,
+    /// [`PoseReport::pose_labels`].
+    pub(crate) pose_labels: Arc<[&'static str]>,
+    /// [`PoseReport::pose_is_angle`].
+    pub(crate) pose_is_angle: Arc<[bool]>,
+    /// [`PoseReport::joint_is_angle`].
+    pub(crate) joint_is_angle: Arc<[bool]>,
+}
+
+impl ReportContext {
+    /// The context of a bare model: its name, no design (`null`), no working mode.
+    pub(crate) fn of_model<M: Model<N>, const N: usize>(model: &M) -> ReportContext {
+        ReportContext {
+            robot: model.name().into(),
+            design: Arc::new(serde_json::Value::Null),
+            working_mode: None,
+            pose_labels: model.pose_labels().to_vec().into(),
+            pose_is_angle: model.pose_is_angle().to_vec().into(),
+            joint_is_angle: model.joint_is_angle().to_vec().into(),
+        }
+    }
 }
 
 /// Certifies the measures of `model` at one nominal pose.
@@ -358,12 +410,22 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     model: &M,
     req: &Request<N>,
 ) -> Result<PoseReport, SetupError> {
+    certify_pose_in(model, req, &ReportContext::of_model(model))
+}
+
+/// [`certify_pose`] with the robot's report fields made beforehand (`ctx`, shared by every
+/// report of the robot).
+pub(crate) fn certify_pose_in<M: Model<N>, const N: usize>(
+    model: &M,
+    req: &Request<N>,
+    ctx: &ReportContext,
+) -> Result<PoseReport, SetupError> {
     let start = Instant::now();
     let measures = model.measures();
     let p = match Problem::new(model, &req.pose, &req.eps) {
         Ok(p) => p,
         Err(SetupError::Pose(PoseError::Singular(why))) => {
-            return Ok(singular_report(model, req, &why, start));
+            return Ok(singular_report(model, req, ctx, &why, start));
         }
         Err(e) => return Err(e),
     };
@@ -379,38 +441,23 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     };
     // Where the fast path certifies every measure, its verified corners also give the corner
     // values (the midpoints of their enclosures): the float corner solves are not repeated.
-    let from_fast: Option<Vec<Option<SampleMax>>> = fast.as_ref().and_then(|f| {
-        f.iter()
-            .zip(measures)
-            .map(|(f, m)| {
-                let [l, _] = f.certified.filter(|[l, u]| tol_ok(m, *l, *u))?;
-                let signs = f.certified_corner.clone()?;
-                let t: Vec<f64> = signs
-                    .bytes()
-                    .zip(&p.eps)
-                    .map(|(c, e)| if c == b'+' { e.f } else { -e.f })
-                    .collect();
-                Some(Some(SampleMax {
-                    value: f.corner_estimate.unwrap_or(l),
-                    q: t.iter().zip(&q0).map(|(t, q)| q + t).collect(),
-                    offset: t,
-                    signs,
-                    points: 1 << N,
-                }))
+    let all_fast = fast.as_ref().is_some_and(|f| {
+        f.len() == measures.len()
+            && f.iter().zip(measures).all(|(f, m)| {
+                f.certified.is_some_and(|[l, u]| tol_ok(m, l, u)) && f.certified_corner.is_some()
             })
-            .collect()
     });
-    let fk = (from_fast.is_none() || req.edges.is_some_and(|m| m > 0))
+    let want_edges = req.edges.is_some_and(|m| m > 0);
+    let fk = (!all_fast || want_edges)
         .then(|| FloatKinematics::from_problem(&p))
         .flatten();
-    let corners = from_fast.unwrap_or_else(|| {
-        fk.as_ref()
-            .map(|f| f.corners(measures))
-            .unwrap_or_else(|| vec![None; measures.len()])
-    });
-    let edges = match (req.edges, fk.as_ref()) {
-        (Some(m), Some(f)) if m > 0 => f.edges(measures, m),
-        _ => vec![None; measures.len()],
+    let mut float_corners = match (all_fast, fk.as_ref()) {
+        (false, Some(f)) => Some(f.corners(measures).into_iter()),
+        _ => None,
+    };
+    let mut edges = match (req.edges, fk.as_ref()) {
+        (Some(m), Some(f)) if m > 0 => Some(f.edges(measures, m).into_iter()),
+        _ => None,
     };
     let witness_of = |t: [f64; N], value: f64| Witness {
         q: (0..N).map(|k| q0[k] + t[k]).collect(),
@@ -419,26 +466,54 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     };
     let mut reports = Vec::with_capacity(measures.len());
     let mut fast = fast.map(|f| f.into_iter());
-    let mut corners = corners.into_iter();
-    let mut edges = edges.into_iter();
     for m in measures {
-        let fp = fast.as_mut().and_then(|f| f.next());
-        let corner = corners.next().flatten();
+        let mut fp = fast.as_mut().and_then(|f| f.next());
+        let corner = if all_fast {
+            // The corner value from the verified corner (its signs moved, not copied).
+            fp.as_mut().and_then(|f| {
+                let [l, _] = f.certified?;
+                let signs = f.certified_corner.take()?;
+                let t: Vec<f64> = signs
+                    .bytes()
+                    .zip(&p.eps)
+                    .map(|(c, e)| if c == b'+' { e.f } else { -e.f })
+                    .collect();
+                Some(SampleMax {
+                    value: f.corner_estimate.unwrap_or(l),
+                    q: t.iter().zip(&q0).map(|(t, q)| q + t).collect(),
+                    offset: t,
+                    signs,
+                    points: 1 << N,
+                })
+            })
+        } else {
+            float_corners.as_mut().and_then(|c| c.next()).flatten()
+        };
         let mut r = empty_measure(m, corner);
-        r.fast_path.edges = edges.next().flatten().map(Box::new);
+        r.fast_path.edges = edges
+            .as_mut()
+            .and_then(|e| e.next())
+            .flatten()
+            .map(Box::new);
         // The fast path's certificate, when the corners are proved exact and tight enough.
         let corners_exact = fp.as_ref().is_some_and(|f| f.corners_exact);
         let fast_cert = fp.and_then(|f| {
             r.fast_path.conditions = f.conditions;
             r.fast_path.direction_variation_deg = f.direction_variation_deg;
             let [l, u] = f.certified?;
-            let corner = f.certified_corner?;
-            tol_ok(m, l, u).then_some((l, u, corner))
+            // The certified corner's signs: still in `f`, or moved into the corner value.
+            let signs = match &f.certified_corner {
+                Some(s) => s.as_bytes(),
+                None if all_fast => r.corner.as_ref()?.signs.as_bytes(),
+                None => return None,
+            };
+            let plus: [bool; N] = std::array::from_fn(|k| signs.get(k) == Some(&b'+'));
+            tol_ok(m, l, u).then_some((l, u, plus))
         });
-        if let Some((l, u, corner)) = fast_cert.filter(|_| req.method != Method::Certify) {
+        if let Some((l, u, plus)) = fast_cert.filter(|_| req.method != Method::Certify) {
             let t: [f64; N] = std::array::from_fn(|k| {
                 let e = p.eps_inner[k];
-                if corner.as_bytes()[k] == b'+' {
+                if plus[k] {
                     e
                 } else {
                     -e
@@ -508,7 +583,7 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     } else {
         Status::Certified
     };
-    let mut rep = base_report(model, req, q0.to_vec(), reports, status);
+    let mut rep = base_report(req, ctx, q0.to_vec(), reports, status);
     rep.branch_proved = p.root.is_ok();
     rep.branch_reason = p.root.as_ref().err().cloned();
     rep.branch_reason_detail = p.branch_detail.clone();
@@ -550,6 +625,7 @@ fn best_verified_corner<M: Model<N>, const N: usize>(
 
 /// A measure report with nothing computed yet (not certified, no bounds).
 fn empty_measure(m: &Measure, corner: Option<SampleMax>) -> MeasureReport {
+    let corner = corner.map(Arc::new);
     MeasureReport {
         key: m.key(),
         unit: match m.unit() {
@@ -579,26 +655,21 @@ fn empty_measure(m: &Measure, corner: Option<SampleMax>) -> MeasureReport {
 }
 
 /// The report fields that depend only on the request (branch and timing left to the caller).
-fn base_report<M: Model<N>, const N: usize>(
-    model: &M,
+fn base_report<const N: usize>(
     req: &Request<N>,
+    ctx: &ReportContext,
     q0: Vec<f64>,
     measures: Vec<MeasureReport>,
     status: Status,
 ) -> PoseReport {
-    let labels = model.pose_labels();
-    let mut pose = serde_json::Map::new();
-    for k in 0..N {
-        pose.insert(labels[k].to_string(), serde_json::json!(req.pose[k].f));
-    }
     PoseReport {
-        robot: model.name().to_string(),
-        design: std::sync::Arc::new(serde_json::Value::Null),
-        working_mode: None,
-        pose_labels: labels.to_vec(),
-        pose_is_angle: model.pose_is_angle().to_vec(),
-        joint_is_angle: model.joint_is_angle().to_vec(),
-        pose,
+        robot: ctx.robot.clone(),
+        design: ctx.design.clone(),
+        working_mode: ctx.working_mode.clone(),
+        pose_labels: ctx.pose_labels.clone(),
+        pose_is_angle: ctx.pose_is_angle.clone(),
+        joint_is_angle: ctx.joint_is_angle.clone(),
+        pose: req.pose.iter().map(|p| p.f).collect(),
         eps: req.eps[0].f,
         eps_per_joint: req.eps.iter().map(|e| e.f).collect(),
         q0,
@@ -623,6 +694,7 @@ fn base_report<M: Model<N>, const N: usize>(
 fn singular_report<M: Model<N>, const N: usize>(
     model: &M,
     req: &Request<N>,
+    ctx: &ReportContext,
     why: &str,
     start: Instant,
 ) -> PoseReport {
@@ -636,8 +708,48 @@ fn singular_report<M: Model<N>, const N: usize>(
             r
         })
         .collect();
-    let mut rep = base_report(model, req, Vec::new(), measures, Status::NotCertified);
+    let mut rep = base_report(req, ctx, Vec::new(), measures, Status::NotCertified);
     rep.branch_reason = Some(reason);
     rep.elapsed_s = start.elapsed().as_secs_f64();
     rep
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The measure reports of a pose are one allocation (`Vec<MeasureReport>`); glibc's
+    /// thread cache serves requests up to 1032 bytes without locking or coalescing, and a
+    /// larger one (as two reports of 520 bytes were, with the corner value stored twice)
+    /// costs several hundred instructions more per certificate in `malloc`/`free`. Two
+    /// measures (every built-in) must fit.
+    #[test]
+    fn two_measures_fit_the_cache() {
+        let size = std::mem::size_of::<MeasureReport>();
+        assert!(2 * size <= 1032, "MeasureReport is {size} bytes");
+    }
+
+    /// The pose is kept as numbers in label order and written as an object by label.
+    #[test]
+    fn pose_by_label() {
+        let model = crate::model::prr3::Prr3::default();
+        let d = |s: &str| Real::decimal(s).unwrap();
+        let req = Request::new([d("0.1"), d("-0.02"), d("0.1")], model.eps);
+        let rep = certify_pose(&model, &req).unwrap();
+        assert_eq!(&*rep.pose_labels, &["x", "y", "phi"]);
+        assert_eq!(rep.pose, vec![0.1, -0.02, 0.1]);
+        assert_eq!(rep.pose_value("y"), Some(-0.02));
+        assert_eq!(rep.pose_value("z"), None);
+        let v = serde_json::to_value(&rep).unwrap();
+        assert_eq!(
+            v["pose"],
+            serde_json::json!({"x": 0.1, "y": -0.02, "phi": 0.1})
+        );
+        assert_eq!(
+            v["units"]["pose"],
+            serde_json::json!({"x": "m", "y": "m", "phi": "rad"})
+        );
+        assert_eq!(v["robot"], "3prr");
+        assert!(v["design"].is_null());
+    }
 }

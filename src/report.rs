@@ -409,20 +409,16 @@ pub fn table(report: &PoseReport) -> String {
 pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
     let r = report;
     let mut out = String::new();
-    let mut head: Vec<Vec<String>> = vec![vec!["robot".into(), r.robot.clone()]];
+    let mut head: Vec<Vec<String>> = vec![vec!["robot".into(), r.robot.to_string()]];
     if let Some(w) = &r.working_mode {
         head.push(vec!["working mode".into(), format!("({w})")]);
     }
     let pose: Vec<String> = r
         .pose_labels
         .iter()
-        .zip(&r.pose_is_angle)
+        .zip(r.pose_is_angle.iter())
         .map(|(label, is_angle)| {
-            let si = r
-                .pose
-                .get(*label)
-                .and_then(|v| v.as_f64())
-                .unwrap_or(f64::NAN);
+            let si = r.pose_value(label).unwrap_or(f64::NAN);
             format!("{label} = {}", user_value(si, *is_angle))
         })
         .collect();

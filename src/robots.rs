@@ -2,7 +2,7 @@
 //! files ([`Robot::by_name`]), a user's robot is a design file ([`Robot::from_design`],
 //! [`Robot::resolve`]).
 
-use crate::certify::{certify_pose, PoseReport, Request};
+use crate::certify::{certify_pose_in, PoseReport, ReportContext, Request};
 use crate::design::{builtin, Design, DesignError, Family, Geometry};
 use crate::model::{
     prr3::Prr3, rpr3::Rpr3, rpr3_prismatic::Rpr3Prismatic, rrr3::Rrr3, srrr3::Srrr3, Model,
@@ -39,6 +39,8 @@ pub struct Robot {
     design_json: std::sync::Arc<serde_json::Value>,
     /// [`Robot::working_mode`], made once.
     mode_text: Option<String>,
+    /// The report fields that depend only on the robot, made once (every report shares them).
+    report: ReportContext,
 }
 
 /// Names accepted by [`Robot::by_name`] (see also [`crate::design::BUILTIN`]).
@@ -126,6 +128,7 @@ impl Robot {
             label,
             design_json: Default::default(),
             mode_text: None,
+            report: ReportContext::default(),
         }
         .with_design_json())
     }
@@ -141,6 +144,7 @@ impl Robot {
             label: name.to_string(),
             design_json: Default::default(),
             mode_text: None,
+            report: ReportContext::default(),
         }
         .with_design_json()
     }
@@ -154,6 +158,10 @@ impl Robot {
             "working_mode": self.working_mode(),
             "file": self.design.as_ref().map(|d| d.to_toml_string()),
         }));
+        self.report = dispatch!(self, m => ReportContext::of_model(m));
+        self.report.robot = self.label.as_str().into();
+        self.report.working_mode = self.mode_text.as_deref().map(Into::into);
+        self.report.design = self.design_json.clone();
         self
     }
 
@@ -269,7 +277,7 @@ impl Robot {
         &self.design_json
     }
 
-    /// Certifies one pose (see [`certify_pose`] for what is an error and what a report).
+    /// Certifies one pose (see [`crate::certify::certify_pose`] for what is an error and what a report).
     ///
     /// ```
     /// use robacc_verify::{Real, Request, Robot, Status};
@@ -285,11 +293,7 @@ impl Robot {
     /// assert!(w.offset.iter().zip(&report.eps_per_joint).all(|(t, e)| t.abs() <= *e));
     /// ```
     pub fn certify(&self, req: &Request<3>) -> Result<PoseReport, SetupError> {
-        let mut r = dispatch!(self, m => certify_pose(m, req))?;
-        r.robot.clone_from(&self.label);
-        r.working_mode.clone_from(&self.mode_text);
-        r.design = self.design_json.clone();
-        Ok(r)
+        dispatch!(self, m => certify_pose_in(m, req, &self.report))
     }
 }
 
