@@ -734,16 +734,16 @@ mod tests {
     fn pose_by_label() {
         let model = crate::model::prr3::Prr3::default();
         let d = |s: &str| Real::decimal(s).unwrap();
-        let req = Request::new([d("0.1"), d("-0.02"), d("0.1")], model.eps);
+        let req = Request::new([d("0.1"), d("-0.02"), d("0.05")], model.eps);
         let rep = certify_pose(&model, &req).unwrap();
         assert_eq!(&*rep.pose_labels, &["x", "y", "phi"]);
-        assert_eq!(rep.pose, vec![0.1, -0.02, 0.1]);
+        assert_eq!(rep.pose, vec![0.1, -0.02, 0.05]);
         assert_eq!(rep.pose_value("y"), Some(-0.02));
         assert_eq!(rep.pose_value("z"), None);
         let v = serde_json::to_value(&rep).unwrap();
         assert_eq!(
             v["pose"],
-            serde_json::json!({"x": 0.1, "y": -0.02, "phi": 0.1})
+            serde_json::json!({"x": 0.1, "y": -0.02, "phi": 0.05})
         );
         assert_eq!(
             v["units"]["pose"],
