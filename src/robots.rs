@@ -277,7 +277,8 @@ impl Robot {
         &self.design_json
     }
 
-    /// Certifies one pose (see [`crate::certify::certify_pose`] for what is an error and what a report).
+    /// Certifies one pose (see [`crate::certify::certify_pose`] for what is an error and what
+    /// a report).
     ///
     /// ```
     /// use robacc_verify::{Real, Request, Robot, Status};
