@@ -435,7 +435,10 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                 per_joint: (0..N)
                     .map(|k| {
                         Check::of(all_cells(&|d| {
-                            !d.jac.j[o][k].contains(0.0) || !d.jac.j[o + 1][k].contains(0.0)
+                            // Planar position and tilt: two components; spatial position:
+                            // three (any one bounded away from zero suffices).
+                            let dim = if m.kind == MeasureKind::Position { m.dim } else { 2 };
+                            (0..dim).any(|c| !d.jac.j[o + c][k].contains(0.0))
                         }))
                     })
                     .collect(),
@@ -688,7 +691,11 @@ fn direction_variation<M: Model<N>, const N: usize>(
     m: &Measure,
     data: &[CellData<N>],
 ) -> Option<Vec<Option<f64>>> {
-    if !matches!(m.kind, MeasureKind::Position | MeasureKind::Tilt) {
+    // A direction angle in the plane: the planar position, and the tilt axis `(g1, g2)`; not
+    // for a spatial position.
+    if !matches!(m.kind, MeasureKind::Position | MeasureKind::Tilt)
+        || (m.kind == MeasureKind::Position && m.dim != 2)
+    {
         return None;
     }
     let angles: Vec<[Option<Interval>; N]> =

@@ -69,6 +69,24 @@ impl Measure {
         offset: 2,
         dim: 1,
     };
+    /// Spatial position error from `δ[0..3]` (Gough–Stewart).
+    pub const SPATIAL_POSITION: Measure = Measure {
+        kind: MeasureKind::Position,
+        offset: 0,
+        dim: 3,
+    };
+    /// Tilt from the Gibbs vector `δ[3..6]` (Gough–Stewart).
+    pub const SPATIAL_TILT: Measure = Measure {
+        kind: MeasureKind::Tilt,
+        offset: 3,
+        dim: 3,
+    };
+    /// Torsion from the Gibbs vector `δ[3..6]` (Gough–Stewart).
+    pub const SPATIAL_TORSION: Measure = Measure {
+        kind: MeasureKind::Torsion,
+        offset: 3,
+        dim: 3,
+    };
     /// Tilt from the Gibbs vector `δ[0..3]`.
     pub const TILT: Measure = Measure {
         kind: MeasureKind::Tilt,

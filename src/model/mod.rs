@@ -20,6 +20,7 @@ use crate::measure::Measure;
 use crate::scalar::{Base, Real, Scalar};
 
 pub mod agile_eye;
+pub mod gough_stewart;
 #[cfg(test)]
 mod legacy;
 pub mod prr3;

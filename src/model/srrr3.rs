@@ -216,7 +216,7 @@ fn lift3<S: Scalar>(v: &[S::Base; 3]) -> [S; 3] {
     [S::lift(v[0]), S::lift(v[1]), S::lift(v[2])]
 }
 
-fn mat_mul<B: Base>(a: &[[B; 3]; 3], b: &[[B; 3]; 3]) -> [[B; 3]; 3] {
+pub(crate) fn mat_mul<B: Base>(a: &[[B; 3]; 3], b: &[[B; 3]; 3]) -> [[B; 3]; 3] {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
     })
@@ -265,7 +265,7 @@ pub fn tt_angles(r: &[[f64; 3]; 3]) -> [f64; 3] {
 /// `r − I` for the rotation `r` of Gibbs vector `g`: `2/(1 + |g|²)·([g]× + [g]×²)`, computed
 /// once per evaluation and applied to every leg's axis.
 #[inline]
-fn gibbs_increment_matrix<S: Scalar>(g: &[S; 3]) -> [[S; 3]; 3] {
+pub(crate) fn gibbs_increment_matrix<S: Scalar>(g: &[S; 3]) -> [[S; 3]; 3] {
     let (g1, g2, g3) = (g[0], g[1], g[2]);
     let (s1, s2, s3) = (g1.sqr(), g2.sqr(), g3.sqr());
     let k = S::cst(2.0) / (S::cst(1.0) + s1 + s2 + s3);
@@ -281,7 +281,7 @@ fn gibbs_increment_matrix<S: Scalar>(g: &[S; 3]) -> [[S; 3]; 3] {
 
 /// `(r − I)v = 2(g×v + g×(g×v))/(1 + |g|²)` directly (the cheaper form in floating point).
 #[inline]
-fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
+pub(crate) fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
     let gv = cross(g, v);
     let ggv = cross(g, &gv);
     let k = S::cst(2.0) / (S::cst(1.0) + g[0].sqr() + g[1].sqr() + g[2].sqr());
