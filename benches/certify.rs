@@ -233,6 +233,8 @@ macro_rules! model_group {
                 Kinematics::Srrr3(m) => {
                     g.bench_with_input(id(c), &c.pose, |b, pose| $iter(b, m, pose))
                 }
+                // Six joints: timed by `hexapod_benches`.
+                Kinematics::GoughStewart(_) => continue,
             };
         }
         g.finish();

@@ -16,9 +16,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let robot = Robot::resolve(args.first().map_or("3rpr", String::as_str), None)?;
     let pose_text = args.get(1).map_or("50mm,-30mm,10deg", String::as_str);
     // Units by coordinate: lengths for x, y; angles for φ (or the T&T angles).
-    let p = parse_list(pose_text, &robot.pose_is_angle().map(Kind::of))?;
-    let request = Request::new([p[0], p[1], p[2]], robot.default_eps());
-    let report = robot.certify(&request)?;
+    let kinds: Vec<Kind> = robot.pose_is_angle().into_iter().map(Kind::of).collect();
+    let p = parse_list(pose_text, &kinds)?;
+    // 3 pose coordinates and joints, or 6 for a Gough–Stewart platform.
+    let report = match robot.dof() {
+        6 => {
+            let pose: [_; 6] = p.try_into().map_err(|_| "expected 6 pose coordinates")?;
+            robot.certify(&Request::new(pose, robot.default_eps_n().ok_or("eps")?))?
+        }
+        _ => {
+            let pose: [_; 3] = p.try_into().map_err(|_| "expected 3 pose coordinates")?;
+            robot.certify(&Request::new(pose, robot.default_eps_n().ok_or("eps")?))?
+        }
+    };
 
     println!(
         "{} ({}) at {pose_text}: {}",

@@ -67,5 +67,6 @@ fn float_corners(r: &Robot, pose: &[Real; 3], eps: &[Real; 3]) -> usize {
         Kinematics::Rpr3Prismatic(m) => run(m, pose, eps),
         Kinematics::Rrr3(m) => run(m, pose, eps),
         Kinematics::Srrr3(m) => run(m, pose, eps),
+        Kinematics::GoughStewart(_) => 0,
     }
 }

@@ -243,8 +243,19 @@ fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
     let grid = parse_count(&a.grid, "--grid", map::MAX_GRID)?;
     let eps = match &a.eps {
         Some(t) => parse_eps(robot, t)?,
-        None => [robot.reference_eps(); 3],
+        None => vec![robot.reference_eps(); robot.dof()],
     };
+    let eps: [Real; 3] = eps.try_into().map_err(|_| {
+        InputError::new(
+            "--robot",
+            format!(
+                "robot {} has {} degrees of freedom: maps are for the planar and spherical \
+                 (3-DOF) families",
+                robot.name(),
+                robot.dof()
+            ),
+        )
+    })?;
     let defaults = Options::default();
     let rel_tol = parse_number(&a.tol, "--tol", "a finite number in (0, 1)", |x| {
         x > 0.0 && x < 1.0

@@ -221,7 +221,10 @@ impl fmt::Display for InputError {
 /// Validated `pose` arguments.
 struct PoseConfig {
     robot: Robot,
+    /// The request, with `robot.dof()` pose coordinates and ε values.
     request: Request<3>,
+    /// The pose and ε when the robot has 6 joints (`request` then holds their first three).
+    six: Option<([Real; 6], [Real; 6])>,
     format: Format,
     digits: Option<usize>,
 }
@@ -263,11 +266,17 @@ impl PoseConfig {
             .as_deref()
             .map(|t| parse_count(t, "--edges", MAX_EDGES))
             .transpose()?;
+        let arr3 = |v: &[Real]| [v[0], v[1], v[2]];
+        let six = match (<[Real; 6]>::try_from(&pose[..]), <[Real; 6]>::try_from(&eps[..])) {
+            (Ok(p), Ok(e)) => Some((p, e)),
+            _ => None,
+        };
         Ok(PoseConfig {
             robot,
+            six,
             request: Request {
-                pose,
-                eps,
+                pose: arr3(&pose),
+                eps: arr3(&eps),
                 options: Options {
                     rel_tol,
                     abs_tol,
@@ -345,9 +354,9 @@ fn check_angle(label: &str, written: &str, v: Real) -> Result<(), InputError> {
 /// Largest accepted `--edges` (12 edges × N float solves).
 const MAX_EDGES: usize = 100_000;
 
-fn parse_pose(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
+fn parse_pose(robot: &Robot, text: &str) -> Result<Vec<Real>, InputError> {
     let labels = robot.pose_labels();
-    let kinds = robot.pose_is_angle().map(Kind::of);
+    let kinds: Vec<Kind> = robot.pose_is_angle().into_iter().map(Kind::of).collect();
     let names = labels.join(",");
     let items: Vec<&str> = text.split(',').collect();
     let v = parse_list(text, &kinds).map_err(|e| {
@@ -364,17 +373,18 @@ fn parse_pose(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
             },
         )
     })?;
-    for k in 0..3 {
+    for k in 0..kinds.len() {
         if kinds[k] == Kind::Angle {
             check_angle(labels[k], items[k], v[k])?;
         }
     }
-    Ok([v[0], v[1], v[2]])
+    Ok(v)
 }
 
 /// ε: one value for every joint or one per joint, each positive.
-fn parse_eps(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
-    let kinds = robot.joint_is_angle().map(Kind::of);
+fn parse_eps(robot: &Robot, text: &str) -> Result<Vec<Real>, InputError> {
+    let kinds: Vec<Kind> = robot.joint_is_angle().into_iter().map(Kind::of).collect();
+    let n = kinds.len();
     let items: Vec<&str> = text.split(',').collect();
     let positive = |r: Real, item: &str| {
         if r.iv.sup() <= 0.0 {
@@ -389,19 +399,19 @@ fn parse_eps(robot: &Robot, text: &str) -> Result<[Real; 3], InputError> {
     if items.len() == 1 && kinds.iter().all(|k| *k == kinds[0]) {
         let r = parse_quantity(text, kinds[0]).map_err(|e| err(e.to_string()))?;
         let r = positive(r, text).map_err(err)?;
-        return Ok([r; 3]);
+        return Ok(vec![r; n]);
     }
     let v = parse_list(text, &kinds).map_err(|e| {
         err(match e {
             ListError::Count { found, .. } => {
-                format!("expected 1 or 3 comma-separated values, got {found}")
+                format!("expected 1 or {n} comma-separated values, got {found}")
             }
             ListError::Item { position, source } => format!("joint {position}: {source}"),
             ListError::Empty => "empty value".to_string(),
         })
     })?;
-    let mut out = [v[0]; 3];
-    for k in 0..3 {
+    let mut out = v.clone();
+    for k in 0..n {
         out[k] = positive(v[k], items[k]).map_err(|m| err(format!("joint {}: {m}", k + 1)))?;
     }
     Ok(out)
@@ -525,10 +535,22 @@ fn run_pose(args: &PoseArgs) -> Result<Outcome, Failure> {
     let cfg = PoseConfig::from_args(args)?;
     // A pose on a singularity, or a branch that cannot be proved, is a report (not
     // certified), not an error: only invalid input is.
-    let report = match cfg.robot.certify(&cfg.request) {
+    let result = match cfg.six {
+        Some((pose, eps)) => cfg.robot.certify(&Request {
+            pose,
+            eps,
+            options: cfg.request.options.clone(),
+            method: cfg.request.method,
+            edges: cfg.request.edges,
+        }),
+        None => cfg.robot.certify(&cfg.request),
+    };
+    let report = match result {
         Ok(r) => r,
         Err(e @ SetupError::Pose(_)) => return Err(InputError::new("--pose", e).into()),
-        Err(e @ SetupError::Eps { .. }) => return Err(InputError::new("--eps", e).into()),
+        Err(e @ (SetupError::Eps { .. } | SetupError::Dof { .. })) => {
+            return Err(InputError::new("--eps", e).into())
+        }
     };
     let text = match cfg.format {
         Format::Table => report::table_with(&report, cfg.digits),

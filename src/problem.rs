@@ -40,6 +40,16 @@ pub enum SetupError {
     /// The nominal pose is unusable.
     #[error("{0}")]
     Pose(#[from] PoseError),
+    /// A request whose number of joints is not the robot's.
+    #[error("robot {robot} has {dof} joints and pose coordinates, the request has {found}")]
+    Dof {
+        /// The robot's name.
+        robot: String,
+        /// Its number of joints.
+        dof: usize,
+        /// The request's.
+        found: usize,
+    },
     /// ε is not a positive finite number.
     #[error("eps for joint {joint} must be a positive finite number, got {value}")]
     Eps {

@@ -5,7 +5,8 @@
 use crate::certify::{certify_pose, PoseReport, Request};
 use crate::design::{builtin, Design, DesignError, Family, Geometry};
 use crate::model::{
-    prr3::Prr3, rpr3::Rpr3, rpr3_prismatic::Rpr3Prismatic, rrr3::Rrr3, srrr3::Srrr3, Model,
+    gough_stewart::GoughStewart, prr3::Prr3, rpr3::Rpr3, rpr3_prismatic::Rpr3Prismatic,
+    rrr3::Rrr3, srrr3::Srrr3, Model,
 };
 use crate::problem::SetupError;
 use crate::scalar::Real;
@@ -24,6 +25,8 @@ pub enum Kinematics {
     Rrr3(Rrr3),
     /// Spherical 3-RRR (the Agile Eye is one).
     Srrr3(Srrr3),
+    /// Gough–Stewart platform, 6-UPS (the hexapod is one).
+    GoughStewart(GoughStewart),
 }
 
 /// A robot: a validated design and its model.
@@ -42,15 +45,15 @@ pub struct Robot {
 }
 
 /// Names accepted by [`Robot::by_name`] (see also [`crate::design::BUILTIN`]).
-pub const ROBOT_NAMES: &[&str] = &["3rpr", "3prr", "agile-eye"];
+pub const ROBOT_NAMES: &[&str] = &["3rpr", "3prr", "agile-eye", "hexapod"];
 
 /// Why a robot could not be built.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum RobotError {
     /// Unknown name.
     #[error(
-        "unknown robot '{0}' (known: 3rpr, 3prr, agile-eye; or a design file ending in .toml \
-         or .json)"
+        "unknown robot '{0}' (known: 3rpr, 3prr, agile-eye, hexapod; or a design file ending \
+         in .toml or .json)"
     )]
     Unknown(String),
     /// Bad working mode.
@@ -78,8 +81,20 @@ macro_rules! dispatch {
             Kinematics::Prr3($m) => $e,
             Kinematics::Rrr3($m) => $e,
             Kinematics::Srrr3($m) => $e,
+            Kinematics::GoughStewart($m) => $e,
         }
     };
+}
+
+/// The same request at another `N` (`None` unless the sizes agree).
+fn recast<const A: usize, const B: usize>(req: &Request<A>) -> Option<Request<B>> {
+    Some(Request {
+        pose: req.pose.as_slice().try_into().ok()?,
+        eps: req.eps.as_slice().try_into().ok()?,
+        options: req.options.clone(),
+        method: req.method,
+        edges: req.edges,
+    })
 }
 
 impl Robot {
@@ -91,6 +106,7 @@ impl Robot {
             "3rpr" | "3-rpr" => "3rpr",
             "3prr" | "3-prr" => "3prr",
             "agile-eye" | "agileeye" | "agile_eye" => "agile-eye",
+            "hexapod" | "gough-stewart-hexapod" => "hexapod",
             _ => return Err(RobotError::Unknown(name.to_string())),
         };
         let text = builtin(key).ok_or_else(|| RobotError::Unknown(name.to_string()))?;
@@ -98,6 +114,9 @@ impl Robot {
         r.label = key.to_string();
         if let Kinematics::Srrr3(m) = &r.kinematics {
             r.kinematics = Kinematics::Srrr3(m.clone().with_name("agile-eye"));
+        }
+        if let Kinematics::GoughStewart(m) = &r.kinematics {
+            r.kinematics = Kinematics::GoughStewart(m.clone().with_name("hexapod"));
         }
         let r = r.with_design_json();
         match working_mode {
@@ -117,6 +136,10 @@ impl Robot {
                 Srrr3::new(p.clone())
                     .map_err(|e| RobotError::Geometry(format!("{}: {e}", design_label(&design))))?
                     .with_reference_eps(design.default_eps()[0]),
+            ),
+            Geometry::GoughStewart(p) => Kinematics::GoughStewart(
+                GoughStewart::new(p.clone())
+                    .map_err(|e| RobotError::Geometry(format!("{}: {e}", design_label(&design))))?,
             ),
         };
         let label = design_label(&design);
@@ -204,11 +227,27 @@ impl Robot {
         self.design.as_deref()
     }
 
-    /// The default ε of each joint (the design's `eps`, or the family's reference value).
-    pub fn default_eps(&self) -> [Real; 3] {
+    /// The default ε of each joint (the design's `eps`, or the family's reference value):
+    /// [`Robot::dof`] values.
+    pub fn default_eps(&self) -> Vec<Real> {
         match &self.design {
             Some(d) => d.default_eps(),
-            None => [dispatch!(self, m => m.reference_eps()); 3],
+            None => vec![dispatch!(self, m => m.reference_eps()); self.dof()],
+        }
+    }
+
+    /// [`Robot::default_eps`] as an array for a [`Request`] of `N` joints (`None` when the
+    /// robot does not have `N` joints).
+    pub fn default_eps_n<const N: usize>(&self) -> Option<[Real; N]> {
+        self.default_eps().try_into().ok()
+    }
+
+    /// The number of actuated joints, which is also the number of pose coordinates (3, or 6
+    /// for a Gough–Stewart platform).
+    pub fn dof(&self) -> usize {
+        match &self.kinematics {
+            Kinematics::GoughStewart(_) => 6,
+            _ => 3,
         }
     }
 
@@ -224,20 +263,21 @@ impl Robot {
             Kinematics::Prr3(_) => Family::Prr3,
             Kinematics::Rrr3(_) => Family::Rrr3,
             Kinematics::Srrr3(_) => Family::Spherical3rrr,
+            Kinematics::GoughStewart(_) => Family::GoughStewart,
         }
         .name()
     }
-    /// Pose coordinate names.
-    pub fn pose_labels(&self) -> [&'static str; 3] {
-        dispatch!(self, m => m.pose_labels())
+    /// Pose coordinate names ([`Robot::dof`] of them).
+    pub fn pose_labels(&self) -> Vec<&'static str> {
+        dispatch!(self, m => m.pose_labels().to_vec())
     }
     /// Which pose coordinates are angles.
-    pub fn pose_is_angle(&self) -> [bool; 3] {
-        dispatch!(self, m => m.pose_is_angle())
+    pub fn pose_is_angle(&self) -> Vec<bool> {
+        dispatch!(self, m => m.pose_is_angle().to_vec())
     }
     /// Which joints are revolute.
-    pub fn joint_is_angle(&self) -> [bool; 3] {
-        dispatch!(self, m => m.joint_is_angle())
+    pub fn joint_is_angle(&self) -> Vec<bool> {
+        dispatch!(self, m => m.joint_is_angle().to_vec())
     }
     /// The robot's reference ε (the first joint's default ε).
     pub fn reference_eps(&self) -> Real {
@@ -253,7 +293,9 @@ impl Robot {
             Kinematics::Prr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
             Kinematics::Rrr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
             Kinematics::Srrr3(m) => Some(m.params().legs.each_ref().map(|l| l.mode)),
-            Kinematics::Rpr3(_) | Kinematics::Rpr3Prismatic(_) => None,
+            Kinematics::Rpr3(_) | Kinematics::Rpr3Prismatic(_) | Kinematics::GoughStewart(_) => {
+                None
+            }
         };
         modes.map(|m| {
             m.iter()
@@ -277,15 +319,35 @@ impl Robot {
     /// let robot = Robot::by_name("agile-eye", Some("+,-,+")).unwrap();
     /// // Tilt-and-Torsion angles (φ, θ, σ) of the symmetric frame.
     /// let pose = [30.0, 20.0, 60.0].map(Real::degrees);
-    /// let report = robot.certify(&Request::new(pose, robot.default_eps())).unwrap();
+    /// let report = robot.certify(&Request::new(pose, robot.default_eps_n().unwrap())).unwrap();
     /// let tilt = report.measure("tilt").unwrap();
     /// assert_eq!(tilt.status, Status::Certified);
     /// // The witness: the joint offsets where the lower bound is attained, inside the box.
     /// let w = tilt.witness.as_ref().unwrap();
     /// assert!(w.offset.iter().zip(&report.eps_per_joint).all(|(t, e)| t.abs() <= *e));
     /// ```
-    pub fn certify(&self, req: &Request<3>) -> Result<PoseReport, SetupError> {
-        let mut r = dispatch!(self, m => certify_pose(m, req))?;
+    ///
+    /// A request of `N` joints for a robot that does not have [`Robot::dof`] `= N` joints is
+    /// the error [`SetupError::Dof`].
+    pub fn certify<const N: usize>(&self, req: &Request<N>) -> Result<PoseReport, SetupError> {
+        let wrong = || SetupError::Dof {
+            robot: self.label.clone(),
+            dof: self.dof(),
+            found: N,
+        };
+        macro_rules! run {
+            ($m:expr, $n:literal) => {
+                certify_pose($m, &recast::<N, $n>(req).ok_or_else(wrong)?)
+            };
+        }
+        let mut r = match &self.kinematics {
+            Kinematics::Rpr3(m) => run!(m, 3),
+            Kinematics::Rpr3Prismatic(m) => run!(m, 3),
+            Kinematics::Prr3(m) => run!(m, 3),
+            Kinematics::Rrr3(m) => run!(m, 3),
+            Kinematics::Srrr3(m) => run!(m, 3),
+            Kinematics::GoughStewart(m) => run!(m, 6),
+        }?;
         r.robot.clone_from(&self.label);
         r.working_mode.clone_from(&self.mode_text);
         r.design = self.design_json.clone();

@@ -56,10 +56,10 @@ fn q(s: &str) -> Real {
     .unwrap()
 }
 
-fn request(pose: [Real; 3], eps: [Real; 3]) -> Request<3> {
+fn request(pose: [Real; 3], eps: Vec<Real>) -> Request<3> {
     Request {
         pose,
-        eps,
+        eps: eps.try_into().expect("three joints"),
         options: Options {
             max_time: std::time::Duration::from_secs(5),
             ..Options::default()
@@ -96,7 +96,7 @@ fn planar_of(d: &Design) -> Planar {
             b: std::array::from_fn(|i| f2(m.legs[i].platform)),
             s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
         },
-        Geometry::Spherical3rrr(_) => panic!("not planar"),
+        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => panic!("not planar"),
     }
 }
 
@@ -1033,8 +1033,8 @@ fn design_timing() {
     for (file, pose) in EXAMPLES {
         let r = Robot::from_design(load(file)).unwrap();
         let p = pose.map(q);
-        let e = r.default_eps();
-        let req = request(p, e);
+        let e: [Real; 3] = r.default_eps_n().unwrap();
+        let req = request(p, e.to_vec());
         let (mut tc, mut tf) = (f64::MAX, f64::MAX);
         for _ in 0..40 {
             let t = std::time::Instant::now();
@@ -1050,6 +1050,7 @@ fn design_timing() {
                     Kinematics::Prr3(m) => corners(m, &p, &e),
                     Kinematics::Rrr3(m) => corners(m, &p, &e),
                     Kinematics::Srrr3(m) => corners(m, &p, &e),
+                    Kinematics::GoughStewart(_) => unreachable!("a 3-DOF design"),
                 });
             }
             tf = tf.min(t.elapsed().as_secs_f64() / 50.0);

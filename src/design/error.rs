@@ -57,9 +57,11 @@ pub enum DesignErrorKind {
         /// What was written (quoted value or type).
         found: String,
     },
-    /// Not three `[[leg]]` tables.
-    #[error("expected 3 [[leg]] tables (one per leg, in joint order), found {found}")]
+    /// Not the family's number of `[[leg]]` tables (3, or 6 for `gough-stewart`).
+    #[error("expected {expected} [[leg]] tables (one per leg, in joint order), found {found}")]
     LegCount {
+        /// How many the family has.
+        expected: usize,
         /// How many were written.
         found: usize,
     },

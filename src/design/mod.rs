@@ -42,6 +42,7 @@ use node::{Entry, Node, V};
 
 use crate::interval::Interval;
 use crate::model::exact_unit_deg;
+use crate::model::gough_stewart::GoughStewartParams;
 use crate::model::prr3::{Prr3, Prr3Leg};
 use crate::model::rpr3::Rpr3;
 use crate::model::rpr3_prismatic::Rpr3Prismatic;
@@ -63,16 +64,19 @@ pub enum Family {
     Rrr3,
     /// Spherical 3-RRR.
     Spherical3rrr,
+    /// Gough–Stewart platform (6-UPS), actuated leg lengths.
+    GoughStewart,
 }
 
 impl Family {
     /// Every family, in documentation order.
-    pub const ALL: [Family; 5] = [
+    pub const ALL: [Family; 6] = [
         Family::Rpr3,
         Family::Rpr3Prismatic,
         Family::Prr3,
         Family::Rrr3,
         Family::Spherical3rrr,
+        Family::GoughStewart,
     ];
 
     /// The name used in design files.
@@ -83,12 +87,31 @@ impl Family {
             Family::Prr3 => "3prr",
             Family::Rrr3 => "3rrr",
             Family::Spherical3rrr => "spherical-3rrr",
+            Family::GoughStewart => "gough-stewart",
         }
     }
 
     /// The family of a name.
     pub fn from_name(name: &str) -> Option<Family> {
         Family::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The number of legs (and of actuated joints and pose coordinates): 3, or 6 for
+    /// `gough-stewart`.
+    pub fn legs(self) -> usize {
+        match self {
+            Family::GoughStewart => 6,
+            _ => 3,
+        }
+    }
+
+    /// The top-level keys of a file of this family.
+    fn top_keys(self) -> &'static [&'static str] {
+        match self {
+            Family::Spherical3rrr => &["family", "name", "eps", "leg", "frame"],
+            Family::GoughStewart => &["family", "name", "eps", "leg", "tool", "tool_axis"],
+            _ => &["family", "name", "eps", "leg"],
+        }
     }
 
     /// Whether the actuated joints are revolute.
@@ -98,18 +121,22 @@ impl Family {
 
     /// The default ε of the family when a file gives none (the built-ins' reference values:
     /// 2e-4 rad for the planar revolute families, 10 µm for the prismatic ones, 0.01° for
-    /// the spherical one).
+    /// the spherical one and for `gough-stewart`).
     pub fn default_eps(self) -> Real {
         match self {
             Family::Rpr3 | Family::Rrr3 => Real::decimal("2e-4").expect("literal"),
-            Family::Rpr3Prismatic | Family::Prr3 => Real::decimal("1e-5").expect("literal"),
+            Family::Rpr3Prismatic | Family::Prr3 | Family::GoughStewart => {
+                Real::decimal("1e-5").expect("literal")
+            }
             Family::Spherical3rrr => Real::decimal("0.01").expect("literal").scaled(Real::deg()),
         }
     }
 
     fn leg_keys(self) -> &'static [&'static str] {
         match self {
-            Family::Rpr3 | Family::Rpr3Prismatic => &["base", "platform", "stroke"],
+            Family::Rpr3 | Family::Rpr3Prismatic | Family::GoughStewart => {
+                &["base", "platform", "stroke"]
+            }
             Family::Prr3 => &[
                 "guide_origin",
                 "guide_direction",
@@ -145,6 +172,8 @@ pub enum Geometry {
     Rrr3(Rrr3),
     /// `spherical-3rrr` (the model is [`crate::model`]'s spherical family).
     Spherical3rrr(Srrr3Params),
+    /// `gough-stewart`.
+    GoughStewart(GoughStewartParams),
 }
 
 /// A value as written in a validated file, for writing it back.
@@ -163,8 +192,8 @@ pub struct Design {
     pub family: Family,
     /// The design's name (`name`), if given.
     pub name: Option<String>,
-    /// The default ε of the joints (`eps`), if given (SI units).
-    pub eps: Option<[Real; 3]>,
+    /// The default ε of the joints (`eps`), if given (SI units; one per joint).
+    pub eps: Option<Vec<Real>>,
     /// The geometry (its `eps` fields hold `eps` or the family default).
     pub geometry: Geometry,
     /// Top-level entries other than `leg`, as written (`family` first).
@@ -507,8 +536,7 @@ fn mirror(n: &Node) -> Mv {
     }
 }
 
-const TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "frame"];
-const PLANAR_TOP_KEYS: &[&str] = &["family", "name", "eps", "leg"];
+const TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "frame", "tool", "tool_axis"];
 
 fn build(root: &Node) -> R<Design> {
     let top = table(root, "", TOP_KEYS)?;
@@ -531,41 +559,49 @@ fn build(root: &Node) -> R<Design> {
         )?,
         _ => return expected(fam_node, "family", "a family name (a string)"),
     };
-    if family != Family::Spherical3rrr {
-        table(root, "", PLANAR_TOP_KEYS)?;
-    }
+    table(root, "", family.top_keys())?;
+    let n = family.legs();
     let name = match get(top, "name") {
         None => None,
         Some(Node { v: V::Str(s), .. }) => Some(s.clone()),
         Some(n) => return expected(n, "name", "a string"),
     };
     let jkind = Kind::of(family.joint_is_angle());
+    let leg_tables = format!("{} [[leg]] tables", if n == 6 { "six" } else { "three" });
     let eps = match get(top, "eps") {
         None => None,
-        Some(n @ Node { v: V::Array(_), .. }) => {
-            let items = array(n, "eps", 3, "one quantity, or an array of three")?;
-            Some([
-                positive(&items[0], "eps[1]", jkind)?,
-                positive(&items[1], "eps[2]", jkind)?,
-                positive(&items[2], "eps[3]", jkind)?,
-            ])
+        Some(node @ Node { v: V::Array(_), .. }) => {
+            let what = format!(
+                "one quantity, or an array of {}",
+                if n == 6 { "six" } else { "three" }
+            );
+            let items = array(node, "eps", n, &what)?;
+            let mut v = Vec::with_capacity(n);
+            for (k, it) in items.iter().enumerate() {
+                v.push(positive(it, &format!("eps[{}]", k + 1), jkind)?);
+            }
+            Some(v)
         }
-        Some(n) => Some([positive(n, "eps", jkind)?; 3]),
+        Some(node) => Some(vec![positive(node, "eps", jkind)?; n]),
     };
-    let eps3 = eps.unwrap_or([family.default_eps(); 3]);
-    let legs_node = require(top, root, "", "leg", "three [[leg]] tables")?;
+    let eps_all = eps.clone().unwrap_or(vec![family.default_eps(); n]);
+    let eps3 = [eps_all[0], eps_all[1], eps_all[2]];
+    let legs_node = require(top, root, "", "leg", &leg_tables)?;
     let V::Array(legs) = &legs_node.v else {
-        return expected(legs_node, "leg", "three [[leg]] tables");
+        return expected(legs_node, "leg", leg_tables);
     };
-    if legs.len() != 3 {
+    if legs.len() != n {
         return fail(
             &legs_node.span,
             "leg",
-            DesignErrorKind::LegCount { found: legs.len() },
+            DesignErrorKind::LegCount {
+                expected: n,
+                found: legs.len(),
+            },
         );
     }
     let keys = family.leg_keys();
-    let mut entries = Vec::with_capacity(3);
+    let mut entries = Vec::with_capacity(n);
     for (i, l) in legs.iter().enumerate() {
         entries.push(table(l, &format!("leg[{}]", i + 1), keys)?);
     }
@@ -668,6 +704,9 @@ fn build(root: &Node) -> R<Design> {
             Geometry::Rrr3(Rrr3 { legs, eps: eps3 })
         }
         Family::Spherical3rrr => Geometry::Spherical3rrr(spherical(top, &entries, legs)?),
+        Family::GoughStewart => {
+            Geometry::GoughStewart(gough_stewart(top, root, &entries, legs, &eps_all)?)
+        }
     };
     let mut top_m: Vec<(String, Mv)> = vec![("family".into(), mirror(fam_node))];
     top_m.extend(
@@ -783,6 +822,102 @@ fn spherical(top: &[Entry], entries: &[&[Entry]], legs: &[Node]) -> R<Srrr3Param
     Ok(Srrr3Params {
         frame,
         legs: out.try_into().expect("three legs"),
+    })
+}
+
+/// A spatial point: three lengths, or `{ radius, angle, z }` (`z` optional, default 0).
+fn point3(n: &Node, path: &str) -> R<[Real; 3]> {
+    const WHAT: &str = "a point: an array of three lengths, or { radius = <length>, angle = \
+                        <angle>, z = <length> }";
+    if let V::Table(_) = &n.v {
+        let e = table(n, path, &["radius", "angle", "z"])?;
+        let r = quantity(
+            require(e, n, path, "radius", "a length")?,
+            &join(path, "radius"),
+            Kind::Length,
+        )?;
+        let (u, _) = unit_of(
+            require(e, n, path, "angle", "an angle")?,
+            &join(path, "angle"),
+        )?;
+        let z = match get(e, "z") {
+            Some(z) => quantity(z, &join(path, "z"), Kind::Length)?,
+            None => Real::from_f64(0.0),
+        };
+        return Ok([r.scaled(u[0]), r.scaled(u[1]), z]);
+    }
+    let items = array(n, path, 3, WHAT)?;
+    Ok([
+        quantity(&items[0], &item_path(path, 0), Kind::Length)?,
+        quantity(&items[1], &item_path(path, 1), Kind::Length)?,
+        quantity(&items[2], &item_path(path, 2), Kind::Length)?,
+    ])
+}
+
+/// The `gough-stewart` geometry: six legs with `base`, `platform`, optional `stroke`; top-level
+/// optional `tool` (a point, default the origin) and `tool_axis` (three numbers, default z).
+fn gough_stewart(
+    top: &[Entry],
+    root: &Node,
+    entries: &[&[Entry]],
+    legs: &[Node],
+    eps: &[Real],
+) -> R<GoughStewartParams> {
+    let zero = Real::from_f64(0.0);
+    let mut base = [[zero; 3]; 6];
+    let mut platform = base;
+    let mut strokes = [None; 6];
+    for i in 0..6 {
+        let path = format!("leg[{}]", i + 1);
+        let p = |k: &str| format!("{path}.{k}");
+        let e = entries[i];
+        let req = |k: &str, what: &str| require(e, &legs[i], &path, k, what);
+        base[i] = point3(req("base", "the base joint A_i")?, &p("base"))?;
+        platform[i] = point3(req("platform", "the platform joint b_i")?, &p("platform"))?;
+        strokes[i] = stroke(get(e, "stroke"), &p("stroke"), Kind::Length)?;
+        if let Some([lo, _]) = strokes[i] {
+            if !(lo.iv.inf() >= 0.0) {
+                return fail(
+                    &get(e, "stroke").and_then(|n| n.span.clone()),
+                    &p("stroke"),
+                    DesignErrorKind::Degenerate("a leg length stroke must be >= 0".into()),
+                );
+            }
+        }
+    }
+    for (pts, what, letter) in [(&base, "base joints", "A"), (&platform, "platform joints", "b")] {
+        for i in 0..6 {
+            for j in i + 1..6 {
+                if !differ(&pts[i], &pts[j]) {
+                    return fail(
+                        &legs[j].span,
+                        &format!("leg[{}]", j + 1),
+                        DesignErrorKind::Degenerate(format!(
+                            "{what} {letter}{} and {letter}{} coincide",
+                            i + 1,
+                            j + 1
+                        )),
+                    );
+                }
+            }
+        }
+    }
+    let tool = match get(top, "tool") {
+        Some(n) => point3(n, "tool")?,
+        None => [zero; 3],
+    };
+    let tool_axis = match get(top, "tool_axis") {
+        Some(n) => vec3(n, "tool_axis")?,
+        None => [zero, zero, Real::from_f64(1.0)],
+    };
+    let _ = root;
+    Ok(GoughStewartParams {
+        base,
+        platform,
+        stroke: strokes,
+        tool,
+        tool_axis,
+        eps: std::array::from_fn(|i| eps[i]),
     })
 }
 
@@ -935,7 +1070,7 @@ impl Design {
             Geometry::Prr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
             Geometry::Rrr3(m) => Some(m.legs.each_ref().map(|l| l.mode)),
             Geometry::Spherical3rrr(p) => Some(p.legs.each_ref().map(|l| l.mode)),
-            Geometry::Rpr3(_) | Geometry::Rpr3Prismatic(_) => None,
+            Geometry::Rpr3(_) | Geometry::Rpr3Prismatic(_) | Geometry::GoughStewart(_) => None,
         }
     }
 
@@ -954,8 +1089,10 @@ impl Design {
     }
 
     /// The default ε of the joints: `eps` of the file, or the family's default.
-    pub fn default_eps(&self) -> [Real; 3] {
-        self.eps.unwrap_or([self.family.default_eps(); 3])
+    pub fn default_eps(&self) -> Vec<Real> {
+        self.eps
+            .clone()
+            .unwrap_or_else(|| vec![self.family.default_eps(); self.family.legs()])
     }
 }
 
@@ -975,6 +1112,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         "agile-eye",
         "Agile Eye spherical wrist, a spherical 3-RRR (rotational-error paper)",
         include_str!("builtin/agile-eye.toml"),
+    ),
+    (
+        "hexapod",
+        "Gough-Stewart hexapod, 6-UPS with actuated leg lengths",
+        include_str!("builtin/hexapod.toml"),
     ),
 ];
 

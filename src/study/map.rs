@@ -450,6 +450,14 @@ impl MapSpec {
         if self.grid > MAX_GRID {
             return Err(MapError::Spec(format!("--grid must be at most {MAX_GRID}")));
         }
+        if robot.dof() != 3 {
+            return Err(MapError::Robot(format!(
+                "robot {} has {} degrees of freedom: maps are for the planar and spherical \
+                 (3-DOF) families",
+                robot.name(),
+                robot.dof()
+            )));
+        }
         let angles = robot.pose_is_angle();
         let domain_record = match &self.domain {
             Domain::Planar { region, phi } => {
@@ -726,6 +734,7 @@ pub fn node_result(
         Err(SetupError::Pose(PoseError::Singular(_))) => refused(Refusal::Singular),
         Err(SetupError::Pose(PoseError::NotFinite { .. })) => refused(Refusal::NotFinite),
         Err(SetupError::Eps { .. }) => refused(Refusal::Eps),
+        Err(e @ SetupError::Dof { .. }) => return Err(MapError::Robot(e.to_string())),
         Ok(r) => {
             let cells = measures
                 .iter()
