@@ -245,7 +245,7 @@ fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
         Some(t) => parse_eps(robot, t)?,
         None => vec![robot.reference_eps(); robot.dof()],
     };
-    let eps: [Real; 3] = eps.try_into().map_err(|_| {
+    let eps: [robacc_verify::Real; 3] = eps.try_into().map_err(|_| {
         InputError::new(
             "--robot",
             format!(

@@ -56,10 +56,10 @@ fn q(s: &str) -> Real {
     .unwrap()
 }
 
-fn request(pose: [Real; 3], eps: Vec<Real>) -> Request<3> {
+fn request(pose: [Real; 3], eps: impl AsRef<[Real]>) -> Request<3> {
     Request {
         pose,
-        eps: eps.try_into().expect("three joints"),
+        eps: eps.as_ref().try_into().expect("three joints"),
         options: Options {
             max_time: std::time::Duration::from_secs(5),
             ..Options::default()
@@ -126,7 +126,7 @@ fn robot_ik_dk(r: &Robot, pose: &[Real; 3], eps: f64, ts: &[[f64; 3]]) -> Option
         Kinematics::Rpr3Prismatic(m) => library_ik_dk(m, pose, eps, ts),
         Kinematics::Prr3(m) => library_ik_dk(m, pose, eps, ts),
         Kinematics::Rrr3(m) => library_ik_dk(m, pose, eps, ts),
-        Kinematics::Srrr3(_) => None,
+        Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => None,
     }
 }
 
@@ -396,7 +396,7 @@ fn random_design_with(family: Family, rng: &mut Rng, radial: bool) -> String {
                     base[0], base[1], plat[0], plat[1]
                 );
             }
-            Family::Spherical3rrr => unreachable!(),
+            Family::Spherical3rrr | Family::GoughStewart => unreachable!(),
         }
     }
     s
@@ -494,7 +494,7 @@ fn near_singular_pose(d: &Design, rng: &mut Rng) -> Option<[f64; 3]> {
                 [a[0] + r * dir[0], a[1] + r * dir[1]],
             )
         }
-        Geometry::Spherical3rrr(_) => return None,
+        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => return None,
     };
     Some([target[0] - b1[0], target[1] - b1[1], phi])
 }
