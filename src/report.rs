@@ -399,6 +399,43 @@ pub fn table(report: &PoseReport) -> String {
     table_with(report, None)
 }
 
+/// Width left for a header value within 100 columns (the label column is 11 to 14 wide).
+const HEAD_VALUE_WIDTH: usize = 86;
+
+/// A header row of comma-separated items in `open … close`, continued on further rows when it
+/// would not fit in [`HEAD_VALUE_WIDTH`] (six joints); one row, as before, when it fits.
+fn push_wrapped(head: &mut Vec<Vec<String>>, label: &str, items: &[String], open: &str, close: &str) {
+    let one = format!("{open}{}{close}", items.join(", "));
+    if one.chars().count() <= HEAD_VALUE_WIDTH || items.len() < 2 {
+        head.push(vec![label.into(), one]);
+        return;
+    }
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::from(open);
+    for (k, it) in items.iter().enumerate() {
+        let last = k + 1 == items.len();
+        let piece = if last {
+            format!("{it}{close}")
+        } else {
+            format!("{it},")
+        };
+        let sep = if cur.chars().count() > open.len() { " " } else { "" };
+        if cur.chars().count() + sep.len() + piece.chars().count() > HEAD_VALUE_WIDTH
+            && cur.chars().count() > open.len()
+        {
+            lines.push(cur);
+            cur = format!("{}{piece}", " ".repeat(open.len()));
+        } else {
+            cur.push_str(sep);
+            cur.push_str(&piece);
+        }
+    }
+    lines.push(cur);
+    for (k, l) in lines.into_iter().enumerate() {
+        head.push(vec![if k == 0 { label.into() } else { String::new() }, l]);
+    }
+}
+
 /// The human-readable table of one pose: a header with the robot, working mode, pose (mm and
 /// degrees), ε and nominal joints; the certified bounds per measure (one row per display unit,
 /// the unit in the row's label), their relative gap, status, boxes and time; the float corner
@@ -426,7 +463,7 @@ pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
             format!("{label} = {}", user_value(si, *is_angle))
         })
         .collect();
-    head.push(vec!["pose".into(), pose.join(", ")]);
+    push_wrapped(&mut head, "pose", &pose, "", "");
     let joint_angle = |k: usize| r.joint_is_angle.get(k).copied().unwrap_or(true);
     let same_eps = r.eps_per_joint.iter().all(|e| *e == r.eps);
     let same_kind = r.joint_is_angle.iter().all(|a| *a == joint_angle(0));
@@ -451,7 +488,7 @@ pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
                 .enumerate()
                 .map(|(k, q)| user_value(*q, joint_angle(k)))
                 .collect();
-        head.push(vec!["q0".into(), format!("({})", q0.join(", "))]);
+        push_wrapped(&mut head, "q0", &q0, "(", ")");
     }
     let abs_unit = match r.abs_tol_unit {
         Some("m") => " m (position)",
