@@ -10,7 +10,8 @@
 //! - `fastpath_nodiag`: [`Problem::new`] + [`analyse`] without the direction diagnostic: the
 //!   fast path's certificate alone, without the report that `Robot::certify` builds around it.
 //!
-//! Robots: the built-ins, and one example design per planar family (`design-<family>`, from
+//! Robots: the built-ins (the hexapod in `hexapod_benches`: `corners_float`,
+//! `certify_both_1e-6`, `certify_bnb_1e-9`), and one example design per planar family (`design-<family>`, from
 //! `examples/designs/`). All inputs are fixed: the poses are exact decimals and ε is the
 //! robot's reference ε (a design's `eps`).
 //! Before timing, every certify configuration is run once and its status printed to
@@ -262,6 +263,82 @@ fn benches<T: Measurement + 'static>(cr: &mut Criterion<T>) {
     }
     model_group!(cr, "setup", &cases, setup_iter);
     model_group!(cr, "fastpath_nodiag", &cases, fastpath_iter);
+    hexapod_benches(cr);
+}
+
+/// The hexapod (six joints) at its home pose and at the README's second check pose, ε = 10 µm:
+/// the same groups as above with ids `hexapod/<pose>` (`corners_float`: 64 float direct
+/// kinematics solves).
+fn hexapod_benches<T: Measurement + 'static>(cr: &mut Criterion<T>) {
+    let r = Robot::by_name("hexapod", None).expect("built-in");
+    let Kinematics::GoughStewart(model) = r.kinematics() else {
+        return;
+    };
+    let poses: [(&str, [Real; 6]); 2] = [
+        (
+            "home",
+            [d("0"), d("0"), d("0.5"), deg("0"), deg("0"), deg("0")],
+        ),
+        (
+            "0.05,-0.03,0.55,30deg,8deg,5deg",
+            [
+                d("0.05"),
+                d("-0.03"),
+                d("0.55"),
+                deg("30"),
+                deg("8"),
+                deg("5"),
+            ],
+        ),
+    ];
+    let eps = [r.reference_eps(); 6];
+    let req = |pose: [Real; 6], method: Method, rel_tol: f64| Request {
+        pose,
+        eps,
+        options: Options {
+            rel_tol,
+            ..Options::default()
+        },
+        method,
+        edges: None,
+    };
+    for (label, pose) in &poses {
+        let rep = r.certify(&req(*pose, Method::Both, 1e-6)).expect("certify");
+        eprintln!(
+            "[sanity] hexapod/{label}: {:?} fast path {:?}",
+            rep.status,
+            rep.measures
+                .iter()
+                .map(|m| m.fast_path.verdict.as_str())
+                .collect::<Vec<_>>()
+        );
+    }
+    let mut g = cr.benchmark_group("corners_float");
+    configure(&mut g);
+    for (label, pose) in &poses {
+        g.bench_with_input(BenchmarkId::new("hexapod", label), pose, |b, pose| {
+            b.iter(|| {
+                let fk = FloatKinematics::new(black_box(model), black_box(pose), &eps)
+                    .expect("float kinematics");
+                black_box(fk.corners(model.measures()))
+            })
+        });
+    }
+    g.finish();
+    for (name, method, tol) in [
+        ("certify_both_1e-6", Method::Both, 1e-6),
+        ("certify_bnb_1e-9", Method::Certify, 1e-9),
+    ] {
+        let mut g = cr.benchmark_group(name);
+        configure(&mut g);
+        for (label, pose) in &poses {
+            let rq = req(*pose, method, tol);
+            g.bench_with_input(BenchmarkId::new("hexapod", label), &rq, |b, rq| {
+                b.iter(|| black_box(r.certify(black_box(rq))))
+            });
+        }
+        g.finish();
+    }
 }
 
 /// The baseline: float nominal data and the `2ⁿ` corner solves, all measures.

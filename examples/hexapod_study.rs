@@ -155,6 +155,22 @@ fn timing(robot: &Robot, eps: Real) {
             let fk = FloatKinematics::new(model, &p, &[eps; 6]).expect("float");
             std::hint::black_box(fk.corners(model.measures()));
         });
+        let mut nodiag = both.clone();
+        nodiag.options.direction_diagnostic = false;
+        let t_nodiag = time(20, 20, || {
+            std::hint::black_box(robot.certify(&nodiag).ok());
+        });
+        let t_setup = time(20, 20, || {
+            let mut r = both.clone();
+            r.method = Method::Corners;
+            r.options.direction_diagnostic = false;
+            std::hint::black_box(robot.certify(&r).ok());
+        });
+        println!(
+            "  without the direction diagnostic {:.1} us; corners method {:.1} us",
+            t_nodiag.as_secs_f64() * 1e6,
+            t_setup.as_secs_f64() * 1e6
+        );
         let bnb = request(p, eps, Method::Certify, 1e-9);
         let rb = robot.certify(&bnb).expect("certify");
         let boxes: usize = rb.measures.iter().map(|m| m.stats.boxes).sum();

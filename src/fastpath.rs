@@ -198,13 +198,15 @@ pub struct FastPath {
 /// over each piece (monotone, signed, line lemma); then, for the measures still unproved (or
 /// when the direction diagnostic is requested), the second derivatives; then finer cells.
 ///
-/// Uses `opts.direction_diagnostic` (compute the diagnostic) and `opts.line_lemma`.
+/// Uses `opts.direction_diagnostic` (compute the diagnostic; ignored for more than three
+/// joints) and `opts.line_lemma`.
 pub fn analyse<M: Model<N>, const N: usize>(
     p: &Problem<'_, M, N>,
     measures: &[Measure],
     opts: &Options,
 ) -> Option<Vec<FastPath>> {
-    let (diagnostic, line_lemma) = (opts.direction_diagnostic, opts.line_lemma);
+    // The direction diagnostic is for 3-DOF robots (see `direction_variation`).
+    let (diagnostic, line_lemma) = (opts.direction_diagnostic && N <= 3, opts.line_lemma);
     let root = *p.root.as_ref().ok()?;
     // Cells: the pieces first; where a measure is not proved, every cell is split in 2ⁿ
     // (three times at most) and the tests are repeated on the finer cells (still over the
@@ -437,7 +439,11 @@ fn analyse_measure<M: Model<N>, const N: usize>(
                         Check::of(all_cells(&|d| {
                             // Planar position and tilt: two components; spatial position:
                             // three (any one bounded away from zero suffices).
-                            let dim = if m.kind == MeasureKind::Position { m.dim } else { 2 };
+                            let dim = if m.kind == MeasureKind::Position {
+                                m.dim
+                            } else {
+                                2
+                            };
                             (0..dim).any(|c| !d.jac.j[o + c][k].contains(0.0))
                         }))
                     })
@@ -693,8 +699,11 @@ fn direction_variation<M: Model<N>, const N: usize>(
 ) -> Option<Vec<Option<f64>>> {
     // A direction angle in the plane: the planar position, and the tilt axis `(g1, g2)`; not
     // for a spatial position.
+    // Not for six joints either: the paper's diagnostic is for the 3-DOF robots, and at
+    // N = 6 it would cost about four times the certificate itself.
     if !matches!(m.kind, MeasureKind::Position | MeasureKind::Tilt)
         || (m.kind == MeasureKind::Position && m.dim != 2)
+        || N > 3
     {
         return None;
     }

@@ -267,7 +267,10 @@ impl PoseConfig {
             .map(|t| parse_count(t, "--edges", MAX_EDGES))
             .transpose()?;
         let arr3 = |v: &[Real]| [v[0], v[1], v[2]];
-        let six = match (<[Real; 6]>::try_from(&pose[..]), <[Real; 6]>::try_from(&eps[..])) {
+        let six = match (
+            <[Real; 6]>::try_from(&pose[..]),
+            <[Real; 6]>::try_from(&eps[..]),
+        ) {
             (Ok(p), Ok(e)) => Some((p, e)),
             _ => None,
         };

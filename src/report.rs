@@ -404,7 +404,13 @@ const HEAD_VALUE_WIDTH: usize = 86;
 
 /// A header row of comma-separated items in `open … close`, continued on further rows when it
 /// would not fit in [`HEAD_VALUE_WIDTH`] (six joints); one row, as before, when it fits.
-fn push_wrapped(head: &mut Vec<Vec<String>>, label: &str, items: &[String], open: &str, close: &str) {
+fn push_wrapped(
+    head: &mut Vec<Vec<String>>,
+    label: &str,
+    items: &[String],
+    open: &str,
+    close: &str,
+) {
     let one = format!("{open}{}{close}", items.join(", "));
     if one.chars().count() <= HEAD_VALUE_WIDTH || items.len() < 2 {
         head.push(vec![label.into(), one]);
@@ -419,7 +425,11 @@ fn push_wrapped(head: &mut Vec<Vec<String>>, label: &str, items: &[String], open
         } else {
             format!("{it},")
         };
-        let sep = if cur.chars().count() > open.len() { " " } else { "" };
+        let sep = if cur.chars().count() > open.len() {
+            " "
+        } else {
+            ""
+        };
         if cur.chars().count() + sep.len() + piece.chars().count() > HEAD_VALUE_WIDTH
             && cur.chars().count() > open.len()
         {

@@ -5,8 +5,8 @@
 use crate::certify::{certify_pose, PoseReport, Request};
 use crate::design::{builtin, Design, DesignError, Family, Geometry};
 use crate::model::{
-    gough_stewart::GoughStewart, prr3::Prr3, rpr3::Rpr3, rpr3_prismatic::Rpr3Prismatic,
-    rrr3::Rrr3, srrr3::Srrr3, Model,
+    gough_stewart::GoughStewart, prr3::Prr3, rpr3::Rpr3, rpr3_prismatic::Rpr3Prismatic, rrr3::Rrr3,
+    srrr3::Srrr3, Model,
 };
 use crate::problem::SetupError;
 use crate::scalar::Real;

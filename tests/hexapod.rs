@@ -72,7 +72,11 @@ const SLACK: f64 = 1e-13;
 /// the sampled maximum, every lower bound at most the upper, and the witness attains the lower
 /// bound. Returns the number of certified measures.
 fn check_sound(rep: &PoseReport, h: &Hexa, x: [f64; 6], eps: f64, seed: u64, what: &str) -> usize {
-    if rep.measures.iter().all(|m| m.upper.is_none() && m.lower.is_none()) {
+    if rep
+        .measures
+        .iter()
+        .all(|m| m.upper.is_none() && m.lower.is_none())
+    {
         // Nothing claimed (a refusal): nothing to check.
         return 0;
     }
@@ -94,7 +98,10 @@ fn check_sound(rep: &PoseReport, h: &Hexa, x: [f64; 6], eps: f64, seed: u64, wha
             assert!(l <= u, "{what}: {key} lower {l:e} > upper {u:e}");
         }
         if let (Some(l), Some(w)) = (m.lower, &m.witness) {
-            assert!(w.offset.iter().all(|t| t.abs() <= eps), "{what}: witness outside");
+            assert!(
+                w.offset.iter().all(|t| t.abs() <= eps),
+                "{what}: witness outside"
+            );
             let q: [f64; 6] = std::array::from_fn(|i| q0[i] + w.offset[i]);
             let x1 = h.dk(&q, &x0).unwrap();
             let v = errors(&x0, &x1)[k];
@@ -139,8 +146,16 @@ fn check_values_of_the_readme() {
     ];
     let ind = hx::reference().ik(&pose(float_pose(x)));
     for i in 0..6 {
-        assert!((rep.q0[i] - want[i]).abs() < 1e-11, "leg {i}: {}", rep.q0[i]);
-        assert!((ind[i] - want[i]).abs() < 1e-11, "independent leg {i}: {}", ind[i]);
+        assert!(
+            (rep.q0[i] - want[i]).abs() < 1e-11,
+            "leg {i}: {}",
+            rep.q0[i]
+        );
+        assert!(
+            (ind[i] - want[i]).abs() < 1e-11,
+            "independent leg {i}: {}",
+            ind[i]
+        );
     }
 }
 
@@ -197,7 +212,10 @@ fn ik_and_dk_match_the_independent_kinematics() {
             let e_ind = errors(&x0, &ind);
             for (k, meas) in m.measures().iter().enumerate() {
                 let v = meas.value_f64(meas.merit(&d));
-                assert!((v - e_ind[k]).abs() < 1e-13 * (1.0 + e_ind[k] / eps), "case {case}");
+                assert!(
+                    (v - e_ind[k]).abs() < 1e-13 * (1.0 + e_ind[k] / eps),
+                    "case {case}"
+                );
             }
         }
     }
@@ -240,7 +258,10 @@ fn certified_bounds_are_sound_over_random_poses() {
 fn near_the_type_2_singularity_refused_or_sound() {
     let h = hx::reference();
     let det = |s: f64| h.det(&pose([0.0, 0.0, 0.5, 0.0, 0.0, s.to_radians()]));
-    assert!(det(89.0) * det(91.0) < 0.0, "the singularity is between 89° and 91°");
+    assert!(
+        det(89.0) * det(91.0) < 0.0,
+        "the singularity is between 89° and 91°"
+    );
     let r = hexapod();
     let at = r
         .certify(&request(
@@ -294,7 +315,10 @@ fn design_round_trip_of_the_builtin() {
         }
     }
     // A 3-joint request for a 6-joint robot is a typed error.
-    let three = Request::new([Real::from_f64(0.0); 3], [Real::decimal("1e-5").unwrap(); 3]);
+    let three = Request::new(
+        [Real::from_f64(0.0); 3],
+        [Real::decimal("1e-5").unwrap(); 3],
+    );
     assert!(matches!(
         r.certify(&three),
         Err(robacc_verify::problem::SetupError::Dof {
@@ -343,7 +367,11 @@ fn random_designs_are_certified_soundly() {
         let d = Design::from_toml_str(&s).unwrap_or_else(|e| panic!("{e}\n{s}"));
         let r = Robot::from_design(d).unwrap();
         // Independent tool frame: z = axis, x from e_x (the README's construction).
-        let ax: [f64; 3] = if tilted { [0.0, 0.1, 1.0] } else { [0.0, 0.0, 1.0] };
+        let ax: [f64; 3] = if tilted {
+            [0.0, 0.1, 1.0]
+        } else {
+            [0.0, 0.0, 1.0]
+        };
         let n = (ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]).sqrt();
         let z = ax.map(|v| v / n);
         let xp = [1.0 - z[0] * z[0], -z[0] * z[1], -z[0] * z[2]];
@@ -396,7 +424,12 @@ fn cli_pose_with_six_coordinates() {
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(out.status.code(), Some(0), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["robot"], "hexapod");
     assert_eq!(v["pose"].as_object().unwrap().len(), 6);
@@ -412,12 +445,22 @@ fn cli_pose_with_six_coordinates() {
         let m = &v["measures"][key];
         assert_eq!(m["status"], "certified", "{key}");
         let u = m["upper"].as_f64().unwrap();
-        assert!(u + SLACK >= best[k] && u < best[k] * 1.001, "{key}: {u} vs {}", best[k]);
+        assert!(
+            u + SLACK >= best[k] && u < best[k] * 1.001,
+            "{key}: {u} vs {}",
+            best[k]
+        );
         assert_eq!(m["witness"]["offset"].as_array().unwrap().len(), 6);
     }
     // The table fits 100 columns.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_robacc-verify"))
-        .args(["pose", "--robot", "hexapod", "--pose", "10mm,0,0.5,20deg,5deg,-3deg"])
+        .args([
+            "pose",
+            "--robot",
+            "hexapod",
+            "--pose",
+            "10mm,0,0.5,20deg,5deg,-3deg",
+        ])
         .output()
         .unwrap();
     let table = String::from_utf8_lossy(&out.stdout);

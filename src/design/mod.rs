@@ -885,7 +885,10 @@ fn gough_stewart(
             }
         }
     }
-    for (pts, what, letter) in [(&base, "base joints", "A"), (&platform, "platform joints", "b")] {
+    for (pts, what, letter) in [
+        (&base, "base joints", "A"),
+        (&platform, "platform joints", "b"),
+    ] {
         for i in 0..6 {
             for j in i + 1..6 {
                 if !differ(&pts[i], &pts[j]) {

@@ -176,8 +176,12 @@ impl GoughStewart {
         finite(&params.tool_axis, "tool_axis")?;
         let fi = tool_points::<Interval>(&params).ok_or(GeometryError::ZeroAxis)?;
         let ff = tool_points::<f64>(&params).ok_or(GeometryError::ZeroAxis)?;
-        let tool_points =
-            std::array::from_fn(|i| std::array::from_fn(|k| Real { iv: fi[i][k], f: ff[i][k] }));
+        let tool_points = std::array::from_fn(|i| {
+            std::array::from_fn(|k| Real {
+                iv: fi[i][k],
+                f: ff[i][k],
+            })
+        });
         Ok(GoughStewart {
             params,
             tool_points,
@@ -392,8 +396,14 @@ mod tests {
             let (s, c) = a.iv.sin_cos();
             let rr = d(r);
             [
-                rr.scaled(Real { iv: c, f: a.f.cos() }),
-                rr.scaled(Real { iv: s, f: a.f.sin() }),
+                rr.scaled(Real {
+                    iv: c,
+                    f: a.f.cos(),
+                }),
+                rr.scaled(Real {
+                    iv: s,
+                    f: a.f.sin(),
+                }),
                 d("0"),
             ]
         };

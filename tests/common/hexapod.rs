@@ -233,7 +233,13 @@ impl Rng {
 pub fn box_points(eps: f64, per_edge: usize, inside: usize, rng: &mut Rng) -> Vec<[f64; 6]> {
     let mut out = Vec::new();
     for mask in 0..64usize {
-        out.push(std::array::from_fn(|k| if mask >> k & 1 == 1 { eps } else { -eps }));
+        out.push(std::array::from_fn(|k| {
+            if mask >> k & 1 == 1 {
+                eps
+            } else {
+                -eps
+            }
+        }));
     }
     for free in 0..6 {
         for mask in 0..64usize {
