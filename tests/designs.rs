@@ -1034,7 +1034,7 @@ fn design_timing() {
         let r = Robot::from_design(load(file)).unwrap();
         let p = pose.map(q);
         let e: [Real; 3] = r.default_eps_n().unwrap();
-        let req = request(p, e.to_vec());
+        let req = request(p, e);
         let (mut tc, mut tf) = (f64::MAX, f64::MAX);
         for _ in 0..40 {
             let t = std::time::Instant::now();
