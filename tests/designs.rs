@@ -701,7 +701,7 @@ fn error_messages_verbatim() {
     let cases: Vec<(String, &str)> = vec![
         (
             good.replace("family = \"3rrr\"", "family = \"3rr\""),
-            "line 4, column 10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr (did you mean \"3rrr\"?)",
+            "line 4, column 10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr, gough-stewart (did you mean \"3rrr\"?)",
         ),
         (
             good.replacen("platform = {", "platfrom = {", 2),
@@ -780,7 +780,7 @@ fn error_messages_verbatim() {
     let path = dir.join("bad.toml");
     std::fs::write(&path, &cases[0].0).unwrap();
     let e = Design::load(&path).unwrap_err().to_string();
-    assert_eq!(e, format!("{}:4:10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr (did you mean \"3rrr\"?)", path.display()));
+    assert_eq!(e, format!("{}:4:10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr, gough-stewart (did you mean \"3rrr\"?)", path.display()));
     let missing = dir.join("none.toml");
     assert!(Design::load(&missing)
         .unwrap_err()
@@ -963,7 +963,7 @@ fn cli_design_files_and_robots_commands() {
     assert_eq!(code, 2);
     assert_eq!(
         err.trim(),
-        "robacc-verify: error: NAME: unknown robot '4rpr' (known: 3rpr, 3prr, agile-eye)"
+        "robacc-verify: error: NAME: unknown robot '4rpr' (known: 3rpr, 3prr, agile-eye, hexapod)"
     );
 
     let file = format!("{}/examples/designs/3rrr.toml", env!("CARGO_MANIFEST_DIR"));

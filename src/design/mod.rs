@@ -536,10 +536,26 @@ fn mirror(n: &Node) -> Mv {
     }
 }
 
-const TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "frame", "tool", "tool_axis"];
+/// The top-level keys accepted before the family is known (the family's own list is checked
+/// next); a `gough-stewart` file is checked against its own list from the start.
+const TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "frame"];
 
 fn build(root: &Node) -> R<Design> {
-    let top = table(root, "", TOP_KEYS)?;
+    let named = match &root.v {
+        V::Table(es) => es
+            .iter()
+            .find(|e| e.key == "family")
+            .and_then(|e| match &e.node.v {
+                V::Str(f) => Family::from_name(f),
+                _ => None,
+            }),
+        _ => None,
+    };
+    let first = match named {
+        Some(Family::GoughStewart) => Family::GoughStewart.top_keys(),
+        _ => TOP_KEYS,
+    };
+    let top = table(root, "", first)?;
     let fam_node = require(top, root, "", "family", "the robot's family")?;
     let names: Vec<&str> = Family::ALL.iter().map(|f| f.name()).collect();
     let family = match &fam_node.v {
