@@ -36,7 +36,8 @@
 //!     parse_quantity("10deg", Kind::Angle)?,
 //! ];
 //! // ε of each joint: the design's default (2e-4 rad for this robot).
-//! let report = robot.certify(&Request::new(pose, robot.default_eps()))?;
+//! let eps = robot.default_eps_n().expect("three joints");
+//! let report = robot.certify(&Request::new(pose, eps))?;
 //!
 //! let position = report.measure("position").expect("planar robots report the position");
 //! assert_eq!(position.status, Status::Certified);

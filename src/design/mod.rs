@@ -979,7 +979,7 @@ impl Design {
     /// let text = include_str!("../../examples/designs/3rrr.toml");
     /// let robot = Robot::from_design(Design::from_toml_str(text).unwrap()).unwrap();
     /// let pose = parse_list("20mm,-10mm,5deg", &[Kind::Length, Kind::Length, Kind::Angle]).unwrap();
-    /// let req = Request::new([pose[0], pose[1], pose[2]], robot.default_eps());
+    /// let req = Request::new([pose[0], pose[1], pose[2]], robot.default_eps_n().unwrap());
     /// let report = robot.certify(&req).unwrap();
     /// assert!(report.measures.iter().all(|m| m.status == Status::Certified));
     ///
