@@ -944,13 +944,14 @@ fn cli_design_files_and_robots_commands() {
     let (code, out, _) = cli(&["robots", "list"]);
     assert_eq!(code, 0);
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines.len(), 3, "{out}");
+    assert_eq!(lines.len(), 4, "{out}");
     assert!(
         lines[0].starts_with("3rpr ")
             && lines[1].starts_with("3prr ")
             && lines[2].starts_with("agile-eye ")
+            && lines[3].starts_with("hexapod ")
     );
-    for name in ["3rpr", "3prr", "agile-eye"] {
+    for name in ["3rpr", "3prr", "agile-eye", "hexapod"] {
         let (code, out, _) = cli(&["robots", "show", name]);
         assert_eq!(code, 0);
         let shown = Design::from_toml_str(&out).unwrap();
