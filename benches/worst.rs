@@ -76,7 +76,7 @@ fn main() {
         let set = PoseSet::from_texts(&robot, region.as_deref(), phi, theta, sigma).expect("set");
         let spec = WorstSpec {
             set: set.clone(),
-            eps: robot.default_eps(),
+            eps: robot.default_eps_n::<3>().unwrap(),
             gap,
             options: Options {
                 max_boxes: max_cells,
@@ -112,7 +112,7 @@ fn main() {
         let mspec = MapSpec {
             domain,
             grid,
-            eps: robot.default_eps(),
+            eps: robot.default_eps_n::<3>().unwrap(),
             options: Options {
                 direction_diagnostic: false,
                 ..Options::default()

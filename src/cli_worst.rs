@@ -138,10 +138,25 @@ fn robot_of(c: &Common) -> Result<Robot, InputError> {
     })
 }
 
+/// The three values of a 3-joint robot (the worst-case studies are for those for now).
+fn three<T: Copy>(v: Vec<T>, arg: &'static str, robot: &Robot) -> Result<[T; 3], InputError> {
+    <[T; 3]>::try_from(v).map_err(|v| {
+        InputError::new(
+            arg,
+            format!(
+                "robot {} has {} joints; region and path studies are for robots of three \
+                 joints for now",
+                robot.name(),
+                v.len()
+            ),
+        )
+    })
+}
+
 fn spec_of(c: &Common, robot: &Robot, set: PoseSet) -> Result<WorstSpec, InputError> {
     let eps = match &c.eps {
-        Some(t) => parse_eps(robot, t)?,
-        None => robot.default_eps(),
+        Some(t) => three(parse_eps(robot, t)?, "--eps", robot)?,
+        None => three(robot.default_eps(), "--robot", robot)?,
     };
     let gap = parse_number(&c.gap, "--gap", "a finite number in (0, 1)", |x| {
         x > 0.0 && x < 1.0
@@ -240,8 +255,8 @@ pub fn run_path(a: &PathArgs) -> Result<Outcome, Failure> {
                 InputError::new("--line", format!("expected POSE..POSE, got {line:?}"))
             })?;
             let rename = |e: InputError| InputError::new("--line", e.message);
-            let p = parse_pose(&robot, p).map_err(rename)?;
-            let q = parse_pose(&robot, q).map_err(rename)?;
+            let p = three(parse_pose(&robot, p).map_err(rename)?, "--line", &robot)?;
+            let q = three(parse_pose(&robot, q).map_err(rename)?, "--line", &robot)?;
             vec![p.map(|r| r.f), q.map(|r| r.f)]
         }
         _ => {

@@ -56,10 +56,10 @@ fn q(s: &str) -> Real {
     .unwrap()
 }
 
-fn request(pose: [Real; 3], eps: [Real; 3]) -> Request<3> {
+fn request(pose: [Real; 3], eps: impl AsRef<[Real]>) -> Request<3> {
     Request {
         pose,
-        eps,
+        eps: eps.as_ref().try_into().expect("three joints"),
         options: Options {
             max_time: std::time::Duration::from_secs(5),
             ..Options::default()
@@ -96,7 +96,7 @@ fn planar_of(d: &Design) -> Planar {
             b: std::array::from_fn(|i| f2(m.legs[i].platform)),
             s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
         },
-        Geometry::Spherical3rrr(_) => panic!("not planar"),
+        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => panic!("not planar"),
     }
 }
 
@@ -126,7 +126,7 @@ fn robot_ik_dk(r: &Robot, pose: &[Real; 3], eps: f64, ts: &[[f64; 3]]) -> Option
         Kinematics::Rpr3Prismatic(m) => library_ik_dk(m, pose, eps, ts),
         Kinematics::Prr3(m) => library_ik_dk(m, pose, eps, ts),
         Kinematics::Rrr3(m) => library_ik_dk(m, pose, eps, ts),
-        Kinematics::Srrr3(_) => None,
+        Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => None,
     }
 }
 
@@ -396,7 +396,7 @@ fn random_design_with(family: Family, rng: &mut Rng, radial: bool) -> String {
                     base[0], base[1], plat[0], plat[1]
                 );
             }
-            Family::Spherical3rrr => unreachable!(),
+            Family::Spherical3rrr | Family::GoughStewart => unreachable!(),
         }
     }
     s
@@ -494,7 +494,7 @@ fn near_singular_pose(d: &Design, rng: &mut Rng) -> Option<[f64; 3]> {
                 [a[0] + r * dir[0], a[1] + r * dir[1]],
             )
         }
-        Geometry::Spherical3rrr(_) => return None,
+        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => return None,
     };
     Some([target[0] - b1[0], target[1] - b1[1], phi])
 }
@@ -701,7 +701,7 @@ fn error_messages_verbatim() {
     let cases: Vec<(String, &str)> = vec![
         (
             good.replace("family = \"3rrr\"", "family = \"3rr\""),
-            "line 4, column 10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr (did you mean \"3rrr\"?)",
+            "line 4, column 10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr, gough-stewart (did you mean \"3rrr\"?)",
         ),
         (
             good.replacen("platform = {", "platfrom = {", 2),
@@ -780,7 +780,7 @@ fn error_messages_verbatim() {
     let path = dir.join("bad.toml");
     std::fs::write(&path, &cases[0].0).unwrap();
     let e = Design::load(&path).unwrap_err().to_string();
-    assert_eq!(e, format!("{}:4:10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr (did you mean \"3rrr\"?)", path.display()));
+    assert_eq!(e, format!("{}:4:10: family: unknown family \"3rr\"; expected one of 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr, gough-stewart (did you mean \"3rrr\"?)", path.display()));
     let missing = dir.join("none.toml");
     assert!(Design::load(&missing)
         .unwrap_err()
@@ -944,13 +944,14 @@ fn cli_design_files_and_robots_commands() {
     let (code, out, _) = cli(&["robots", "list"]);
     assert_eq!(code, 0);
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines.len(), 3, "{out}");
+    assert_eq!(lines.len(), 4, "{out}");
     assert!(
         lines[0].starts_with("3rpr ")
             && lines[1].starts_with("3prr ")
             && lines[2].starts_with("agile-eye ")
+            && lines[3].starts_with("hexapod ")
     );
-    for name in ["3rpr", "3prr", "agile-eye"] {
+    for name in ["3rpr", "3prr", "agile-eye", "hexapod"] {
         let (code, out, _) = cli(&["robots", "show", name]);
         assert_eq!(code, 0);
         let shown = Design::from_toml_str(&out).unwrap();
@@ -963,7 +964,7 @@ fn cli_design_files_and_robots_commands() {
     assert_eq!(code, 2);
     assert_eq!(
         err.trim(),
-        "robacc-verify: error: NAME: unknown robot '4rpr' (known: 3rpr, 3prr, agile-eye)"
+        "robacc-verify: error: NAME: unknown robot '4rpr' (known: 3rpr, 3prr, agile-eye, hexapod)"
     );
 
     let file = format!("{}/examples/designs/3rrr.toml", env!("CARGO_MANIFEST_DIR"));
@@ -1033,7 +1034,7 @@ fn design_timing() {
     for (file, pose) in EXAMPLES {
         let r = Robot::from_design(load(file)).unwrap();
         let p = pose.map(q);
-        let e = r.default_eps();
+        let e: [Real; 3] = r.default_eps_n().unwrap();
         let req = request(p, e);
         let (mut tc, mut tf) = (f64::MAX, f64::MAX);
         for _ in 0..40 {
@@ -1050,6 +1051,7 @@ fn design_timing() {
                     Kinematics::Prr3(m) => corners(m, &p, &e),
                     Kinematics::Rrr3(m) => corners(m, &p, &e),
                     Kinematics::Srrr3(m) => corners(m, &p, &e),
+                    Kinematics::GoughStewart(_) => unreachable!("a 3-DOF design"),
                 });
             }
             tf = tf.min(t.elapsed().as_secs_f64() / 50.0);

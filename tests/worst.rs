@@ -60,7 +60,7 @@ fn planar_of(d: &Design) -> Planar {
             b: std::array::from_fn(|i| f2(m.legs[i].platform)),
             s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
         },
-        Geometry::Spherical3rrr(_) => panic!("not planar"),
+        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => panic!("not planar"),
     }
 }
 
@@ -81,7 +81,7 @@ fn independent(robot: &Robot) -> Errors {
 }
 
 fn eps_f(robot: &Robot) -> [f64; 3] {
-    robot.default_eps().map(|e| e.iv.inf())
+    robot.default_eps_n::<3>().unwrap().map(|e| e.iv.inf())
 }
 
 /// A random 3-RRR design (dimensions within ±10% of the example's).
@@ -108,7 +108,7 @@ fn random_rrr(rng: &mut Rng) -> Robot {
 /// `None` if the cell was not proved.
 fn check_cell(robot: &Robot, lo: [f64; 3], hi: [f64; 3], rng: &mut Rng) -> Option<usize> {
     let errors = independent(robot);
-    let upper = cell_upper(robot, lo, hi, &robot.default_eps(), 1e-4).ok()?;
+    let upper = cell_upper(robot, lo, hi, &robot.default_eps_n::<3>().unwrap(), 1e-4).ok()?;
     let eps = eps_f(robot);
     let mut poses: Vec<[f64; 3]> = (0..8)
         .map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { hi[k] } else { lo[k] }))
@@ -238,7 +238,7 @@ fn wide_pose_cells_bound_dense_samples_agile_eye() {
 fn spec(set: PoseSet, robot: &Robot, gap: f64, cells: usize) -> WorstSpec {
     WorstSpec {
         set,
-        eps: robot.default_eps(),
+        eps: robot.default_eps_n::<3>().unwrap(),
         gap,
         options: Options {
             max_boxes: cells,
@@ -315,7 +315,7 @@ fn region_bounds_the_map_and_dense_samples_and_its_witness_is_reproduced() {
                 phi: vec![0.0],
             },
             grid: 9,
-            eps: robot.default_eps(),
+            eps: robot.default_eps_n::<3>().unwrap(),
             options: Options::default(),
             method: Method::Both,
             command: String::new(),

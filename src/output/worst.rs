@@ -63,7 +63,7 @@ fn set_json(robot: &Robot, set: &PoseSet) -> Value {
     }
 }
 
-fn pose_json(labels: &[&str; 3], p: &[f64; 3]) -> Value {
+fn pose_json(labels: &[&str], p: &[f64; 3]) -> Value {
     let mut m = serde_json::Map::new();
     for k in 0..3 {
         m.insert(labels[k].to_string(), json!(p[k]));

@@ -171,11 +171,11 @@ pub struct GateReport {
     /// The design (as in the pose report).
     pub design: std::sync::Arc<Value>,
     /// Names of the pose coordinates.
-    pub pose_labels: [&'static str; 3],
+    pub pose_labels: Vec<&'static str>,
     /// Which pose coordinates are angles.
-    pub pose_is_angle: [bool; 3],
+    pub pose_is_angle: Vec<bool>,
     /// Which joints are revolute.
-    pub joint_is_angle: [bool; 3],
+    pub joint_is_angle: Vec<bool>,
     /// One result per requirement, in file order.
     pub results: Vec<RequirementResult>,
     /// Wall time (s).
@@ -334,7 +334,7 @@ impl GateReport {
             "counts": {"passed": p, "violated": v, "undecided": u},
             "units": {
                 "pose": pose_units,
-                "joints": self.joint_is_angle.map(unit),
+                "joints": self.joint_is_angle.iter().map(|a| unit(*a)).collect::<Vec<_>>(),
             },
             "requirements": reqs,
             "elapsed_s": self.elapsed_s,
@@ -388,7 +388,19 @@ pub fn check_one(
         name: req.name.clone(),
         message,
     };
-    let eps = req.eps.unwrap_or_else(|| robot.default_eps());
+    if robot.dof() != 3 {
+        return Err(err(format!(
+            "the gate handles robots of three joints for now; {} has {}",
+            robot.name(),
+            robot.dof()
+        )));
+    }
+    let eps = match req.eps {
+        Some(e) => e,
+        None => robot
+            .default_eps_n::<3>()
+            .ok_or_else(|| err("the robot's default eps is not of three joints".into()))?,
+    };
     let options = Options {
         rel_tol: req.gap(),
         ..opts.options.clone()
@@ -464,7 +476,7 @@ fn violation_text(req: &Requirement, robot: &Robot, w: &GateWitness, eps: &[Real
         "proved violated: error ≥ {} > max {} at nominal pose {}{where_}, joint offsets {}",
         show(w.value, req, Round::Down),
         show_max(req),
-        pose_text(&w.pose, robot.pose_is_angle()),
+        pose_text(&w.pose, &robot.pose_is_angle()),
         offsets_text(&w.offset, eps)
     )
 }
@@ -498,7 +510,7 @@ fn check_poses(
             };
             robot.certify(&request).map_err(|e| {
                 let what = match e {
-                    SetupError::Pose(_) => "",
+                    SetupError::Pose(_) | SetupError::Dof { .. } => "",
                     SetupError::Eps { .. } => "eps at ",
                 };
                 GateError::Requirement {
@@ -506,7 +518,7 @@ fn check_poses(
                     message: format!(
                         "{what}pose {} {}: {e}",
                         k + 1,
-                        pose_text(&pose.map(|c| c.f), robot.pose_is_angle())
+                        pose_text(&pose.map(|c| c.f), &robot.pose_is_angle())
                     ),
                 }
             })
@@ -535,7 +547,7 @@ fn check_poses(
                     format!(
                         "pose {} {} not certified: {}",
                         k + 1,
-                        pose_text(&poses[k].map(|c| c.f), robot.pose_is_angle()),
+                        pose_text(&poses[k].map(|c| c.f), &robot.pose_is_angle()),
                         m.reason.as_deref().unwrap_or("no reason given")
                     )
                 });
@@ -651,7 +663,7 @@ fn check_set(
             };
             format!(
                 "no bound for part of the target, {}: {}{more}",
-                extent_text(&f.extent, robot.pose_labels(), robot.pose_is_angle()),
+                extent_text(&f.extent, &robot.pose_labels(), &robot.pose_is_angle()),
                 f.reason
             )
         } else {
@@ -737,11 +749,11 @@ pub fn show_max(req: &Requirement) -> String {
 }
 
 /// A pose in user units: `(50 mm, 20 mm, 5°)`.
-pub fn pose_text(p: &[f64; 3], is_angle: [bool; 3]) -> String {
+pub fn pose_text(p: &[f64; 3], is_angle: &[bool]) -> String {
     let v: Vec<String> = p
         .iter()
         .zip(is_angle)
-        .map(|(v, a)| {
+        .map(|(v, &a)| {
             if a {
                 format!("{}°", format_sig(v.to_degrees(), 7, Round::Nearest))
             } else {
@@ -773,7 +785,7 @@ pub fn offsets_text(offset: &[f64], eps: &[Real; 3]) -> String {
 }
 
 /// The extent of a failed part: `x ∈ [a, b] mm, y ∈ …`.
-fn extent_text(e: &[[f64; 2]; 3], labels: [&str; 3], is_angle: [bool; 3]) -> String {
+fn extent_text(e: &[[f64; 2]; 3], labels: &[&str], is_angle: &[bool]) -> String {
     let v: Vec<String> = (0..3)
         .map(|k| {
             let (s, u) = if is_angle[k] {

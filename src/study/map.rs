@@ -451,6 +451,14 @@ impl MapSpec {
         if self.grid > MAX_GRID {
             return Err(MapError::Spec(format!("--grid must be at most {MAX_GRID}")));
         }
+        if robot.dof() != 3 {
+            return Err(MapError::Robot(format!(
+                "robot {} has {} degrees of freedom: maps are for the planar and spherical \
+                 (3-DOF) families",
+                robot.name(),
+                robot.dof()
+            )));
+        }
         let angles = robot.pose_is_angle();
         let domain_record = match &self.domain {
             Domain::Planar { region, phi } => {
@@ -711,13 +719,14 @@ fn cell_of(m: &crate::certify::MeasureReport) -> MeasureCell {
 }
 
 /// The refusal a setup error stands for.
-fn refusal_of(e: &SetupError) -> Refusal {
-    match e {
+fn refusal_of(e: &SetupError) -> Result<Refusal, MapError> {
+    Ok(match e {
         SetupError::Pose(PoseError::Unreachable(_)) => Refusal::Unreachable,
         SetupError::Pose(PoseError::Singular(_)) => Refusal::Singular,
         SetupError::Pose(PoseError::NotFinite { .. }) => Refusal::NotFinite,
         SetupError::Eps { .. } => Refusal::Eps,
-    }
+        SetupError::Dof { .. } => return Err(MapError::Robot(e.to_string())),
+    })
 }
 
 /// The node's result from a single-pose report (or refusal).
@@ -733,7 +742,7 @@ pub fn node_result(
         measures: Vec::new(),
     };
     Ok(match report {
-        Err(e) => refused(refusal_of(&e)),
+        Err(e) => refused(refusal_of(&e)?),
         Ok(r) => {
             let cells = measures
                 .iter()
@@ -776,6 +785,11 @@ pub fn certify_node(
         Kinematics::Prr3(m) => certify_summary(m, &req),
         Kinematics::Rrr3(m) => certify_summary(m, &req),
         Kinematics::Srrr3(m) => certify_summary(m, &req),
+        Kinematics::GoughStewart(_) => Err(SetupError::Dof {
+            robot: robot.name().to_string(),
+            dof: robot.dof(),
+            found: 3,
+        }),
     };
     let refused = |r| NodeResult {
         node,
@@ -784,7 +798,7 @@ pub fn certify_node(
         measures: Vec::new(),
     };
     Ok(match summary {
-        Err(e) => refused(refusal_of(&e)),
+        Err(e) => refused(refusal_of(&e)?),
         Ok(s) => {
             let mut cells = Vec::with_capacity(measures.len());
             for k in measures {

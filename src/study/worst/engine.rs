@@ -122,6 +122,11 @@ pub(super) fn run(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstE
         Kinematics::Prr3(m) => run_model(m, robot, spec),
         Kinematics::Rrr3(m) => run_model(m, robot, spec),
         Kinematics::Srrr3(m) => run_model(m, robot, spec),
+        Kinematics::GoughStewart(_) => Err(WorstError::Robot(format!(
+            "robot {}: worst-case studies are for the planar and spherical families (three \
+             joints) for now",
+            robot.name()
+        ))),
     }
 }
 
@@ -572,6 +577,9 @@ pub fn cell_upper(
         Kinematics::Prr3(m) => go(m, &c, eps, gap),
         Kinematics::Rrr3(m) => go(m, &c, eps, gap),
         Kinematics::Srrr3(m) => go(m, &c, eps, gap),
+        Kinematics::GoughStewart(_) => {
+            Err("worst-case cells are for robots of three joints".into())
+        }
     }
 }
 
