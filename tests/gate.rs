@@ -412,7 +412,7 @@ fn each_bad_field_has_its_one_line_error() {
             "robot = \"3rpr\"",
             "robot = \"3rp\"",
             "line 1, column 9: robot: unknown robot \"3rp\"; expected one of 3rpr, 3prr, \
-             agile-eye (did you mean \"3rpr\"?)",
+             agile-eye, hexapod (did you mean \"3rpr\"?)",
         ),
         (
             "robot = \"3rpr\"",

@@ -253,7 +253,7 @@ pub struct WorstReport {
 /// let set = PoseSet::from_texts(&robot, Some("disk:0.02"), Some("0deg"), None, None).unwrap();
 /// let spec = WorstSpec {
 ///     set,
-///     eps: robot.default_eps(),
+///     eps: robot.default_eps_n::<3>().unwrap(),
 ///     gap: 1e-3,
 ///     options: Options::default(),
 ///     measures: Some(vec!["position".into()]),
