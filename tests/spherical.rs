@@ -533,8 +533,12 @@ fn check_sound(rep: &PoseReport, fd: &FDesign, rs0: &M3, eps: f64, seed: u64) ->
         let t: V3 = std::array::from_fn(|k| w.offset[k]);
         assert!(t.iter().all(|x| x.abs() <= eps), "{what}: witness {t:?}");
         let at = f(&t).expect("DK at the witness")[idx];
+        // Attained: the true value at the witness is at least `lower` (to the float rounding
+        // of the independent evaluation), and `lower` is the verified value there, so close to
+        // it: next to a Type 1 singularity the point enclosure is wider than the rounding
+        // (seed 9681017001640374704, leg 1: 1.3e-9 relative), hence the looser second test.
         assert!(
-            (at - lower).abs() <= SLACK * lower,
+            at >= lower * (1.0 - SLACK) && at - lower <= 1e-7 * lower,
             "{what} {}: independent {at:e} at the witness vs lower {lower:e}",
             m.key
         );
@@ -651,4 +655,15 @@ fn agile_eye_design_contains_the_reference_values() {
             );
         }
     }
+}
+
+/// A case a random run found next to a Type 1 singularity: the verified value at the witness
+/// lies 1.3e-9 (relative) below the independent value there.
+#[test]
+fn near_type1_witness_enclosure_wider_than_rounding() {
+    certify_random(
+        9681017001640374704,
+        Some((1, 10f64.powf(-3.3507309243743872))),
+        1.75e-4,
+    );
 }
