@@ -810,7 +810,10 @@ fn the_example_gate_files_pass_and_fail_as_documented() {
     let phis = [0.0, 1f64.to_radians(), 2f64.to_radians()];
     let disk = rpr_max_over(&disk_poses(0.02, &phis), 0);
     let q = requirement(&j, "position over a small working disk");
-    assert!(q["upper"].as_f64().unwrap() >= disk && disk > 50e-6, "{disk} {q:#}");
+    assert!(
+        q["upper"].as_f64().unwrap() >= disk && disk > 50e-6,
+        "{disk} {q:#}"
+    );
     // gate-fails.toml: max 100 µm below the 115.85 µm of P2.
     let r = run(&["check", "examples/designs/gate-fails.toml"]);
     r.expect_code(1);
