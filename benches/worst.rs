@@ -84,6 +84,7 @@ fn main() {
                 ..Options::default()
             },
             measures: None,
+            threshold: None,
         };
         let t0 = Instant::now();
         let rep = certify_worst(&robot, &spec).expect("study");

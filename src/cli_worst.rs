@@ -173,6 +173,7 @@ fn spec_of(c: &Common, robot: &Robot, set: PoseSet) -> Result<WorstSpec, InputEr
             ..Options::default()
         },
         measures: None,
+        threshold: None,
     })
 }
 

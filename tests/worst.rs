@@ -246,6 +246,7 @@ fn spec(set: PoseSet, robot: &Robot, gap: f64, cells: usize) -> WorstSpec {
             ..Options::default()
         },
         measures: None,
+        threshold: None,
     }
 }
 
@@ -382,6 +383,61 @@ fn a_small_region_is_certified() {
         assert_eq!(m.status, Status::Certified, "{m:?} after {} cells", r.cells);
     }
     check_witnesses(&robot, &s, &r);
+}
+
+/// A threshold (the gate's `max`) settles cells as soon as they are decided: far above the
+/// maximum, the study stops at coarse cells with `upper ≤ threshold`; below it, as soon as a
+/// verified lower bound exceeds it. Checked against a separate run to a 1e-2 gap.
+#[test]
+fn a_threshold_stops_the_study_once_decided() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let set =
+        PoseSet::from_texts(&robot, Some("disk:0.004"), Some("0deg..0.2deg"), None, None).unwrap();
+    let reference = certify_worst(&robot, &spec(set.clone(), &robot, 1e-2, 4000)).unwrap();
+    let pos = &reference.measures[0];
+    assert_eq!(pos.status, Status::Certified);
+    let (l, u) = (pos.lower.unwrap(), pos.upper.unwrap());
+    let run = |t: f64| {
+        let mut s = spec(set.clone(), &robot, 1e-6, 4000);
+        s.measures = Some(vec!["position".into()]);
+        s.threshold = Some(robacc_verify::Interval::point(t));
+        (certify_worst(&robot, &s).unwrap(), s)
+    };
+    // Above: proved below the threshold, with fewer cells than the 1e-2 run.
+    let (above, s) = run(1.2 * u);
+    let m = &above.measures[0];
+    assert_eq!(m.status, Status::BudgetExhausted, "{m:?}");
+    assert_eq!(
+        m.reason.as_deref(),
+        Some("stopped once decided against the threshold")
+    );
+    let (la, ua) = (m.lower.unwrap(), m.upper.unwrap());
+    assert!(
+        ua <= 1.2 * u && la <= u && l <= ua,
+        "{la:e} {ua:e} vs [{l:e}, {u:e}]"
+    );
+    assert!(
+        above.cells < reference.cells,
+        "{} vs {}",
+        above.cells,
+        reference.cells
+    );
+    check_witnesses(&robot, &s, &above);
+    // Below: a verified lower bound above the threshold ends the study at once.
+    let (below, s) = run(0.8 * l);
+    let m = &below.measures[0];
+    assert_eq!(
+        m.reason.as_deref(),
+        Some("stopped once decided against the threshold")
+    );
+    assert!(m.lower.unwrap() > 0.8 * l && m.lower.unwrap() <= u);
+    assert!(
+        below.cells < reference.cells,
+        "{} vs {}",
+        below.cells,
+        reference.cells
+    );
+    check_witnesses(&robot, &s, &below);
 }
 
 /// The Tilt-and-Torsion set of the Agile Eye: wide cells in φ near small tilts are hard for

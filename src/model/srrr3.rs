@@ -232,21 +232,28 @@ fn rz<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
     [[c, -s, o], [s, c, o], [o, o, l]]
 }
 
-fn ry<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
-    let (o, l) = (B::cst(0.0), B::cst(1.0));
-    [[c, o, s], [o, l, o], [-s, o, c]]
-}
-
-/// `R_S = Rz(φ) Ry(θ) Rz(σ − φ)` from Tilt-and-Torsion angles.
+/// `R_S = Rz(φ) Ry(θ) Rz(σ − φ)` from Tilt-and-Torsion angles, computed as `A·Rz(σ)` with
+/// `A = Rz(φ) Ry(θ) Rz(−φ)`, the rotation by `θ` about the horizontal axis
+/// `k = (−sin φ, cos φ, 0)`: `A = I + sin θ [k]× + vers θ (k kᵀ − I)`, `vers θ = 2 sin²(θ/2)`.
+/// Every φ-dependent entry of `A` carries a factor `sin θ` or `vers θ`, so over an interval of
+/// φ at small tilt the enclosure stays narrow (the product `Rz(φ)·…·Rz(σ − φ)` would enclose
+/// each factor over the whole φ range and lose the cancellation).
 pub fn tt_rotation<B: Base>(pose: &[Real; 3]) -> [[B; 3]; 3] {
-    let (sp, cp) = B::real(pose[0]).sin_cos();
-    let (st, ct) = B::real(pose[1]).sin_cos();
-    let psi = Real {
-        iv: pose[2].iv - pose[0].iv,
-        f: pose[2].f - pose[0].f,
+    let (s, c) = B::real(pose[0]).sin_cos();
+    let st = B::real(pose[1]).sin_cos().0;
+    let half = Real {
+        iv: pose[1].iv / crate::interval::Interval::point(2.0),
+        f: pose[1].f / 2.0,
     };
-    let (ss, cs) = B::real(psi).sin_cos();
-    mat_mul(&mat_mul(&rz(sp, cp), &ry(st, ct)), &rz(ss, cs))
+    let v = B::cst(2.0) * B::real(half).sin_cos().0.sqr();
+    let one = B::cst(1.0);
+    let a = [
+        [one - v * c.sqr(), -(v * s * c), st * c],
+        [-(v * s * c), one - v * s.sqr(), st * s],
+        [-(st * c), -(st * s), one - v],
+    ];
+    let (ss, cs) = B::real(pose[2]).sin_cos();
+    mat_mul(&a, &rz(ss, cs))
 }
 
 /// Tilt-and-Torsion angles `(φ, θ, σ)` of a rotation `R_S` (φ = 0 when θ = 0).
@@ -741,6 +748,84 @@ mod tests {
         }
         assert_eq!(mm.working_mode(), "-,-,-");
         assert_eq!(m.working_mode(), "+,+,+");
+    }
+
+    /// `tt_rotation` (axis–angle form) encloses the plain product `Rz(φ) Ry(θ) Rz(σ − φ)`
+    /// computed in floats, at point poses and over wide poses (every float product at sampled
+    /// poses of the box lies in the enclosure); over φ ∈ [0, 2π] at θ ≤ 1e-3 the enclosure
+    /// stays as narrow as the tilt (the product form would enclose `Rz(φ)` over the circle).
+    #[test]
+    fn tt_rotation_encloses_the_product_and_keeps_the_phi_cancellation() {
+        fn product(p: [f64; 3]) -> [[f64; 3]; 3] {
+            let rz = |a: f64| {
+                [
+                    [a.cos(), -a.sin(), 0.0],
+                    [a.sin(), a.cos(), 0.0],
+                    [0.0, 0.0, 1.0],
+                ]
+            };
+            let ry = |a: f64| {
+                [
+                    [a.cos(), 0.0, a.sin()],
+                    [0.0, 1.0, 0.0],
+                    [-a.sin(), 0.0, a.cos()],
+                ]
+            };
+            let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
+                std::array::from_fn(|i| {
+                    std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())
+                })
+            };
+            mul(mul(rz(p[0]), ry(p[1])), rz(p[2] - p[0]))
+        }
+        let boxes: [([f64; 3], [f64; 3]); 4] = [
+            ([0.3, 0.2, 1.0], [0.3, 0.2, 1.0]),
+            ([-2.0, 1.0, -0.5], [-1.9, 1.05, -0.45]),
+            ([0.0, 0.0, 0.0], [std::f64::consts::TAU, 1e-3, 0.1]),
+            ([1.0, 3.0, 2.0], [1.2, 3.1, 2.2]),
+        ];
+        for (lo, hi) in boxes {
+            let pose: [Real; 3] =
+                std::array::from_fn(|k| Real::from_interval(Interval::new(lo[k], hi[k]).unwrap()));
+            let r = tt_rotation::<Interval>(&pose);
+            let rf = tt_rotation::<f64>(&pose.map(|p| Real::from_f64(p.f)));
+            for i in 0..=8 {
+                let t = i as f64 / 8.0;
+                let p: [f64; 3] = std::array::from_fn(|k| lo[k] + t * (hi[k] - lo[k]));
+                let q = [p[0], lo[1] + (1.0 - t) * (hi[1] - lo[1]), p[2]];
+                for pp in [p, q] {
+                    let m = product(pp);
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            let e = r[a][b];
+                            let tol = 1e-15;
+                            assert!(
+                                e.inf() - tol <= m[a][b] && m[a][b] <= e.sup() + tol,
+                                "{pp:?} [{a}][{b}]: {} not in {e}",
+                                m[a][b]
+                            );
+                        }
+                    }
+                }
+            }
+            if lo == hi {
+                let m = product(lo);
+                for a in 0..3 {
+                    for b in 0..3 {
+                        assert!(r[a][b].wid() < 1e-15 && (rf[a][b] - m[a][b]).abs() < 1e-15);
+                    }
+                }
+            }
+        }
+        // Narrow over the whole circle of φ at θ ≤ 1e-3 (σ ∈ [0, 0.1]).
+        let pose = [
+            Real::from_interval(Interval::new(0.0, std::f64::consts::TAU).unwrap()),
+            Real::from_interval(Interval::new(0.0, 1e-3).unwrap()),
+            Real::from_interval(Interval::new(0.0, 0.1).unwrap()),
+        ];
+        let r = tt_rotation::<Interval>(&pose);
+        let widest = r.iter().flatten().map(|e| e.wid()).fold(0.0, f64::max);
+        assert!(widest < 0.11, "{widest}");
     }
 
     /// The Agile Eye's frame and axes are exactly orthonormal, so the enclosures of the

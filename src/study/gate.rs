@@ -618,6 +618,8 @@ fn check_set(
         gap: req.gap(),
         options,
         measures: Some(vec![req.measure.to_string()]),
+        // Stop as soon as the requirement is decided.
+        threshold: Some(req.max.iv),
     };
     let rep = certify_worst(robot, &spec).map_err(|e| GateError::Requirement {
         name: req.name.clone(),

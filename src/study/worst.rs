@@ -10,6 +10,7 @@
 //! `region`/`path` commands and the accuracy gate ([`crate::study`]).
 
 use crate::bnb::{Options, Status};
+use crate::interval::Interval;
 use crate::quantity::{parse_quantity, Kind};
 use crate::robots::Robot;
 use crate::scalar::Real;
@@ -162,6 +163,15 @@ pub struct WorstSpec {
     pub options: Options,
     /// The measure keys to certify (`None`: every measure of the robot).
     pub measures: Option<Vec<String>>,
+    /// A value (SI, an enclosure of the exact value) to decide against instead of reaching
+    /// the gap (the accuracy gate's `max`). With it, a cell is settled as soon as its upper
+    /// bounds are `≤ threshold.inf()` for every measure, and the study stops as soon as every
+    /// measure has a verified lower bound `> threshold.sup()`; cells whose upper bound is
+    /// above the threshold are still refined to the gap. The bounds returned are as sound
+    /// as without it; their status is `Certified` only when the gap happens to be met, else
+    /// `BudgetExhausted` with the reason "stopped once decided against the threshold".
+    /// `None`: run to the gap.
+    pub threshold: Option<Interval>,
 }
 
 /// Where along a path ([`PoseSet::Path`]) a witness lies.
@@ -257,6 +267,7 @@ pub struct WorstReport {
 ///     gap: 1e-3,
 ///     options: Options::default(),
 ///     measures: Some(vec!["position".into()]),
+///     threshold: None,
 /// };
 /// let report = certify_worst(&robot, &spec).unwrap();
 /// let position = &report.measures[0];

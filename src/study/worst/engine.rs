@@ -620,8 +620,15 @@ fn certify_point<M: Model<3>>(
         .collect()
 }
 
+/// Whether measure `i` of a cell with upper bound `u` needs no more work: its upper meets the
+/// gap against the current lower bound, or (with a threshold) it is decided: `u` at most the
+/// threshold, or the measure's lower bound already above it.
+fn measure_done(u: f64, lower: f64, gap: f64, threshold: Option<Interval>) -> bool {
+    u <= lower / (1.0 - gap) || threshold.is_some_and(|t| u <= t.inf() || lower > t.sup())
+}
+
 /// The relative excess of a cell over the current lower bounds (`> 0`: still open).
-fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64) -> f64 {
+fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64, threshold: Option<Interval>) -> f64 {
     match &c.upper {
         None => f64::INFINITY,
         Some(u) => u
@@ -629,7 +636,7 @@ fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64) -> f64 {
             .enumerate()
             .map(|(i, &u)| {
                 let target = lower[i] / (1.0 - gap);
-                if u <= target {
+                if measure_done(u, lower[i], gap, threshold) {
                     f64::NEG_INFINITY
                 } else {
                     (u - target) / top[i].max(f64::MIN_POSITIVE)
@@ -653,6 +660,7 @@ fn run_model<M: Model<3>>(
     let gap = spec.gap;
     let eps = spec.eps;
     let max_cells = spec.options.max_boxes.max(1);
+    let threshold = spec.threshold;
 
     let mut best: Vec<Best> = vec![None; nm];
     let mut open: Vec<Cell> = initial_cells(set);
@@ -672,7 +680,9 @@ fn run_model<M: Model<3>>(
 
     // Evaluates a batch of fresh cells: certificate, then a point certificate in the cells
     // that are still open against `lower` (in parallel, results in order).
-    let evaluate = |batch: Vec<Cell>, lower: &[f64]| -> Vec<Evaluated> {
+    // (`first`: the starting cells, where a point is always certified so that the report has a
+    // lower bound and a witness even when a threshold settles everything at once.)
+    let evaluate = |batch: Vec<Cell>, lower: &[f64], first: bool| -> Vec<Evaluated> {
         batch
             .into_par_iter()
             .map(|mut c| {
@@ -690,11 +700,12 @@ fn run_model<M: Model<3>>(
                         c.reason = Some(why);
                     }
                 }
-                let open = c
-                    .upper
-                    .as_ref()
-                    .is_some_and(|u| u.iter().zip(lower).any(|(u, l)| *u > l / (1.0 - gap)));
-                let (pts, at) = match candidate(set, &c).filter(|_| open) {
+                let open = c.upper.as_ref().is_some_and(|u| {
+                    u.iter()
+                        .zip(lower)
+                        .any(|(u, l)| !measure_done(*u, *l, gap, threshold))
+                });
+                let (pts, at) = match candidate(set, &c).filter(|_| open || first) {
                     Some((pose, along)) => (
                         certify_point(model, pose, &eps, &measures, gap),
                         Some((pose, along)),
@@ -728,7 +739,7 @@ fn run_model<M: Model<3>>(
     };
 
     cells += open.len();
-    let first = evaluate(std::mem::take(&mut open), &vec![0.0; nm]);
+    let first = evaluate(std::mem::take(&mut open), &vec![0.0; nm], true);
     open = absorb(first, &mut best);
     if let PoseSet::Path { vertices } = set {
         // The vertices are poses of the path too (often where the worst case is).
@@ -785,10 +796,14 @@ fn run_model<M: Model<3>>(
         // Settle the cells that meet the gap.
         let (done, rest): (Vec<Cell>, Vec<Cell>) = open
             .into_iter()
-            .partition(|c| excess(c, &lower, &top, gap) == f64::NEG_INFINITY);
+            .partition(|c| excess(c, &lower, &top, gap, threshold) == f64::NEG_INFINITY);
         settled.extend(done);
         open = rest;
         if open.is_empty() {
+            break;
+        }
+        // Every measure proved above the threshold: decided, whatever the open cells hold.
+        if threshold.is_some_and(|t| lower.iter().all(|l| *l > t.sup())) {
             break;
         }
         if cells >= max_cells {
@@ -805,7 +820,7 @@ fn run_model<M: Model<3>>(
         let mut order: Vec<(f64, usize)> = open
             .iter()
             .enumerate()
-            .map(|(i, c)| (excess(c, &lower, &top, gap), i))
+            .map(|(i, c)| (excess(c, &lower, &top, gap, threshold), i))
             .collect();
         order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         let take = BATCH
@@ -825,7 +840,7 @@ fn run_model<M: Model<3>>(
             }
         }
         cells += children.len();
-        let results = evaluate(children, &lower);
+        let results = evaluate(children, &lower, false);
         keep.extend(absorb(results, &mut best));
         open = keep;
     }
@@ -895,6 +910,11 @@ fn run_model<M: Model<3>>(
             )
         } else if gap_met {
             (Status::Certified, None)
+        } else if threshold.is_some() && budget.is_none() {
+            (
+                Status::BudgetExhausted,
+                Some("stopped once decided against the threshold".into()),
+            )
         } else {
             (
                 Status::BudgetExhausted,
