@@ -93,6 +93,8 @@ fn main() {
             .measures
             .iter()
             .map(|m| match (m.lower, m.upper) {
+                // With unproved parts `upper` covers the rest only: no gap over the set.
+                _ if !rep.failed.is_empty() => format!("{} – (parts unproved)", m.key),
                 (Some(l), Some(u)) if u > 0.0 => format!("{} {:.2e}", m.key, (u - l) / u),
                 _ => format!("{} -", m.key),
             })

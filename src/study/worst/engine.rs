@@ -17,8 +17,9 @@
 //!   the Jacobians `dδ/dt`, the second derivatives: intervals from `nom_i`, with floats
 //!   (`nom_f`, `centre_f`, the preconditioners) only choosing centres and preconditioners,
 //!   which any value makes valid;
-//! - the fast path (`fastpath.rs`): the monotone, signed, line-lemma and convexity tests are
-//!   sign tests of interval enclosures over the cells of the joint box, hence uniform over
+//! - the fast path (`fastpath.rs`) is not used for cells (a short branch and bound is cheaper
+//!   there, see `certify_cell`); the argument for it, should it be used again: its monotone,
+//!   signed, line-lemma and convexity tests are sign tests of interval enclosures over the cells of the joint box, hence uniform over
 //!   the poses; the mean-value corner bounds use `δ(0) = 0` (true at every pose); the
 //!   "irrelevant cell" test compares with a verified corner's lower end, a uniform lower
 //!   bound; so for every pose of the cell the maximum is at a corner, and the largest upper
@@ -62,7 +63,6 @@ use super::{
 };
 use crate::bnb::{maximise, Options, Status};
 use crate::certify::{certify_pose, Method, Request};
-use crate::fastpath::analyse;
 use crate::interval::Interval;
 use crate::measure::Measure;
 use crate::model::{Model, PoseError};
@@ -78,9 +78,10 @@ pub const BATCH: usize = 32;
 /// How many halvings (of the widest starting scaled width) a failing cell is split before it
 /// is reported as failed.
 pub const FAIL_DEPTH: i32 = 10;
-/// Branch-and-bound nodes per measure for one cell certificate (when the fast path cannot
-/// prove the corners exact); its upper is sound whatever the budget.
-const CELL_BOXES: usize = 400;
+/// Branch-and-bound nodes per measure for one cell certificate; its upper is sound whatever
+/// the budget. Measured (2026-12-21, 3-RPR disk 0.05 m and a path, gaps 0.1 to 1e-5): 20 to
+/// 400 nodes give the same cells and bounds; 50 keeps a margin, 8 is worse.
+const CELL_BOXES: usize = 50;
 /// Branch-and-bound nodes per measure of a point certificate (lower bounds).
 const POINT_BOXES: usize = 20_000;
 
@@ -518,28 +519,19 @@ fn certify_cell<M: Model<3>>(
         direction_diagnostic: false,
         ..Options::default()
     };
-    let fast = analyse(&p, measures, &opts);
+    // A short branch and bound, no fast path: over a cell of poses the fast path's sign tests
+    // mostly fail after most of their work, and where they succeed the bound is the same
+    // (measured: identical cells and bounds, 1.7–4× less time; see CELL_BOXES).
     let mut out = Vec::with_capacity(measures.len());
-    for (i, m) in measures.iter().enumerate() {
-        let from_fast = fast
-            .as_ref()
-            .and_then(|f| f[i].certified)
-            .filter(|b| b[1].is_finite())
-            .map(|b| b[1]);
-        let u = match from_fast {
-            Some(u) => u,
-            None => {
-                let b = maximise(&p, *m, &opts);
-                if b.status == Status::NotCertified || !b.upper.is_finite() {
-                    return CellCert::Failed(
-                        b.reason
-                            .unwrap_or_else(|| "the branch and bound proved no bound".into()),
-                    );
-                }
-                b.upper
-            }
-        };
-        out.push(u);
+    for m in measures {
+        let b = maximise(&p, *m, &opts);
+        if b.status == Status::NotCertified || !b.upper.is_finite() {
+            return CellCert::Failed(
+                b.reason
+                    .unwrap_or_else(|| "the branch and bound proved no bound".into()),
+            );
+        }
+        out.push(b.upper);
     }
     CellCert::Upper(out)
 }
