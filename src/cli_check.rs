@@ -18,7 +18,8 @@ upper bound of the measure's maximum over the requirement's poses (a region, a l
 poses, a path or a line) is at most max, violated when a verified lower bound exceeds max
 (the violating nominal pose and joint errors are printed), undecided otherwise (the bounds
 straddle max, a singularity may be within reach, a budget ran out; the reason is printed).
-A built-in robot is checked with a file holding `robot = \"3rpr\"` and the requirements.";
+A built-in robot is checked with a file holding `robot = \"3rpr\"` and the requirements.
+The hexapod (six joints) takes lists of poses only, six coordinates each.";
 
 /// The exit codes of `check` (keep in step with the README).
 pub const CHECK_EXIT_CODES: &str = "\

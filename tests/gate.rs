@@ -1130,3 +1130,414 @@ fn path_and_line_requirements_pass_and_fail_against_fine_sampling() {
     assert_eq!(b["verdict"], "violated", "{b:#}");
     assert!(b["witness"]["along"]["segment"].as_u64().unwrap() <= 1);
 }
+
+// ---------------------------------------------------------------------------------------
+// The hexapod (six joints): `poses` targets
+
+#[path = "common/hexapod.rs"]
+mod hx;
+
+/// Poses of the hexapod as written (`x, y, z` in mm, angles in degrees): the README's
+/// example pose and two of the workspace grid of README "The hexapod", where the maxima are
+/// proved to be at corners of the joint box.
+const HEX_POSES: [[&str; 6]; 3] = [
+    ["0", "0", "500", "0", "5", "0"],
+    ["50", "-50", "450", "120", "15", "-30"],
+    ["-50", "0", "550", "300", "10", "30"],
+];
+
+/// How the table prints each of [`HEX_POSES`].
+const HEX_POSE_TEXTS: [&str; 3] = [
+    "(0 mm, 0 mm, 500 mm, 0°, 5°, 0°)",
+    "(50 mm, -50 mm, 450 mm, 120°, 15°, -30°)",
+    "(-50 mm, 0 mm, 550 mm, 300°, 10°, 30°)",
+];
+
+const HEX_KEYS: [&str; 3] = ["position", "tilt", "torsion"];
+
+/// A pose of [`HEX_POSES`] in SI (m, rad).
+fn hex_si(p: &[&str; 6]) -> [f64; 6] {
+    std::array::from_fn(|k| {
+        let v: f64 = p[k].parse().unwrap();
+        if k < 3 {
+            v / 1e3
+        } else {
+            v.to_radians()
+        }
+    })
+}
+
+/// The `poses = [...]` line of [`HEX_POSES`].
+fn hex_poses_target() -> String {
+    let one = |p: &[&str; 6]| {
+        let v: Vec<String> = (0..6)
+            .map(|k| format!("\"{}{}\"", p[k], if k < 3 { "mm" } else { "deg" }))
+            .collect();
+        format!("[{}]", v.join(", "))
+    };
+    let all: Vec<String> = HEX_POSES.iter().map(one).collect();
+    format!("poses = [{}]", all.join(", "))
+}
+
+/// The independent maximum of each measure (position, tilt, torsion) over the 64 corners of
+/// the box `|t_k| ≤ eps` at each pose of [`HEX_POSES`] (`tests/common/hexapod.rs`: Newton on
+/// `(p, R)`): a lower bound of the true maximum, equal to it where it is at a corner.
+fn hex_corner_max(eps: f64) -> [[f64; 3]; 3] {
+    let h = hx::reference();
+    let corners = hx::box_points(eps, 0, 0, &mut hx::Rng(1));
+    assert_eq!(corners.len(), 64);
+    HEX_POSES.map(|p| {
+        hx::sampled_max(&h, &hx::pose(hex_si(&p)), &corners).expect("independent DK converges")
+    })
+}
+
+/// The independent error `(position, tilt, torsion)` at joint offsets `t` of a pose (SI).
+fn hex_at(p: [f64; 6], t: &[f64]) -> [f64; 3] {
+    let h = hx::reference();
+    let x0 = hx::pose(p);
+    let q0 = h.ik(&x0);
+    let q: [f64; 6] = std::array::from_fn(|i| q0[i] + t[i]);
+    hx::errors(&x0, &h.dk(&q, &x0).expect("independent DK converges"))
+}
+
+fn arcsec(v: f64) -> String {
+    format!("{:.4}arcsec", v.to_degrees() * 3600.0)
+}
+
+fn offsets(w: &Value) -> Vec<f64> {
+    w["offset"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn hexapod_requirements_pass_above_the_independent_corner_maxima() {
+    let m = hex_corner_max(10e-6);
+    let worst: [f64; 3] = std::array::from_fn(|j| m.iter().map(|p| p[j]).fold(0.0, f64::max));
+    assert!(worst[0] > 10e-6 && worst[0] < 100e-6, "{worst:?}");
+    let target = hex_poses_target();
+    let d = dir("hexapod-pass");
+    let file = write(
+        &d,
+        "hexapod.toml",
+        &format!(
+            "robot = \"hexapod\"\n{}{}{}",
+            req("pos", "position", &um(1.5 * worst[0]), &target),
+            req("tilt", "tilt", &arcsec(1.5 * worst[1]), &target),
+            req(
+                "torsion",
+                "torsion",
+                &arcsec(1.5 * worst[2]),
+                &format!(
+                    "{target}\neps = [\"10um\", \"10um\", \"10um\", \"10um\", \"10um\", \"10um\"]"
+                )
+            ),
+        ),
+    );
+    let r = run(&["check", &file, "--format", "json"]);
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(j["robot"], "hexapod");
+    assert_eq!(j["verdict"], "passed");
+    for (k, name) in ["pos", "tilt", "torsion"].into_iter().enumerate() {
+        let q = requirement(&j, name);
+        assert_eq!(q["verdict"], "passed", "{q:#}");
+        assert_eq!(q["measure"], HEX_KEYS[k]);
+        assert_eq!(q["status"], "certified");
+        assert_eq!(q["evaluated"], 3);
+        let (lo, up) = (q["lower"].as_f64().unwrap(), q["upper"].as_f64().unwrap());
+        // The certified maximum is at least the independent corner maximum, at most max; the
+        // corners are where the maxima are (README), so the bounds meet it.
+        assert!(up >= worst[k] * (1.0 - 1e-9), "{q:#} vs {}", worst[k]);
+        assert!(up <= q["max"].as_f64().unwrap());
+        assert!(
+            (lo - worst[k]).abs() <= 1e-9 * worst[k],
+            "{q:#} vs {}",
+            worst[k]
+        );
+        // The witness is re-evaluated independently.
+        let w = &q["witness"];
+        let i = w["pose_index"].as_u64().unwrap() as usize;
+        let t = offsets(w);
+        assert_eq!(t.len(), 6);
+        assert!(t.iter().all(|t| t.abs() <= 10e-6), "{t:?}");
+        let indep = hex_at(hex_si(&HEX_POSES[i]), &t)[k];
+        assert!((indep - lo).abs() <= 1e-9 * lo, "{indep} vs {lo}");
+    }
+    // The table: one line per requirement, within 100 columns.
+    let r = run(&["check", &file]);
+    r.expect_code(0);
+    let out = r.stdout();
+    assert!(out.starts_with("robot hexapod: 3 requirements"), "{out}");
+    assert!(out.lines().all(|l| l.chars().count() <= 100), "{out}");
+    assert!(out.contains("3 passed, 0 violated, 0 undecided"), "{out}");
+}
+
+#[test]
+fn hexapod_requirement_violated_with_its_six_coordinate_witness() {
+    let m = hex_corner_max(10e-6);
+    // The worst pose for the position error, well apart from the others.
+    let (worst, wm) = (0..3)
+        .map(|i| (i, m[i][0]))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let max = 0.5 * wm;
+    let d = dir("hexapod-violated");
+    let file = write(
+        &d,
+        "hexapod.toml",
+        &format!(
+            "robot = \"hexapod\"\n{}{}",
+            req("pos", "position", &um(max), &hex_poses_target()),
+            req(
+                "tilt",
+                "tilt",
+                &arcsec(1.5 * m[1][1]),
+                "poses = [[\"50mm\", \"-50mm\", \"450mm\", \"120deg\", \"15deg\", \"-30deg\"]]"
+            ),
+        ),
+    );
+    let junit = d.join("junit.xml");
+    let r = run(&[
+        "check",
+        &file,
+        "--format",
+        "json",
+        "--junit",
+        &junit.display().to_string(),
+    ]);
+    r.expect_code(1);
+    let j = r.json();
+    assert_eq!(j["verdict"], "violated");
+    assert_eq!(j["counts"]["passed"], 1);
+    assert_eq!(j["counts"]["violated"], 1);
+    let q = requirement(&j, "pos");
+    assert_eq!(q["verdict"], "violated", "{q:#}");
+    let w = &q["witness"];
+    assert_eq!(w["pose_index"], worst, "{w:#}");
+    // Six pose coordinates, the pose as written (SI).
+    let labels = ["x", "y", "z", "phi", "theta", "sigma"];
+    let pose_obj = w["pose"].as_object().unwrap();
+    assert_eq!(pose_obj.len(), 6, "{w:#}");
+    let p = hex_si(&HEX_POSES[worst]);
+    for (k, l) in labels.iter().enumerate() {
+        let v = pose_obj[*l].as_f64().unwrap();
+        assert!((v - p[k]).abs() <= 1e-15, "{l}: {v} vs {}", p[k]);
+    }
+    let t = offsets(w);
+    assert_eq!(t.len(), 6);
+    assert!(t.iter().all(|t| t.abs() <= 10e-6), "{t:?}");
+    // The witness is checked independently: the error there exceeds max.
+    let value = w["value"].as_f64().unwrap();
+    let indep = hex_at(p, &t)[0];
+    assert!((indep - value).abs() <= 1e-9 * value, "{indep} vs {value}");
+    assert!(indep > max);
+    assert_eq!(q["lower"].as_f64().unwrap(), value);
+    // The table, stderr and the JUnit failure print the violating pose (six coordinates) and
+    // the six joint offsets.
+    let r = run(&["check", &file]);
+    r.expect_code(1);
+    let flat = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+    let out = flat(&r.stdout());
+    let at = format!(
+        "nominal pose {} (pose {})",
+        HEX_POSE_TEXTS[worst],
+        worst + 1
+    );
+    assert!(out.contains("VIOLATED") && out.contains(&at), "{out}");
+    let err = r.stderr();
+    assert!(
+        err.contains("violated: 1 requirement violated; requirement \"pos\"") && err.contains(&at),
+        "{err}"
+    );
+    let offsets_text = out
+        .split("joint offsets (")
+        .nth(1)
+        .and_then(|s| s.split(")·ε").next())
+        .unwrap_or_else(|| panic!("{out}"));
+    assert_eq!(offsets_text.split(',').count(), 6, "{out}");
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    assert!(
+        xml.contains("<failure") && xml.contains(HEX_POSE_TEXTS[worst]),
+        "{xml}"
+    );
+}
+
+#[test]
+fn hexapod_json_has_six_pose_coordinates_and_six_joints() {
+    let target = "poses = [[\"0\", \"0\", \"500mm\", \"0\", \"5deg\", \"0\"]]\neps = [\"10um\", \"10um\", \"10um\", \"10um\", \"10um\", \"20um\"]";
+    let d = dir("hexapod-json");
+    let file = write(
+        &d,
+        "hexapod.toml",
+        &format!(
+            "robot = \"hexapod\"\n{}",
+            req("tilt", "tilt", "1deg", target)
+        ),
+    );
+    let r = run(&["check", &file, "--format", "json"]);
+    r.expect_code(0);
+    let j = r.json();
+    assert_eq!(j["schema"], "robacc-verify/check/1");
+    let units = &j["units"];
+    let pose_units: Vec<(&str, &str)> = ["x", "y", "z", "phi", "theta", "sigma"]
+        .iter()
+        .map(|l| (*l, units["pose"][*l].as_str().unwrap()))
+        .collect();
+    assert_eq!(
+        pose_units,
+        [
+            ("x", "m"),
+            ("y", "m"),
+            ("z", "m"),
+            ("phi", "rad"),
+            ("theta", "rad"),
+            ("sigma", "rad")
+        ]
+    );
+    assert_eq!(units["pose"].as_object().unwrap().len(), 6);
+    assert_eq!(
+        units["joints"],
+        serde_json::json!(["m", "m", "m", "m", "m", "m"])
+    );
+    let q = requirement(&j, "tilt");
+    assert_eq!(q["unit"], "rad");
+    assert_eq!(q["target"]["kind"], "poses");
+    let p = q["target"]["poses"].as_array().unwrap();
+    assert_eq!(p.len(), 1);
+    assert_eq!(p[0].as_array().unwrap().len(), 6);
+    assert_eq!(p[0][2].as_f64(), Some(0.5));
+    assert_eq!(q["eps"].as_array().unwrap().len(), 6);
+    assert_eq!(q["eps"][5].as_f64(), Some(2e-5));
+    let w = &q["witness"];
+    assert_eq!(w["pose"].as_object().unwrap().len(), 6, "{w:#}");
+    assert_eq!(w["pose"]["z"].as_f64(), Some(0.5));
+    assert!((w["pose"]["theta"].as_f64().unwrap() - 5f64.to_radians()).abs() <= 1e-16);
+    assert_eq!(offsets(w).len(), 6);
+    assert_eq!(w["pose_index"], 0);
+    assert!(w["along"].is_null());
+    // The library's witness: the whole pose through `nominal_pose`.
+    let design = Design::load(Path::new(&file)).unwrap();
+    let robot = gate::robot_of(&design).unwrap();
+    let rep = gate::check(&robot, &design.requirements, &GateOptions::default()).unwrap();
+    let w = rep.results[0].witness.as_ref().unwrap();
+    let pose = w.nominal_pose(&rep.results[0].requirement);
+    assert_eq!(pose.len(), 6);
+    assert_eq!(pose[2], 0.5);
+    assert_eq!(w.pose, [0.0, 0.0, 0.5]);
+}
+
+#[test]
+fn hexapod_design_files_take_requirements_and_round_trip() {
+    // A full gough-stewart design file (the built-in's) with [[requirement]] tables.
+    let base = std::fs::read_to_string("src/design/builtin/hexapod.toml").unwrap();
+    let m = hex_corner_max(10e-6);
+    let text = format!(
+        "{base}{}",
+        req(
+            "pos",
+            "position",
+            &um(1.5 * m[0][0]),
+            "poses = [[\"0\", \"0\", \"500mm\", \"0\", \"5deg\", \"0\"]]\neps = \"10um\""
+        )
+    );
+    let d = Design::from_toml_str(&text).unwrap();
+    assert_eq!(d.builtin(), None);
+    assert_eq!(d.requirements.len(), 1);
+    let r = &d.requirements[0];
+    let Target::Poses(p) = &r.target else {
+        panic!("{:?}", r.target)
+    };
+    assert_eq!(p[0].len(), 6);
+    assert_eq!(p[0][2].f, 0.5);
+    assert_eq!(r.eps.unwrap().len(), 6);
+    let again = Design::from_toml_str(&d.to_toml_string()).unwrap();
+    assert_eq!(again.requirements, d.requirements);
+    assert!(again == d);
+    let dd = dir("hexapod-design");
+    let file = write(&dd, "design.toml", &text);
+    let r = run(&["check", &file, "--format", "json"]);
+    r.expect_code(0);
+    let j = r.json();
+    let q = requirement(&j, "pos");
+    assert!(
+        q["upper"].as_f64().unwrap() >= m[0][0] * (1.0 - 1e-9),
+        "{q:#}"
+    );
+    // The example file passes.
+    run(&["check", "examples/designs/hexapod-gate.toml"]).expect_code(0);
+}
+
+#[test]
+fn hexapod_refuses_region_and_path_targets_naming_the_requirement() {
+    let d = dir("hexapod-refused");
+    for (target, key) in [
+        ("region = \"disk:10mm\"", "region"),
+        ("theta_max = \"10deg\"", "theta_max"),
+        ("path = \"p.csv\"", "path"),
+        ("line = \"0,0,0..1mm,0,0\"", "line"),
+    ] {
+        let file = write(
+            &d,
+            &format!("{key}.toml"),
+            &format!(
+                "robot = \"hexapod\"\n{}",
+                req("reach", "position", "20um", target)
+            ),
+        );
+        let r = run(&["check", &file]);
+        r.expect_code(2);
+        assert!(r.stdout().is_empty(), "{}", r.context());
+        let e = r.stderr();
+        assert!(
+            e.contains(&format!("requirement[1].{key}: requirement \"reach\": "))
+                && e.contains("not available for a robot of six joints")
+                && e.contains("robots of three joints only")
+                && e.lines().count() == 1,
+            "{}",
+            r.context()
+        );
+    }
+    // Other hexapod mistakes: a 3-RPR measure, three coordinates, three ε.
+    let cases = [
+        (
+            "measure = \"orientation\"\nmax = \"1deg\"\nposes = [[0, 0, 0.5, 0, 0, 0]]",
+            "unknown measure \"orientation\"; expected one of position, tilt, torsion",
+        ),
+        (
+            "measure = \"tilt\"\nmax = \"1deg\"\nposes = [[0, 0, 0.5]]",
+            "expected a pose: an array of six quantities (x, y, z, phi, theta, sigma), found an \
+             array of 3 values",
+        ),
+        (
+            "measure = \"tilt\"\nmax = \"1deg\"\neps = [\"1um\", \"1um\", \"1um\"]\nposes = [[0, 0, 0.5, 0, 0, 0]]",
+            "expected one quantity, or an array of six, found an array of 3 values",
+        ),
+    ];
+    for (body, message) in cases {
+        let e = err(&format!(
+            "robot = \"hexapod\"\n[[requirement]]\nname = \"x\"\n{body}\n"
+        ));
+        assert!(e.contains(message), "{e}");
+    }
+    // The library refuses the same for a robot of six joints given a region requirement
+    // (parsed for a planar robot): no study is run.
+    let planar = Design::from_toml_str(&format!(
+        "robot = \"3rpr\"\n{}",
+        req("disk", "position", "20um", "region = \"disk:10mm\"")
+    ))
+    .unwrap();
+    let hexapod = robacc_verify::robots::Robot::by_name("hexapod", None).unwrap();
+    let e = gate::check(&hexapod, &planar.requirements, &GateOptions::default())
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.starts_with(
+            "requirement \"disk\": a region target is not available for a robot of six joints"
+        ),
+        "{e}"
+    );
+}

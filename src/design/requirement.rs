@@ -21,7 +21,8 @@
 //!   default `0`): spherical robots, every Tilt-and-Torsion orientation with tilt
 //!   `θ ≤ theta_max`, any azimuth and torsion in the range;
 //! - `poses = [["10mm", "0", "5deg"], ...]`: these nominal poses (the robot's pose
-//!   coordinates, as for `pose --pose`);
+//!   coordinates, as for `pose --pose`: three, or six for `gough-stewart`,
+//!   `[x, y, z, phi, theta, sigma]`);
 //! - `path = "paths/pick.csv"`: the polyline through the poses of a CSV file (one pose per
 //!   line, as for `--pose`; `#` comments, blank lines and a header line naming the pose
 //!   coordinates are skipped; at least two poses), relative to the design file;
@@ -29,7 +30,13 @@
 //!
 //! A requirement holds when the certified maximum of the measure over every nominal pose of
 //! the target and every joint error in its box is at most `max`.
+//!
+//! Robots of six joints (`gough-stewart`, the built-in `hexapod`: measures `position`, `tilt`,
+//! `torsion`) take `poses` targets only: the region and path studies are for robots of three
+//! joints, and the other targets are refused with a message naming the requirement
+//! ([`unsupported_target`]). `eps` is then one quantity or an array of six.
 
+use std::ops::Deref;
 use std::path::{Path, PathBuf};
 
 use super::node::{Node, V};
@@ -37,6 +44,7 @@ use super::{
     array, expected, fail, found, get, item_path, join, nearest, positive, quantity, require,
     table, DesignErrorKind, Family, Mv, R,
 };
+use crate::model::gough_stewart::HEXAPOD_LABELS;
 use crate::quantity::{parse_list, Kind, ListError, Unit};
 use crate::scalar::Real;
 use crate::study::map::Region;
@@ -80,8 +88,9 @@ pub enum Target {
         /// `a..b` or one angle; `None`: `0`.
         sigma: Option<String>,
     },
-    /// These nominal poses (exact values, the robot's pose coordinates in SI units).
-    Poses(Vec<[Real; 3]>),
+    /// These nominal poses (exact values, the robot's pose coordinates in SI units: three
+    /// per pose, or six for `gough-stewart`).
+    Poses(Vec<Vec<Real>>),
     /// The polyline through the poses of a CSV file ([`parse_path`]), read when the
     /// requirement is checked.
     Path {
@@ -91,13 +100,100 @@ pub enum Target {
         /// was loaded from a file), else as written.
         resolved: PathBuf,
     },
-    /// The straight segment between two poses (exact values, SI).
+    /// The straight segment between two poses (exact values, SI; robots of three pose
+    /// coordinates only).
     Line {
         /// Start.
         from: [Real; 3],
         /// End.
         to: [Real; 3],
     },
+}
+
+impl Target {
+    /// The key the target is written with: `region`, `theta_max`, `poses`, `path`, `line`.
+    pub fn key(&self) -> &'static str {
+        match self {
+            Target::Region { .. } => "region",
+            Target::Tilt { .. } => "theta_max",
+            Target::Poses(_) => "poses",
+            Target::Path { .. } => "path",
+            Target::Line { .. } => "line",
+        }
+    }
+}
+
+/// Why a target other than `poses` is refused for a robot of `dof` joints (six): the region
+/// and path studies ([`crate::study::worst`]) handle robots of three joints only. `labels`
+/// are the robot's pose coordinates (for the hint).
+pub fn unsupported_target(key: &str, dof: usize, labels: &[&str]) -> String {
+    let what = match key {
+        "theta_max" => "a theta_max target (every tilt of a cone)",
+        "region" => "a region target",
+        "path" => "a path target",
+        "line" => "a line target",
+        other => other,
+    };
+    format!(
+        "{what} is not available for a robot of {} joints yet: the region and path studies \
+         (regions, cones of tilts, paths, lines) handle robots of three joints only; give the \
+         poses to check instead (poses = [[{}], ...])",
+        count_word(dof),
+        labels.join(", ")
+    )
+}
+
+/// `three`, `six`, or the number.
+pub(crate) fn count_word(n: usize) -> String {
+    match n {
+        3 => "three".into(),
+        6 => "six".into(),
+        n => n.to_string(),
+    }
+}
+
+/// The most joints of a robot (the Gough–Stewart platforms have six).
+const MAX_JOINTS: usize = 6;
+
+/// ε of the joints of a requirement: one exact value per joint (three, or six for
+/// `gough-stewart`). Reads as a slice (`eps[1]`, `eps.len()`, `eps.iter()`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointEps {
+    len: usize,
+    values: [Real; MAX_JOINTS],
+}
+
+impl JointEps {
+    /// The ε of `values` (one per joint); `None` unless there are 1 to 6.
+    pub fn new(values: &[Real]) -> Option<JointEps> {
+        let first = *values.first()?;
+        if values.len() > MAX_JOINTS {
+            return None;
+        }
+        let mut v = [first; MAX_JOINTS];
+        v[..values.len()].copy_from_slice(values);
+        Some(JointEps {
+            len: values.len(),
+            values: v,
+        })
+    }
+
+    /// The values, one per joint.
+    pub fn as_slice(&self) -> &[Real] {
+        &self.values[..self.len]
+    }
+
+    /// The values as an array of `N` (`None` unless there are `N` joints).
+    pub fn to_array<const N: usize>(&self) -> Option<[Real; N]> {
+        self.as_slice().try_into().ok()
+    }
+}
+
+impl Deref for JointEps {
+    type Target = [Real];
+    fn deref(&self) -> &[Real] {
+        self.as_slice()
+    }
 }
 
 /// One accuracy requirement.
@@ -117,8 +213,8 @@ pub struct Requirement {
     pub max_unit: Option<Unit>,
     /// The nominal poses.
     pub target: Target,
-    /// ε of the joints for this requirement (`None`: the design's default).
-    pub eps: Option<[Real; 3]>,
+    /// ε of the joints for this requirement, one per joint (`None`: the design's default).
+    pub eps: Option<JointEps>,
     /// The relative gap of its certificates (`None`: [`DEFAULT_GAP`]).
     pub gap: Option<f64>,
     /// The line of the file its table starts at (TOML files only).
@@ -151,15 +247,26 @@ impl Requirement {
 pub fn measures_of(family: Family) -> &'static [(&'static str, Kind)] {
     match family {
         Family::Spherical3rrr => &[("tilt", Kind::Angle), ("torsion", Kind::Angle)],
+        Family::GoughStewart => &[
+            ("position", Kind::Length),
+            ("tilt", Kind::Angle),
+            ("torsion", Kind::Angle),
+        ],
         _ => &[("position", Kind::Length), ("orientation", Kind::Angle)],
     }
 }
 
-/// The pose coordinates of a family: names and kinds (the `--pose` order).
-pub fn pose_coordinates(family: Family) -> ([&'static str; 3], [Kind; 3]) {
+/// The pose coordinates of a family: names and kinds (the `--pose` order; three, or six for
+/// `gough-stewart`).
+pub fn pose_coordinates(family: Family) -> (&'static [&'static str], &'static [Kind]) {
+    use Kind::{Angle, Length};
     match family {
-        Family::Spherical3rrr => (["phi", "theta", "sigma"], [Kind::Angle; 3]),
-        _ => (["x", "y", "phi"], [Kind::Length, Kind::Length, Kind::Angle]),
+        Family::Spherical3rrr => (&["phi", "theta", "sigma"], &[Angle; 3]),
+        Family::GoughStewart => (
+            &HEXAPOD_LABELS,
+            &[Length, Length, Length, Angle, Angle, Angle],
+        ),
+        _ => (&["x", "y", "phi"], &[Length, Length, Angle]),
     }
 }
 
@@ -183,22 +290,25 @@ fn invalid<T>(n: &Node, path: &str, message: String) -> R<T> {
     fail(&n.span, path, DesignErrorKind::Requirement(message))
 }
 
-/// Three quantities of a pose (an array), exact.
-fn pose_array(n: &Node, path: &str, labels: &[&str; 3], kinds: &[Kind; 3]) -> R<[Real; 3]> {
+/// The quantities of a pose (an array, one per coordinate), exact.
+fn pose_array(n: &Node, path: &str, labels: &[&str], kinds: &[Kind]) -> R<Vec<Real>> {
     let what = format!(
-        "a pose: an array of three quantities ({})",
+        "a pose: an array of {} quantities ({})",
+        count_word(labels.len()),
         labels.join(", ")
     );
-    let items = array(n, path, 3, &what)?;
-    Ok([
-        quantity(&items[0], &item_path(path, 0), kinds[0])?,
-        quantity(&items[1], &item_path(path, 1), kinds[1])?,
-        quantity(&items[2], &item_path(path, 2), kinds[2])?,
-    ])
+    let items = array(n, path, labels.len(), &what)?;
+    items
+        .iter()
+        .zip(kinds)
+        .enumerate()
+        .map(|(k, (item, &kind))| quantity(item, &item_path(path, k), kind))
+        .collect()
 }
 
-/// A pose written `x,y,phi` (one quantity per coordinate); the message names the coordinate.
-fn pose_text(text: &str, labels: &[&str; 3], kinds: &[Kind; 3]) -> Result<[Real; 3], String> {
+/// A pose of three coordinates written `x,y,phi` (one quantity per coordinate); the message
+/// names the coordinate.
+fn pose_text(text: &str, labels: &[&str], kinds: &[Kind]) -> Result<[Real; 3], String> {
     let v = parse_list(text, kinds).map_err(|e| match e {
         ListError::Empty => format!("empty pose; expected {}", labels.join(",")),
         ListError::Count { expected, found } => format!(
@@ -218,6 +328,9 @@ fn pose_text(text: &str, labels: &[&str; 3], kinds: &[Kind; 3]) -> Result<[Real;
 /// poses. Returns the poses' nearest doubles (SI) or a message `line N: ...`.
 pub fn parse_path(text: &str, family: Family) -> Result<Vec<[f64; 3]>, String> {
     let (labels, kinds) = pose_coordinates(family);
+    if labels.len() != 3 {
+        return Err(unsupported_target("path", labels.len(), labels));
+    }
     let mut out = Vec::new();
     let mut first = true;
     for (k, line) in text.lines().enumerate() {
@@ -229,7 +342,7 @@ pub fn parse_path(text: &str, family: Family) -> Result<Vec<[f64; 3]>, String> {
         if std::mem::take(&mut first) && header {
             continue;
         }
-        let p = pose_text(t, &labels, &kinds).map_err(|e| format!("line {}: {e}", k + 1))?;
+        let p = pose_text(t, labels, kinds).map_err(|e| format!("line {}: {e}", k + 1))?;
         out.push(p.map(|r| r.f));
     }
     if out.len() < 2 {
@@ -334,14 +447,20 @@ fn parse_one(
     let max_unit = unit_of_text(&max_text);
 
     let jkind = Kind::of(family.joint_is_angle());
+    let joints = family.legs();
     let eps = match get(e, "eps") {
         None => None,
         Some(n @ Node { v: V::Array(_), .. }) => {
-            let items = array(n, &p("eps"), 3, "one quantity, or an array of three")?;
-            let q = |k: usize| positive(&items[k], &item_path(&p("eps"), k), jkind);
-            Some([q(0)?, q(1)?, q(2)?])
+            let what = format!("one quantity, or an array of {}", count_word(joints));
+            let items = array(n, &p("eps"), joints, &what)?;
+            let v = items
+                .iter()
+                .enumerate()
+                .map(|(k, item)| positive(item, &item_path(&p("eps"), k), jkind))
+                .collect::<R<Vec<_>>>()?;
+            JointEps::new(&v)
         }
-        Some(n) => Some([positive(n, &p("eps"), jkind)?; 3]),
+        Some(n) => JointEps::new(&vec![positive(n, &p("eps"), jkind)?; joints]),
     };
     let gap = match get(e, "gap") {
         None => None,
@@ -366,7 +485,18 @@ fn parse_one(
         .map(|x| x.key.as_str())
         .filter(|k| ["region", "theta_max", "poses", "path", "line"].contains(k))
         .collect();
-    let choices = if spherical {
+    let (labels, kinds) = pose_coordinates(family);
+    // Robots of six joints: poses only (no region or path study for them yet).
+    if labels.len() != 3 {
+        if let Some(k) = targets.iter().find(|k| **k != "poses") {
+            let n = get(e, k).unwrap_or(t);
+            let why = unsupported_target(k, labels.len(), labels);
+            return invalid(n, &p(k), format!("requirement \"{name}\": {why}"));
+        }
+    }
+    let choices = if labels.len() != 3 {
+        "poses (the only target of a robot of six joints for now)"
+    } else if spherical {
         "theta_max (with sigma), poses, path or line"
     } else {
         "region (with phi), poses, path or line"
@@ -396,7 +526,6 @@ fn parse_one(
             Some(n) => Ok(Some((n, string(n, &p(k), "a string")?.to_string()))),
         }
     };
-    let (labels, kinds) = pose_coordinates(family);
     let target = match targets[0] {
         "region" | "theta_max" if (targets[0] == "region") == spherical => {
             let k = targets[0];
@@ -454,7 +583,8 @@ fn parse_one(
         "poses" => {
             let n = get(e, "poses").expect("present");
             let what = format!(
-                "an array of poses, each an array of three quantities ({})",
+                "an array of poses, each an array of {} quantities ({})",
+                count_word(labels.len()),
                 labels.join(", ")
             );
             let V::Array(items) = &n.v else {
@@ -465,12 +595,7 @@ fn parse_one(
             }
             let mut poses = Vec::with_capacity(items.len());
             for (k, item) in items.iter().enumerate() {
-                poses.push(pose_array(
-                    item,
-                    &item_path(&p("poses"), k),
-                    &labels,
-                    &kinds,
-                )?);
+                poses.push(pose_array(item, &item_path(&p("poses"), k), labels, kinds)?);
             }
             Target::Poses(poses)
         }
@@ -498,7 +623,7 @@ fn parse_one(
                 );
             };
             let end = |s: &str, which: &str| {
-                pose_text(s, &labels, &kinds)
+                pose_text(s, labels, kinds)
                     .or_else(|m| invalid(n, &p("line"), format!("{which} pose: {m}")))
             };
             let from = end(a, "first")?;

@@ -8,6 +8,12 @@
 //!   pose and joint offsets as the witness;
 //! - `region`, `theta_max`, `path`, `line`: [`certify_worst`] over the set.
 //!
+//! Robots of three joints take every target; robots of six (the Gough–Stewart `hexapod`,
+//! `Robot::certify::<6>`) take `poses` targets only, six coordinates per pose
+//! (`x, y, z, phi, theta, sigma`): the region and path studies handle three joints, so the
+//! other targets are refused ([`GateError::Requirement`], naming the requirement and the
+//! target; the design parser refuses them first).
+//!
 //! Then, with `max` the enclosure `[m⁻, m⁺]` of the exact decimal written
 //! ([`decide`]):
 //! - [`Verdict::Passed`]: `upper ≤ m⁻`, every part of the target certified (proved: the
@@ -31,7 +37,7 @@ use serde_json::{json, Value};
 
 use crate::bnb::{Options, Status};
 use crate::certify::{Method, Request};
-use crate::design::requirement::parse_path;
+use crate::design::requirement::{count_word, parse_path, unsupported_target};
 use crate::design::{Design, Family, Requirement, Target};
 use crate::interval::Interval;
 use crate::problem::SetupError;
@@ -122,7 +128,9 @@ pub struct Along {
 /// the error `value` (a guaranteed lower bound of the true error there) was evaluated.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GateWitness {
-    /// The nominal pose (user-facing coordinates, SI: the nearest doubles of the pose).
+    /// The nominal pose (user-facing coordinates, SI: the nearest doubles of the pose) of a
+    /// robot of three pose coordinates. For a robot of six (`poses` targets only) its first
+    /// three, `x, y, z`: the whole pose is [`GateWitness::nominal_pose`].
     pub pose: [f64; 3],
     /// Joint offsets `t = q − q0` (SI), inside their boxes.
     pub offset: Vec<f64>,
@@ -132,6 +140,18 @@ pub struct GateWitness {
     pub along: Option<Along>,
     /// For `poses`: the pose's index in the list (0-based).
     pub pose_index: Option<usize>,
+}
+
+impl GateWitness {
+    /// The whole nominal pose, every coordinate of the robot (SI): for a `poses` target the
+    /// requirement's pose `pose_index` (the nearest doubles of the pose written), else
+    /// [`GateWitness::pose`].
+    pub fn nominal_pose(&self, req: &Requirement) -> Vec<f64> {
+        match (&req.target, self.pose_index) {
+            (Target::Poses(p), Some(k)) if k < p.len() => p[k].iter().map(|c| c.f).collect(),
+            _ => self.pose.to_vec(),
+        }
+    }
 }
 
 /// The result of one requirement.
@@ -250,7 +270,7 @@ impl GateReport {
             .zip(&self.pose_is_angle)
             .map(|(l, a)| (l.to_string(), unit(*a).into()))
             .collect();
-        let pose_obj = |p: &[f64; 3]| -> Value {
+        let pose_obj = |p: &[f64]| -> Value {
             let m: serde_json::Map<String, Value> = self
                 .pose_labels
                 .iter()
@@ -267,7 +287,10 @@ impl GateReport {
                 let target = match &q.target {
                     Target::Poses(p) => json!({
                         "kind": "poses",
-                        "poses": p.iter().map(|p| p.map(|c| c.f)).collect::<Vec<_>>(),
+                        "poses": p
+                            .iter()
+                            .map(|p| p.iter().map(|c| c.f).collect::<Vec<_>>())
+                            .collect::<Vec<_>>(),
                     }),
                     Target::Region { region, phi } => {
                         json!({"kind": "region", "region": region, "phi": phi})
@@ -284,7 +307,7 @@ impl GateReport {
                 };
                 let witness = r.witness.as_ref().map(|w| {
                     json!({
-                        "pose": pose_obj(&w.pose),
+                        "pose": pose_obj(&w.nominal_pose(q)),
                         "offset": w.offset,
                         "value": w.value,
                         "along": w.along,
@@ -309,7 +332,7 @@ impl GateReport {
                     "max": q.max.f,
                     "max_text": q.max_text,
                     "target": target,
-                    "eps": q.eps.map(|e| e.map(|x| x.f)),
+                    "eps": q.eps.map(|e| e.iter().map(|x| x.f).collect::<Vec<_>>()),
                     "gap": q.gap(),
                     "verdict": r.verdict,
                     "lower": r.lower,
@@ -388,26 +411,27 @@ pub fn check_one(
         name: req.name.clone(),
         message,
     };
-    if robot.dof() != 3 {
-        return Err(err(format!(
-            "the gate handles robots of three joints for now; {} has {}",
-            robot.name(),
-            robot.dof()
+    let dof = robot.dof();
+    if dof != 3 && !matches!(req.target, Target::Poses(_)) {
+        return Err(err(unsupported_target(
+            req.target.key(),
+            dof,
+            &robot.pose_labels(),
         )));
     }
-    let eps = match req.eps {
-        Some(e) => e,
-        None => robot
-            .default_eps_n::<3>()
-            .ok_or_else(|| err("the robot's default eps is not of three joints".into()))?,
-    };
     let options = Options {
         rel_tol: req.gap(),
         ..opts.options.clone()
     };
-    let mut r = match &req.target {
-        Target::Poses(poses) => check_poses(robot, req, poses, eps, &options)?,
-        target => {
+    let mut r = match (dof, &req.target) {
+        (3, Target::Poses(poses)) => {
+            check_poses(robot, req, poses, eps_of::<3>(robot, req)?, &options)?
+        }
+        (6, Target::Poses(poses)) => {
+            check_poses(robot, req, poses, eps_of::<6>(robot, req)?, &options)?
+        }
+        (3, target) => {
+            let eps = eps_of::<3>(robot, req)?;
             let set = match target {
                 Target::Region { region, phi } => {
                     PoseSet::from_texts(robot, Some(region), phi.as_deref(), None, None)
@@ -432,9 +456,40 @@ pub fn check_one(
             .map_err(|e| err(e.to_string()))?;
             check_set(robot, req, set, eps, options)?
         }
+        _ => {
+            return Err(err(format!(
+                "the gate handles robots of three or six joints; {} has {}",
+                robot.name(),
+                dof
+            )))
+        }
     };
     r.elapsed_s = start.elapsed().as_secs_f64();
     Ok(r)
+}
+
+/// ε of the `N` joints of a requirement: its `eps`, or the robot's default.
+fn eps_of<const N: usize>(robot: &Robot, req: &Requirement) -> Result<[Real; N], GateError> {
+    let err = |message: String| GateError::Requirement {
+        name: req.name.clone(),
+        message,
+    };
+    match &req.eps {
+        Some(e) => e.to_array::<N>().ok_or_else(|| {
+            err(format!(
+                "eps has {} values; {} has {} joints",
+                e.len(),
+                robot.name(),
+                N
+            ))
+        }),
+        None => robot.default_eps_n::<N>().ok_or_else(|| {
+            err(format!(
+                "the robot's default eps is not of {} joints",
+                count_word(N)
+            ))
+        }),
+    }
 }
 
 fn si_unit(kind: Kind) -> &'static str {
@@ -462,7 +517,7 @@ fn result_of(req: &Requirement) -> RequirementResult {
 }
 
 /// The reason text of a proved violation.
-fn violation_text(req: &Requirement, robot: &Robot, w: &GateWitness, eps: &[Real; 3]) -> String {
+fn violation_text(req: &Requirement, robot: &Robot, w: &GateWitness, eps: &[Real]) -> String {
     let where_ = match (&w.along, w.pose_index) {
         (Some(a), _) => format!(
             " (segment {}, {} of the way)",
@@ -476,7 +531,7 @@ fn violation_text(req: &Requirement, robot: &Robot, w: &GateWitness, eps: &[Real
         "proved violated: error ≥ {} > max {} at nominal pose {}{where_}, joint offsets {}",
         show(w.value, req, Round::Down),
         show_max(req),
-        pose_text(&w.pose, &robot.pose_is_angle()),
+        pose_text(&w.nominal_pose(req), &robot.pose_is_angle()),
         offsets_text(&w.offset, eps)
     )
 }
@@ -490,13 +545,31 @@ fn straddle_text(req: &Requirement, lower: Option<f64>, upper: Option<f64>) -> S
     )
 }
 
-fn check_poses(
+/// Certifies every pose of a `poses` target on a robot of `N` joints (3 or 6) and decides.
+fn check_poses<const N: usize>(
     robot: &Robot,
     req: &Requirement,
-    poses: &[[Real; 3]],
-    eps: [Real; 3],
+    poses: &[Vec<Real>],
+    eps: [Real; N],
     options: &Options,
 ) -> Result<RequirementResult, GateError> {
+    let poses = poses
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            <[Real; N]>::try_from(p.as_slice()).map_err(|_| GateError::Requirement {
+                name: req.name.clone(),
+                message: format!(
+                    "pose {} has {} coordinates; {} has {} ({})",
+                    k + 1,
+                    p.len(),
+                    robot.name(),
+                    N,
+                    robot.pose_labels().join(", ")
+                ),
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let reports = poses
         .par_iter()
         .enumerate()
@@ -571,8 +644,10 @@ fn check_poses(
         if let (Some(l), Some(w)) = (m.lower, &m.witness) {
             if r.lower.is_none_or(|b| l > b) {
                 r.lower = Some(l);
+                let p = &poses[k];
                 r.witness = Some(GateWitness {
-                    pose: poses[k].map(|c| c.f),
+                    // The whole pose is the requirement's pose `k` (`nominal_pose`).
+                    pose: [p[0].f, p[1].f, p[2].f],
                     offset: w.offset.clone(),
                     value: l,
                     along: None,
@@ -748,8 +823,8 @@ pub fn show_max(req: &Requirement) -> String {
     }
 }
 
-/// A pose in user units: `(50 mm, 20 mm, 5°)`.
-pub fn pose_text(p: &[f64; 3], is_angle: &[bool]) -> String {
+/// A pose in user units: `(50 mm, 20 mm, 5°)` (any number of coordinates).
+pub fn pose_text(p: &[f64], is_angle: &[bool]) -> String {
     let v: Vec<String> = p
         .iter()
         .zip(is_angle)
@@ -764,8 +839,8 @@ pub fn pose_text(p: &[f64; 3], is_angle: &[bool]) -> String {
     format!("({})", v.join(", "))
 }
 
-/// Joint offsets in units of ε: `(+1,-1,+0.37)·ε`.
-pub fn offsets_text(offset: &[f64], eps: &[Real; 3]) -> String {
+/// Joint offsets in units of ε: `(+1,-1,+0.37)·ε` (one per joint).
+pub fn offsets_text(offset: &[f64], eps: &[Real]) -> String {
     let v: Vec<String> = offset
         .iter()
         .zip(eps)
