@@ -1419,12 +1419,12 @@ fn hexapod_json_has_six_pose_coordinates_and_six_joints() {
     assert_eq!(offsets(w).len(), 6);
     assert_eq!(w["pose_index"], 0);
     assert!(w["along"].is_null());
-    // The library's witness: the whole pose through `nominal_pose`.
+    // The library's witness: the whole pose.
     let design = Design::load(Path::new(&file)).unwrap();
     let robot = gate::robot_of(&design).unwrap();
     let rep = gate::check(&robot, &design.requirements, &GateOptions::default()).unwrap();
     let w = rep.results[0].witness.as_ref().unwrap();
-    let pose = w.nominal_pose(&rep.results[0].requirement);
+    let pose = w.pose.clone();
     assert_eq!(pose.len(), 6);
     assert_eq!(pose[2], 0.5);
     assert_eq!(w.pose, [0.0, 0.0, 0.5]);

@@ -128,10 +128,9 @@ pub struct Along {
 /// the error `value` (a guaranteed lower bound of the true error there) was evaluated.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GateWitness {
-    /// The nominal pose (user-facing coordinates, SI: the nearest doubles of the pose) of a
-    /// robot of three pose coordinates. For a robot of six (`poses` targets only) its first
-    /// three, `x, y, z`: the whole pose is [`GateWitness::nominal_pose`].
-    pub pose: [f64; 3],
+    /// The nominal pose (user-facing coordinates, SI: the nearest doubles of the pose), every
+    /// coordinate of the robot.
+    pub pose: Vec<f64>,
     /// Joint offsets `t = q − q0` (SI), inside their boxes.
     pub offset: Vec<f64>,
     /// The verified error there (SI): the requirement's `lower`.
@@ -140,18 +139,6 @@ pub struct GateWitness {
     pub along: Option<Along>,
     /// For `poses`: the pose's index in the list (0-based).
     pub pose_index: Option<usize>,
-}
-
-impl GateWitness {
-    /// The whole nominal pose, every coordinate of the robot (SI): for a `poses` target the
-    /// requirement's pose `pose_index` (the nearest doubles of the pose written), else
-    /// [`GateWitness::pose`].
-    pub fn nominal_pose(&self, req: &Requirement) -> Vec<f64> {
-        match (&req.target, self.pose_index) {
-            (Target::Poses(p), Some(k)) if k < p.len() => p[k].iter().map(|c| c.f).collect(),
-            _ => self.pose.to_vec(),
-        }
-    }
 }
 
 /// The result of one requirement.
@@ -307,7 +294,7 @@ impl GateReport {
                 };
                 let witness = r.witness.as_ref().map(|w| {
                     json!({
-                        "pose": pose_obj(&w.nominal_pose(q)),
+                        "pose": pose_obj(&w.pose),
                         "offset": w.offset,
                         "value": w.value,
                         "along": w.along,
@@ -531,7 +518,7 @@ fn violation_text(req: &Requirement, robot: &Robot, w: &GateWitness, eps: &[Real
         "proved violated: error ≥ {} > max {} at nominal pose {}{where_}, joint offsets {}",
         show(w.value, req, Round::Down),
         show_max(req),
-        pose_text(&w.nominal_pose(req), &robot.pose_is_angle()),
+        pose_text(&w.pose, &robot.pose_is_angle()),
         offsets_text(&w.offset, eps)
     )
 }
@@ -646,8 +633,7 @@ fn check_poses<const N: usize>(
                 r.lower = Some(l);
                 let p = &poses[k];
                 r.witness = Some(GateWitness {
-                    // The whole pose is the requirement's pose `k` (`nominal_pose`).
-                    pose: [p[0].f, p[1].f, p[2].f],
+                    pose: p.iter().map(|c| c.f).collect(),
                     offset: w.offset.clone(),
                     value: l,
                     along: None,
@@ -717,7 +703,7 @@ fn check_set(
     let complete = rep.failed.is_empty() && m.status != Status::NotCertified;
     r.upper = if complete { m.upper } else { None };
     r.witness = m.witness.as_ref().map(|w| GateWitness {
-        pose: w.pose,
+        pose: w.pose.to_vec(),
         offset: w.offsets.to_vec(),
         value: w.value,
         along: w.along.as_ref().map(|a| Along {
