@@ -8,7 +8,7 @@
 //! data containing the nominal data of *every* pose of the cell (each field enclosed on its
 //! own: the combinations allowed are a superset of the true ones, which only widens).
 //! Every proving step of the single-pose machinery evaluates in intervals from `nom_i`:
-//! - the parametric Krawczyk test (`problem.rs`) then proves, for every parameter in the
+//! - the parametric Krawczyk test (`problem/`) then proves, for every parameter in the
 //!   boxes (joint offsets *and* nominal data), a unique solution in `X`; `δ = 0` solves
 //!   `G(δ, 0) = 0` for every nominal pose (the residual is written in increments), so the
 //!   anchor argument is unchanged; the gluing of pieces and the validity conditions are
@@ -17,7 +17,7 @@
 //!   the Jacobians `dδ/dt`, the second derivatives: intervals from `nom_i`, with floats
 //!   (`nom_f`, `centre_f`, the preconditioners) only choosing centres and preconditioners,
 //!   which any value makes valid;
-//! - the fast path (`fastpath.rs`) is not used for cells (a short branch and bound is cheaper
+//! - the fast path (`fastpath/`) is not used for cells (a short branch and bound is cheaper
 //!   there, see `certify_cell`); the argument for it, should it be used again: its monotone,
 //!   signed, line-lemma and convexity tests are sign tests of interval enclosures over the cells of the joint box, hence uniform over
 //!   the poses; the mean-value corner bounds use `δ(0) = 0` (true at every pose); the
