@@ -980,7 +980,10 @@ fn the_library_decides_like_the_command_line() {
     assert_eq!(rep.exit_code(), 1);
     assert_eq!(rep.counts(), (1, 1, 0));
     let w = rep.results[1].witness.as_ref().unwrap();
-    let indep = rpr_at([w.pose[0], w.pose[1], w.pose[2]], &[w.offset[0], w.offset[1], w.offset[2]])[1];
+    let indep = rpr_at(
+        [w.pose[0], w.pose[1], w.pose[2]],
+        &[w.offset[0], w.offset[1], w.offset[2]],
+    )[1];
     assert!(indep > 0.8 * m[1] && (indep - w.value).abs() <= 1e-9 * indep);
 }
 
