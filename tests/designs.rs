@@ -17,7 +17,7 @@ mod common;
 mod families;
 
 use common::{box_points, eps_inner, sample_max, Rng};
-use families::Planar;
+use families::{planar_of, Planar};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use robacc_verify::bnb::{Options, Status};
@@ -66,37 +66,6 @@ fn request(pose: [Real; 3], eps: impl AsRef<[Real]>) -> Request<3> {
         },
         method: Method::Both,
         edges: None,
-    }
-}
-
-/// The independent float geometry of a planar design (from the design's exact values'
-/// float estimates).
-fn planar_of(d: &Design) -> Planar {
-    let f2 = |p: [Real; 2]| [p[0].f, p[1].f];
-    match &d.geometry {
-        Geometry::Rpr3(m) => Planar::Rpr {
-            a: m.base.map(f2),
-            b: m.platform.map(f2),
-        },
-        Geometry::Rpr3Prismatic(m) => Planar::RprPrismatic {
-            a: m.base.map(f2),
-            b: m.platform.map(f2),
-        },
-        Geometry::Prr3(m) => Planar::Prr {
-            g: std::array::from_fn(|i| f2(m.legs[i].guide_origin)),
-            t: std::array::from_fn(|i| f2(m.legs[i].guide_direction)),
-            l: std::array::from_fn(|i| m.legs[i].length.f),
-            c: std::array::from_fn(|i| f2(m.legs[i].platform)),
-            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
-        },
-        Geometry::Rrr3(m) => Planar::Rrr {
-            a: std::array::from_fn(|i| f2(m.legs[i].base)),
-            l1: std::array::from_fn(|i| m.legs[i].proximal.f),
-            l2: std::array::from_fn(|i| m.legs[i].distal.f),
-            b: std::array::from_fn(|i| f2(m.legs[i].platform)),
-            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
-        },
-        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => panic!("not planar"),
     }
 }
 

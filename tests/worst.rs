@@ -20,7 +20,7 @@ mod families;
 use std::process::Command;
 
 use common::{ae_mode, box_points, AeDd, Dd, Rng};
-use families::Planar;
+use families::planar_of;
 use robacc_verify::bnb::{Options, Status};
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::design::{Design, Geometry};
@@ -33,36 +33,6 @@ use robacc_verify::Real;
 
 /// Relative slack for the rounding of the independent float kinematics.
 const SLACK: f64 = 1e-9;
-
-/// The independent float geometry of a planar design (from its exact values' estimates).
-fn planar_of(d: &Design) -> Planar {
-    let f2 = |p: [Real; 2]| [p[0].f, p[1].f];
-    match &d.geometry {
-        Geometry::Rpr3(m) => Planar::Rpr {
-            a: m.base.map(f2),
-            b: m.platform.map(f2),
-        },
-        Geometry::Rpr3Prismatic(m) => Planar::RprPrismatic {
-            a: m.base.map(f2),
-            b: m.platform.map(f2),
-        },
-        Geometry::Prr3(m) => Planar::Prr {
-            g: std::array::from_fn(|i| f2(m.legs[i].guide_origin)),
-            t: std::array::from_fn(|i| f2(m.legs[i].guide_direction)),
-            l: std::array::from_fn(|i| m.legs[i].length.f),
-            c: std::array::from_fn(|i| f2(m.legs[i].platform)),
-            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
-        },
-        Geometry::Rrr3(m) => Planar::Rrr {
-            a: std::array::from_fn(|i| f2(m.legs[i].base)),
-            l1: std::array::from_fn(|i| m.legs[i].proximal.f),
-            l2: std::array::from_fn(|i| m.legs[i].distal.f),
-            b: std::array::from_fn(|i| f2(m.legs[i].platform)),
-            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
-        },
-        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => panic!("not planar"),
-    }
-}
 
 /// Independent errors (measure order of the robot) at nominal pose `p` and offsets `t`.
 type Errors = Box<dyn Fn(&[f64; 3], &[f64; 3]) -> Option<[f64; 2]>>;

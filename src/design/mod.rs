@@ -695,18 +695,22 @@ fn build(root: &Node, src: &Source<'_>) -> R<Design> {
     let req = |i: usize, key: &str, what: &str| {
         require(entries[i], &legs[i], &format!("leg[{}]", i + 1), key, what)
     };
+    // The per-leg values of the planar families: a required point, a required positive
+    // length, the optional mode and stroke of leg `i`.
+    let leg_point = |i: usize, key: &str, what: &str| point(req(i, key, what)?, &p(i, key));
+    let leg_length =
+        |i: usize, key: &str, what: &str| positive(req(i, key, what)?, &p(i, key), Kind::Length);
+    let leg_mode = |i: usize| mode(get(entries[i], "mode"), &p(i, "mode"));
+    let leg_stroke = |i: usize, kind| stroke(get(entries[i], "stroke"), &p(i, "stroke"), kind);
     let geometry = match family {
         Family::Rpr3 | Family::Rpr3Prismatic => {
             let mut base = [[Real::from_f64(0.0); 2]; 3];
             let mut platform = base;
             let mut strokes = [None; 3];
             for i in 0..3 {
-                base[i] = point(req(i, "base", "the base point A_i")?, &p(i, "base"))?;
-                platform[i] = point(
-                    req(i, "platform", "the platform point b_i")?,
-                    &p(i, "platform"),
-                )?;
-                strokes[i] = stroke(get(entries[i], "stroke"), &p(i, "stroke"), Kind::Length)?;
+                base[i] = leg_point(i, "base", "the base point A_i")?;
+                platform[i] = leg_point(i, "platform", "the platform point b_i")?;
+                strokes[i] = leg_stroke(i, Kind::Length)?;
             }
             distinct(&base, "base points", "A", &legs_ref)?;
             distinct(&platform, "platform points", "b", &legs_ref)?;
@@ -734,23 +738,13 @@ fn build(root: &Node, src: &Source<'_>) -> R<Design> {
                     &p(i, "guide_direction"),
                 )?;
                 out.push(Prr3Leg {
-                    guide_origin: point(
-                        req(i, "guide_origin", "the guide origin G_i")?,
-                        &p(i, "guide_origin"),
-                    )?,
+                    guide_origin: leg_point(i, "guide_origin", "the guide origin G_i")?,
                     guide_direction: dir,
                     direction_is_unit: unit,
-                    length: positive(
-                        req(i, "length", "the link length L_i")?,
-                        &p(i, "length"),
-                        Kind::Length,
-                    )?,
-                    platform: point(
-                        req(i, "platform", "the platform joint c_i")?,
-                        &p(i, "platform"),
-                    )?,
-                    mode: mode(get(entries[i], "mode"), &p(i, "mode"))?,
-                    stroke: stroke(get(entries[i], "stroke"), &p(i, "stroke"), Kind::Length)?,
+                    length: leg_length(i, "length", "the link length L_i")?,
+                    platform: leg_point(i, "platform", "the platform joint c_i")?,
+                    mode: leg_mode(i)?,
+                    stroke: leg_stroke(i, Kind::Length)?,
                 });
             }
             let platform = [0, 1, 2].map(|i| out[i].platform);
@@ -762,23 +756,12 @@ fn build(root: &Node, src: &Source<'_>) -> R<Design> {
             let mut out = Vec::with_capacity(3);
             for i in 0..3 {
                 out.push(Rrr3Leg {
-                    base: point(req(i, "base", "the base joint A_i")?, &p(i, "base"))?,
-                    proximal: positive(
-                        req(i, "proximal", "the proximal link length l1_i")?,
-                        &p(i, "proximal"),
-                        Kind::Length,
-                    )?,
-                    distal: positive(
-                        req(i, "distal", "the distal link length l2_i")?,
-                        &p(i, "distal"),
-                        Kind::Length,
-                    )?,
-                    platform: point(
-                        req(i, "platform", "the platform joint b_i")?,
-                        &p(i, "platform"),
-                    )?,
-                    mode: mode(get(entries[i], "mode"), &p(i, "mode"))?,
-                    stroke: stroke(get(entries[i], "stroke"), &p(i, "stroke"), Kind::Angle)?,
+                    base: leg_point(i, "base", "the base joint A_i")?,
+                    proximal: leg_length(i, "proximal", "the proximal link length l1_i")?,
+                    distal: leg_length(i, "distal", "the distal link length l2_i")?,
+                    platform: leg_point(i, "platform", "the platform joint b_i")?,
+                    mode: leg_mode(i)?,
+                    stroke: leg_stroke(i, Kind::Angle)?,
                 });
             }
             let base = [0, 1, 2].map(|i| out[i].base);

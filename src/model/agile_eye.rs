@@ -15,6 +15,10 @@
 
 use crate::interval::Interval;
 use crate::measure::Measure;
+use crate::model::srrr3::{
+    dot, gibbs_increment, gibbs_increment_matrix, lift3, mat_mul, rz, tt_actual_pose,
+};
+pub use crate::model::srrr3::{tt_angles, tt_rotation};
 use crate::model::{check_pose, Model, PoseError};
 use crate::scalar::{Base, Real, Scalar};
 
@@ -72,24 +76,8 @@ pub struct AgileEyeNominal<B> {
     q0: [f64; 3],
 }
 
-fn mat_mul<B: Base>(a: &[[B; 3]; 3], b: &[[B; 3]; 3]) -> [[B; 3]; 3] {
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
-    })
-}
-
 fn transpose<S: Copy>(a: &[[S; 3]; 3]) -> [[S; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
-}
-
-fn rz<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
-    let (o, l) = (B::cst(0.0), B::cst(1.0));
-    [[c, -s, o], [s, c, o], [o, o, l]]
-}
-
-fn ry<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
-    let (o, l) = (B::cst(0.0), B::cst(1.0));
-    [[c, o, s], [o, l, o], [-s, o, c]]
 }
 
 /// `Q = [x_S y_S z_S]` (columns), exactly enclosed.
@@ -129,31 +117,6 @@ fn q_matrix<B: Base>() -> [[B; 3]; 3] {
     CONSTANTS.q.map(|row| row.map(B::real))
 }
 
-/// `R_S = Rz(φ) Ry(θ) Rz(σ − φ)` from Tilt-and-Torsion angles.
-pub fn tt_rotation<B: Base>(pose: &[Real; 3]) -> [[B; 3]; 3] {
-    let (sp, cp) = B::real(pose[0]).sin_cos();
-    let (st, ct) = B::real(pose[1]).sin_cos();
-    let psi = Real {
-        iv: pose[2].iv - pose[0].iv,
-        f: pose[2].f - pose[0].f,
-    };
-    let (ss, cs) = B::real(psi).sin_cos();
-    mat_mul(&mat_mul(&rz(sp, cp), &ry(st, ct)), &rz(ss, cs))
-}
-
-/// Tilt-and-Torsion angles `(φ, θ, σ)` of a rotation `R_S` (φ = 0 when θ = 0).
-pub fn tt_angles(r: &[[f64; 3]; 3]) -> [f64; 3] {
-    let st = r[0][2].hypot(r[1][2]);
-    let theta = st.atan2(r[2][2]);
-    if st < 1e-15 {
-        // θ = 0: R = Rz(σ); θ = π: only σ − 2φ is defined, take φ = 0.
-        return [0.0, theta, r[1][0].atan2(r[0][0])];
-    }
-    let phi = r[1][2].atan2(r[0][2]);
-    let psi = r[2][1].atan2(-r[2][0]);
-    [phi, theta, phi + psi]
-}
-
 /// `R_A = Q R_S Rz(−60°) Qᵀ`.
 pub fn frame_a_rotation<B: Base>(rs: &[[B; 3]; 3]) -> [[B; 3]; 3] {
     let q = q_matrix::<B>();
@@ -172,44 +135,10 @@ fn rz_m60_qt_of<B: Base>() -> [[B; 3]; 3] {
     mat_mul(&rz(-r3h, h), &transpose(&q_matrix_of::<B>()))
 }
 
-/// `r − I` for the rotation `r` of Gibbs vector `g`: `2/(1 + |g|²)·([g]× + [g]×²)`, so that
-/// `(r − I)v = 2(g×v + g×(g×v))/(1 + |g|²)`. Computed once per evaluation and applied to every
-/// leg's axis (the scale factor and the products of `g` are shared).
-#[inline]
-fn gibbs_increment_matrix<S: Scalar>(g: &[S; 3]) -> [[S; 3]; 3] {
-    let (g1, g2, g3) = (g[0], g[1], g[2]);
-    let (s1, s2, s3) = (g1.sqr(), g2.sqr(), g3.sqr());
-    let k = S::cst(2.0) / (S::cst(1.0) + s1 + s2 + s3);
-    let (p12, p13, p23) = (g1 * g2, g1 * g3, g2 * g3);
-    // [g]× + [g]×², with [g]×² = g gᵀ − |g|² I.
-    let m = [
-        [-(s2 + s3), p12 - g3, p13 + g2],
-        [p12 + g3, -(s1 + s3), p23 - g1],
-        [p13 - g2, p23 + g1, -(s1 + s2)],
-    ];
-    m.map(|row| row.map(|x| k * x))
-}
-
 /// `(r − I)v` for the matrix of [`gibbs_increment_matrix`].
 #[inline]
 fn apply<S: Scalar>(a: &[[S; 3]; 3], v: &[S; 3]) -> [S; 3] {
     std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
-}
-
-/// `(r − I)v = 2(g×v + g×(g×v))/(1 + |g|²)` directly (the cheaper form in floating point).
-#[inline]
-fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
-    let cross = |a: &[S; 3], b: &[S; 3]| {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    };
-    let gv = cross(g, v);
-    let ggv = cross(g, &gv);
-    let k = S::cst(2.0) / (S::cst(1.0) + g[0].sqr() + g[1].sqr() + g[2].sqr());
-    std::array::from_fn(|i| k * (gv[i] + ggv[i]))
 }
 
 /// `(r − I)·vpp_k` for the three platform axes: over intervals through the shared matrix of
@@ -222,16 +151,6 @@ fn axis_increments<S: Scalar>(nom: &AgileEyeNominal<S::Base>, g: &[S; 3]) -> [[S
     } else {
         std::array::from_fn(|k| gibbs_increment(g, &lift3::<S>(&nom.vpp[k])))
     }
-}
-
-#[inline]
-fn dot<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> S {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-#[inline]
-fn lift3<S: Scalar>(v: &[S::Base; 3]) -> [S; 3] {
-    [S::lift(v[0]), S::lift(v[1]), S::lift(v[2])]
 }
 
 impl Model<3> for AgileEye {
@@ -359,16 +278,6 @@ impl Model<3> for AgileEye {
     }
 
     fn actual_pose(&self, nom: &AgileEyeNominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        let mut r = [[0.0; 3]; 3];
-        for j in 0..3 {
-            let mut e = [0.0; 3];
-            e[j] = 1.0;
-            let de = gibbs_increment(d, &e);
-            for i in 0..3 {
-                r[i][j] = e[i] + de[i];
-            }
-        }
-        let rs1 = mat_mul(&nom.rs0, &r);
-        tt_angles(&rs1)
+        tt_actual_pose(&nom.rs0, d)
     }
 }

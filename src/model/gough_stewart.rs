@@ -35,7 +35,10 @@ use thiserror::Error;
 
 use crate::interval::Interval;
 use crate::measure::Measure;
-use crate::model::srrr3::{gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation};
+use crate::model::srrr3::{
+    cross, dot, gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation,
+};
+use crate::model::stroke::{self, LEG_LENGTH};
 use crate::model::{check_pose, Model, PoseError};
 use crate::scalar::{Base, Real, Scalar};
 
@@ -97,18 +100,6 @@ pub struct GoughStewartNominal<B> {
     /// Nominal position and `R0` (estimates, for reports).
     p0: [f64; 3],
     r0f: [[f64; 3]; 3],
-}
-
-fn dot<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> S {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> [S; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// The tool-frame platform points in one number type (`None`: the axis has length zero, or
@@ -204,12 +195,6 @@ impl GoughStewart {
     pub fn tool_points(&self) -> &[[Real; 3]; 6] {
         &self.tool_points
     }
-
-    fn stroke_conditions(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
-        (0..6)
-            .filter(|&i| self.params.stroke[i].is_some())
-            .flat_map(|i| [(i, false), (i, true)])
-    }
 }
 
 /// `ΔL_i` for every leg: `Δp + (r_w − I)(R0 b_i)` with `g_w = R0 g`.
@@ -287,19 +272,7 @@ impl Model<6> for GoughStewart {
                     i + 1
                 )));
             }
-            if let Some([lo, hi]) = self.params.stroke[i] {
-                let (lo_b, hi_b) = (B::real(lo), B::real(hi));
-                if !(q - lo_b).certainly_positive() || !(hi_b - q).certainly_positive() {
-                    return Err(PoseError::Unreachable(format!(
-                        "leg {} would have length q = {:.6} m, outside its stroke [{}, {}] m",
-                        i + 1,
-                        q.estimate(),
-                        lo.f,
-                        hi.f
-                    )));
-                }
-                nom.stroke[i] = Some([lo_b, hi_b]);
-            }
+            nom.stroke[i] = LEG_LENGTH.check_nominal(i, q, self.params.stroke[i])?;
             nom.rb[i] = rb;
             nom.l0[i] = l0;
             nom.q0[i] = q;
@@ -335,30 +308,11 @@ impl Model<6> for GoughStewart {
         _d: &[S; 6],
         t: &[S; 6],
     ) -> Vec<S> {
-        // On the branch the leg length equals the actuated q_i = q_i0 + t_i.
-        let q: [S; 6] = std::array::from_fn(|i| S::lift(nom.q0[i]) + t[i]);
-        let mut out = q.to_vec();
-        for (i, upper) in self.stroke_conditions() {
-            if let Some([lo, hi]) = nom.stroke[i] {
-                out.push(if upper {
-                    S::lift(hi) - q[i]
-                } else {
-                    q[i] - S::lift(lo)
-                });
-            }
-        }
-        out
+        stroke::leg_length_conditions(&nom.q0, &nom.stroke, t)
     }
 
     fn condition_name(&self, k: usize) -> String {
-        if k < 6 {
-            return format!("leg {} length stays positive (A{0} = B{0} excluded)", k + 1);
-        }
-        match self.stroke_conditions().nth(k - 6) {
-            Some((i, false)) => format!("leg {} stays above its lower stroke limit", i + 1),
-            Some((i, true)) => format!("leg {} stays below its upper stroke limit", i + 1),
-            None => format!("condition {k}"),
-        }
+        stroke::leg_length_condition_name(&self.params.stroke, k)
     }
 
     fn actual_pose(&self, nom: &GoughStewartNominal<f64>, d: &[f64; 6]) -> [f64; 6] {

@@ -19,6 +19,30 @@ use thiserror::Error;
 use crate::measure::Measure;
 use crate::scalar::{Base, Real, Scalar};
 
+/// The [`Model`] methods that are the same in every planar family, written once inside each
+/// planar `impl Model<3>`: the pose labels and kinds ([`PLANAR_LABELS`], `x, y` lengths and
+/// `phi` an angle), the measures (planar position and orientation), the reference ε
+/// (`self.eps[0]`) and the actual pose ([`planar_actual_pose`] of the nominal data's `pose`).
+macro_rules! planar_model_common {
+    () => {
+        fn pose_labels(&self) -> [&'static str; 3] {
+            $crate::model::PLANAR_LABELS
+        }
+        fn pose_is_angle(&self) -> [bool; 3] {
+            $crate::model::PLANAR_IS_ANGLE
+        }
+        fn measures(&self) -> &'static [$crate::measure::Measure] {
+            $crate::model::PLANAR_MEASURES
+        }
+        fn reference_eps(&self) -> $crate::scalar::Real {
+            self.eps[0]
+        }
+        fn actual_pose(&self, nom: &Self::Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
+            $crate::model::planar_actual_pose(&nom.pose, d)
+        }
+    };
+}
+
 pub mod agile_eye;
 pub mod gough_stewart;
 #[cfg(test)]
@@ -29,6 +53,7 @@ pub mod rpr3_prismatic;
 pub mod rrr3;
 pub mod srrr3;
 pub mod srrr3_params;
+mod stroke;
 
 /// Why a nominal pose cannot be used.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -156,6 +181,46 @@ pub fn polar_point(radius: Real, deg: i64) -> Option<[Real; 2]> {
 /// Pose labels, kinds and actual pose shared by the planar families.
 pub(crate) const PLANAR_LABELS: [&str; 3] = ["x", "y", "phi"];
 
+/// The planar pose coordinates `x, y` are lengths, `phi` an angle.
+pub(crate) const PLANAR_IS_ANGLE: [bool; 3] = [false, false, true];
+
+/// The measures of the planar families, in report order.
+pub(crate) const PLANAR_MEASURES: &[Measure] =
+    &[Measure::PLANAR_POSITION, Measure::PLANAR_ORIENTATION];
+
+/// A planar nominal pose in one number type, for the nominal set-up of the planar families.
+pub(crate) struct PlanarFrame<B> {
+    /// `(x0, y0)`.
+    p: [B; 2],
+    /// `sin φ0`, `cos φ0`.
+    s: B,
+    c: B,
+    /// The pose (estimates, for reports).
+    pub pose: [f64; 3],
+}
+
+impl<B: Base> PlanarFrame<B> {
+    /// The pose `(x0, y0, φ0)`, once [`check_pose`] accepts it.
+    pub(crate) fn new(pose: &[Real; 3]) -> Result<PlanarFrame<B>, PoseError> {
+        check_pose(pose, PLANAR_LABELS, PLANAR_IS_ANGLE)?;
+        let (s, c) = B::real(pose[2]).sin_cos();
+        Ok(PlanarFrame {
+            p: [B::real(pose[0]), B::real(pose[1])],
+            s,
+            c,
+            pose: [pose[0].f, pose[1].f, pose[2].f],
+        })
+    }
+
+    /// The platform vector `Rot(φ0)·b` of a platform point `b`, and the vector
+    /// `(x0, y0) + Rot(φ0)·b − a` to the platform point from the base point `a`.
+    pub(crate) fn leg(&self, a: [Real; 2], b: [Real; 2]) -> ([B; 2], [B; 2]) {
+        let a = a.map(B::real);
+        let rb = rotate(self.s, self.c, b.map(B::real));
+        (rb, [self.p[0] + rb[0] - a[0], self.p[1] + rb[1] - a[1]])
+    }
+}
+
 /// `(x0 + dx, y0 + dy, φ0 + 2·atan(τ))`.
 pub(crate) fn planar_actual_pose(pose: &[f64; 3], d: &[f64; 3]) -> [f64; 3] {
     [pose[0] + d[0], pose[1] + d[1], pose[2] + 2.0 * d[2].atan()]
@@ -173,6 +238,25 @@ pub(crate) fn platform_increment<S: Scalar>(d: &[S; 3], cm1: S, sn: S, rb: [S; 2
     [
         d[0] + cm1 * rb[0] - sn * rb[1],
         d[1] + sn * rb[0] + cm1 * rb[1],
+    ]
+}
+
+/// `u(q0 + t) − u(q0)` for the unit vector `u0 = u(q0) = (cos q0, sin q0)`:
+/// `(c0 (cos t − 1) − s0 sin t, s0 (cos t − 1) + c0 sin t)`.
+#[inline]
+pub(crate) fn unit_increment<S: Scalar>(u0: [S; 2], t: S) -> [S; 2] {
+    let (st, vt) = t.sin_vers_small();
+    [u0[0] * vt - u0[1] * st, u0[1] * vt + u0[0] * st]
+}
+
+/// `u(q0 + t)` for the unit vector `u0 = u(q0)`, as `u0 + u0 (cos t − 1) ∓ …` term by term
+/// (the validity conditions' form).
+#[inline]
+pub(crate) fn rotated_unit<S: Scalar>(u0: [S; 2], t: S) -> [S; 2] {
+    let (st, vt) = t.sin_vers_small();
+    [
+        u0[0] + u0[0] * vt - u0[1] * st,
+        u0[1] + u0[1] * vt + u0[0] * st,
     ]
 }
 

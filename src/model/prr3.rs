@@ -15,12 +15,18 @@
 //! `D_i0 = C_i0 − P_i0` (`|D_i0| = L_i` exactly) and its increment `Δ_i`, the residual
 //! `|D_i|² − L_i²` is written `Δ_i · (2 D_i0 + Δ_i)`: no cancellation.
 
-use crate::measure::Measure;
-use crate::model::{
-    check_pose, half_angle_rotation, lift2, planar_actual_pose, polar_point, rotate, Model,
-    PoseError, PLANAR_LABELS,
-};
+use crate::model::stroke::{self, Words};
+use crate::model::{half_angle_rotation, lift2, polar_point, Model, PlanarFrame, PoseError};
 use crate::scalar::{Base, Real, Scalar};
+
+/// The words of the sliders' strokes.
+const STROKE: Words = Words {
+    joint: "slider",
+    quantity: "",
+    nominal: "would be at q =",
+    unit: "m",
+    limits_as_checked: false,
+};
 
 /// One leg of a 3-PRR.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,12 +94,6 @@ impl Prr3 {
             eps: [Real::decimal("1e-5").expect("literal"); 3],
         }
     }
-
-    fn stroke_conditions(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
-        (0..3)
-            .filter(|&i| self.legs[i].stroke.is_some())
-            .flat_map(|i| [(i, false), (i, true)])
-    }
 }
 
 /// Nominal data of the 3-PRR.
@@ -117,29 +117,17 @@ pub struct Prr3Nominal<B> {
 impl Model<3> for Prr3 {
     type Nominal<B: Base> = Prr3Nominal<B>;
 
+    planar_model_common!();
+
     fn name(&self) -> &'static str {
         "3prr"
-    }
-    fn pose_labels(&self) -> [&'static str; 3] {
-        PLANAR_LABELS
-    }
-    fn pose_is_angle(&self) -> [bool; 3] {
-        [false, false, true]
     }
     fn joint_is_angle(&self) -> [bool; 3] {
         [false; 3]
     }
-    fn measures(&self) -> &'static [Measure] {
-        &[Measure::PLANAR_POSITION, Measure::PLANAR_ORIENTATION]
-    }
-    fn reference_eps(&self) -> Real {
-        self.eps[0]
-    }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Prr3Nominal<B>, PoseError> {
-        check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
-        let (x0, y0) = (B::real(pose[0]), B::real(pose[1]));
-        let (s, c) = B::real(pose[2]).sin_cos();
+        let frame = PlanarFrame::<B>::new(pose)?;
         let zero = B::cst(0.0);
         let mut nom = Prr3Nominal {
             rc: [[zero; 2]; 3],
@@ -148,10 +136,9 @@ impl Model<3> for Prr3 {
             q0: [zero; 3],
             mode: [zero; 3],
             stroke: [None; 3],
-            pose: [pose[0].f, pose[1].f, pose[2].f],
+            pose: frame.pose,
         };
         for (i, leg) in self.legs.iter().enumerate() {
-            let g = leg.guide_origin.map(B::real);
             let raw = leg.guide_direction.map(B::real);
             // A direction flagged unit is used as it is only if its squared length may be 1
             // (a safety net: the flag promises an exactly unit vector, e.g. exact cos/sin).
@@ -171,9 +158,8 @@ impl Model<3> for Prr3 {
             let n = [-tg[1], tg[0]];
             let link = B::real(leg.length);
             let link2 = link.sqr();
-            let rc = rotate(s, c, leg.platform.map(B::real));
             // d = C_i0 − G_i
-            let d = [x0 + rc[0] - g[0], y0 + rc[1] - g[1]];
+            let (rc, d) = frame.leg(leg.guide_origin, leg.platform);
             let nd = n[0] * d[0] + n[1] * d[1];
             let disc = link2 - nd.sqr();
             if !disc.certainly_positive() {
@@ -198,19 +184,7 @@ impl Model<3> for Prr3 {
             } else {
                 tg[0] * d[0] + tg[1] * d[1] - disc.sqrt()
             };
-            if let Some([lo, hi]) = leg.stroke {
-                let (lo_b, hi_b) = (B::real(lo), B::real(hi));
-                if !(q - lo_b).certainly_positive() || !(hi_b - q).certainly_positive() {
-                    return Err(PoseError::Unreachable(format!(
-                        "slider {} would be at q = {:.6} m, outside its stroke [{}, {}] m",
-                        i + 1,
-                        q.estimate(),
-                        lo.f,
-                        hi.f
-                    )));
-                }
-                nom.stroke[i] = Some([lo_b, hi_b]);
-            }
+            nom.stroke[i] = STROKE.check_nominal(i, q, leg.stroke)?;
             nom.rc[i] = rc;
             nom.tg[i] = tg;
             nom.q0[i] = q;
@@ -251,16 +225,7 @@ impl Model<3> for Prr3 {
                 -along
             });
         }
-        for (i, upper) in self.stroke_conditions() {
-            if let Some([lo, hi]) = nom.stroke[i] {
-                let q = S::lift(nom.q0[i]) + t[i];
-                out.push(if upper {
-                    S::lift(hi) - q
-                } else {
-                    q - S::lift(lo)
-                });
-            }
-        }
+        stroke::push_conditions(&mut out, &nom.stroke, |i| S::lift(nom.q0[i]) + t[i]);
         out
     }
 
@@ -272,15 +237,7 @@ impl Model<3> for Prr3 {
                 k + 1
             );
         }
-        match self.stroke_conditions().nth(k - 3) {
-            Some((i, false)) => format!("slider {} stays above its lower stroke limit", i + 1),
-            Some((i, true)) => format!("slider {} stays below its upper stroke limit", i + 1),
-            None => format!("condition {k}"),
-        }
-    }
-
-    fn actual_pose(&self, nom: &Prr3Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        planar_actual_pose(&nom.pose, d)
+        STROKE.condition_name(self.legs.iter().map(|l| l.stroke.is_some()), 3, k)
     }
 }
 

@@ -11,12 +11,21 @@
 //! `L_i0 × (u(q_i) − u(q_i0)) + ΔL_i × u(q_i)` (using `L_i0 × u(q_i0) = 0`), which has no
 //! cancellation at the tiny increments of accuracy analysis.
 
-use crate::measure::Measure;
+use crate::model::stroke::{self, Words};
 use crate::model::{
-    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, polar_point,
-    rotate, Model, PoseError, PLANAR_LABELS,
+    half_angle_rotation, lift2, platform_increment, polar_point, rotated_unit, unit_increment,
+    Model, PlanarFrame, PoseError,
 };
 use crate::scalar::{Base, Real, Scalar};
+
+/// The words of the passive leg lengths' strokes.
+const STROKE: Words = Words {
+    joint: "leg",
+    quantity: " length",
+    nominal: "would have length",
+    unit: "m",
+    limits_as_checked: true,
+};
 
 /// A 3-RPR robot with actuated base revolutes.
 #[derive(Clone, Debug, PartialEq)]
@@ -51,14 +60,6 @@ impl Rpr3 {
             eps: [Real::decimal("2e-4").expect("literal"); 3],
         }
     }
-
-    /// `(leg, is_upper)` of each stroke condition, in the order of [`Model::conditions`]
-    /// after the three working-mode conditions.
-    fn stroke_conditions(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
-        (0..3)
-            .filter(|&i| self.stroke[i].is_some())
-            .flat_map(|i| [(i, false), (i, true)])
-    }
 }
 
 /// Nominal data of the 3-RPR.
@@ -81,39 +82,24 @@ pub struct Rpr3Nominal<B> {
 impl Model<3> for Rpr3 {
     type Nominal<B: Base> = Rpr3Nominal<B>;
 
+    planar_model_common!();
+
     fn name(&self) -> &'static str {
         "3rpr"
-    }
-    fn pose_labels(&self) -> [&'static str; 3] {
-        PLANAR_LABELS
-    }
-    fn pose_is_angle(&self) -> [bool; 3] {
-        [false, false, true]
     }
     fn joint_is_angle(&self) -> [bool; 3] {
         [true; 3]
     }
-    fn measures(&self) -> &'static [Measure] {
-        &[Measure::PLANAR_POSITION, Measure::PLANAR_ORIENTATION]
-    }
-    fn reference_eps(&self) -> Real {
-        self.eps[0]
-    }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Rpr3Nominal<B>, PoseError> {
-        check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
-        let (x0, y0) = (B::real(pose[0]), B::real(pose[1]));
-        let (s, c) = B::real(pose[2]).sin_cos();
+        let frame = PlanarFrame::<B>::new(pose)?;
         let mut rb = [[B::cst(0.0); 2]; 3];
         let mut l0 = rb;
         let mut u0 = rb;
         let mut stroke = [None; 3];
         let mut q0 = [0.0; 3];
         for i in 0..3 {
-            let a = self.base[i].map(B::real);
-            let b = self.platform[i].map(B::real);
-            rb[i] = rotate(s, c, b);
-            l0[i] = [x0 + rb[i][0] - a[0], y0 + rb[i][1] - a[1]];
+            (rb[i], l0[i]) = frame.leg(self.base[i], self.platform[i]);
             let rho = (l0[i][0].sqr() + l0[i][1].sqr()).sqrt();
             if rho.maybe_zero(1e-12) {
                 return Err(PoseError::Singular(format!(
@@ -122,19 +108,7 @@ impl Model<3> for Rpr3 {
                     i + 1
                 )));
             }
-            if let Some([lo, hi]) = self.stroke[i] {
-                let (lo, hi) = (B::real(lo), B::real(hi));
-                if !(rho - lo).certainly_positive() || !(hi - rho).certainly_positive() {
-                    return Err(PoseError::Unreachable(format!(
-                        "leg {} would have length {:.6} m, outside its stroke [{}, {}] m",
-                        i + 1,
-                        rho.estimate(),
-                        lo.estimate(),
-                        hi.estimate()
-                    )));
-                }
-                stroke[i] = Some([lo, hi]);
-            }
+            stroke[i] = STROKE.check_nominal(i, rho, self.stroke[i])?;
             u0[i] = [l0[i][0] / rho, l0[i][1] / rho];
             q0[i] = l0[i][1].estimate().atan2(l0[i][0].estimate());
         }
@@ -143,7 +117,7 @@ impl Model<3> for Rpr3 {
             l0,
             u0,
             stroke,
-            pose: [pose[0].f, pose[1].f, pose[2].f],
+            pose: frame.pose,
             q0,
         })
     }
@@ -160,9 +134,7 @@ impl Model<3> for Rpr3 {
             let u0: [S; 2] = lift2(nom.u0[i]);
             // ΔL = (dx, dy) + (Rot(Δφ) − I) Rot(φ0) b_i
             let dl = platform_increment(d, cm1, sn, lift2(nom.rb[i]));
-            // u(q0 + t) − u(q0) = (c0 (cos t − 1) − s0 sin t, s0 (cos t − 1) + c0 sin t)
-            let (st, vt) = t[i].sin_vers_small();
-            let du = [u0[0] * vt - u0[1] * st, u0[1] * vt + u0[0] * st];
+            let du = unit_increment(u0, t[i]);
             let u = [u0[0] + du[0], u0[1] + du[1]];
             (l0[0] * du[1] - l0[1] * du[0]) + (dl[0] * u[1] - dl[1] * u[0])
         })
@@ -176,25 +148,12 @@ impl Model<3> for Rpr3 {
                 S::lift(nom.l0[i][0]) + d[0] + cm1 * rb[0] - sn * rb[1],
                 S::lift(nom.l0[i][1]) + d[1] + sn * rb[0] + cm1 * rb[1],
             ];
-            let u0: [S; 2] = lift2(nom.u0[i]);
-            let (st, vt) = t[i].sin_vers_small();
-            let u = [
-                u0[0] + u0[0] * vt - u0[1] * st,
-                u0[1] + u0[1] * vt + u0[0] * st,
-            ];
+            let u = rotated_unit(lift2(nom.u0[i]), t[i]);
             // leg length ρ_i = L_i · u(q_i) > 0 (working mode, no Type 1 singularity)
             l[0] * u[0] + l[1] * u[1]
         });
         let mut out = rho.to_vec();
-        for (i, upper) in self.stroke_conditions() {
-            if let Some([lo, hi]) = nom.stroke[i] {
-                out.push(if upper {
-                    S::lift(hi) - rho[i]
-                } else {
-                    rho[i] - S::lift(lo)
-                });
-            }
-        }
+        stroke::push_conditions(&mut out, &nom.stroke, |i| rho[i]);
         out
     }
 
@@ -205,14 +164,6 @@ impl Model<3> for Rpr3 {
                 k + 1
             );
         }
-        match self.stroke_conditions().nth(k - 3) {
-            Some((i, false)) => format!("leg {} length stays above its lower stroke limit", i + 1),
-            Some((i, true)) => format!("leg {} length stays below its upper stroke limit", i + 1),
-            None => format!("condition {k}"),
-        }
-    }
-
-    fn actual_pose(&self, nom: &Rpr3Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        planar_actual_pose(&nom.pose, d)
+        STROKE.condition_name(self.stroke.iter().map(Option::is_some), 3, k)
     }
 }

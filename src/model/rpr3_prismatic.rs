@@ -9,11 +9,8 @@
 //! `L_i0 = B_i0 − A_i` (`‖L_i0‖ = q_i0` exactly) and its increment `ΔL_i`, the residual
 //! `‖L_i‖² − q_i²` is written `ΔL_i·(2 L_i0 + ΔL_i) − t_i (2 q_i0 + t_i)`: no cancellation.
 
-use crate::measure::Measure;
-use crate::model::{
-    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, rotate, Model,
-    PoseError, PLANAR_LABELS,
-};
+use crate::model::stroke::{self, LEG_LENGTH};
+use crate::model::{half_angle_rotation, lift2, platform_increment, Model, PlanarFrame, PoseError};
 use crate::scalar::{Base, Real, Scalar};
 
 /// A 3-RPR robot with actuated leg lengths.
@@ -27,14 +24,6 @@ pub struct Rpr3Prismatic {
     pub stroke: [Option<[Real; 2]>; 3],
     /// Default input error bound of each joint (m).
     pub eps: [Real; 3],
-}
-
-impl Rpr3Prismatic {
-    fn stroke_conditions(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
-        (0..3)
-            .filter(|&i| self.stroke[i].is_some())
-            .flat_map(|i| [(i, false), (i, true)])
-    }
 }
 
 /// Nominal data of the prismatic 3-RPR.
@@ -53,41 +42,27 @@ pub struct Rpr3PrismaticNominal<B> {
 impl Model<3> for Rpr3Prismatic {
     type Nominal<B: Base> = Rpr3PrismaticNominal<B>;
 
+    planar_model_common!();
+
     fn name(&self) -> &'static str {
         "3rpr-prismatic"
-    }
-    fn pose_labels(&self) -> [&'static str; 3] {
-        PLANAR_LABELS
-    }
-    fn pose_is_angle(&self) -> [bool; 3] {
-        [false, false, true]
     }
     fn joint_is_angle(&self) -> [bool; 3] {
         [false; 3]
     }
-    fn measures(&self) -> &'static [Measure] {
-        &[Measure::PLANAR_POSITION, Measure::PLANAR_ORIENTATION]
-    }
-    fn reference_eps(&self) -> Real {
-        self.eps[0]
-    }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Rpr3PrismaticNominal<B>, PoseError> {
-        check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
-        let (x0, y0) = (B::real(pose[0]), B::real(pose[1]));
-        let (s, c) = B::real(pose[2]).sin_cos();
+        let frame = PlanarFrame::<B>::new(pose)?;
         let zero = B::cst(0.0);
         let mut nom = Rpr3PrismaticNominal {
             rb: [[zero; 2]; 3],
             l0: [[zero; 2]; 3],
             q0: [zero; 3],
             stroke: [None; 3],
-            pose: [pose[0].f, pose[1].f, pose[2].f],
+            pose: frame.pose,
         };
         for i in 0..3 {
-            let a = self.base[i].map(B::real);
-            let rb = rotate(s, c, self.platform[i].map(B::real));
-            let l0 = [x0 + rb[0] - a[0], y0 + rb[1] - a[1]];
+            let (rb, l0) = frame.leg(self.base[i], self.platform[i]);
             let q = (l0[0].sqr() + l0[1].sqr()).sqrt();
             if q.maybe_zero(1e-12) {
                 return Err(PoseError::Singular(format!(
@@ -97,19 +72,7 @@ impl Model<3> for Rpr3Prismatic {
                     i + 1
                 )));
             }
-            if let Some([lo, hi]) = self.stroke[i] {
-                let (lo_b, hi_b) = (B::real(lo), B::real(hi));
-                if !(q - lo_b).certainly_positive() || !(hi_b - q).certainly_positive() {
-                    return Err(PoseError::Unreachable(format!(
-                        "leg {} would have length q = {:.6} m, outside its stroke [{}, {}] m",
-                        i + 1,
-                        q.estimate(),
-                        lo.f,
-                        hi.f
-                    )));
-                }
-                nom.stroke[i] = Some([lo_b, hi_b]);
-            }
+            nom.stroke[i] = LEG_LENGTH.check_nominal(i, q, self.stroke[i])?;
             nom.rb[i] = rb;
             nom.l0[i] = l0;
             nom.q0[i] = q;
@@ -144,33 +107,10 @@ impl Model<3> for Rpr3Prismatic {
         _d: &[S; 3],
         t: &[S; 3],
     ) -> Vec<S> {
-        // On the branch the leg length equals the actuated q_i = q_i0 + t_i.
-        let q: [S; 3] = std::array::from_fn(|i| S::lift(nom.q0[i]) + t[i]);
-        let mut out = q.to_vec();
-        for (i, upper) in self.stroke_conditions() {
-            if let Some([lo, hi]) = nom.stroke[i] {
-                out.push(if upper {
-                    S::lift(hi) - q[i]
-                } else {
-                    q[i] - S::lift(lo)
-                });
-            }
-        }
-        out
+        stroke::leg_length_conditions(&nom.q0, &nom.stroke, t)
     }
 
     fn condition_name(&self, k: usize) -> String {
-        if k < 3 {
-            return format!("leg {} length stays positive (A{0} = B{0} excluded)", k + 1);
-        }
-        match self.stroke_conditions().nth(k - 3) {
-            Some((i, false)) => format!("leg {} stays above its lower stroke limit", i + 1),
-            Some((i, true)) => format!("leg {} stays below its upper stroke limit", i + 1),
-            None => format!("condition {k}"),
-        }
-    }
-
-    fn actual_pose(&self, nom: &Rpr3PrismaticNominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        planar_actual_pose(&nom.pose, d)
+        stroke::leg_length_condition_name(&self.stroke, k)
     }
 }

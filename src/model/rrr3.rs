@@ -17,12 +17,21 @@
 //! functions: `d̂_i` rotated by the elbow angle, whose cosine is the acos argument above.
 
 use crate::interval::Interval;
-use crate::measure::Measure;
+use crate::model::stroke::{self, Words};
 use crate::model::{
-    check_pose, half_angle_rotation, lift2, planar_actual_pose, platform_increment, rotate, Model,
-    PoseError, PLANAR_LABELS,
+    half_angle_rotation, lift2, platform_increment, rotated_unit, unit_increment, Model,
+    PlanarFrame, PoseError,
 };
 use crate::scalar::{Base, Real, Scalar};
+
+/// The words of the base joints' strokes.
+const STROKE: Words = Words {
+    joint: "joint",
+    quantity: "",
+    nominal: "would be at q =",
+    unit: "rad",
+    limits_as_checked: false,
+};
 
 /// One leg of a planar 3-RRR.
 #[derive(Clone, Debug, PartialEq)]
@@ -50,14 +59,6 @@ pub struct Rrr3 {
     pub eps: [Real; 3],
 }
 
-impl Rrr3 {
-    fn stroke_conditions(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
-        (0..3)
-            .filter(|&i| self.legs[i].stroke.is_some())
-            .flat_map(|i| [(i, false), (i, true)])
-    }
-}
-
 /// Nominal data of the 3-RRR.
 #[derive(Clone, Debug)]
 pub struct Rrr3Nominal<B> {
@@ -79,29 +80,17 @@ pub struct Rrr3Nominal<B> {
 impl Model<3> for Rrr3 {
     type Nominal<B: Base> = Rrr3Nominal<B>;
 
+    planar_model_common!();
+
     fn name(&self) -> &'static str {
         "3rrr"
-    }
-    fn pose_labels(&self) -> [&'static str; 3] {
-        PLANAR_LABELS
-    }
-    fn pose_is_angle(&self) -> [bool; 3] {
-        [false, false, true]
     }
     fn joint_is_angle(&self) -> [bool; 3] {
         [true; 3]
     }
-    fn measures(&self) -> &'static [Measure] {
-        &[Measure::PLANAR_POSITION, Measure::PLANAR_ORIENTATION]
-    }
-    fn reference_eps(&self) -> Real {
-        self.eps[0]
-    }
 
     fn nominal<B: Base>(&self, pose: &[Real; 3]) -> Result<Rrr3Nominal<B>, PoseError> {
-        check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
-        let (x0, y0) = (B::real(pose[0]), B::real(pose[1]));
-        let (s, c) = B::real(pose[2]).sin_cos();
+        let frame = PlanarFrame::<B>::new(pose)?;
         let zero = B::cst(0.0);
         let one = B::cst(1.0);
         let mut nom = Rrr3Nominal {
@@ -111,13 +100,11 @@ impl Model<3> for Rrr3 {
             l1: [zero; 3],
             q0: [zero; 3],
             stroke: [None; 3],
-            pose: [pose[0].f, pose[1].f, pose[2].f],
+            pose: frame.pose,
         };
         for (i, leg) in self.legs.iter().enumerate() {
-            let a = leg.base.map(B::real);
             let (l1, l2) = (B::real(leg.proximal), B::real(leg.distal));
-            let rb = rotate(s, c, leg.platform.map(B::real));
-            let d = [x0 + rb[0] - a[0], y0 + rb[1] - a[1]];
+            let (rb, d) = frame.leg(leg.base, leg.platform);
             let dn = (d[0].sqr() + d[1].sqr()).sqrt();
             if dn.maybe_zero(1e-12) {
                 return Err(PoseError::Singular(format!(
@@ -173,19 +160,7 @@ impl Model<3> for Rrr3 {
                 });
                 q = q - B::cst(turns) * tau;
             }
-            if let Some([lo, hi]) = leg.stroke {
-                let (lo_b, hi_b) = (B::real(lo), B::real(hi));
-                if !(q - lo_b).certainly_positive() || !(hi_b - q).certainly_positive() {
-                    return Err(PoseError::Unreachable(format!(
-                        "joint {} would be at q = {:.6} rad, outside its stroke [{}, {}] rad",
-                        i + 1,
-                        q.estimate(),
-                        lo.f,
-                        hi.f
-                    )));
-                }
-                nom.stroke[i] = Some([lo_b, hi_b]);
-            }
+            nom.stroke[i] = STROKE.check_nominal(i, q, leg.stroke)?;
             nom.rb[i] = rb;
             nom.u0[i] = u0;
             nom.e0[i] = e0;
@@ -216,12 +191,7 @@ impl Model<3> for Rrr3 {
         for i in 0..3 {
             let de = distal_increment(nom, d, t, i, cm1, sn);
             let e = [S::lift(nom.e0[i][0]) + de[0], S::lift(nom.e0[i][1]) + de[1]];
-            let u0: [S; 2] = lift2(nom.u0[i]);
-            let (st, vt) = t[i].sin_vers_small();
-            let u = [
-                u0[0] + u0[0] * vt - u0[1] * st,
-                u0[1] + u0[1] * vt + u0[0] * st,
-            ];
+            let u = rotated_unit(lift2(nom.u0[i]), t[i]);
             let cross = u[0] * e[1] - u[1] * e[0];
             out.push(if self.legs[i].mode >= 0 {
                 -cross
@@ -229,16 +199,7 @@ impl Model<3> for Rrr3 {
                 cross
             });
         }
-        for (i, upper) in self.stroke_conditions() {
-            if let Some([lo, hi]) = nom.stroke[i] {
-                let q = S::lift(nom.q0[i]) + t[i];
-                out.push(if upper {
-                    S::lift(hi) - q
-                } else {
-                    q - S::lift(lo)
-                });
-            }
-        }
+        stroke::push_conditions(&mut out, &nom.stroke, |i| S::lift(nom.q0[i]) + t[i]);
         out
     }
 
@@ -250,15 +211,7 @@ impl Model<3> for Rrr3 {
                 k + 1
             );
         }
-        match self.stroke_conditions().nth(k - 3) {
-            Some((i, false)) => format!("joint {} stays above its lower stroke limit", i + 1),
-            Some((i, true)) => format!("joint {} stays below its upper stroke limit", i + 1),
-            None => format!("condition {k}"),
-        }
-    }
-
-    fn actual_pose(&self, nom: &Rrr3Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        planar_actual_pose(&nom.pose, d)
+        STROKE.condition_name(self.legs.iter().map(|l| l.stroke.is_some()), 3, k)
     }
 }
 
@@ -275,9 +228,6 @@ fn distal_increment<S: Scalar>(
     let db = platform_increment(d, cm1, sn, lift2(nom.rb[i]));
     let u0: [S; 2] = lift2(nom.u0[i]);
     let l1 = S::lift(nom.l1[i]);
-    let (st, vt) = t[i].sin_vers_small();
-    [
-        db[0] - l1 * (u0[0] * vt - u0[1] * st),
-        db[1] - l1 * (u0[1] * vt + u0[0] * st),
-    ]
+    let du = unit_increment(u0, t[i]);
+    [db[0] - l1 * du[0], db[1] - l1 * du[1]]
 }

@@ -198,12 +198,12 @@ pub struct Srrr3Nominal<B> {
 }
 
 #[inline]
-fn dot<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> S {
+pub(crate) fn dot<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> S {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 #[inline]
-fn cross<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> [S; 3] {
+pub(crate) fn cross<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> [S; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -212,7 +212,7 @@ fn cross<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> [S; 3] {
 }
 
 #[inline]
-fn lift3<S: Scalar>(v: &[S::Base; 3]) -> [S; 3] {
+pub(crate) fn lift3<S: Scalar>(v: &[S::Base; 3]) -> [S; 3] {
     [S::lift(v[0]), S::lift(v[1]), S::lift(v[2])]
 }
 
@@ -227,12 +227,12 @@ fn mat_t_vec<B: Base>(m: &[[B; 3]; 3], a: &[B; 3]) -> [B; 3] {
     std::array::from_fn(|i| m[0][i] * a[0] + m[1][i] * a[1] + m[2][i] * a[2])
 }
 
-fn rz<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
+pub(crate) fn rz<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
     let (o, l) = (B::cst(0.0), B::cst(1.0));
     [[c, -s, o], [s, c, o], [o, o, l]]
 }
 
-fn ry<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
+pub(crate) fn ry<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
     let (o, l) = (B::cst(0.0), B::cst(1.0));
     [[c, o, s], [o, l, o], [-s, o, c]]
 }
@@ -260,6 +260,22 @@ pub fn tt_angles(r: &[[f64; 3]; 3]) -> [f64; 3] {
     let phi = r[1][2].atan2(r[0][2]);
     let psi = r[2][1].atan2(-r[2][0]);
     [phi, theta, phi + psi]
+}
+
+/// The Tilt-and-Torsion angles of `R_S0 r`, `r` the rotation of Gibbs vector `g`: the actual
+/// orientation for a pose increment `g` (estimate, for reports).
+pub(crate) fn tt_actual_pose(rs0: &[[f64; 3]; 3], g: &[f64; 3]) -> [f64; 3] {
+    let mut r = [[0.0; 3]; 3];
+    for j in 0..3 {
+        let mut e = [0.0; 3];
+        e[j] = 1.0;
+        let de = gibbs_increment(g, &e);
+        for i in 0..3 {
+            r[i][j] = e[i] + de[i];
+        }
+    }
+    let rs1 = mat_mul(rs0, &r);
+    tt_angles(&rs1)
 }
 
 /// `r − I` for the rotation `r` of Gibbs vector `g`: `2/(1 + |g|²)·([g]× + [g]×²)`, computed
@@ -684,17 +700,7 @@ impl Model<3> for Srrr3 {
     }
 
     fn actual_pose(&self, nom: &Srrr3Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
-        let mut r = [[0.0; 3]; 3];
-        for j in 0..3 {
-            let mut e = [0.0; 3];
-            e[j] = 1.0;
-            let de = gibbs_increment(d, &e);
-            for i in 0..3 {
-                r[i][j] = e[i] + de[i];
-            }
-        }
-        let rs1 = mat_mul(&nom.rs0, &r);
-        tt_angles(&rs1)
+        tt_actual_pose(&nom.rs0, d)
     }
 }
 

@@ -3,8 +3,11 @@
 //! increments), the constraints and inverse kinematics as printed there, direct kinematics
 //! by Newton's method with a central-difference Jacobian, followed along a straight path in
 //! joint space from the nominal pose so that it stays on the nominal pose's branch. It never
-//! calls the library's models or solver.
+//! calls the library's models or solver: [`planar_of`] only reads a design's values.
 #![allow(dead_code)]
+
+use robacc_verify::design::{Design, Geometry};
+use robacc_verify::Real;
 
 /// A planar family's geometry, in plain floats.
 #[derive(Clone, Debug)]
@@ -30,6 +33,37 @@ pub enum Planar {
         b: [[f64; 2]; 3],
         s: [f64; 3],
     },
+}
+
+/// The independent float geometry of a planar design (from the design's exact values'
+/// float estimates).
+pub fn planar_of(d: &Design) -> Planar {
+    let f2 = |p: [Real; 2]| [p[0].f, p[1].f];
+    match &d.geometry {
+        Geometry::Rpr3(m) => Planar::Rpr {
+            a: m.base.map(f2),
+            b: m.platform.map(f2),
+        },
+        Geometry::Rpr3Prismatic(m) => Planar::RprPrismatic {
+            a: m.base.map(f2),
+            b: m.platform.map(f2),
+        },
+        Geometry::Prr3(m) => Planar::Prr {
+            g: std::array::from_fn(|i| f2(m.legs[i].guide_origin)),
+            t: std::array::from_fn(|i| f2(m.legs[i].guide_direction)),
+            l: std::array::from_fn(|i| m.legs[i].length.f),
+            c: std::array::from_fn(|i| f2(m.legs[i].platform)),
+            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
+        },
+        Geometry::Rrr3(m) => Planar::Rrr {
+            a: std::array::from_fn(|i| f2(m.legs[i].base)),
+            l1: std::array::from_fn(|i| m.legs[i].proximal.f),
+            l2: std::array::from_fn(|i| m.legs[i].distal.f),
+            b: std::array::from_fn(|i| f2(m.legs[i].platform)),
+            s: std::array::from_fn(|i| f64::from(m.legs[i].mode)),
+        },
+        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => panic!("not planar"),
+    }
 }
 
 fn plat(p: &[f64; 3], b: [f64; 2]) -> [f64; 2] {
