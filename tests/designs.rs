@@ -17,7 +17,7 @@ mod common;
 mod families;
 
 use common::{box_points, eps_inner, sample_max, Rng};
-use families::{planar_of, Planar};
+use families::planar_of;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use robacc_verify::bnb::{Options, Status};
