@@ -1427,10 +1427,9 @@ fn hexapod_json_has_six_pose_coordinates_and_six_joints() {
     let robot = gate::robot_of(&design).unwrap();
     let rep = gate::check(&robot, &design.requirements, &GateOptions::default()).unwrap();
     let w = rep.results[0].witness.as_ref().unwrap();
-    let pose = w.pose.clone();
-    assert_eq!(pose.len(), 6);
-    assert_eq!(pose[2], 0.5);
-    assert_eq!(w.pose, [0.0, 0.0, 0.5]);
+    assert_eq!(w.pose.len(), 6);
+    assert_eq!(w.pose[..3], [0.0, 0.0, 0.5]);
+    assert!((w.pose[4] - 5f64.to_radians()).abs() <= 1e-16);
 }
 
 #[test]
