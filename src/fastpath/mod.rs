@@ -30,7 +30,7 @@ use crate::interval::Interval;
 use crate::linalg::Mat;
 use crate::measure::Measure;
 use crate::model::Model;
-use crate::problem::{IBox, JacobianEnclosure, Problem};
+use crate::problem::{half_box, IBox, JacobianEnclosure, Problem};
 
 use corner_lemma::analyse_measure;
 use direction::direction_variation;
@@ -280,15 +280,7 @@ fn refine<M: Model<N>, const N: usize>(
     let mut out = Vec::with_capacity(cells.len() << N);
     for (piece, t, x) in cells {
         for mask in 0..1usize << N {
-            let st: IBox<N> = std::array::from_fn(|k| {
-                let m = t[k].mid();
-                let h = if mask >> k & 1 == 1 {
-                    Interval::new(m, t[k].sup())
-                } else {
-                    Interval::new(t[k].inf(), m)
-                };
-                h.unwrap_or(t[k])
-            });
+            let st = half_box(t, mask);
             let c = p
                 .centre_f(&st.map(|v| v.mid()))
                 .unwrap_or_else(|| x.map(|v| v.mid()));

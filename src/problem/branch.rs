@@ -96,15 +96,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                     }
                     last = why;
                     for mask in 0..1usize << N {
-                        let c: IBox<N> = std::array::from_fn(|k| {
-                            let m = t[k].mid();
-                            let h = if mask >> k & 1 == 1 {
-                                Interval::new(m, t[k].sup())
-                            } else {
-                                Interval::new(t[k].inf(), m)
-                            };
-                            h.unwrap_or(t[k])
-                        });
+                        let c = super::half_box(&t, mask);
                         todo.push((c, depth + 1));
                     }
                 }

@@ -151,3 +151,17 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         self.model.nominal_joints(&self.nom_f)
     }
 }
+
+/// The half of the box `t` selected by `mask` (bit `k` set: the upper half in coordinate `k`,
+/// split at the midpoint); `t`'s coordinate is kept where it cannot be split.
+pub(crate) fn half_box<const N: usize>(t: &IBox<N>, mask: usize) -> IBox<N> {
+    std::array::from_fn(|k| {
+        let m = t[k].mid();
+        let h = if mask >> k & 1 == 1 {
+            Interval::new(m, t[k].sup())
+        } else {
+            Interval::new(t[k].inf(), m)
+        };
+        h.unwrap_or(t[k])
+    })
+}
