@@ -19,10 +19,10 @@
 //!   which any value makes valid;
 //! - the fast path (`fastpath/`) is not used for cells (a short branch and bound is cheaper
 //!   there, see `certify_cell`); the argument for it, should it be used again: its monotone,
-//!   signed, line-lemma and convexity tests are sign tests of interval enclosures over the cells of the joint box, hence uniform over
-//!   the poses; the mean-value corner bounds use `δ(0) = 0` (true at every pose); the
-//!   "irrelevant cell" test compares with a verified corner's lower end, a uniform lower
-//!   bound; so for every pose of the cell the maximum is at a corner, and the largest upper
+//!   signed, line-lemma and convexity tests are sign tests of interval enclosures over the
+//!   cells of the joint box, hence uniform over the poses; the mean-value corner bounds use
+//!   `δ(0) = 0` (true at every pose); the "irrelevant cell" test compares with a verified
+//!   corner's lower end, a uniform lower bound; so for every pose of the cell the maximum is at a corner, and the largest upper
 //!   end of the verified corner enclosures bounds it;
 //! - the branch and bound (`bnb.rs`): its upper bounds are natural and mean-value interval
 //!   forms; its pruning compares with `best_l`, the lower end of a merit enclosure at a point
@@ -612,9 +612,9 @@ fn certify_point<M: Model<3>>(
         .collect()
 }
 
-/// Whether measure `i` of a cell with upper bound `u` needs no more work: its upper meets the
-/// gap against the current lower bound, or (with a threshold) it is decided: `u` at most the
-/// threshold, or the measure's lower bound already above it.
+/// Whether a measure of a cell with upper bound `u` needs no more work: `u` meets the gap
+/// against the measure's current lower bound, or (with a threshold) it is decided: `u` at
+/// most the threshold, or the lower bound already above it.
 fn measure_done(u: f64, lower: f64, gap: f64, threshold: Option<Interval>) -> bool {
     u <= lower / (1.0 - gap) || threshold.is_some_and(|t| u <= t.inf() || lower > t.sup())
 }
