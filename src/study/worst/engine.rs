@@ -22,8 +22,8 @@
 //!   signed, line-lemma and convexity tests are sign tests of interval enclosures over the
 //!   cells of the joint box, hence uniform over the poses; the mean-value corner bounds use
 //!   `δ(0) = 0` (true at every pose); the "irrelevant cell" test compares with a verified
-//!   corner's lower end, a uniform lower bound; so for every pose of the cell the maximum is at a corner, and the largest upper
-//!   end of the verified corner enclosures bounds it;
+//!   corner's lower end, a uniform lower bound; so for every pose of the cell the maximum is
+//!   at a corner, and the largest upper end of the verified corner enclosures bounds it;
 //! - the branch and bound (`bnb.rs`): its upper bounds are natural and mean-value interval
 //!   forms; its pruning compares with `best_l`, the lower end of a merit enclosure at a point
 //!   `t_w`, which with `nom_i` is a lower bound of the merit at `t_w` for every pose of the
