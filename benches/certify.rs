@@ -31,13 +31,13 @@ use std::time::Duration;
 use criterion::measurement::Measurement;
 use criterion::{BenchmarkGroup, BenchmarkId, Criterion};
 
-use robacc_verify::bnb::Options;
+use robacc_verify::certify::robots::{Kinematics, Robot};
 use robacc_verify::certify::{Method, Request};
-use robacc_verify::corners::FloatKinematics;
-use robacc_verify::fastpath::analyse;
 use robacc_verify::model::Model;
-use robacc_verify::problem::Problem;
-use robacc_verify::robots::{Kinematics, Robot};
+use robacc_verify::solve::bnb::Options;
+use robacc_verify::solve::corners::FloatKinematics;
+use robacc_verify::solve::fastpath::analyse;
+use robacc_verify::solve::problem::Problem;
 use robacc_verify::Real;
 
 /// One benchmark case: a robot at a nominal pose.

@@ -10,12 +10,12 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use robacc_verify::bnb::Options;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::Method;
-use robacc_verify::corners::FloatKinematics;
 use robacc_verify::model::{rpr3::Rpr3, Model};
 use robacc_verify::output;
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::Options;
+use robacc_verify::solve::corners::FloatKinematics;
 use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
 use robacc_verify::Real;
 
@@ -120,7 +120,7 @@ fn main() {
         .filter(|r| {
             r.measures
                 .iter()
-                .all(|c| c.status == robacc_verify::bnb::Status::Certified)
+                .all(|c| c.status == robacc_verify::solve::bnb::Status::Certified)
                 && r.refused.is_none()
         })
         .count();

@@ -6,9 +6,9 @@
 
 use std::time::{Duration, Instant};
 
-use robacc_verify::bnb::Options;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::Method;
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::Options;
 use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
 use robacc_verify::study::worst::{certify_worst, PoseSet, WorstSpec};
 

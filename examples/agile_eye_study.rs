@@ -15,9 +15,9 @@
 use std::collections::BTreeMap;
 use std::io::Write;
 
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Agreement, Method, Request};
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::Real;
 
 fn main() {

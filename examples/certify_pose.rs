@@ -8,7 +8,7 @@
 //! The CI also builds this file as the `main.rs` of a separate crate that depends on
 //! robacc-verify (`.ci/run`), with nothing but what the crate's documentation says.
 
-use robacc_verify::quantity::{parse_list, Kind};
+use robacc_verify::arith::quantity::{parse_list, Kind};
 use robacc_verify::{Request, Robot, Status};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

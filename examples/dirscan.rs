@@ -2,11 +2,11 @@
 //! variation of the direction of ∂X/∂q_k over the box, against an independent float sample
 //! (float Jacobians on a 3×3×3 grid of the box, which includes its corners: the paper's own
 //! estimate). Usage: cargo run --release --example dirscan
+use robacc_verify::arith::linalg::inverse;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Method, Request};
-use robacc_verify::linalg::inverse;
 use robacc_verify::model::{prr3::Prr3, rpr3::Rpr3, Model};
-use robacc_verify::problem::{jac_f, Problem};
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::problem::{jac_f, Problem};
 use robacc_verify::Real;
 
 /// Spread (deg) of the direction of ∂X/∂q_k over an n×n×n grid of the box, per joint.

@@ -20,11 +20,11 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::{Kinematics, Robot};
 use robacc_verify::certify::{Agreement, Method, Request};
-use robacc_verify::corners::FloatKinematics;
 use robacc_verify::model::Model;
-use robacc_verify::robots::{Kinematics, Robot};
+use robacc_verify::solve::bnb::{Options, Status};
+use robacc_verify::solve::corners::FloatKinematics;
 use robacc_verify::Real;
 
 fn pose(x: [f64; 6]) -> [Real; 6] {

@@ -3,10 +3,10 @@
 //! Usage: cargo run --release --example near_circle -- [GRID] [R_MIN] [MAX_NODES]
 use std::time::Instant;
 
-use robacc_verify::bnb::Options;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Agreement, Method, Request};
-use robacc_verify::fastpath::Check;
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::Options;
+use robacc_verify::solve::fastpath::Check;
 use robacc_verify::study::map::{nodes, Domain, Region};
 use robacc_verify::Real;
 

@@ -4,10 +4,10 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use robacc_verify::bnb::{maximise, Options};
-use robacc_verify::fastpath::analyse;
 use robacc_verify::model::{rpr3::Rpr3, Model};
-use robacc_verify::problem::Problem;
+use robacc_verify::solve::bnb::{maximise, Options};
+use robacc_verify::solve::fastpath::analyse;
+use robacc_verify::solve::problem::Problem;
 use robacc_verify::study::map::{nodes, Domain, Region};
 use robacc_verify::Real;
 

@@ -1,11 +1,11 @@
 //! Searches 3-PRR (or 3-RPR) poses where two legs are parallel at the nominal pose
 //! (∂φ/∂q_k = 0, the paper's Fig. 13) for boxes whose maximum is not at a corner
 //! (`corners_underestimate`). Usage: cargo run --release --example parallel_legs -- ROBOT
-use robacc_verify::bnb::Options;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Agreement, Method, Request};
 use robacc_verify::model::{prr3::Prr3, rpr3::Rpr3, Model};
-use robacc_verify::problem::Problem;
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::Options;
+use robacc_verify::solve::problem::Problem;
 use robacc_verify::Real;
 
 fn dphi<M: Model<3>>(m: &M, x: f64, y: f64, phi: f64, k: usize) -> Option<f64> {

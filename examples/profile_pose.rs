@@ -1,10 +1,10 @@
 //! A loop for profilers (callgrind, perf): certifies one pose many times.
 //! Usage: cargo run --release --example profile_pose -- [3rpr|3prr|agile-eye] [both|certify|corners|float] [N] [diag|nodiag]
 //! (`float`: the baseline of the benchmarks, the plain float corner path alone).
+use robacc_verify::certify::robots::{Kinematics, Robot};
 use robacc_verify::certify::{Method, Request};
-use robacc_verify::corners::FloatKinematics;
 use robacc_verify::model::Model;
-use robacc_verify::robots::{Kinematics, Robot};
+use robacc_verify::solve::corners::FloatKinematics;
 use robacc_verify::Real;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -26,7 +26,7 @@ fn main() {
     let req = Request {
         pose,
         eps: [r.reference_eps(); 3],
-        options: robacc_verify::bnb::Options {
+        options: robacc_verify::solve::bnb::Options {
             direction_diagnostic: a.get(4).is_none_or(|s| s != "nodiag"),
             ..Default::default()
         },

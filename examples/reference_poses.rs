@@ -1,6 +1,6 @@
-use robacc_verify::bnb::{maximise, Options};
 use robacc_verify::model::{agile_eye::AgileEye, prr3::Prr3, rpr3::Rpr3, Model};
-use robacc_verify::problem::Problem;
+use robacc_verify::solve::bnb::{maximise, Options};
+use robacc_verify::solve::problem::Problem;
 use robacc_verify::Real;
 
 fn run<M: Model<3>>(m: &M, pose: [Real; 3], eps: Real, tol: f64) {

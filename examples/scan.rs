@@ -1,8 +1,8 @@
 //! Scans poses for the fast-path verdicts (share of corners_exact per workspace, and cases
 //! where the corners underestimate). Usage: cargo run --release --example scan -- ROBOT EPS_FACTOR N
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Agreement, Method, Request};
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::Real;
 fn main() {
     let a: Vec<String> = std::env::args().collect();

@@ -10,15 +10,15 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use robacc_verify::bnb::Options;
 use robacc_verify::certify::{certify_pose, Method, Request};
-use robacc_verify::corners::FloatKinematics;
-use robacc_verify::fastpath::analyse;
 use robacc_verify::model::agile_eye::AgileEye;
 use robacc_verify::model::srrr3::Srrr3;
 use robacc_verify::model::srrr3_params::Srrr3Params;
 use robacc_verify::model::Model;
-use robacc_verify::problem::Problem;
+use robacc_verify::solve::bnb::Options;
+use robacc_verify::solve::corners::FloatKinematics;
+use robacc_verify::solve::fastpath::analyse;
+use robacc_verify::solve::problem::Problem;
 use robacc_verify::Real;
 
 fn deg(x: f64) -> Real {

@@ -1,11 +1,11 @@
 //! Per-stage timing of one pose and the cost of one residual evaluation per number type
 //! (a development aid; the benchmarks are `benches/certify.rs`).
 //! Usage: cargo run --release --example stage_timing
-use robacc_verify::bnb::Options;
-use robacc_verify::corners::FloatKinematics;
-use robacc_verify::fastpath::analyse;
 use robacc_verify::model::{agile_eye::AgileEye, prr3::Prr3, rpr3::Rpr3, Model};
-use robacc_verify::problem::Problem;
+use robacc_verify::solve::bnb::Options;
+use robacc_verify::solve::corners::FloatKinematics;
+use robacc_verify::solve::fastpath::analyse;
+use robacc_verify::solve::problem::Problem;
 use robacc_verify::Real;
 use std::hint::black_box;
 use std::time::Instant;
@@ -42,7 +42,7 @@ fn run<M: Model<3>>(name: &str, m: &M, pose: [Real; 3], eps: Real) {
     time("new+corner enclosures", n, || {
         let p = Problem::new(m, &pose, &e).unwrap();
         let root = *p.root.as_ref().unwrap();
-        black_box(robacc_verify::fastpath::corner_enclosures(&p, &root));
+        black_box(robacc_verify::solve::fastpath::corner_enclosures(&p, &root));
     });
     {
         let p = Problem::new(m, &pose, &e).unwrap();
@@ -108,7 +108,7 @@ fn main() {
 }
 
 fn residual_costs<M: Model<3>>(m: &M, pose: [Real; 3]) {
-    use robacc_verify::ad::{Dual, Jet2};
+    use robacc_verify::arith::ad::{Dual, Jet2};
     use robacc_verify::Interval;
     let nf = m.nominal::<f64>(&pose).unwrap();
     let ni = m.nominal::<Interval>(&pose).unwrap();

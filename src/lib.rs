@@ -23,7 +23,7 @@
 //!
 //! # Example
 //! ```
-//! use robacc_verify::quantity::{parse_quantity, Kind};
+//! use robacc_verify::arith::quantity::{parse_quantity, Kind};
 //! use robacc_verify::{Request, Robot, Status};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -59,7 +59,7 @@
 //! - [`quantity`]: unit-suffixed exact quantities (`"350mm"`, `"10deg"`).
 //! - [`study`]: many certificates, one answer: certified accuracy maps of a workspace
 //!   ([`study::map`]); [`output`] writes them (CSV, JSON, PNG/SVG plots) and never computes a
-//!   bound; [`report`] renders a [`PoseReport`] as the command line's table.
+//!   bound; [`output::table`] renders a [`PoseReport`] as the command line's table.
 //!
 //! # Building
 //! The interval arithmetic ([inari](https://docs.rs/inari)) needs FMA and AVX2 on x86-64
@@ -116,46 +116,30 @@
 // Library code never prints: the binary owns stdout and stderr.
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
-pub mod design;
-pub mod output;
-pub mod quantity;
-pub mod report;
-pub mod study;
-
+// The layers, lowest first; imports only go down (README, "Layout").
 #[doc(hidden)]
-pub mod ad;
-#[doc(hidden)]
-pub mod bnb;
+pub mod arith;
 #[doc(hidden)]
 pub mod certify;
-#[doc(hidden)]
-pub mod corners;
-#[doc(hidden)]
-pub mod fastpath;
-#[doc(hidden)]
-pub mod interval;
-#[doc(hidden)]
-pub mod linalg;
-#[doc(hidden)]
-pub mod measure;
+pub mod design;
 #[doc(hidden)]
 pub mod model;
+pub mod output;
 #[doc(hidden)]
-pub mod problem;
-#[doc(hidden)]
-pub mod robots;
-#[doc(hidden)]
-pub mod scalar;
-pub mod summary;
+pub mod solve;
+pub mod study;
 
-pub use bnb::{Options, Stats, Status};
+pub use arith::quantity;
+pub use certify::summary;
+
+pub use arith::interval::Interval;
+pub use arith::scalar::Real;
+#[doc(hidden)]
+pub use arith::scalar::Scalar;
+pub use certify::robots::{Robot, RobotError};
 pub use certify::{Agreement, FastPathReport, MeasureReport, Method, PoseReport, Request, Witness};
 pub use design::{Design, DesignError, Family};
-pub use interval::Interval;
-pub use measure::Unit;
+pub use model::measure::Unit;
 pub use model::PoseError;
-pub use problem::SetupError;
-pub use robots::{Robot, RobotError};
-pub use scalar::Real;
-#[doc(hidden)]
-pub use scalar::Scalar;
+pub use solve::bnb::{Options, Stats, Status};
+pub use solve::problem::SetupError;

@@ -14,8 +14,8 @@ mod common;
 
 use common::kin::agile_eye::{self as ae, Mat3, WorkingMode};
 use common::*;
-use robacc_verify::bnb::Status;
-use robacc_verify::robots::Robot;
+use robacc_verify::certify::robots::Robot;
+use robacc_verify::solve::bnb::Status;
 use robacc_verify::Real;
 
 fn agile(mode: Option<&str>) -> Robot {

@@ -20,12 +20,12 @@ use common::{box_points, eps_inner, sample_max, Rng};
 use families::planar_of;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::{Kinematics, Robot};
 use robacc_verify::certify::{Method, PoseReport, Request};
-use robacc_verify::corners::FloatKinematics;
 use robacc_verify::design::{builtin, Design, Family, Geometry};
 use robacc_verify::model::Model;
-use robacc_verify::robots::{Kinematics, Robot};
+use robacc_verify::solve::bnb::{Options, Status};
+use robacc_verify::solve::corners::FloatKinematics;
 use robacc_verify::Real;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -45,12 +45,12 @@ fn example(name: &str) -> String {
 }
 
 fn q(s: &str) -> Real {
-    robacc_verify::quantity::parse_quantity(
+    robacc_verify::arith::quantity::parse_quantity(
         s,
         if s.ends_with("deg") {
-            robacc_verify::quantity::Kind::Angle
+            robacc_verify::arith::quantity::Kind::Angle
         } else {
-            robacc_verify::quantity::Kind::Length
+            robacc_verify::arith::quantity::Kind::Length
         },
     )
     .unwrap()

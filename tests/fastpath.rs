@@ -7,12 +7,12 @@ mod common;
 
 use common::kin::agile_eye as ae;
 use proptest::prelude::*;
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Agreement, Method, PoseReport, Request};
 use robacc_verify::model::{prr3::Prr3, rpr3::Rpr3, Model};
-use robacc_verify::problem::{jac_f, Problem};
-use robacc_verify::robots::Robot;
-use robacc_verify::{linalg::inverse, Real};
+use robacc_verify::solve::bnb::{Options, Status};
+use robacc_verify::solve::problem::{jac_f, Problem};
+use robacc_verify::{arith::linalg::inverse, Real};
 
 fn certify(robot: &str, pose: [f64; 3], eps: Option<f64>, method: Method, tol: f64) -> PoseReport {
     let r = Robot::by_name(robot, None).unwrap();
@@ -372,7 +372,7 @@ fn agile_eye_maxima_are_at_corners() {
 /// corner method's value and corner, computed independently here by `FloatKinematics`.
 #[test]
 fn corner_values_from_the_fast_path_are_the_float_corner_values() {
-    use robacc_verify::corners::FloatKinematics;
+    use robacc_verify::solve::corners::FloatKinematics;
     fn compare<M: Model<3>>(m: &M, robot: &str, pose: [f64; 3]) -> usize {
         let rep = certify(robot, pose, None, Method::Both, 1e-6);
         if rep

@@ -1532,7 +1532,7 @@ fn hexapod_refuses_region_and_path_targets_naming_the_requirement() {
         req("disk", "position", "20um", "region = \"disk:10mm\"")
     ))
     .unwrap();
-    let hexapod = robacc_verify::robots::Robot::by_name("hexapod", None).unwrap();
+    let hexapod = robacc_verify::certify::robots::Robot::by_name("hexapod", None).unwrap();
     let e = gate::check(&hexapod, &planar.requirements, &GateOptions::default())
         .expect_err("refused")
         .to_string();

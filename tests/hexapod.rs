@@ -19,12 +19,12 @@
 mod hx;
 
 use hx::{box_points, errors, pose, sampled_max, Hexa, Rng};
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::{Kinematics, Robot};
 use robacc_verify::certify::{Method, PoseReport, Request};
-use robacc_verify::corners::FloatKinematics;
 use robacc_verify::design::Design;
 use robacc_verify::model::Model;
-use robacc_verify::robots::{Kinematics, Robot};
+use robacc_verify::solve::bnb::{Options, Status};
+use robacc_verify::solve::corners::FloatKinematics;
 use robacc_verify::Real;
 
 const KEYS: [&str; 3] = ["position", "tilt", "torsion"];
@@ -321,7 +321,7 @@ fn design_round_trip_of_the_builtin() {
     );
     assert!(matches!(
         r.certify(&three),
-        Err(robacc_verify::problem::SetupError::Dof {
+        Err(robacc_verify::solve::problem::SetupError::Dof {
             dof: 6,
             found: 3,
             ..

@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use robacc_verify::bnb::Options;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Method, Request};
-use robacc_verify::output;
-use robacc_verify::robots::Robot;
+use robacc_verify::output::{self, journal};
+use robacc_verify::solve::bnb::Options;
 use robacc_verify::study::map::{
     self, Domain, MapError, MapSpec, Region, RunOptions, Shard, CHUNK,
 };
@@ -71,9 +71,22 @@ fn assert_same_files(a: &Path, b: &Path) {
     }
 }
 
+/// A map run with its journal in `dir` (as the command line runs it).
+fn run_in_dir(
+    robot: &Robot,
+    spec: &MapSpec,
+    opts: &RunOptions,
+    dir: &Path,
+    resume: bool,
+) -> Result<map::Map, MapError> {
+    let params = spec.parameters(robot)?;
+    let mut j = journal::Journal::open(dir, &params, opts.shard, resume)?;
+    map::run_stored(robot, spec, opts, &mut j)
+}
+
 /// Runs `spec` in `dir` and writes the map.
 fn run_to(robot: &Robot, spec: &MapSpec, opts: &RunOptions, dir: &Path) -> map::Map {
-    let m = map::run_in_dir(robot, spec, opts, dir, false).unwrap();
+    let m = run_in_dir(robot, spec, opts, dir, false).unwrap();
     output::write_map(&m, dir, opts.shard.n == 1).unwrap();
     m
 }
@@ -186,7 +199,7 @@ fn lean_nodes_equal_reports_near_the_singular_circle_for_every_method() {
     assert!(m.nodes.iter().any(|r| r
         .measures
         .iter()
-        .any(|c| c.status == robacc_verify::bnb::Status::BudgetExhausted)));
+        .any(|c| c.status == robacc_verify::solve::bnb::Status::BudgetExhausted)));
 }
 
 #[test]
@@ -234,7 +247,7 @@ fn thread_counts_and_shards_give_identical_files() {
         dirs.push(d);
     }
     for d in &dirs {
-        parts.push(map::load(d).unwrap());
+        parts.push(journal::load(d).unwrap());
     }
     // Missing or repeated shards are refused.
     assert!(matches!(
@@ -273,30 +286,30 @@ fn resume_after_interruption_equals_an_uninterrupted_run() {
         progress: Some(&stop),
         ..Default::default()
     };
-    match map::run_in_dir(&robot, &spec, &opts, &part, false) {
+    match run_in_dir(&robot, &spec, &opts, &part, false) {
         Err(MapError::Interrupted { done, total }) => {
             assert_eq!(done, CHUNK);
             assert_eq!(total, m.nodes.len());
         }
         other => panic!("expected an interruption, got {other:?}"),
     }
-    let jdir = map::journal_dir(&part);
+    let jdir = journal::journal_dir(&part);
     assert!(jdir.join("chunk-000000.csv").exists());
     assert!(!jdir.join("chunk-000001.csv").exists());
     // A kill in the middle of writing leaves a temporary file: ignored.
     fs::write(jdir.join("chunk-000001.tmp"), "0,0,garbage").unwrap();
     // Without --resume an existing journal is refused; with other parameters too.
     assert!(matches!(
-        map::run_in_dir(&robot, &spec, &RunOptions::default(), &part, false),
+        run_in_dir(&robot, &spec, &RunOptions::default(), &part, false),
         Err(MapError::Mismatch(_))
     ));
     let mut other = spec.clone();
     other.grid = 60;
     assert!(matches!(
-        map::run_in_dir(&robot, &other, &RunOptions::default(), &part, true),
+        run_in_dir(&robot, &other, &RunOptions::default(), &part, true),
         Err(MapError::Mismatch(_))
     ));
-    let resumed = map::run_in_dir(&robot, &spec, &RunOptions::default(), &part, true).unwrap();
+    let resumed = run_in_dir(&robot, &spec, &RunOptions::default(), &part, true).unwrap();
     output::write_map(&resumed, &part, true).unwrap();
     assert_same_files(&full, &part);
 
@@ -311,7 +324,7 @@ fn resume_after_interruption_equals_an_uninterrupted_run() {
     planted[10] = "0.125".into(); // position_upper_m
     let new_text = text.replacen(first, &planted.join(","), 1);
     fs::write(&c0, new_text).unwrap();
-    let again = map::run_in_dir(&robot, &spec, &RunOptions::default(), &part, true).unwrap();
+    let again = run_in_dir(&robot, &spec, &RunOptions::default(), &part, true).unwrap();
     assert_eq!(again.nodes[0].measures[0].upper, Some(0.125));
     assert_eq!(again.nodes[1..], m.nodes[1..]);
     for d in [full, part] {
@@ -411,7 +424,7 @@ fn csv_and_json_schema() {
         .fold(0.0, f64::max);
     assert_eq!(pos_max, max_upper);
     // Load reads the files back to the same map.
-    let back = map::load(&dir).unwrap();
+    let back = journal::load(&dir).unwrap();
     assert_eq!(back.nodes, m.nodes);
     assert_eq!(back.params, m.params);
     let _ = fs::remove_dir_all(dir);
@@ -461,7 +474,7 @@ fn plots_are_produced_and_not_trivial() {
         );
     }
     // The colour bar carries numeric labels that span the plotted values (in µm).
-    let m = map::load(&dir).unwrap();
+    let m = journal::load(&dir).unwrap();
     let ups: Vec<f64> = m
         .nodes
         .iter()

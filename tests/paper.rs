@@ -19,8 +19,8 @@
 mod common;
 
 use common::*;
-use robacc_verify::bnb::Status;
-use robacc_verify::robots::Robot;
+use robacc_verify::certify::robots::Robot;
+use robacc_verify::solve::bnb::Status;
 use robacc_verify::{Interval, Real};
 
 /// Checks every measure of a report against dense independent sampling (see

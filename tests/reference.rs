@@ -9,8 +9,8 @@
 mod common;
 
 use common::*;
-use robacc_verify::bnb::Status;
-use robacc_verify::robots::Robot;
+use robacc_verify::certify::robots::Robot;
+use robacc_verify::solve::bnb::Status;
 use robacc_verify::Real;
 
 /// One row of the reference table.

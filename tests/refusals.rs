@@ -11,8 +11,8 @@
 mod common;
 
 use common::*;
-use robacc_verify::bnb::Status;
-use robacc_verify::robots::Robot;
+use robacc_verify::certify::robots::Robot;
+use robacc_verify::solve::bnb::Status;
 
 #[test]
 fn agile_eye_refusal_of_issue_10_is_certified() {

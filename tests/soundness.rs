@@ -24,10 +24,10 @@ use common::kin::agile_eye::{self as ae, WorkingMode};
 use common::*;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
-use robacc_verify::bnb::Status;
+use robacc_verify::certify::robots::{Kinematics, Robot};
 use robacc_verify::certify::{Method, PoseReport};
 use robacc_verify::model::{prr3::Prr3, rpr3::Rpr3};
-use robacc_verify::robots::{Kinematics, Robot};
+use robacc_verify::solve::bnb::Status;
 use robacc_verify::Real;
 
 /// A runner with a fixed seed unless `PROPTEST_RNG_SEED` is set, and no regression files.

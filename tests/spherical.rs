@@ -19,13 +19,13 @@ mod sph;
 
 use common::{box_points, d, deg, request_with, Rng};
 use proptest::prelude::*;
-use robacc_verify::bnb::Status;
 use robacc_verify::certify::{certify_pose, Method, PoseReport};
 use robacc_verify::model::agile_eye::AgileEye;
 use robacc_verify::model::srrr3::Srrr3;
 use robacc_verify::model::srrr3_params::{Srrr3Leg, Srrr3Params};
 use robacc_verify::model::Model;
-use robacc_verify::problem::Problem;
+use robacc_verify::solve::bnb::Status;
+use robacc_verify::solve::problem::Problem;
 use robacc_verify::Real;
 use sph::{FDesign, FLeg, M3, V3};
 

@@ -10,9 +10,9 @@
 mod common;
 
 use common::*;
-use robacc_verify::bnb::Status;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::PoseReport;
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::Status;
 use robacc_verify::Real;
 
 /// Checks every measure of `rep`: the error recomputed at the witness offsets is at least the

@@ -21,10 +21,10 @@ use std::process::Command;
 
 use common::{ae_mode, box_points, AeDd, Dd, Rng};
 use families::planar_of;
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::design::{Design, Geometry};
-use robacc_verify::robots::Robot;
+use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
 use robacc_verify::study::worst::{
     cell_upper, certify_worst, parse_path_csv, path_pose, PoseSet, WorstReport, WorstSpec,

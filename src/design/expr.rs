@@ -3,7 +3,7 @@
 //! `"sqrt(2/3)"`), enclosed in outward-rounded intervals, for the irrational components of
 //! the spherical families' axes.
 
-use crate::scalar::Real;
+use crate::arith::scalar::Real;
 
 /// Evaluates a number expression; `None` if it is malformed or not a finite number.
 pub(crate) fn eval(text: &str) -> Option<Real> {

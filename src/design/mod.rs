@@ -42,7 +42,9 @@ pub use error::{DesignError, DesignErrorKind};
 use node::{Entry, Node, V};
 pub use requirement::{Requirement, Target};
 
-use crate::interval::Interval;
+use crate::arith::interval::Interval;
+use crate::arith::quantity::{parse_quantity, Kind, QuantityError};
+use crate::arith::scalar::Real;
 use crate::model::exact_unit_deg;
 use crate::model::gough_stewart::GoughStewartParams;
 use crate::model::prr3::{Prr3, Prr3Leg};
@@ -50,8 +52,6 @@ use crate::model::rpr3::Rpr3;
 use crate::model::rpr3_prismatic::Rpr3Prismatic;
 use crate::model::rrr3::{Rrr3, Rrr3Leg};
 use crate::model::srrr3_params::{Srrr3Leg, Srrr3Params};
-use crate::quantity::{parse_quantity, Kind, QuantityError};
-use crate::scalar::Real;
 
 /// The families of design files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -1030,7 +1030,7 @@ impl Design {
     /// Parses and validates a TOML design file.
     ///
     /// ```
-    /// use robacc_verify::quantity::{parse_list, Kind};
+    /// use robacc_verify::arith::quantity::{parse_list, Kind};
     /// use robacc_verify::{Design, Request, Robot, Status};
     ///
     /// let text = include_str!("../../examples/designs/3rrr.toml");

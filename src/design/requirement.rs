@@ -44,9 +44,9 @@ use super::{
     array, expected, fail, found, get, item_path, join, nearest, positive, quantity, require,
     table, DesignErrorKind, Family, Mv, R,
 };
+use crate::arith::quantity::{parse_list, Kind, ListError, Unit};
+use crate::arith::scalar::Real;
 use crate::model::gough_stewart::HEXAPOD_LABELS;
-use crate::quantity::{parse_list, Kind, ListError, Unit};
-use crate::scalar::Real;
 use crate::study::map::Region;
 use crate::study::worst::parse_range;
 

@@ -13,14 +13,14 @@
 //! `v_i = M0 r v_i''` and the residual is `G_i = (M0ᵀ w_i) · (r v_i'')`, written as
 //! `a_i0 · Δv_i + (M0ᵀ Δw_i) · (v_i'' + Δv_i)` using `a_i0 · v_i'' = w_i0 · v_i0 = 0`.
 
-use crate::interval::Interval;
-use crate::measure::Measure;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::{Base, Real, Scalar};
+use crate::model::measure::Measure;
 use crate::model::srrr3::{
     dot, gibbs_increment, gibbs_increment_matrix, lift3, mat_mul, rz, tt_actual_pose,
 };
 pub use crate::model::srrr3::{tt_angles, tt_rotation};
 use crate::model::{check_pose, Model, PoseError};
-use crate::scalar::{Base, Real, Scalar};
 
 /// Sign of one leg's working mode.
 pub type LegMode = i8;

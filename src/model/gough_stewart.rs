@@ -29,18 +29,18 @@
 //! # Validity
 //! Every leg length stays positive (the leg direction is defined), and within its optional
 //! stroke. Type 2 (Gough–Stewart) singularities are where the 6×6 pose Jacobian is singular:
-//! the branch proof of [`crate::problem`] fails there, and the certificate is refused.
+//! the branch proof of [`crate::solve::problem`] fails there, and the certificate is refused.
 
 use thiserror::Error;
 
-use crate::interval::Interval;
-use crate::measure::Measure;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::{Base, Real, Scalar};
+use crate::model::measure::Measure;
 use crate::model::srrr3::{
     cross, dot, gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation,
 };
 use crate::model::stroke::{self, LEG_LENGTH};
 use crate::model::{check_pose, Model, PoseError};
-use crate::scalar::{Base, Real, Scalar};
 
 /// The pose coordinates of a Gough–Stewart platform.
 pub const HEXAPOD_LABELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "sigma"];

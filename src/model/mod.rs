@@ -10,14 +10,14 @@
 //!   no Type 1 singularity, stroke limits).
 //!
 //! The solver knows robots only through this trait: adding a robot is adding a file here
-//! and a line in [`crate::robots`].
+//! and a line in [`crate::certify::robots`].
 
 use std::fmt::Debug;
 
 use thiserror::Error;
 
-use crate::measure::Measure;
-use crate::scalar::{Base, Real, Scalar};
+use crate::arith::scalar::{Base, Real, Scalar};
+use crate::model::measure::Measure;
 
 /// The [`Model`] methods that are the same in every planar family, written once inside each
 /// planar `impl Model<3>`: the pose labels and kinds ([`PLANAR_LABELS`], `x, y` lengths and
@@ -31,10 +31,10 @@ macro_rules! planar_model_common {
         fn pose_is_angle(&self) -> [bool; 3] {
             $crate::model::PLANAR_IS_ANGLE
         }
-        fn measures(&self) -> &'static [$crate::measure::Measure] {
+        fn measures(&self) -> &'static [$crate::model::measure::Measure] {
             $crate::model::PLANAR_MEASURES
         }
-        fn reference_eps(&self) -> $crate::scalar::Real {
+        fn reference_eps(&self) -> $crate::arith::scalar::Real {
             self.eps[0]
         }
         fn actual_pose(&self, nom: &Self::Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
@@ -47,6 +47,7 @@ pub mod agile_eye;
 pub mod gough_stewart;
 #[cfg(test)]
 mod legacy;
+pub mod measure;
 pub mod prr3;
 pub mod rpr3;
 pub mod rpr3_prismatic;
@@ -148,7 +149,7 @@ pub fn exact_unit_deg(deg: i64) -> Option<[Real; 2]> {
     }
     let h = Real::from_f64(0.5);
     let r3 = Real {
-        iv: crate::interval::Interval::point(3.0).sqrt() * h.iv,
+        iv: crate::arith::interval::Interval::point(3.0).sqrt() * h.iv,
         f: 3f64.sqrt() * 0.5,
     };
     let neg = |r: Real| Real { iv: -r.iv, f: -r.f };
@@ -283,8 +284,8 @@ mod tests {
     use super::prr3::Prr3;
     use super::rpr3::Rpr3;
     use super::Model;
-    use crate::interval::Interval;
-    use crate::scalar::Real;
+    use crate::arith::interval::Interval;
+    use crate::arith::scalar::Real;
 
     fn deg(x: &str) -> Real {
         Real::decimal(x).unwrap().scaled(Real::deg())

@@ -15,9 +15,9 @@
 //! `D_i0 = C_i0 − P_i0` (`|D_i0| = L_i` exactly) and its increment `Δ_i`, the residual
 //! `|D_i|² − L_i²` is written `Δ_i · (2 D_i0 + Δ_i)`: no cancellation.
 
+use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
 use crate::model::{half_angle_rotation, lift2, polar_point, Model, PlanarFrame, PoseError};
-use crate::scalar::{Base, Real, Scalar};
 
 /// The words of the sliders' strokes.
 const STROKE: Words = Words {

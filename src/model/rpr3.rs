@@ -11,12 +11,12 @@
 //! `L_i0 × (u(q_i) − u(q_i0)) + ΔL_i × u(q_i)` (using `L_i0 × u(q_i0) = 0`), which has no
 //! cancellation at the tiny increments of accuracy analysis.
 
+use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
 use crate::model::{
     half_angle_rotation, lift2, platform_increment, polar_point, rotated_unit, unit_increment,
     Model, PlanarFrame, PoseError,
 };
-use crate::scalar::{Base, Real, Scalar};
 
 /// The words of the passive leg lengths' strokes.
 const STROKE: Words = Words {

@@ -2,16 +2,16 @@
 //! revolutes at the base points `A_i` and the platform points `B_i = P + Rot(φ) b_i`
 //! (the README, "Your own robot: design files"). `q_i = ‖B_i − A_i‖` (m); the direct kinematics
 //! has up to six assembly modes, and the one certified is the branch through the nominal
-//! pose (proved by [`crate::problem`]). Validity: every leg length stays positive (the leg
+//! pose (proved by [`crate::solve::problem`]). Validity: every leg length stays positive (the leg
 //! direction is defined), and within its optional stroke.
 //!
 //! Pose increment `δ = (x − x0, y − y0, tan((φ − φ0)/2))`. With the nominal leg vector
 //! `L_i0 = B_i0 − A_i` (`‖L_i0‖ = q_i0` exactly) and its increment `ΔL_i`, the residual
 //! `‖L_i‖² − q_i²` is written `ΔL_i·(2 L_i0 + ΔL_i) − t_i (2 q_i0 + t_i)`: no cancellation.
 
+use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, LEG_LENGTH};
 use crate::model::{half_angle_rotation, lift2, platform_increment, Model, PlanarFrame, PoseError};
-use crate::scalar::{Base, Real, Scalar};
 
 /// A 3-RPR robot with actuated leg lengths.
 #[derive(Clone, Debug, PartialEq)]

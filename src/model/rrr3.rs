@@ -16,13 +16,13 @@
 //! `ΔE_i·(2 E_i0 + ΔE_i)`: no cancellation. `u(q_i0)` is computed without trigonometric
 //! functions: `d̂_i` rotated by the elbow angle, whose cosine is the acos argument above.
 
-use crate::interval::Interval;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
 use crate::model::{
     half_angle_rotation, lift2, platform_increment, rotated_unit, unit_increment, Model,
     PlanarFrame, PoseError,
 };
-use crate::scalar::{Base, Real, Scalar};
 
 /// The words of the base joints' strokes.
 const STROKE: Words = Words {

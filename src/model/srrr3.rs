@@ -44,11 +44,11 @@
 
 use thiserror::Error;
 
-use crate::interval::Interval;
-use crate::measure::Measure;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::{Base, Real, Scalar};
+use crate::model::measure::Measure;
 use crate::model::srrr3_params::{Srrr3Leg, Srrr3Params};
 use crate::model::{check_pose, Model, PoseError};
-use crate::scalar::{Base, Real, Scalar};
 
 /// Largest accepted `|x̂_S·ŷ_S|`, `|x̂_S·ẑ_S|`, `|ŷ_S·ẑ_S|` of the normalised frame axes.
 pub const FRAME_TOLERANCE: f64 = 1e-9;
@@ -242,7 +242,7 @@ pub fn tt_rotation<B: Base>(pose: &[Real; 3]) -> [[B; 3]; 3] {
     let (s, c) = B::real(pose[0]).sin_cos();
     let st = B::real(pose[1]).sin_cos().0;
     let half = Real {
-        iv: pose[1].iv / crate::interval::Interval::point(2.0),
+        iv: pose[1].iv / crate::arith::interval::Interval::point(2.0),
         f: pose[1].f / 2.0,
     };
     let v = B::cst(2.0) * B::real(half).sin_cos().0.sqr();

@@ -1,6 +1,6 @@
 //! The design-file data of a spherical 3-RRR (`spherical-3rrr`), exact values as written.
 
-use crate::scalar::Real;
+use crate::arith::scalar::Real;
 
 /// Geometry of a spherical 3-RRR (design-file data, exact values; vectors not yet normalised).
 #[derive(Clone, Debug, PartialEq)]

@@ -6,8 +6,8 @@
 //! lower limit `q_i − min` then the upper limit `max − q_i`: [`push_conditions`] writes them
 //! and [`Words::condition_name`] names them in the same order.
 
+use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::PoseError;
-use crate::scalar::{Base, Real, Scalar};
 
 /// How a family words its stroke-limited quantity in messages.
 pub(crate) struct Words {

@@ -24,8 +24,8 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use crate::bnb::Status;
 use crate::certify::Agreement;
+use crate::solve::bnb::Status;
 use crate::study::map::{Domain, MapError, MeasureCell, Node, NodeResult, Parameters, Refusal};
 
 /// Units of the pose coordinates (`m` or `rad`).

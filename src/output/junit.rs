@@ -20,7 +20,7 @@ use std::io::Cursor;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
 
-use crate::report::{format_sig, Round};
+use crate::output::table::{format_sig, Round};
 use crate::study::gate::{
     display_unit, format_in, show_max, GateReport, RequirementResult, Verdict,
 };

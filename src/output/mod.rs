@@ -3,8 +3,10 @@
 //! a bound.
 
 pub mod csv;
+pub mod journal;
 pub mod junit;
 pub mod plot;
+pub mod table;
 pub mod worst;
 
 use std::fs;
@@ -12,7 +14,8 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
-use crate::study::map::{write_atomic, Map, MapError, Refusal};
+use crate::study::map::{Map, MapError, Refusal};
+use journal::write_atomic;
 
 /// The version tag of `map.json`.
 pub const MAP_FORMAT: &str = "robacc-verify map 1";
@@ -53,7 +56,7 @@ pub fn map_json(map: &Map, plots: &[String]) -> Result<String, OutputError> {
                 && r.measures.len() == nm
                 && r.measures
                     .iter()
-                    .all(|c| c.status == crate::bnb::Status::Certified)
+                    .all(|c| c.status == crate::solve::bnb::Status::Certified)
         })
         .count();
     let columns: Vec<_> = csv::columns(&map.params)

@@ -446,7 +446,7 @@ fn draw<DB: DrawingBackend>(
         .filter(|r| {
             r.measures
                 .get(s.measure)
-                .is_some_and(|c| c.status == crate::bnb::Status::Certified)
+                .is_some_and(|c| c.status == crate::solve::bnb::Status::Certified)
         })
         .count();
     let uncert = shades.iter().filter(|v| **v == Shade::Uncertified).count();

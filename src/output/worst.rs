@@ -6,10 +6,10 @@
 
 use serde_json::{json, Value};
 
-use crate::bnb::Status;
-use crate::interval::Interval;
-use crate::report::{format_sig, Round};
-use crate::robots::Robot;
+use crate::arith::interval::Interval;
+use crate::certify::robots::Robot;
+use crate::output::table::{format_sig, Round};
+use crate::solve::bnb::Status;
 use crate::study::worst::{PoseSet, WorstReport, WorstSpec};
 
 /// The JSON schema identifier of a worst-case report.

@@ -35,16 +35,16 @@ use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use crate::bnb::{Options, Status};
+use crate::arith::interval::Interval;
+use crate::arith::quantity::{Kind, Unit};
+use crate::arith::scalar::Real;
+use crate::certify::robots::{Robot, RobotError};
 use crate::certify::{Method, Request};
 use crate::design::requirement::{count_word, parse_path, unsupported_target};
 use crate::design::{Design, Family, Requirement, Target};
-use crate::interval::Interval;
-use crate::problem::SetupError;
-use crate::quantity::{Kind, Unit};
-use crate::report::{format_sig, Round};
-use crate::robots::{Robot, RobotError};
-use crate::scalar::Real;
+use crate::output::table::{format_sig, Round};
+use crate::solve::bnb::{Options, Status};
+use crate::solve::problem::SetupError;
 use crate::study::worst::{certify_worst, FailedPart, PoseSet, WorstSpec};
 
 /// The JSON schema identifier of [`GateReport::to_json`]; bumped on any incompatible change.

@@ -1,14 +1,14 @@
 //! Certified accuracy maps: the certificate of every measure at every node of a grid over a
 //! workspace region (planar robots) or a Tilt-and-Torsion polar grid (spherical robots).
 //!
-//! [`run`] computes a map in memory; [`run_in_dir`] computes it with a journal in a directory
-//! (finished chunks of nodes are written as they complete, so an interrupted run leaves a
-//! valid partial result that [`run_in_dir`] with `resume` completes without recomputing
-//! them); [`load`] reads a finished map back and [`merge`] joins the shards of a map
-//! ([`Shard`]) into the map the unsharded run gives. Writing the files and drawing the plots
-//! are separate steps ([`crate::output`]).
+//! [`run`] computes a map in memory; [`run_stored`] computes it chunk by chunk with a
+//! [`ChunkStore`], such as the journal in a directory ([`crate::output::journal`]: finished
+//! chunks of nodes are written as they complete, so an interrupted run leaves a valid partial
+//! result that a resumed run completes without recomputing them); [`merge`] joins the shards
+//! of a map ([`Shard`]) into the map the unsharded run gives. Reading and writing the files
+//! and drawing the plots are separate steps ([`crate::output`]).
 //!
-//! Every node is certified by [`crate::summary::certify_summary`] (the computations of
+//! Every node is certified by [`crate::certify::summary::certify_summary`] (the computations of
 //! [`Robot::certify`] without its report) with the map's request at the node's pose,
 //! which is the double written in the CSV (exactly that value, not a decimal near it): a
 //! node's bounds are bit for bit the single-pose certificate of that pose. A node whose pose
@@ -21,22 +21,19 @@
 //! could end differently on a loaded machine; the box budget (`max_boxes`) normally binds
 //! first.
 
-use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::bnb::{Options, Status};
+use crate::arith::quantity::{parse_quantity, Kind};
+use crate::arith::scalar::Real;
+use crate::certify::robots::Robot;
 use crate::certify::{Agreement, Method, PoseReport, Request};
 use crate::model::PoseError;
-use crate::output::csv;
-use crate::problem::SetupError;
-use crate::quantity::{parse_quantity, Kind};
-use crate::robots::Robot;
-use crate::scalar::Real;
+use crate::solve::bnb::{Options, Status};
+use crate::solve::problem::SetupError;
 
 /// Largest grid size (10,001² ≈ 10⁸ nodes per layer: a CSV of some 25 GB).
 pub const MAX_GRID: usize = 10_001;
@@ -83,13 +80,6 @@ pub enum MapError {
     /// A thread pool could not be built.
     #[error("cannot start {0} threads")]
     Threads(usize),
-}
-
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> MapError + '_ {
-    move |source| MapError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
 }
 
 /// Serde helpers writing doubles as their shortest round-trip text (`"0.245"`), parsed back
@@ -762,7 +752,7 @@ pub fn node_result(
     })
 }
 
-/// Certifies one node: the lean certificate of [`crate::summary::certify_summary`] (the
+/// Certifies one node: the lean certificate of [`crate::certify::summary::certify_summary`] (the
 /// bounds, statuses and verdicts of [`Robot::certify`] bit for bit, without its report).
 pub fn certify_node(
     robot: &Robot,
@@ -770,8 +760,8 @@ pub fn certify_node(
     measures: &[String],
     node: Node,
 ) -> Result<NodeResult, MapError> {
-    use crate::robots::Kinematics;
-    use crate::summary::certify_summary;
+    use crate::certify::robots::Kinematics;
+    use crate::certify::summary::certify_summary;
     let req = Request {
         pose: node.pose.map(Real::from_f64),
         eps: spec.eps,
@@ -879,135 +869,43 @@ fn compute_chunk(
         .collect()
 }
 
+/// Where a run keeps its finished chunks and finds them again: the map's journal in a
+/// directory is one ([`crate::output::journal::Journal`]); [`run`] keeps none.
+pub trait ChunkStore: Send {
+    /// The stored results of chunk `c` when they hold exactly the nodes `expect` (with
+    /// `n_measures` measures each); `None` to compute the chunk.
+    fn stored(&mut self, c: usize, expect: &[Node], n_measures: usize) -> Option<Vec<NodeResult>>;
+    /// Keeps the results of chunk `c` once computed.
+    fn store(&mut self, c: usize, rows: &[NodeResult], n_measures: usize) -> Result<(), MapError>;
+}
+
+/// The store of a run in memory: keeps nothing.
+struct NoStore;
+
+impl ChunkStore for NoStore {
+    fn stored(&mut self, _: usize, _: &[Node], _: usize) -> Option<Vec<NodeResult>> {
+        None
+    }
+    fn store(&mut self, _: usize, _: &[NodeResult], _: usize) -> Result<(), MapError> {
+        Ok(())
+    }
+}
+
 /// Computes a map (this shard's nodes) in memory.
 pub fn run(robot: &Robot, spec: &MapSpec, opts: &RunOptions) -> Result<Map, MapError> {
-    let params = spec.parameters(robot)?;
-    let all = nodes(&spec.domain, spec.grid);
-    let total_nodes = all.len();
-    let mine: Vec<Node> = all
-        .into_iter()
-        .filter(|n| opts.shard.has(n.index))
-        .collect();
-    let pool = pool(opts.threads)?;
-    let mut out = Vec::with_capacity(mine.len());
-    for chunk in mine.chunks(CHUNK) {
-        if opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            return Err(MapError::Interrupted {
-                done: out.len(),
-                total: mine.len(),
-            });
-        }
-        out.extend(pool.install(|| compute_chunk(robot, spec, &params.measures, chunk))?);
-        if let Some(p) = opts.progress {
-            p(Progress {
-                done: out.len(),
-                total: mine.len(),
-            });
-        }
-    }
-    Ok(Map {
-        params,
-        shard: opts.shard,
-        total_nodes,
-        nodes: out,
-    })
+    run_stored(robot, spec, opts, &mut NoStore)
 }
 
-/// The journal's header: parameters, shard and chunk size (a resumed run must match it).
-#[derive(Serialize, Deserialize)]
-struct JournalHeader {
-    format: String,
-    parameters: Parameters,
-    shard: String,
-    chunk: usize,
-}
-
-const JOURNAL_FORMAT: &str = "robacc-verify map journal 1";
-
-/// The journal directory of an output directory.
-pub fn journal_dir(dir: &Path) -> PathBuf {
-    dir.join("journal")
-}
-
-fn chunk_path(dir: &Path, c: usize) -> PathBuf {
-    journal_dir(dir).join(format!("chunk-{c:06}.csv"))
-}
-
-/// Writes `text` to `path` atomically (a temporary file renamed over it).
-pub fn write_atomic(path: &Path, text: &[u8]) -> Result<(), MapError> {
-    let tmp = path.with_extension("tmp");
-    let mut f = fs::File::create(&tmp).map_err(io_err(&tmp))?;
-    f.write_all(text).map_err(io_err(&tmp))?;
-    f.sync_data().map_err(io_err(&tmp))?;
-    drop(f);
-    fs::rename(&tmp, path).map_err(io_err(path))
-}
-
-fn header_text(params: &Parameters, shard: Shard) -> Result<String, MapError> {
-    let h = JournalHeader {
-        format: JOURNAL_FORMAT.into(),
-        parameters: params.clone(),
-        shard: shard.text(),
-        chunk: CHUNK,
-    };
-    serde_json::to_string_pretty(&h)
-        .map(|s| s + "\n")
-        .map_err(|e| MapError::Spec(format!("cannot serialise the parameters: {e}")))
-}
-
-/// Reads a finished chunk; `None` when it is missing or does not hold exactly `expect`.
-fn read_chunk(path: &Path, expect: &[Node], n_measures: usize) -> Option<Vec<NodeResult>> {
-    let text = fs::read_to_string(path).ok()?;
-    let rows: Vec<NodeResult> = text
-        .lines()
-        .map(|l| csv::parse_row(l, n_measures))
-        .collect::<Result<_, _>>()
-        .ok()?;
-    let same = rows.len() == expect.len()
-        && rows
-            .iter()
-            .zip(expect)
-            .all(|(r, n)| r.node.index == n.index && r.node.pose == n.pose);
-    same.then_some(rows)
-}
-
-/// Computes a map (this shard's nodes) with a journal in `dir/journal/`: each finished chunk
-/// of [`CHUNK`] nodes is written at once, so an interrupted or killed run leaves its
-/// finished chunks. With `resume`, chunks already in the journal are read instead of
-/// recomputed (the parameters and shard must be those of the journal); without it, an
-/// existing journal is an error. The files of the map itself are written by
-/// [`crate::output::write_map`].
-pub fn run_in_dir(
+/// Computes a map (this shard's nodes) chunk by chunk ([`CHUNK`] nodes): a chunk the store
+/// holds is taken from it, every other one is computed and handed to the store at once (so
+/// that an interrupted or killed run leaves its finished chunks).
+pub fn run_stored(
     robot: &Robot,
     spec: &MapSpec,
     opts: &RunOptions,
-    dir: &Path,
-    resume: bool,
+    store: &mut dyn ChunkStore,
 ) -> Result<Map, MapError> {
     let params = spec.parameters(robot)?;
-    let jdir = journal_dir(dir);
-    let head = header_text(&params, opts.shard)?;
-    let head_path = jdir.join("spec.json");
-    if head_path.exists() {
-        if !resume {
-            return Err(MapError::Mismatch(format!(
-                "{} holds a map already: use --resume to complete it, or another --out",
-                dir.display()
-            )));
-        }
-        let old = fs::read_to_string(&head_path).map_err(io_err(&head_path))?;
-        if old != head {
-            return Err(MapError::Mismatch(format!(
-                "--resume: the parameters or shard differ from those of the run in {} \
-                 (see {})",
-                dir.display(),
-                head_path.display()
-            )));
-        }
-    } else {
-        fs::create_dir_all(&jdir).map_err(io_err(&jdir))?;
-        write_atomic(&head_path, head.as_bytes())?;
-    }
     let all = nodes(&spec.domain, spec.grid);
     let total_nodes = all.len();
     let mine: Vec<Node> = all
@@ -1018,8 +916,7 @@ pub fn run_in_dir(
     let pool = pool(opts.threads)?;
     let mut out = Vec::with_capacity(mine.len());
     for (c, chunk) in mine.chunks(CHUNK).enumerate() {
-        let path = chunk_path(dir, c);
-        if let Some(rows) = resume.then(|| read_chunk(&path, chunk, nm)).flatten() {
+        if let Some(rows) = store.stored(c, chunk, nm) {
             out.extend(rows);
         } else {
             if opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -1029,8 +926,7 @@ pub fn run_in_dir(
                 });
             }
             let rows = pool.install(|| compute_chunk(robot, spec, &params.measures, chunk))?;
-            let text = pool.install(|| csv::write_rows(&rows, nm));
-            write_atomic(&path, text.as_bytes())?;
+            pool.install(|| store.store(c, &rows, nm))?;
             out.extend(rows);
         }
         if let Some(p) = opts.progress {
@@ -1045,32 +941,6 @@ pub fn run_in_dir(
         shard: opts.shard,
         total_nodes,
         nodes: out,
-    })
-}
-
-/// Reads the map written in `dir` (its `map.json` and `nodes.csv`).
-pub fn load(dir: &Path) -> Result<Map, MapError> {
-    let jpath = dir.join("map.json");
-    let text = fs::read_to_string(&jpath).map_err(io_err(&jpath))?;
-    let fmt = |m: String| MapError::Format {
-        path: jpath.clone(),
-        message: m,
-    };
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| fmt(e.to_string()))?;
-    let params: Parameters = serde_json::from_value(v["parameters"].clone())
-        .map_err(|e| fmt(format!("parameters: {e}")))?;
-    let shard =
-        Shard::parse(v["shard"].as_str().unwrap_or("1/1")).map_err(|e| fmt(e.to_string()))?;
-    let total_nodes = v["total_nodes"]
-        .as_u64()
-        .ok_or_else(|| fmt("no total_nodes".into()))? as usize;
-    let cpath = dir.join("nodes.csv");
-    let nodes = csv::read_csv(&cpath, &params)?;
-    Ok(Map {
-        params,
-        shard,
-        total_nodes,
-        nodes,
     })
 }
 

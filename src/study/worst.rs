@@ -9,11 +9,11 @@
 //! The types and the parsing here are the contract shared by the region engine, the
 //! `region`/`path` commands and the accuracy gate ([`crate::study`]).
 
-use crate::bnb::{Options, Status};
-use crate::interval::Interval;
-use crate::quantity::{parse_quantity, Kind};
-use crate::robots::Robot;
-use crate::scalar::Real;
+use crate::arith::interval::Interval;
+use crate::arith::quantity::{parse_quantity, Kind};
+use crate::arith::scalar::Real;
+use crate::certify::robots::Robot;
+use crate::solve::bnb::{Options, Status};
 use crate::study::map::Region;
 
 mod engine;

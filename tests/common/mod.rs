@@ -13,12 +13,12 @@
 
 use std::f64::consts::PI;
 
-use robacc_verify::bnb::{Options, Status};
 use robacc_verify::certify::{MeasureReport, Method, PoseReport, Request};
+use robacc_verify::solve::bnb::{Options, Status};
 pub mod kin;
 
 use kin::{agile_eye as ae, planar};
-use robacc_verify::robots::Robot;
+use robacc_verify::certify::robots::Robot;
 use robacc_verify::{Interval, Real};
 
 /// Degrees to radians, for test-side floats.

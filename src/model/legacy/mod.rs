@@ -9,11 +9,11 @@ mod tests {
     //! The built-ins through their embedded design files against the hand-written models of
     //! before: the same certificates, bit for bit, at the test poses (including those of
     //! the independent reference values (README, "Reference values"), whose values they must contain), for both methods.
-    use crate::bnb::Options;
+    use crate::arith::scalar::Real;
     use crate::certify::{certify_pose, Method, PoseReport, Request};
     use crate::design::{builtin, Design, Geometry};
     use crate::model::Model;
-    use crate::scalar::Real;
+    use crate::solve::bnb::Options;
 
     fn d(s: &str) -> Real {
         Real::decimal(s).unwrap()

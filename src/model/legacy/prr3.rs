@@ -8,9 +8,9 @@
 //! `D_i0 = C_i0 − B_i0` (`|D_i0| = 0.40` exactly) and its increment `Δ_i`, the residual
 //! `|D_i|² − 0.40²` is written `Δ_i · (2 D_i0 + Δ_i)`: no cancellation.
 
-use crate::measure::Measure;
+use crate::arith::scalar::{Base, Real, Scalar};
+use crate::model::measure::Measure;
 use crate::model::{check_pose, half_angle_rotation, planar_directions, Model, PoseError};
-use crate::scalar::{Base, Real, Scalar};
 
 /// The 3-PRR robot of the planar accuracy paper.
 #[derive(Clone, Debug)]

@@ -8,9 +8,9 @@
 //! `L_i0 × (u(q_i) − u(q_i0)) + ΔL_i × u(q_i)` (using `L_i0 × u(q_i0) = 0`), which has no
 //! cancellation at the tiny increments of accuracy analysis.
 
-use crate::measure::Measure;
+use crate::arith::scalar::{Base, Real, Scalar};
+use crate::model::measure::Measure;
 use crate::model::{check_pose, half_angle_rotation, planar_directions, Model, PoseError};
-use crate::scalar::{Base, Real, Scalar};
 
 /// The 3-RPR robot of the planar accuracy paper.
 #[derive(Clone, Debug)]

@@ -61,14 +61,14 @@ use super::{
     FailedPart, PathPosition, PoseSet, WorstError, WorstMeasure, WorstReport, WorstSpec,
     WorstWitness,
 };
-use crate::bnb::{maximise, Options, Status};
+use crate::arith::interval::Interval;
+use crate::arith::scalar::Real;
+use crate::certify::robots::{Kinematics, Robot};
 use crate::certify::{certify_pose, Method, Request};
-use crate::interval::Interval;
-use crate::measure::Measure;
+use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::problem::{Problem, SetupError};
-use crate::robots::{Kinematics, Robot};
-use crate::scalar::Real;
+use crate::solve::bnb::{maximise, Options, Status};
+use crate::solve::problem::{Problem, SetupError};
 use crate::study::map::Region;
 
 /// The length that counts as one radian when choosing the coordinate to split (m).

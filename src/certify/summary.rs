@@ -8,13 +8,13 @@
 //! those of the full report (tested in `tests/map.rs` and below); it only skips building the
 //! report. The summary itself does not allocate (the fast path's analysis still does).
 
-use crate::bnb::{maximise, Status};
 use crate::certify::{best_verified_corner, Agreement, Method, Request};
-use crate::corners::FloatKinematics;
-use crate::fastpath::analyse;
-use crate::measure::Measure;
+use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::problem::{Problem, SetupError};
+use crate::solve::bnb::{maximise, Status};
+use crate::solve::corners::FloatKinematics;
+use crate::solve::fastpath::analyse;
+use crate::solve::problem::{Problem, SetupError};
 
 /// Most measures a summary holds (every model has two).
 pub const MAX_MEASURES: usize = 4;

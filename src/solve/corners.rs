@@ -1,15 +1,15 @@
 //! The corner method of the papers, in plain floating point: solve the direct kinematics at
 //! the `2ⁿ` corners of the input-error box (and, on request, at `m` points along each of its
 //! `n·2ⁿ⁻¹` edges) and keep the largest error. These values are *estimates*; whether they are
-//! the maximum is what [`crate::fastpath`] proves or the certificate checks.
+//! the maximum is what [`crate::solve::fastpath`] proves or the certificate checks.
 
 use serde::Serialize;
 
-use crate::linalg::{mat_vec, Mat};
-use crate::measure::Measure;
+use crate::arith::linalg::{mat_vec, Mat};
+use crate::arith::scalar::Real;
+use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::problem::{chord_f, linearise_f, newton_f, Problem};
-use crate::scalar::Real;
+use crate::solve::problem::{chord_f, linearise_f, newton_f, Problem};
 
 /// The largest float value of a measure over a set of sample points of the box.
 #[derive(Clone, Debug, Serialize)]

@@ -7,15 +7,15 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Args;
 
-use robacc_verify::bnb::Options;
+use robacc_verify::arith::quantity::{parse_quantity, Kind};
+use robacc_verify::certify::robots::{Robot, RobotError};
+use robacc_verify::output::journal::{self, Journal};
 use robacc_verify::output::{self, plot::deg_text, OutputError};
-use robacc_verify::quantity::{parse_quantity, Kind};
-use robacc_verify::robots::{Robot, RobotError};
+use robacc_verify::solve::bnb::Options;
 use robacc_verify::study::map::{self, Domain, Map, MapError, MapSpec, Region, RunOptions, Shard};
 
-use super::{
-    parse_count, parse_duration, parse_eps, parse_number, Failure, InputError, MethodArg, Outcome,
-};
+use super::args::{parse_count, parse_duration, parse_eps, parse_number, InputError, MethodArg};
+use super::{Failure, Outcome};
 
 pub const MAP_ABOUT: &str = "\
 Certify the worst-case accuracy at every node of a grid over a workspace region (planar
@@ -346,7 +346,7 @@ fn finish(m: &Map, dir: &std::path::Path) -> Result<Outcome, Failure> {
                 r.refused.is_some()
                     || r.measures
                         .iter()
-                        .any(|c| c.status != robacc_verify::bnb::Status::Certified)
+                        .any(|c| c.status != robacc_verify::solve::bnb::Status::Certified)
             })
             .count();
         Ok(Outcome::NotCertified(format!(
@@ -407,14 +407,17 @@ pub fn run_map(a: &MapArgs) -> Result<Outcome, Failure> {
         cancel: Some(&CANCEL),
         progress: Some(&progress),
     };
-    let result = map::run_in_dir(&robot, &spec, &opts, &a.out, a.resume);
+    let result = spec
+        .parameters(&robot)
+        .and_then(|params| Journal::open(&a.out, &params, shard, a.resume))
+        .and_then(|mut j| map::run_stored(&robot, &spec, &opts, &mut j));
     bar.finish_and_clear();
     let m = match result {
         Ok(m) => m,
         Err(e @ MapError::Interrupted { .. }) => {
             return Ok(Outcome::NotCertified(format!(
                 "{e} (partial result in {})",
-                map::journal_dir(&a.out).display()
+                journal::journal_dir(&a.out).display()
             )))
         }
         Err(e) => return Err(map_failure(e, if a.resume { "--resume" } else { "--out" })),
@@ -427,7 +430,7 @@ pub fn run_merge(a: &MergeArgs) -> Result<Outcome, Failure> {
     let parts = a
         .dirs
         .iter()
-        .map(|d| map::load(d))
+        .map(|d| journal::load(d))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| match e {
             MapError::Io { .. } | MapError::Format { .. } => {

@@ -10,7 +10,7 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::scalar::{Base, Scalar};
+use crate::arith::scalar::{Base, Scalar};
 
 /// A value with `K` first partial derivatives (`K ≤ 32`).
 ///
@@ -306,7 +306,7 @@ impl<S: Scalar> Scalar for Jet2<S> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::interval::Interval;
+    use crate::arith::interval::Interval;
 
     fn f<S: Scalar>(x: S, y: S) -> S {
         let (s, v) = x.sin_vers_small();

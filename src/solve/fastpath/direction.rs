@@ -2,10 +2,10 @@
 //! variation of the direction of `∂X/∂q_k` over the box, for the position and the tilt. It is
 //! reported beside the proof, which does not use it (see the corner lemma's convexity test).
 
-use crate::interval::Interval;
-use crate::measure::{Measure, MeasureKind};
+use crate::arith::interval::Interval;
+use crate::model::measure::{Measure, MeasureKind};
 use crate::model::Model;
-use crate::problem::{IBox, Problem};
+use crate::solve::problem::{IBox, Problem};
 
 use super::CellData;
 

@@ -2,14 +2,14 @@
 //! files ([`Robot::by_name`]), a user's robot is a design file ([`Robot::from_design`],
 //! [`Robot::resolve`]).
 
+use crate::arith::scalar::Real;
 use crate::certify::{certify_pose_in, PoseReport, ReportContext, Request};
 use crate::design::{builtin, Design, DesignError, Family, Geometry};
 use crate::model::{
     gough_stewart::GoughStewart, prr3::Prr3, rpr3::Rpr3, rpr3_prismatic::Rpr3Prismatic, rrr3::Rrr3,
     srrr3::Srrr3, Model,
 };
-use crate::problem::SetupError;
-use crate::scalar::Real;
+use crate::solve::problem::SetupError;
 
 /// The model of a robot, by family: what the solver runs.
 #[derive(Clone, Debug)]

@@ -15,8 +15,8 @@
 //! validity conditions of the model (working mode, Type 1, strokes) are then proved
 //! positive over `X × T`.
 
-use crate::interval::Interval;
-use crate::linalg::{fmat_imat, fmat_ivec, identity_minus, inf_norm_upper, mat_vec, Mat};
+use crate::arith::interval::Interval;
+use crate::arith::linalg::{fmat_imat, fmat_ivec, identity_minus, inf_norm_upper, mat_vec, Mat};
 use crate::model::Model;
 
 use super::reasons::BranchFailure;
@@ -393,8 +393,8 @@ fn krawczyk_with<M: Model<N>, const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::arith::scalar::Real;
     use crate::model::rpr3::Rpr3;
-    use crate::scalar::Real;
 
     /// The adaptive branch proof (the last resort after the uniform grids): its pieces tile
     /// the box, and at sample points of the box the float solution continued from the nominal

@@ -2,8 +2,8 @@
 //! linearisation of the branch. They centre and precondition the interval enclosures, whose
 //! validity does not depend on them; they bound nothing.
 
-use crate::ad::Dual;
-use crate::linalg::{inverse, mat_vec, Mat};
+use crate::arith::ad::Dual;
+use crate::arith::linalg::{inverse, mat_vec, Mat};
 use crate::model::Model;
 
 use super::Problem;

@@ -22,8 +22,8 @@ use std::fmt;
 
 use thiserror::Error;
 
-use crate::interval::Interval;
-use crate::scalar::Real;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::Real;
 
 /// Whether a quantity is a length or an angle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

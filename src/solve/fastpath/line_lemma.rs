@@ -16,11 +16,11 @@
 //! tests of `q` and `γ` are Taylor-jet evaluations of the merit alone, over the enclosures that
 //! the branch proof gives anyway, so this test is nearly free; it is tried first.
 
-use crate::ad::Jet2;
-use crate::interval::Interval;
-use crate::linalg::Mat;
-use crate::measure::Measure;
-use crate::problem::IBox;
+use crate::arith::ad::Jet2;
+use crate::arith::interval::Interval;
+use crate::arith::linalg::Mat;
+use crate::model::measure::Measure;
+use crate::solve::problem::IBox;
 
 /// The line lemma for joint `k` (see the module documentation): with `V` the enclosure of
 /// `∂δ/∂t_k` over the box and `X` that of `δ`, `q = inf ½·vᵀ∇²s(ξ)v` (`ξ ∈ X`, `v ∈ V`) and

@@ -1,7 +1,7 @@
 //! The corner fast path of the papers, *proved* with interval enclosures over the whole box.
 //!
 //! # The argument
-//! Let `s(t)` be a measure's merit over the input-error box `T` (see [`crate::measure`]).
+//! Let `s(t)` be a measure's merit over the input-error box `T` (see [`crate::model::measure`]).
 //! The maximum of `s` over `T` is at a corner when, for every joint, the lines of `T` along
 //! the joint (or at least those through a global maximum point) have their maximum at an end.
 //! Each sub-module holds one argument, with its proof:
@@ -14,7 +14,7 @@
 //! - `direction.rs`: the paper's direction diagnostic (reported, not part of the proof).
 //!
 //! All derivatives are enclosed over `X × T` (the proved branch enclosure times the box) with
-//! the implicit-function theorem and Taylor jets (see [`crate::problem`]). Where the conditions
+//! the implicit-function theorem and Taylor jets (see [`crate::solve::problem`]). Where the conditions
 //! are proved, the maximum is at a corner and the verified enclosures of the pose at the `2ⁿ`
 //! corners give the certificate directly: no branch and bound.
 
@@ -25,12 +25,12 @@ mod verified_corners;
 
 use serde::Serialize;
 
-use crate::bnb::Options;
-use crate::interval::Interval;
-use crate::linalg::Mat;
-use crate::measure::Measure;
+use crate::arith::interval::Interval;
+use crate::arith::linalg::Mat;
+use crate::model::measure::Measure;
 use crate::model::Model;
-use crate::problem::{half_box, IBox, JacobianEnclosure, Problem};
+use crate::solve::bnb::Options;
+use crate::solve::problem::{half_box, IBox, JacobianEnclosure, Problem};
 
 use corner_lemma::analyse_measure;
 use direction::direction_variation;

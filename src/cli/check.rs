@@ -5,12 +5,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use robacc_verify::bnb::Options;
 use robacc_verify::design::Design;
 use robacc_verify::output::junit;
+use robacc_verify::solve::bnb::Options;
 use robacc_verify::study::gate::{self, GateOptions, Verdict};
 
-use super::{parse_count, parse_duration, write_stdout, Failure, Format, InputError, Outcome};
+use super::args::{parse_count, parse_duration, Format, InputError};
+use super::{write_stdout, Failure, Outcome};
 
 pub const CHECK_ABOUT: &str = "\
 Certify every [[requirement]] of a design file and decide it: passed when the certified

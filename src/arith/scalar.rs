@@ -3,13 +3,13 @@
 //! Every robot model is written once, generic over [`Scalar`], and evaluated with
 //! - `f64`: fast float path (corner values, Newton centres, witnesses' search);
 //! - [`Interval`]: certificates (every bound comes from here);
-//! - [`crate::ad::Dual`] and [`crate::ad::Jet2`] over either: derivatives by forward-mode
+//! - [`crate::arith::ad::Dual`] and [`crate::arith::ad::Jet2`] over either: derivatives by forward-mode
 //!   automatic differentiation, so Jacobians and second derivatives are enclosed too.
 
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::interval::Interval;
+use crate::arith::interval::Interval;
 
 /// An exact real number, known through an enclosure and a nearby double.
 ///

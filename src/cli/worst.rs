@@ -3,17 +3,17 @@
 
 use clap::Args;
 
-use robacc_verify::bnb::{Options, Status};
+use robacc_verify::certify::robots::{Robot, RobotError};
 use robacc_verify::output::worst::{json, overall_status, table};
-use robacc_verify::robots::{Robot, RobotError};
+use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::study::worst::{
     certify_worst, parse_path_csv, PoseSet, WorstError, WorstReport, WorstSpec,
 };
 
-use super::{
-    parse_count, parse_duration, parse_eps, parse_number, parse_pose, write_stdout, Failure,
-    Format, InputError, Outcome,
+use super::args::{
+    parse_count, parse_duration, parse_eps, parse_number, parse_pose, Format, InputError,
 };
+use super::{write_stdout, Failure, Outcome};
 
 pub const REGION_ABOUT: &str = "\
 Certify the worst case over a whole region of nominal poses: guaranteed bounds

@@ -15,10 +15,10 @@ mod enclose;
 mod float;
 mod reasons;
 
-use crate::interval::Interval;
-use crate::linalg::Mat;
+use crate::arith::interval::Interval;
+use crate::arith::linalg::Mat;
+use crate::arith::scalar::Real;
 use crate::model::{Model, PoseError};
-use crate::scalar::Real;
 
 pub use branch::Piece;
 pub use enclose::{merit_second_along, JacobianEnclosure};

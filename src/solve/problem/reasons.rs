@@ -1,7 +1,7 @@
 //! Why the branch proof failed: the one-line reason in the designer's terms, and the
 //! technical detail.
 
-use crate::interval::Interval;
+use crate::arith::interval::Interval;
 use crate::model::Model;
 
 use super::{IBox, Problem};
@@ -84,11 +84,11 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 let s = m.merit(&x);
                 let val = m.value_f64(s.sup());
                 let shown = match m.unit() {
-                    crate::measure::Unit::Length if val >= 1e-3 => {
+                    crate::model::measure::Unit::Length if val >= 1e-3 => {
                         format!("{} mm", sig3(val * 1e3))
                     }
-                    crate::measure::Unit::Length => format!("{} µm", sig3(val * 1e6)),
-                    crate::measure::Unit::Angle => format!("{} deg", sig3(val.to_degrees())),
+                    crate::model::measure::Unit::Length => format!("{} µm", sig3(val * 1e6)),
+                    crate::model::measure::Unit::Angle => format!("{} deg", sig3(val.to_degrees())),
                 };
                 format!("{} about {shown}", m.key())
             })

@@ -5,13 +5,13 @@
 //! theorem), so enclosures of sub-boxes and points are contracted from the root without
 //! further existence proofs.
 
-use crate::ad::Dual;
-use crate::interval::Interval;
-use crate::linalg::{
+use crate::arith::ad::Dual;
+use crate::arith::interval::Interval;
+use crate::arith::linalg::{
     fmat_imat, fmat_ivec, identity_minus, inf_norm_upper, near_identity_ball, solve_near_identity,
     Mat,
 };
-use crate::measure::Measure;
+use crate::model::measure::Measure;
 use crate::model::Model;
 
 use super::branch::Piece;
@@ -224,7 +224,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
         jac: &JacobianEnclosure<N>,
         u: &[f64; N],
     ) -> Option<IBox<N>> {
-        use crate::ad::Jet2;
+        use crate::arith::ad::Jet2;
         let d: [Jet2<Interval>; N] = std::array::from_fn(|i| {
             let mut d1 = Interval::ZERO;
             for (k, uk) in u.iter().enumerate() {
@@ -251,7 +251,7 @@ pub fn merit_second_along<const N: usize>(
     k: usize,
     w: &IBox<N>,
 ) -> Option<Interval> {
-    use crate::ad::Jet2;
+    use crate::arith::ad::Jet2;
     let dj: [Jet2<Interval>; N] = std::array::from_fn(|i| Jet2::new(x[i], jac.j[i][k], w[i]));
     let v = Interval::point(2.0) * m.merit(&dj).d2;
     v.is_bounded_nonempty().then_some(v)

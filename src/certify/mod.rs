@@ -1,19 +1,22 @@
 //! Certifying one nominal pose: both measures, the float corner value beside each, and the
 //! cross-check between them. Returns a [`PoseReport`] (serialisable; the binary prints it).
 
+pub mod robots;
+pub mod summary;
+
 use std::sync::Arc;
 use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::bnb::{maximise, Options, Stats, Status};
-use crate::corners::{FloatKinematics, SampleMax};
-use crate::fastpath::{analyse, Condition};
-use crate::interval::Interval;
-use crate::measure::Measure;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::Real;
+use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::problem::{Problem, SetupError};
-use crate::scalar::Real;
+use crate::solve::bnb::{maximise, Options, Stats, Status};
+use crate::solve::corners::{FloatKinematics, SampleMax};
+use crate::solve::fastpath::{analyse, Condition};
+use crate::solve::problem::{Problem, SetupError};
 
 /// Which computations to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
@@ -245,7 +248,7 @@ pub struct PoseReport {
     /// Robot name.
     pub robot: Arc<str>,
     /// The design that was certified (name, family, working mode), as JSON; `Null` when
-    /// certified from a bare model (set by [`crate::robots::Robot::certify`]).
+    /// certified from a bare model (set by [`crate::certify::robots::Robot::certify`]).
     pub design: Arc<serde_json::Value>,
     /// Working mode, for robots that have several.
     pub working_mode: Option<Arc<str>>,
@@ -629,8 +632,8 @@ fn empty_measure(m: &Measure, corner: Option<SampleMax>) -> MeasureReport {
     MeasureReport {
         key: m.key(),
         unit: match m.unit() {
-            crate::measure::Unit::Length => "m",
-            crate::measure::Unit::Angle => "rad",
+            crate::model::measure::Unit::Length => "m",
+            crate::model::measure::Unit::Angle => "rad",
         },
         lower: None,
         upper: None,
@@ -676,8 +679,8 @@ fn base_report<const N: usize>(
         rel_tol: req.options.rel_tol,
         abs_tol: req.options.abs_tol,
         abs_tol_unit: req.options.abs_tol_unit.map(|u| match u {
-            crate::measure::Unit::Length => "m",
-            crate::measure::Unit::Angle => "rad",
+            crate::model::measure::Unit::Length => "m",
+            crate::model::measure::Unit::Angle => "rad",
         }),
         method: req.method,
         branch_proved: false,

@@ -1,8 +1,8 @@
 //! Small fixed-size linear algebra over [`Scalar`]s (`N ≤ 6`): enough for Krawczyk
 //! operators and Jacobians without heap allocation.
 
-use crate::interval::Interval;
-use crate::scalar::Scalar;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::Scalar;
 
 /// A square matrix, row-major: `m[i][j]` is row `i`, column `j`.
 pub type Mat<S, const N: usize> = [[S; N]; N];

@@ -9,11 +9,11 @@
 //! every corner not verified then has a merit `≤ ŝ_c ≤ L`, so the maximum over the corners lies
 //! in `[L, U]` with `U` the largest verified upper bound, and the corner of `L` is its witness.
 
-use crate::interval::Interval;
-use crate::linalg::Mat;
-use crate::measure::Measure;
+use crate::arith::interval::Interval;
+use crate::arith::linalg::Mat;
+use crate::model::measure::Measure;
 use crate::model::Model;
-use crate::problem::{IBox, Problem};
+use crate::solve::problem::{IBox, Problem};
 
 /// The certified `[lower, upper]` of the maximum of a measure over the corners, the corner of
 /// the lower bound as signs (`"+-+"`) and the measure at the midpoint of that corner's
@@ -147,14 +147,14 @@ pub fn corner_enclosures<M: Model<N>, const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fastpath::{cell_data, hulls};
+    use crate::solve::fastpath::{cell_data, hulls};
     /// The certificate from the corners that the cheap bounds cannot rule out is the one from
     /// all `2ⁿ` verified corners: the same lower bound (the best corner is always verified) and
     /// an upper bound no larger, at poses over each robot's workspace.
     #[test]
     fn skipped_corners_do_not_change_the_certificate() {
+        use crate::arith::scalar::Real;
         use crate::model::{agile_eye::AgileEye, prr3::Prr3, rpr3::Rpr3};
-        use crate::scalar::Real;
         fn check<M: Model<3>>(m: &M, pose: [Real; 3], eps: Real) -> usize {
             let p = Problem::new(m, &pose, &[eps; 3]).unwrap();
             let Ok(root) = p.root.clone() else { return 0 };

@@ -11,9 +11,9 @@
 use std::fmt::Write as _;
 use std::time::Duration;
 
-use crate::bnb::Status;
+use crate::arith::interval::Interval;
 use crate::certify::{Agreement, MeasureReport, Method, PoseReport};
-use crate::interval::Interval;
+use crate::solve::bnb::Status;
 
 /// The most significant digits the table shows by default (enough that a relative gap of
 /// 1e-9 shows in the digits); fewer when the gap does not justify them.
@@ -620,10 +620,10 @@ pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bnb::Options;
+    use crate::arith::scalar::Real;
+    use crate::certify::robots::Robot;
     use crate::certify::Request;
-    use crate::robots::Robot;
-    use crate::scalar::Real;
+    use crate::solve::bnb::Options;
 
     fn d(s: &str) -> Real {
         Real::decimal(s).unwrap()

@@ -19,8 +19,8 @@
 
 use serde::Serialize;
 
-use crate::interval::Interval;
-use crate::scalar::Scalar;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::Scalar;
 
 /// Which physical quantity a measure is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

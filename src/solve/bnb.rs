@@ -29,10 +29,10 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-use crate::interval::Interval;
-use crate::measure::{Measure, Unit};
+use crate::arith::interval::Interval;
+use crate::model::measure::{Measure, Unit};
 use crate::model::Model;
-use crate::problem::{IBox, Problem};
+use crate::solve::problem::{IBox, Problem};
 
 /// Options of the branch and bound.
 #[derive(Clone, Debug)]

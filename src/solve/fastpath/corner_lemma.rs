@@ -36,9 +36,9 @@
 //! `[c, a']` and is constant there; if `a = a'`, convexity and `∂s/∂t_k(a) = 0` give
 //! `s(h) ≥ s(a) = M` on `[c, a]`. Either way `s(c) = M` with `c < a`: a contradiction. ∎
 
-use crate::measure::{Measure, MeasureKind};
+use crate::model::measure::{Measure, MeasureKind};
 use crate::model::Model;
-use crate::problem::{merit_second_along, IBox, Problem};
+use crate::solve::problem::{merit_second_along, IBox, Problem};
 
 use super::line_lemma::ends_dominate;
 use super::verified_corners::VerifiedCorners;
@@ -276,8 +276,8 @@ fn rate_condition(kind: MeasureKind) -> (&'static str, &'static str) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fastpath::{cell_data, refine};
-    use crate::interval::Interval;
+    use crate::arith::interval::Interval;
+    use crate::solve::fastpath::{cell_data, refine};
     /// Where the corners underestimate (the Agile Eye case of `tests/fastpath.rs`: the tilt
     /// maximum inside an edge), no cell declared irrelevant may reach the verified value at
     /// the branch and bound's witness, at any refinement level of the fast path. (Teeth: a
@@ -285,9 +285,9 @@ mod tests {
     /// the maximum are about twice the maximum, so milder errors change no cell.)
     #[test]
     fn cells_declared_irrelevant_are_below_the_maximum() {
-        use crate::bnb::{maximise, Options, Status};
+        use crate::arith::scalar::Real;
         use crate::model::agile_eye::AgileEye;
-        use crate::scalar::Real;
+        use crate::solve::bnb::{maximise, Options, Status};
         let pose =
             [0.12755865265981098, 1.0893761968370783, 1.2822897661325172].map(Real::from_f64);
         let m = AgileEye::default();

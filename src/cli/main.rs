@@ -1,0 +1,182 @@
+//! `robacc-verify`: the command line over the `robacc_verify` library.
+//!
+//! One file a subcommand (`pose`, `robots`, `map` and `merge`, `region` and `path`,
+//! `check`); `args` holds what they share (the argument errors and number parsers). Each
+//! subcommand's arguments are handled in two stages: a clap struct mirrors the flags as
+//! written, and a validation step turns them into a library request (every problem is an
+//! [`InputError`] naming its argument). [`run`] dispatches; `main` maps the outcome to the
+//! exit code in one `match`.
+
+use std::io::{self, Write};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod args;
+mod check;
+mod map;
+mod pose;
+mod robots;
+mod worst;
+
+use args::InputError;
+
+/// The exit codes, shown by `--help` (keep in step with the README).
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  every measure certified
+  3  some measure not certified (e.g. the pose is on a singularity or one may be within
+     reach) or budget exhausted (bounds proved, tolerance not met); the report is always
+     printed (with --format json: one JSON document with the status and the reason), and
+     one line on stderr says why. With --method corners the same rule applies: 0 only
+     where the corner fast path certifies every measure.
+  2  invalid input (malformed number or unit, NaN, eps <= 0, an angle no one could mean,
+     unknown robot, unreachable pose, bad option); nothing on stdout, one line on stderr
+     names the argument
+  1  internal error (a bug)
+`check` (the accuracy gate) has its own: 0 passed, 1 violated, 3 undecided, 2 invalid
+input (see `robacc-verify check --help`).";
+
+/// Certified worst-case accuracy of parallel robots under bounded actuator errors.
+#[derive(Parser, Debug)]
+#[command(name = "robacc-verify", version, after_help = EXIT_CODES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Certify the worst-case accuracy at one nominal pose.
+    #[command(long_about = pose::POSE_ABOUT, after_help = EXIT_CODES)]
+    Pose(pose::PoseArgs),
+    /// The built-in robots: `robots list`, `robots show NAME` (prints its design file).
+    Robots {
+        #[command(subcommand)]
+        what: robots::RobotsCommand,
+    },
+    /// Certified accuracy map of a workspace (a grid of poses).
+    #[command(long_about = map::MAP_ABOUT, after_help = EXIT_CODES)]
+    Map(Box<map::MapArgs>),
+    /// Join the shards of a map (`map --shard K/N`) into one map and its plots.
+    Merge(map::MergeArgs),
+    /// Certified worst case over a whole region of nominal poses.
+    #[command(long_about = worst::REGION_ABOUT, after_help = EXIT_CODES)]
+    Region(Box<worst::RegionArgs>),
+    /// Certified worst case along a continuous path of nominal poses.
+    #[command(long_about = worst::PATH_ABOUT, after_help = EXIT_CODES)]
+    Path(Box<worst::PathArgs>),
+    /// The accuracy gate: certify and decide the [[requirement]]s of a design file.
+    #[command(long_about = check::CHECK_ABOUT, after_help = check::CHECK_EXIT_CODES)]
+    Check(check::CheckArgs),
+}
+
+/// What a run established.
+enum Outcome {
+    /// Every measure certified.
+    Certified,
+    /// Something is not certified (or a budget ran out): why, in one line.
+    NotCertified(String),
+    /// `check`: some requirement is proved violated (exit 1): which, in one line.
+    Violated(String),
+    /// `check`: none violated, some undecided (exit 3): which and why, in one line.
+    Undecided(String),
+}
+
+/// Why a run failed.
+enum Failure {
+    /// Invalid input.
+    Input(InputError),
+    /// A bug or an I/O failure other than a closed pipe.
+    Internal(String),
+}
+
+impl From<InputError> for Failure {
+    fn from(e: InputError) -> Failure {
+        Failure::Input(e)
+    }
+}
+
+fn run(cli: Cli) -> Result<Outcome, Failure> {
+    match cli.command {
+        Command::Pose(args) => pose::run_pose(&args),
+        Command::Robots { what } => robots::run_robots(&what),
+        Command::Map(args) => map::run_map(&args),
+        Command::Merge(args) => map::run_merge(&args),
+        Command::Region(args) => worst::run_region(&args),
+        Command::Path(args) => worst::run_path(&args),
+        Command::Check(args) => check::run_check(&args),
+    }
+}
+
+/// Writes the report; a closed pipe (`| head`) is not an error.
+fn write_stdout(text: &str) -> Result<(), Failure> {
+    let mut out = io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != io::ErrorKind::BrokenPipe => Err(Failure::Internal(format!(
+            "cannot write the report to stdout: {e}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// One line on stderr, prefixed with the program name (a failing stderr is ignored).
+fn say(line: &str) {
+    let _ = writeln!(io::stderr(), "robacc-verify: {}", line.replace('\n', " "));
+}
+
+fn main() -> ExitCode {
+    // A panic is a bug: report it in one line and exit 1 (no backtrace noise for users).
+    std::panic::set_hook(Box::new(|info| {
+        let payload = info.payload();
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".to_string());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        say(&format!(
+            "internal error (a bug, please report it): {msg}{at}"
+        ));
+    }));
+    let cli = Cli::parse();
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli)));
+    match result {
+        Ok(Ok(Outcome::Certified)) => ExitCode::SUCCESS,
+        Ok(Ok(Outcome::NotCertified(why))) => {
+            say(&format!("not certified: {why}"));
+            ExitCode::from(3)
+        }
+        Ok(Ok(Outcome::Violated(why))) => {
+            say(&format!("violated: {why}"));
+            ExitCode::from(1)
+        }
+        Ok(Ok(Outcome::Undecided(why))) => {
+            say(&format!("undecided: {why}"));
+            ExitCode::from(3)
+        }
+        Ok(Err(Failure::Input(e))) => {
+            say(&format!("error: {e}"));
+            ExitCode::from(2)
+        }
+        Ok(Err(Failure::Internal(e))) => {
+            say(&format!("internal error: {e}"));
+            ExitCode::from(1)
+        }
+        Err(_) => ExitCode::from(1),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}
