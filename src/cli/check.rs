@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use robacc_verify::design::Design;
+use robacc_verify::output::gate::{self as gate_text, reason_text};
 use robacc_verify::output::junit;
 use robacc_verify::solve::bnb::Options;
 use robacc_verify::study::gate::{self, GateOptions, Verdict};
@@ -106,7 +107,7 @@ pub fn run_check(a: &CheckArgs) -> Result<Outcome, Failure> {
     let text = match a.format {
         Format::Table => junit::summary(&report),
         Format::Json => {
-            let mut s = serde_json::to_string_pretty(&report.to_json())
+            let mut s = serde_json::to_string_pretty(&gate_text::json(&report))
                 .map_err(|e| Failure::Internal(format!("cannot serialise the report: {e}")))?;
             s.push('\n');
             s
@@ -127,7 +128,9 @@ pub fn run_check(a: &CheckArgs) -> Result<Outcome, Failure> {
                 format!(
                     "requirement \"{}\": {}",
                     r.requirement.name,
-                    r.reason.as_deref().unwrap_or("no reason given")
+                    reason_text(&report, r)
+                        .as_deref()
+                        .unwrap_or("no reason given")
                 )
             })
             .unwrap_or_default()

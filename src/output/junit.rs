@@ -20,10 +20,9 @@ use std::io::Cursor;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
 
+use crate::output::gate::{display_unit, format_in, reason_text, show_max};
 use crate::output::table::{format_sig, Round};
-use crate::study::gate::{
-    display_unit, format_in, show_max, GateReport, RequirementResult, Verdict,
-};
+use crate::study::gate::{GateReport, RequirementResult, Verdict};
 
 /// Width of the summary's lines.
 pub const WIDTH: usize = 100;
@@ -102,7 +101,7 @@ pub fn junit(report: &GateReport) -> String {
         case.push_attribute(("time", t.as_str()));
         ev(Event::Start(case));
         let head = xml_safe(&headline(r));
-        let reason = xml_safe(r.reason.as_deref().unwrap_or(""));
+        let reason = xml_safe(&reason_text(report, r).unwrap_or_default());
         let body = if reason.is_empty() {
             head.clone()
         } else {
@@ -198,8 +197,8 @@ pub fn summary(report: &GateReport) -> String {
         );
         out.push_str(&fit(&line, WIDTH));
         out.push('\n');
-        if let Some(why) = &r.reason {
-            out.push_str(&wrap(why, 11));
+        if let Some(why) = reason_text(report, r) {
+            out.push_str(&wrap(&why, 11));
         }
     }
     let (p, v, u) = report.counts();

@@ -3,6 +3,7 @@
 //! a bound.
 
 pub mod csv;
+pub mod gate;
 pub mod journal;
 pub mod junit;
 pub mod plot;

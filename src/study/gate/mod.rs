@@ -28,26 +28,30 @@
 //! (a proof wins over an open question), else `undecided` when any is, else `passed`; the
 //! command line's exit codes are 1, 3 and 0 ([`GateReport::exit_code`]), 2 for invalid input
 //! (a [`GateError`] or a bad design file).
+//!
+//! The gate returns data: a [`RequirementResult`] says why it is not passed as a [`Reason`]
+//! (the witness, the bounds, the failed pose or part), and its texts for people (the
+//! reasons, the JSON of `check`, the error messages of [`GateError`]) are made in
+//! [`crate::output::gate`].
 
 use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use crate::arith::interval::Interval;
-use crate::arith::quantity::{Kind, Unit};
+use crate::arith::quantity::Kind;
 use crate::arith::scalar::Real;
 use crate::certify::robots::{Robot, RobotError};
 use crate::certify::{Method, Request};
 use crate::design::requirement::{count_word, parse_path, unsupported_target};
 use crate::design::{Design, Family, Requirement, Target};
-use crate::output::table::{format_sig, Round};
 use crate::solve::bnb::{Options, Status};
 use crate::solve::problem::SetupError;
 use crate::study::worst::{certify_worst, FailedPart, PoseSet, WorstSpec};
 
-/// The JSON schema identifier of [`GateReport::to_json`]; bumped on any incompatible change.
+/// The JSON schema identifier of [`crate::output::gate::json`]; bumped on any incompatible change.
 pub const CHECK_SCHEMA: &str = "robacc-verify/check/1";
 
 /// What the gate decided about one requirement.
@@ -95,24 +99,86 @@ pub struct GateOptions {
     pub options: Options,
 }
 
-/// Why a requirement could not be checked (invalid input: exit code 2).
-#[derive(Debug, thiserror::Error)]
+/// Why a requirement could not be checked (invalid input: exit code 2). Its message
+/// (`Display`) is written in [`crate::output::gate`].
+#[derive(Debug)]
 pub enum GateError {
     /// The design has no `[[requirement]]` tables.
-    #[error("the design has no [[requirement]] tables: nothing to check")]
     NoRequirements,
-    /// A requirement that cannot be evaluated (an unreachable pose, an unreadable path file,
-    /// a set the study refuses).
-    #[error("requirement \"{name}\": {message}")]
+    /// A requirement that cannot be evaluated (an unreadable path file, a set the study
+    /// refuses, ε of the wrong size).
     Requirement {
         /// The requirement's name.
         name: String,
         /// What is wrong.
         message: String,
     },
+    /// A pose of a `poses` requirement cannot be set up (unreachable, or its ε refused).
+    Pose {
+        /// The requirement's name.
+        name: String,
+        /// The pose's index in the list (0-based).
+        index: usize,
+        /// The pose (SI, nearest doubles).
+        pose: Vec<f64>,
+        /// Which coordinates are angles.
+        is_angle: Vec<bool>,
+        /// Why.
+        source: SetupError,
+    },
     /// The robot of the design could not be built.
-    #[error(transparent)]
-    Robot(#[from] RobotError),
+    Robot(RobotError),
+}
+
+impl From<RobotError> for GateError {
+    fn from(e: RobotError) -> GateError {
+        GateError::Robot(e)
+    }
+}
+
+/// Why a requirement is not passed: the data its reason text is made of.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reason {
+    /// Proved violated at the result's witness; `eps` is the joint box's half-widths (SI),
+    /// to show the witness's offsets in units of ε.
+    Violated {
+        /// ε of each joint (SI, nearest doubles).
+        eps: Vec<f64>,
+    },
+    /// The certified bounds straddle `max`; `why` says why the gap was not met, when the
+    /// certificate said so (for `poses`, at pose `pose`).
+    Straddle {
+        /// The certified lower bound (SI).
+        lower: Option<f64>,
+        /// The certified upper bound (SI).
+        upper: Option<f64>,
+        /// The pose (0-based index) whose certificate's reason is `why`.
+        pose: Option<usize>,
+        /// Why the gap is not met (the certificate's reason).
+        why: Option<String>,
+    },
+    /// A pose of a `poses` target is not certified (the first of `1 + more`).
+    PoseNotCertified {
+        /// The pose's index (0-based).
+        index: usize,
+        /// The pose (SI).
+        pose: Vec<f64>,
+        /// The certificate's reason.
+        why: String,
+        /// How many more poses are not certified.
+        more: usize,
+    },
+    /// No bound for a part of a region or path (the first of `1 + more`).
+    PartFailed {
+        /// The part's extent in pose coordinates (SI).
+        extent: [[f64; 2]; 3],
+        /// Why.
+        why: String,
+        /// How many more parts failed.
+        more: usize,
+    },
+    /// The study returned no bound for the requirement's measure.
+    NoBound,
 }
 
 /// Where along a path a witness lies.
@@ -158,8 +224,9 @@ pub struct RequirementResult {
     /// Status of the bounds: `certified` (whole target, gap met), `budget_exhausted` (whole
     /// target, gap not met), `not_certified` (some pose or part without a bound).
     pub status: Status,
-    /// Why the verdict is not `passed` (the violating point, what straddles, what failed).
-    pub reason: Option<String>,
+    /// Why the verdict is not `passed` (the violating point, what straddles, what failed);
+    /// [`crate::output::gate::reason_text`] says it in words.
+    pub reason: Option<Reason>,
     /// The worst verified point.
     pub witness: Option<GateWitness>,
     /// Parts of a region or path for which no bound is claimed.
@@ -220,135 +287,6 @@ impl GateReport {
             n(Verdict::Violated),
             n(Verdict::Undecided),
         )
-    }
-
-    /// The report as JSON, schema `robacc-verify/check/1`:
-    ///
-    /// ```text
-    /// {
-    ///   "schema": "robacc-verify/check/1", "version": "<tool version>",
-    ///   "design": {..}, "robot": "3rpr",
-    ///   "verdict": "passed" | "violated" | "undecided", "exit_code": 0 | 1 | 3,
-    ///   "counts": {"passed": n, "violated": n, "undecided": n},
-    ///   "units": {"pose": {"x": "m", ..}, "joints": ["rad", ..]},
-    ///   "requirements": [{
-    ///       "name", "measure", "unit": "m" | "rad",
-    ///       "max": 2e-5,                     // SI, nearest double of the exact decimal
-    ///       "max_text": "20um",              // as written
-    ///       "target": {"kind": "poses", "poses": [[..], ..]} | {"kind": "region", "region",
-    ///                 "phi"} | {"kind": "tilt", "theta_max", "sigma"} | {"kind": "path",
-    ///                 "file"} | {"kind": "line", "from": [..], "to": [..]},
-    ///       "eps": [..] | null, "gap": 1e-4,
-    ///       "verdict", "lower", "upper", "status", "reason",   // the pose report's shape
-    ///       "witness": {"pose": {"x": .., ..}, "offset": [..], "value", "along":
-    ///                   {"segment", "fraction"} | null, "pose_index": k | null} | null,
-    ///       "failed": [{"extent": [[lo, hi] x3], "along": [segment, [f0, f1]] | null,
-    ///                   "reason"}],
-    ///       "evaluated": n, "elapsed_s": s}],
-    ///   "elapsed_s": s
-    /// }
-    /// ```
-    /// Values are SI (the `unit` of each requirement; pose and joint units in `units`).
-    pub fn to_json(&self) -> Value {
-        let unit = |a: bool| if a { "rad" } else { "m" };
-        let pose_units: serde_json::Map<String, Value> = self
-            .pose_labels
-            .iter()
-            .zip(&self.pose_is_angle)
-            .map(|(l, a)| (l.to_string(), unit(*a).into()))
-            .collect();
-        let pose_obj = |p: &[f64]| -> Value {
-            let m: serde_json::Map<String, Value> = self
-                .pose_labels
-                .iter()
-                .zip(p)
-                .map(|(l, v)| (l.to_string(), json!(v)))
-                .collect();
-            Value::Object(m)
-        };
-        let reqs: Vec<Value> = self
-            .results
-            .iter()
-            .map(|r| {
-                let q = &r.requirement;
-                let target = match &q.target {
-                    Target::Poses(p) => json!({
-                        "kind": "poses",
-                        "poses": p
-                            .iter()
-                            .map(|p| p.iter().map(|c| c.f).collect::<Vec<_>>())
-                            .collect::<Vec<_>>(),
-                    }),
-                    Target::Region { region, phi } => {
-                        json!({"kind": "region", "region": region, "phi": phi})
-                    }
-                    Target::Tilt { theta_max, sigma } => {
-                        json!({"kind": "tilt", "theta_max": theta_max, "sigma": sigma})
-                    }
-                    Target::Path { file, .. } => json!({"kind": "path", "file": file}),
-                    Target::Line { from, to } => json!({
-                        "kind": "line",
-                        "from": from.map(|c| c.f),
-                        "to": to.map(|c| c.f),
-                    }),
-                };
-                let witness = r.witness.as_ref().map(|w| {
-                    json!({
-                        "pose": pose_obj(&w.pose),
-                        "offset": w.offset,
-                        "value": w.value,
-                        "along": w.along,
-                        "pose_index": w.pose_index,
-                    })
-                });
-                let failed: Vec<Value> = r
-                    .failed
-                    .iter()
-                    .map(|f| {
-                        json!({
-                            "extent": f.extent,
-                            "along": f.along,
-                            "reason": f.reason,
-                        })
-                    })
-                    .collect();
-                json!({
-                    "name": q.name,
-                    "measure": q.measure,
-                    "unit": r.unit,
-                    "max": q.max.f,
-                    "max_text": q.max_text,
-                    "target": target,
-                    "eps": q.eps.map(|e| e.iter().map(|x| x.f).collect::<Vec<_>>()),
-                    "gap": q.gap(),
-                    "verdict": r.verdict,
-                    "lower": r.lower,
-                    "upper": r.upper,
-                    "status": r.status,
-                    "reason": r.reason,
-                    "witness": witness,
-                    "failed": failed,
-                    "evaluated": r.evaluated,
-                    "elapsed_s": r.elapsed_s,
-                })
-            })
-            .collect();
-        let (p, v, u) = self.counts();
-        json!({
-            "schema": CHECK_SCHEMA,
-            "version": env!("CARGO_PKG_VERSION"),
-            "design": &*self.design,
-            "robot": self.robot,
-            "verdict": self.verdict(),
-            "exit_code": self.exit_code(),
-            "counts": {"passed": p, "violated": v, "undecided": u},
-            "units": {
-                "pose": pose_units,
-                "joints": self.joint_is_angle.iter().map(|a| unit(*a)).collect::<Vec<_>>(),
-            },
-            "requirements": reqs,
-            "elapsed_s": self.elapsed_s,
-        })
     }
 }
 
@@ -479,7 +417,7 @@ fn eps_of<const N: usize>(robot: &Robot, req: &Requirement) -> Result<[Real; N],
     }
 }
 
-fn si_unit(kind: Kind) -> &'static str {
+pub(crate) fn si_unit(kind: Kind) -> &'static str {
     match kind {
         Kind::Length => "m",
         Kind::Angle => "rad",
@@ -501,35 +439,6 @@ fn result_of(req: &Requirement) -> RequirementResult {
         evaluated: 0,
         elapsed_s: 0.0,
     }
-}
-
-/// The reason text of a proved violation.
-fn violation_text(req: &Requirement, robot: &Robot, w: &GateWitness, eps: &[Real]) -> String {
-    let where_ = match (&w.along, w.pose_index) {
-        (Some(a), _) => format!(
-            " (segment {}, {} of the way)",
-            a.segment + 1,
-            format_sig(a.fraction, 4, Round::Nearest)
-        ),
-        (None, Some(k)) => format!(" (pose {})", k + 1),
-        _ => String::new(),
-    };
-    format!(
-        "proved violated: error ≥ {} > max {} at nominal pose {}{where_}, joint offsets {}",
-        show(w.value, req, Round::Down),
-        show_max(req),
-        pose_text(&w.pose, &robot.pose_is_angle()),
-        offsets_text(&w.offset, eps)
-    )
-}
-
-fn straddle_text(req: &Requirement, lower: Option<f64>, upper: Option<f64>) -> String {
-    format!(
-        "the certified bounds [{}, {}] straddle max {}",
-        lower.map_or("–".into(), |l| show(l, req, Round::Down)),
-        upper.map_or("–".into(), |u| show(u, req, Round::Up)),
-        show_max(req)
-    )
 }
 
 /// Certifies every pose of a `poses` target on a robot of `N` joints (3 or 6) and decides.
@@ -568,19 +477,12 @@ fn check_poses<const N: usize>(
                 method: Method::Both,
                 edges: None,
             };
-            robot.certify(&request).map_err(|e| {
-                let what = match e {
-                    SetupError::Pose(_) | SetupError::Dof { .. } => "",
-                    SetupError::Eps { .. } => "eps at ",
-                };
-                GateError::Requirement {
-                    name: req.name.clone(),
-                    message: format!(
-                        "{what}pose {} {}: {e}",
-                        k + 1,
-                        pose_text(&pose.map(|c| c.f), &robot.pose_is_angle())
-                    ),
-                }
+            robot.certify(&request).map_err(|e| GateError::Pose {
+                name: req.name.clone(),
+                index: k,
+                pose: pose.iter().map(|c| c.f).collect(),
+                is_angle: robot.pose_is_angle(),
+                source: e,
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -588,9 +490,9 @@ fn check_poses<const N: usize>(
     r.evaluated = poses.len();
     let mut upper = Some(f64::NEG_INFINITY);
     let mut status = Status::Certified;
-    let mut first_failure: Option<String> = None;
+    let mut first_failure: Option<(usize, String)> = None;
     let mut failures = 0usize;
-    let mut budget: Option<String> = None;
+    let mut budget: Option<(usize, String)> = None;
     for (k, rep) in reports.iter().enumerate() {
         let m = rep
             .measure(req.measure)
@@ -604,12 +506,8 @@ fn check_poses<const N: usize>(
                 status = Status::NotCertified;
                 failures += 1;
                 first_failure.get_or_insert_with(|| {
-                    format!(
-                        "pose {} {} not certified: {}",
-                        k + 1,
-                        pose_text(&poses[k].map(|c| c.f), &robot.pose_is_angle()),
-                        m.reason.as_deref().unwrap_or("no reason given")
-                    )
+                    let why = m.reason.as_deref().unwrap_or("no reason given");
+                    (k, why.to_string())
                 });
             }
             (s, Some(u)) => {
@@ -619,11 +517,8 @@ fn check_poses<const N: usize>(
                         status = Status::BudgetExhausted;
                     }
                     budget.get_or_insert_with(|| {
-                        format!(
-                            "pose {}: {}",
-                            k + 1,
-                            m.reason.as_deref().unwrap_or("budget exhausted")
-                        )
+                        let why = m.reason.as_deref().unwrap_or("budget exhausted");
+                        (k, why.to_string())
                     });
                 }
             }
@@ -647,20 +542,22 @@ fn check_poses<const N: usize>(
     r.verdict = decide(r.lower, r.upper, status != Status::NotCertified, req.max.iv);
     r.reason = match r.verdict {
         Verdict::Passed => None,
-        Verdict::Violated => r
-            .witness
-            .as_ref()
-            .map(|w| violation_text(req, robot, w, &eps)),
+        Verdict::Violated => r.witness.as_ref().map(|_| Reason::Violated {
+            eps: eps.iter().map(|e| e.f).collect(),
+        }),
         Verdict::Undecided => Some(match first_failure {
-            Some(f) if failures > 1 => format!("{f} (and {} more poses)", failures - 1),
-            Some(f) => f,
-            None => {
-                let s = straddle_text(req, r.lower, r.upper);
-                match budget {
-                    Some(b) => format!("{s}; {b}"),
-                    None => s,
-                }
-            }
+            Some((index, why)) => Reason::PoseNotCertified {
+                index,
+                pose: poses[index].iter().map(|c| c.f).collect(),
+                why,
+                more: failures - 1,
+            },
+            None => Reason::Straddle {
+                lower: r.lower,
+                upper: r.upper,
+                pose: budget.as_ref().map(|b| b.0),
+                why: budget.map(|b| b.1),
+            },
         }),
     };
     Ok(r)
@@ -690,10 +587,7 @@ fn check_set(
     r.evaluated = rep.cells;
     r.failed.clone_from(&rep.failed);
     let Some(m) = rep.measures.iter().find(|m| m.key == req.measure) else {
-        r.reason = Some(format!(
-            "the study returned no bound for measure {}",
-            req.measure
-        ));
+        r.reason = Some(Reason::NoBound);
         return Ok(r);
     };
     r.lower = m.lower;
@@ -715,156 +609,25 @@ fn check_set(
     r.verdict = decide(r.lower, r.upper, complete, req.max.iv);
     r.reason = match r.verdict {
         Verdict::Passed => None,
-        Verdict::Violated => r
-            .witness
-            .as_ref()
-            .map(|w| violation_text(req, robot, w, &eps)),
+        Verdict::Violated => r.witness.as_ref().map(|_| Reason::Violated {
+            eps: eps.iter().map(|e| e.f).collect(),
+        }),
         Verdict::Undecided => Some(if let Some(f) = rep.failed.first() {
-            let more = match rep.failed.len() {
-                1 => String::new(),
-                n => format!(" (and {} more parts)", n - 1),
-            };
-            format!(
-                "no bound for part of the target, {}: {}{more}",
-                extent_text(&f.extent, &robot.pose_labels(), &robot.pose_is_angle()),
-                f.reason
-            )
+            Reason::PartFailed {
+                extent: f.extent,
+                why: f.reason.clone(),
+                more: rep.failed.len() - 1,
+            }
         } else {
-            let s = straddle_text(req, r.lower, m.upper);
-            match &m.reason {
-                Some(why) if m.status != Status::Certified => format!("{s}; {why}"),
-                _ => s,
+            Reason::Straddle {
+                lower: r.lower,
+                upper: m.upper,
+                pose: None,
+                why: m.reason.clone().filter(|_| m.status != Status::Certified),
             }
         }),
     };
     Ok(r)
-}
-
-/// The display unit of a requirement: the unit its `max` was written in, or µm / deg for a
-/// bare SI number.
-pub fn display_unit(req: &Requirement) -> Unit {
-    req.max_unit.unwrap_or(match req.kind {
-        Kind::Length => Unit::Um,
-        Kind::Angle => Unit::Deg,
-    })
-}
-
-/// The name of a display unit (`µm`, `deg`, `arcsec`, …).
-pub fn unit_name(u: Unit) -> &'static str {
-    match u {
-        Unit::M => "m",
-        Unit::Cm => "cm",
-        Unit::Mm => "mm",
-        Unit::Um => "µm",
-        Unit::Rad => "rad",
-        Unit::Mrad => "mrad",
-        Unit::Urad => "µrad",
-        Unit::Deg => "deg",
-        Unit::Arcmin => "arcmin",
-        Unit::Arcsec => "arcsec",
-    }
-}
-
-/// The enclosure of the factor from SI to a unit.
-fn per_si(u: Unit) -> Interval {
-    let p = Interval::point;
-    match u {
-        Unit::M | Unit::Rad => p(1.0),
-        Unit::Cm => p(100.0),
-        Unit::Mm | Unit::Mrad => p(1e3),
-        Unit::Um | Unit::Urad => p(1e6),
-        Unit::Deg => p(180.0) / Interval::PI,
-        Unit::Arcmin => p(10_800.0) / Interval::PI,
-        Unit::Arcsec => p(648_000.0) / Interval::PI,
-    }
-}
-
-/// An SI value in a unit, to `digits` significant digits, with the unit name; rounded as
-/// `round` says (the conversion is outward rounded, so a printed lower bound is never above
-/// the exact converted value and a printed upper bound never below).
-pub fn format_in(si: f64, unit: Unit, digits: usize, round: Round) -> String {
-    let v = Interval::point(si) * per_si(unit);
-    let x = match round {
-        Round::Down => v.inf(),
-        Round::Up => v.sup(),
-        Round::Nearest => v.mid(),
-    };
-    format!("{} {}", format_sig(x, digits, round), unit_name(unit))
-}
-
-/// A bound of a requirement in its display unit (6 significant digits).
-fn show(si: f64, req: &Requirement, round: Round) -> String {
-    format_in(si, display_unit(req), 6, round)
-}
-
-/// `max` as written, with a space before its unit (`20 µm`).
-pub fn show_max(req: &Requirement) -> String {
-    match req.max_unit {
-        Some(u) => {
-            let t = req.max_text.trim();
-            let split = t
-                .find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')))
-                .unwrap_or(t.len());
-            format!("{} {}", &t[..split], unit_name(u))
-        }
-        None => format!("{} {}", req.max_text.trim(), si_unit(req.kind)),
-    }
-}
-
-/// A pose in user units: `(50 mm, 20 mm, 5°)` (any number of coordinates).
-pub fn pose_text(p: &[f64], is_angle: &[bool]) -> String {
-    let v: Vec<String> = p
-        .iter()
-        .zip(is_angle)
-        .map(|(v, &a)| {
-            if a {
-                format!("{}°", format_sig(v.to_degrees(), 7, Round::Nearest))
-            } else {
-                format!("{} mm", format_sig(v * 1e3, 7, Round::Nearest))
-            }
-        })
-        .collect();
-    format!("({})", v.join(", "))
-}
-
-/// Joint offsets in units of ε: `(+1,-1,+0.37)·ε` (one per joint).
-pub fn offsets_text(offset: &[f64], eps: &[Real]) -> String {
-    let v: Vec<String> = offset
-        .iter()
-        .zip(eps)
-        .map(|(t, e)| {
-            let r = t / e.f;
-            if (r - r.round()).abs() <= 1e-9 {
-                match r.round() {
-                    0.0 => "0".to_string(),
-                    k => format!("{k:+}"),
-                }
-            } else {
-                format!("{r:+.3}")
-            }
-        })
-        .collect();
-    format!("({})·ε", v.join(","))
-}
-
-/// The extent of a failed part: `x ∈ [a, b] mm, y ∈ …`.
-fn extent_text(e: &[[f64; 2]; 3], labels: &[&str], is_angle: &[bool]) -> String {
-    let v: Vec<String> = (0..3)
-        .map(|k| {
-            let (s, u) = if is_angle[k] {
-                (180.0 / std::f64::consts::PI, "°")
-            } else {
-                (1e3, " mm")
-            };
-            format!(
-                "{} ∈ [{}, {}]{u}",
-                labels[k],
-                format_sig(e[k][0] * s, 5, Round::Nearest),
-                format_sig(e[k][1] * s, 5, Round::Nearest)
-            )
-        })
-        .collect();
-    v.join(", ")
 }
 
 #[cfg(test)]
@@ -902,23 +665,6 @@ mod tests {
         assert_eq!(
             decide(Some(f64::NAN), Some(f64::NAN), true, max),
             Verdict::Undecided
-        );
-    }
-
-    #[test]
-    fn values_in_units_round_outward() {
-        // 20 µm exactly; 1 arcsec = π/648000 rad.
-        assert_eq!(format_in(2e-5, Unit::Um, 6, Round::Nearest), "20 µm");
-        let arcsec = std::f64::consts::PI / 648_000.0;
-        let down = format_in(arcsec, Unit::Arcsec, 6, Round::Down);
-        let up = format_in(arcsec, Unit::Arcsec, 6, Round::Up);
-        let num = |s: &str| s.trim_end_matches(" arcsec").parse::<f64>().unwrap();
-        // The exact value is 1: a lower bound printed down, an upper bound printed up.
-        assert!(num(&down) <= 1.0 && num(&down) >= 1.0 - 1e-5, "{down}");
-        assert!(num(&up) >= 1.0 && num(&up) <= 1.0 + 1e-5, "{up}");
-        assert_eq!(
-            format_in(0.5f64.to_radians(), Unit::Deg, 3, Round::Nearest),
-            "0.5 deg"
         );
     }
 }
