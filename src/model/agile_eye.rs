@@ -16,10 +16,10 @@
 use crate::arith::interval::Interval;
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::measure::Measure;
-use crate::model::srrr3::{
+use crate::model::rotation::{
     dot, gibbs_increment, gibbs_increment_matrix, lift3, mat_mul, rz, tt_actual_pose,
 };
-pub use crate::model::srrr3::{tt_angles, tt_rotation};
+pub use crate::model::rotation::{tt_angles, tt_rotation};
 use crate::model::{check_pose, Model, PoseError};
 
 /// Sign of one leg's working mode.

@@ -36,7 +36,7 @@ use thiserror::Error;
 use crate::arith::interval::Interval;
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::measure::Measure;
-use crate::model::srrr3::{
+use crate::model::rotation::{
     cross, dot, gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation,
 };
 use crate::model::stroke::{self, LEG_LENGTH};

@@ -49,6 +49,7 @@ pub mod gough_stewart;
 mod legacy;
 pub mod measure;
 pub mod prr3;
+pub mod rotation;
 pub mod rpr3;
 pub mod rpr3_prismatic;
 pub mod rrr3;

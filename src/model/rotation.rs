@@ -1,0 +1,195 @@
+//! Rotations and 3-vectors shared by the spatial models: the Tilt-and-Torsion rotation
+//! ([`tt_rotation`], [`tt_angles`]), the Gibbs (Cayley) increments of the pose unknown
+//! ([`gibbs_increment_matrix`], [`gibbs_increment`]), and the small vector and matrix
+//! products, generic over the number types of the models.
+
+use crate::arith::scalar::{Base, Real, Scalar};
+
+#[inline]
+pub(crate) fn dot<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> S {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline]
+pub(crate) fn cross<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> [S; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline]
+pub(crate) fn lift3<S: Scalar>(v: &[S::Base; 3]) -> [S; 3] {
+    [S::lift(v[0]), S::lift(v[1]), S::lift(v[2])]
+}
+
+pub(crate) fn mat_mul<B: Base>(a: &[[B; 3]; 3], b: &[[B; 3]; 3]) -> [[B; 3]; 3] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+    })
+}
+
+pub(crate) fn rz<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
+    let (o, l) = (B::cst(0.0), B::cst(1.0));
+    [[c, -s, o], [s, c, o], [o, o, l]]
+}
+
+/// `R_S = Rz(φ) Ry(θ) Rz(σ − φ)` from Tilt-and-Torsion angles, computed as `A·Rz(σ)` with
+/// `A = Rz(φ) Ry(θ) Rz(−φ)`, the rotation by `θ` about the horizontal axis
+/// `k = (−sin φ, cos φ, 0)`: `A = I + sin θ [k]× + vers θ (k kᵀ − I)`, `vers θ = 2 sin²(θ/2)`.
+/// Every φ-dependent entry of `A` carries a factor `sin θ` or `vers θ`, so over an interval of
+/// φ at small tilt the enclosure stays narrow (the product `Rz(φ)·…·Rz(σ − φ)` would enclose
+/// each factor over the whole φ range and lose the cancellation).
+pub fn tt_rotation<B: Base>(pose: &[Real; 3]) -> [[B; 3]; 3] {
+    let (s, c) = B::real(pose[0]).sin_cos();
+    let st = B::real(pose[1]).sin_cos().0;
+    let half = Real {
+        iv: pose[1].iv / crate::arith::interval::Interval::point(2.0),
+        f: pose[1].f / 2.0,
+    };
+    let v = B::cst(2.0) * B::real(half).sin_cos().0.sqr();
+    let one = B::cst(1.0);
+    let a = [
+        [one - v * c.sqr(), -(v * s * c), st * c],
+        [-(v * s * c), one - v * s.sqr(), st * s],
+        [-(st * c), -(st * s), one - v],
+    ];
+    let (ss, cs) = B::real(pose[2]).sin_cos();
+    mat_mul(&a, &rz(ss, cs))
+}
+
+/// Tilt-and-Torsion angles `(φ, θ, σ)` of a rotation `R_S` (φ = 0 when θ = 0).
+pub fn tt_angles(r: &[[f64; 3]; 3]) -> [f64; 3] {
+    let st = r[0][2].hypot(r[1][2]);
+    let theta = st.atan2(r[2][2]);
+    if st < 1e-15 {
+        // θ = 0: R = Rz(σ); θ = π: only σ − 2φ is defined, take φ = 0.
+        return [0.0, theta, r[1][0].atan2(r[0][0])];
+    }
+    let phi = r[1][2].atan2(r[0][2]);
+    let psi = r[2][1].atan2(-r[2][0]);
+    [phi, theta, phi + psi]
+}
+
+/// The Tilt-and-Torsion angles of `R_S0 r`, `r` the rotation of Gibbs vector `g`: the actual
+/// orientation for a pose increment `g` (estimate, for reports).
+pub(crate) fn tt_actual_pose(rs0: &[[f64; 3]; 3], g: &[f64; 3]) -> [f64; 3] {
+    let mut r = [[0.0; 3]; 3];
+    for j in 0..3 {
+        let mut e = [0.0; 3];
+        e[j] = 1.0;
+        let de = gibbs_increment(g, &e);
+        for i in 0..3 {
+            r[i][j] = e[i] + de[i];
+        }
+    }
+    let rs1 = mat_mul(rs0, &r);
+    tt_angles(&rs1)
+}
+
+/// `r − I` for the rotation `r` of Gibbs vector `g`: `2/(1 + |g|²)·([g]× + [g]×²)`, computed
+/// once per evaluation and applied to every leg's axis.
+#[inline]
+pub(crate) fn gibbs_increment_matrix<S: Scalar>(g: &[S; 3]) -> [[S; 3]; 3] {
+    let (g1, g2, g3) = (g[0], g[1], g[2]);
+    let (s1, s2, s3) = (g1.sqr(), g2.sqr(), g3.sqr());
+    let k = S::cst(2.0) / (S::cst(1.0) + s1 + s2 + s3);
+    let (p12, p13, p23) = (g1 * g2, g1 * g3, g2 * g3);
+    // [g]× + [g]×², with [g]×² = g gᵀ − |g|² I.
+    let m = [
+        [-(s2 + s3), p12 - g3, p13 + g2],
+        [p12 + g3, -(s1 + s3), p23 - g1],
+        [p13 - g2, p23 + g1, -(s1 + s2)],
+    ];
+    m.map(|row| row.map(|x| k * x))
+}
+
+/// `(r − I)v = 2(g×v + g×(g×v))/(1 + |g|²)` directly (the cheaper form in floating point).
+#[inline]
+pub(crate) fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
+    let gv = cross(g, v);
+    let ggv = cross(g, &gv);
+    let k = S::cst(2.0) / (S::cst(1.0) + g[0].sqr() + g[1].sqr() + g[2].sqr());
+    std::array::from_fn(|i| k * (gv[i] + ggv[i]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arith::interval::Interval;
+
+    #[test]
+    fn tt_rotation_encloses_the_product_and_keeps_the_phi_cancellation() {
+        fn product(p: [f64; 3]) -> [[f64; 3]; 3] {
+            let rz = |a: f64| {
+                [
+                    [a.cos(), -a.sin(), 0.0],
+                    [a.sin(), a.cos(), 0.0],
+                    [0.0, 0.0, 1.0],
+                ]
+            };
+            let ry = |a: f64| {
+                [
+                    [a.cos(), 0.0, a.sin()],
+                    [0.0, 1.0, 0.0],
+                    [-a.sin(), 0.0, a.cos()],
+                ]
+            };
+            let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
+                std::array::from_fn(|i| {
+                    std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())
+                })
+            };
+            mul(mul(rz(p[0]), ry(p[1])), rz(p[2] - p[0]))
+        }
+        let boxes: [([f64; 3], [f64; 3]); 4] = [
+            ([0.3, 0.2, 1.0], [0.3, 0.2, 1.0]),
+            ([-2.0, 1.0, -0.5], [-1.9, 1.05, -0.45]),
+            ([0.0, 0.0, 0.0], [std::f64::consts::TAU, 1e-3, 0.1]),
+            ([1.0, 3.0, 2.0], [1.2, 3.1, 2.2]),
+        ];
+        for (lo, hi) in boxes {
+            let pose: [Real; 3] =
+                std::array::from_fn(|k| Real::from_interval(Interval::new(lo[k], hi[k]).unwrap()));
+            let r = tt_rotation::<Interval>(&pose);
+            let rf = tt_rotation::<f64>(&pose.map(|p| Real::from_f64(p.f)));
+            for i in 0..=8 {
+                let t = i as f64 / 8.0;
+                let p: [f64; 3] = std::array::from_fn(|k| lo[k] + t * (hi[k] - lo[k]));
+                let q = [p[0], lo[1] + (1.0 - t) * (hi[1] - lo[1]), p[2]];
+                for pp in [p, q] {
+                    let m = product(pp);
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            let e = r[a][b];
+                            let tol = 1e-15;
+                            assert!(
+                                e.inf() - tol <= m[a][b] && m[a][b] <= e.sup() + tol,
+                                "{pp:?} [{a}][{b}]: {} not in {e}",
+                                m[a][b]
+                            );
+                        }
+                    }
+                }
+            }
+            if lo == hi {
+                let m = product(lo);
+                for a in 0..3 {
+                    for b in 0..3 {
+                        assert!(r[a][b].wid() < 1e-15 && (rf[a][b] - m[a][b]).abs() < 1e-15);
+                    }
+                }
+            }
+        }
+        // Narrow over the whole circle of φ at θ ≤ 1e-3 (σ ∈ [0, 0.1]).
+        let pose = [
+            Real::from_interval(Interval::new(0.0, std::f64::consts::TAU).unwrap()),
+            Real::from_interval(Interval::new(0.0, 1e-3).unwrap()),
+            Real::from_interval(Interval::new(0.0, 0.1).unwrap()),
+        ];
+        let r = tt_rotation::<Interval>(&pose);
+        let widest = r.iter().flatten().map(|e| e.wid()).fold(0.0, f64::max);
+        assert!(widest < 0.11, "{widest}");
+    }
+}
