@@ -15,7 +15,7 @@ use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
 use crate::solve::bnb::{maximise, Options, Stats, Status};
 use crate::solve::corners::{FloatKinematics, SampleMax};
-use crate::solve::fastpath::{analyse, Condition};
+use crate::solve::fastpath::{analyse, Condition, FastPath};
 use crate::solve::problem::{Problem, SetupError};
 
 /// Which computations to run.
@@ -472,23 +472,7 @@ pub(crate) fn certify_pose_in<M: Model<N>, const N: usize>(
     for m in measures {
         let mut fp = fast.as_mut().and_then(|f| f.next());
         let corner = if all_fast {
-            // The corner value from the verified corner (its signs moved, not copied).
-            fp.as_mut().and_then(|f| {
-                let [l, _] = f.certified?;
-                let signs = f.certified_corner.take()?;
-                let t: Vec<f64> = signs
-                    .bytes()
-                    .zip(&p.eps)
-                    .map(|(c, e)| if c == b'+' { e.f } else { -e.f })
-                    .collect();
-                Some(SampleMax {
-                    value: f.corner_estimate.unwrap_or(l),
-                    q: t.iter().zip(&q0).map(|(t, q)| q + t).collect(),
-                    offset: t,
-                    signs,
-                    points: 1 << N,
-                })
-            })
+            fp.as_mut().and_then(|f| verified_corner_value(f, &p, &q0))
         } else {
             float_corners.as_mut().and_then(|c| c.next()).flatten()
         };
@@ -541,57 +525,101 @@ pub(crate) fn certify_pose_in<M: Model<N>, const N: usize>(
                 }
             }
         } else {
-            let b = maximise(&p, *m, &req.options);
-            r.status = b.status;
-            r.reason = b.reason.clone();
-            if b.status == Status::NotCertified && p.root.is_err() {
-                r.reason_detail = p.branch_detail.clone();
-            }
-            r.stats = b.stats;
-            if b.status != Status::NotCertified {
-                let (mut lower, mut witness) = (b.lower, b.witness);
-                if b.status == Status::BudgetExhausted {
-                    // The verified corners are lower bounds too: keep the best one.
-                    if let Some((v, t)) = best_verified_corner(&p, m) {
-                        if v > lower {
-                            (lower, witness) = (v, Some(t));
-                        }
-                    }
-                }
-                r.set_bounds(Some(lower), b.upper.is_finite().then_some(b.upper));
-                r.witness = witness.map(|t| witness_of(t, lower));
-                if let Some(c) = &r.corner {
-                    let tol = (req.options.rel_tol * b.upper).max(req.options.abs_tol_of(m));
-                    if lower > c.value + tol {
-                        // Proved either way: the maximum is at least `lower`.
-                        r.fast_path.verdict = Agreement::CornersUnderestimate;
-                        r.fast_path.shortfall = Some(lower - c.value);
-                        r.fast_path.interior_witness = r.witness.clone().map(Box::new);
-                    } else if corners_exact {
-                        r.fast_path.verdict = Agreement::CornersExact;
-                    } else if b.status == Status::Certified {
-                        r.fast_path.verdict = Agreement::CornersAgree;
-                    } else {
-                        r.fast_path.verdict = Agreement::Undecided;
-                    }
-                }
-            }
+            branch_and_bound(&p, m, req, corners_exact, &mut r, witness_of);
         }
         reports.push(r);
     }
-    let status = if reports.iter().any(|r| r.status == Status::NotCertified) {
-        Status::NotCertified
-    } else if reports.iter().any(|r| r.status == Status::BudgetExhausted) {
-        Status::BudgetExhausted
-    } else {
-        Status::Certified
-    };
+    let status = overall_status(&reports);
     let mut rep = base_report(req, ctx, q0.to_vec(), reports, status);
     rep.branch_proved = p.root.is_ok();
     rep.branch_reason = p.root.as_ref().err().cloned();
     rep.branch_reason_detail = p.branch_detail.clone();
     rep.elapsed_s = start.elapsed().as_secs_f64();
     Ok(rep)
+}
+
+/// The corner value of a measure the fast path certified, from its verified corner (the
+/// midpoint estimate of its enclosure; its signs moved out of `f`, not copied).
+fn verified_corner_value<M: Model<N>, const N: usize>(
+    f: &mut FastPath,
+    p: &Problem<'_, M, N>,
+    q0: &[f64; N],
+) -> Option<SampleMax> {
+    let [l, _] = f.certified?;
+    let signs = f.certified_corner.take()?;
+    let t: Vec<f64> = signs
+        .bytes()
+        .zip(&p.eps)
+        .map(|(c, e)| if c == b'+' { e.f } else { -e.f })
+        .collect();
+    Some(SampleMax {
+        value: f.corner_estimate.unwrap_or(l),
+        q: t.iter().zip(q0).map(|(t, q)| q + t).collect(),
+        offset: t,
+        signs,
+        points: 1 << N,
+    })
+}
+
+/// The branch and bound of measure `m` into its report `r`, and the cross-check of its
+/// result against the corner value (`corners_exact`: the fast path proved the corners exact
+/// without a certificate tight enough).
+fn branch_and_bound<M: Model<N>, const N: usize>(
+    p: &Problem<'_, M, N>,
+    m: &Measure,
+    req: &Request<N>,
+    corners_exact: bool,
+    r: &mut MeasureReport,
+    witness_of: impl Fn([f64; N], f64) -> Witness,
+) {
+    let b = maximise(p, *m, &req.options);
+    r.status = b.status;
+    r.reason = b.reason.clone();
+    if b.status == Status::NotCertified && p.root.is_err() {
+        r.reason_detail = p.branch_detail.clone();
+    }
+    r.stats = b.stats;
+    if b.status == Status::NotCertified {
+        return;
+    }
+    let (mut lower, mut witness) = (b.lower, b.witness);
+    if b.status == Status::BudgetExhausted {
+        // The verified corners are lower bounds too: keep the best one.
+        if let Some((v, t)) = best_verified_corner(p, m) {
+            if v > lower {
+                (lower, witness) = (v, Some(t));
+            }
+        }
+    }
+    r.set_bounds(Some(lower), b.upper.is_finite().then_some(b.upper));
+    r.witness = witness.map(|t| witness_of(t, lower));
+    if let Some(c) = &r.corner {
+        let tol = (req.options.rel_tol * b.upper).max(req.options.abs_tol_of(m));
+        if lower > c.value + tol {
+            // Proved either way: the maximum is at least `lower`.
+            r.fast_path.verdict = Agreement::CornersUnderestimate;
+            r.fast_path.shortfall = Some(lower - c.value);
+            r.fast_path.interior_witness = r.witness.clone().map(Box::new);
+        } else if corners_exact {
+            r.fast_path.verdict = Agreement::CornersExact;
+        } else if b.status == Status::Certified {
+            r.fast_path.verdict = Agreement::CornersAgree;
+        } else {
+            r.fast_path.verdict = Agreement::Undecided;
+        }
+    }
+}
+
+/// The report's status: `not_certified` if any measure is, else `budget_exhausted` if any
+/// is, else `certified`.
+fn overall_status(reports: &[MeasureReport]) -> Status {
+    if reports.iter().any(|r| r.status == Status::NotCertified) {
+        Status::NotCertified
+    } else if reports.iter().any(|r| r.status == Status::BudgetExhausted) {
+        Status::BudgetExhausted
+    } else {
+        Status::Certified
+    }
 }
 
 /// The largest guaranteed lower bound of `m` over the `2ⁿ` corners of the exact box (at
