@@ -104,11 +104,11 @@ fn main() {
         let domain = match &set {
             PoseSet::Planar { region, phi } => Domain::Planar {
                 region: Region::parse(&region.text()).expect("region"),
-                phi: vec![phi[0], phi[1]],
+                phi: vec![phi[0].f, phi[1].f],
             },
             PoseSet::Polar { theta_max, sigma } => Domain::Polar {
-                theta_max: *theta_max,
-                sigma: vec![sigma[0], sigma[1]],
+                theta_max: theta_max.f,
+                sigma: vec![sigma[0].f, sigma[1].f],
             },
             PoseSet::Path { .. } => unreachable!(),
         };

@@ -132,8 +132,9 @@ pub struct FastPathReport {
     /// Certified upper bounds of the variation of the direction of `∂X/∂q_k` over the box
     /// (deg), per joint (position and tilt).
     pub direction_variation_deg: Option<Vec<Option<f64>>>,
-    /// When the certified maximum exceeds the corner value: by how much (SI, a guaranteed
-    /// lower bound of the excess, from the certified lower bound).
+    /// When the certified maximum exceeds the corner value: by how much (SI): the certified
+    /// lower bound minus the float corner value ([`FastPathReport::corner`], an estimate), so
+    /// an estimate of the excess, not a bound.
     pub shortfall: Option<f64>,
     /// When the corners underestimate: the interior point where the larger value is attained
     /// (boxed, as it is rare).

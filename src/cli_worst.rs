@@ -258,7 +258,7 @@ pub fn run_path(a: &PathArgs) -> Result<Outcome, Failure> {
             let rename = |e: InputError| InputError::new("--line", e.message);
             let p = three(parse_pose(&robot, p).map_err(rename)?, "--line", &robot)?;
             let q = three(parse_pose(&robot, q).map_err(rename)?, "--line", &robot)?;
-            vec![p.map(|r| r.f), q.map(|r| r.f)]
+            vec![p, q]
         }
         _ => {
             return Err(

@@ -27,7 +27,8 @@ use robacc_verify::design::{Design, Geometry};
 use robacc_verify::robots::Robot;
 use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
 use robacc_verify::study::worst::{
-    cell_upper, certify_worst, parse_path_csv, path_pose, PoseSet, WorstReport, WorstSpec,
+    cell_upper, certify_worst, parse_path_csv, path_pose, path_pose_exact, PoseSet, WorstReport,
+    WorstSpec,
 };
 use robacc_verify::Real;
 
@@ -220,6 +221,13 @@ fn spec(set: PoseSet, robot: &Robot, gap: f64, cells: usize) -> WorstSpec {
     }
 }
 
+/// Whether a certified coordinate lies in the range `[r0, r1]`: a double certainly inside, or
+/// the range's single value itself.
+fn in_range(r: &[Real; 2], x: Real) -> bool {
+    let point = x.iv.inf() == x.iv.sup();
+    (point && r[0].iv.sup() <= x.f && x.f <= r[1].iv.inf()) || (r[0] == r[1] && x == r[0])
+}
+
 /// The witness of every measure: inside the set, and its value reproduced by a point
 /// certificate at its pose (the same verified lower bound).
 fn check_witnesses(robot: &Robot, s: &WorstSpec, r: &WorstReport) {
@@ -228,22 +236,23 @@ fn check_witnesses(robot: &Robot, s: &WorstSpec, r: &WorstReport) {
         assert_eq!(Some(w.value), m.lower, "{}", m.key);
         match &s.set {
             PoseSet::Planar { region, phi } => {
-                assert!(region.contains(w.pose[0], w.pose[1]), "{w:?}");
-                assert!(phi[0] <= w.pose[2] && w.pose[2] <= phi[1], "{w:?}");
+                assert!(region.certainly_contains(w.pose[0], w.pose[1]), "{w:?}");
+                assert!(in_range(phi, w.exact[2]), "{w:?}");
             }
             PoseSet::Polar { theta_max, sigma } => {
-                assert!(w.pose[1] >= 0.0 && w.pose[1] <= *theta_max, "{w:?}");
-                assert!(sigma[0] <= w.pose[2] && w.pose[2] <= sigma[1], "{w:?}");
+                assert!(w.pose[1] >= 0.0 && w.pose[1] <= theta_max.iv.inf(), "{w:?}");
+                assert!(in_range(sigma, w.exact[2]), "{w:?}");
             }
             PoseSet::Path { vertices } => {
                 let at = w.along.as_ref().expect("along");
                 assert_eq!(path_pose(vertices, at), Some(w.pose), "{w:?}");
+                assert_eq!(path_pose_exact(vertices, at), Some(w.exact), "{w:?}");
             }
         }
         let eps = eps_f(robot);
         assert!((0..3).all(|k| w.offsets[k].abs() <= eps[k]), "{w:?}");
         // Re-certified as a point pose: the witness value is reproduced...
-        let mut req = Request::new(w.pose.map(Real::from_f64), s.eps);
+        let mut req = Request::new(w.exact, s.eps);
         req.options.rel_tol = s.gap / 8.0;
         req.options.max_boxes = 20_000;
         req.options.direction_diagnostic = false;
@@ -269,7 +278,7 @@ fn region_bounds_the_map_and_dense_samples_and_its_witness_is_reproduced() {
     let s = spec(
         PoseSet::Planar {
             region: region.clone(),
-            phi: [0.0, 0.0],
+            phi: [Real::from_f64(0.0); 2],
         },
         &robot,
         5e-3,
@@ -529,7 +538,7 @@ fn path_bound_contains_a_fine_sampling_and_along_matches_the_pose() {
         for j in 0..=500 {
             let f = j as f64 / 500.0;
             let p: [f64; 3] = std::array::from_fn(|k| {
-                vertices[seg][k] + f * (vertices[seg + 1][k] - vertices[seg][k])
+                vertices[seg][k].f + f * (vertices[seg + 1][k].f - vertices[seg][k].f)
             });
             for t in &corners {
                 let e = errors(&p, t).unwrap();
@@ -565,8 +574,8 @@ fn path_files_name_line_and_column() {
     assert!(e.to_string().contains("at least two"), "{e}");
     // Columns in any order, with units.
     let v = parse_path_csv(&robot, "phi,x,y\n10deg,1mm,2mm\n0,0,0\n").unwrap();
-    assert_eq!(v[0][0], 0.001);
-    assert!((v[0][2] - 10f64.to_radians()).abs() < 1e-15);
+    assert_eq!(v[0][0].f, 0.001);
+    assert!((v[0][2].f - 10f64.to_radians()).abs() < 1e-15);
 }
 
 fn cli(args: &[&str]) -> (i32, String, String) {

@@ -325,8 +325,8 @@ fn pose_text(text: &str, labels: &[&str], kinds: &[Kind]) -> Result<[Real; 3], S
 /// Parses the poses of a path file: one pose per line as for `--pose` (`x,y,phi` or
 /// `phi,theta,sigma`, unit suffixes allowed, bare numbers SI); blank lines, lines starting
 /// with `#` and a first line naming the coordinates (`x,y,phi`) are skipped. At least two
-/// poses. Returns the poses' nearest doubles (SI) or a message `line N: ...`.
-pub fn parse_path(text: &str, family: Family) -> Result<Vec<[f64; 3]>, String> {
+/// poses. Returns the poses (exact values, SI) or a message `line N: ...`.
+pub fn parse_path(text: &str, family: Family) -> Result<Vec<[Real; 3]>, String> {
     let (labels, kinds) = pose_coordinates(family);
     if labels.len() != 3 {
         return Err(unsupported_target("path", labels.len(), labels));
@@ -343,7 +343,7 @@ pub fn parse_path(text: &str, family: Family) -> Result<Vec<[f64; 3]>, String> {
             continue;
         }
         let p = pose_text(t, labels, kinds).map_err(|e| format!("line {}: {e}", k + 1))?;
-        out.push(p.map(|r| r.f));
+        out.push(p);
     }
     if out.len() < 2 {
         return Err(format!(
@@ -662,9 +662,9 @@ mod tests {
         let text = "# pick and place\nx,y,phi\n0,0,0\n\n10mm, -5mm, 5deg\n";
         let v = parse_path(text, Family::Rpr3).unwrap();
         assert_eq!(v.len(), 2);
-        assert_eq!(v[1][0], 0.01);
-        assert_eq!(v[1][1], -0.005);
-        assert!((v[1][2] - 5f64.to_radians()).abs() < 1e-16);
+        assert_eq!(v[1][0], Real::decimal("0.01").unwrap());
+        assert_eq!(v[1][1], Real::decimal("-0.005").unwrap());
+        assert!((v[1][2].f - 5f64.to_radians()).abs() < 1e-16);
         let e = parse_path("0,0,0\n1,2\n", Family::Rpr3).unwrap_err();
         assert_eq!(
             e,

@@ -49,15 +49,18 @@ pub fn overall_status(r: &WorstReport) -> Status {
 fn set_json(robot: &Robot, set: &PoseSet) -> Value {
     match set {
         PoseSet::Planar { region, phi } => json!({
-            "kind": "planar", "region": region.text(), "phi": phi,
+            "kind": "planar", "region": region.text(), "phi": phi.map(|r| r.f),
         }),
         PoseSet::Polar { theta_max, sigma } => json!({
-            "kind": "polar", "theta_max": theta_max, "phi": [0.0, std::f64::consts::TAU],
-            "sigma": sigma,
+            "kind": "polar", "theta_max": theta_max.f, "phi": [0.0, std::f64::consts::TAU],
+            "sigma": sigma.map(|r| r.f),
         }),
         PoseSet::Path { vertices } => {
             let labels = robot.pose_labels();
-            let v: Vec<Value> = vertices.iter().map(|p| pose_json(&labels, p)).collect();
+            let v: Vec<Value> = vertices
+                .iter()
+                .map(|p| pose_json(&labels, &p.map(|r| r.f)))
+                .collect();
             json!({"kind": "path", "vertices": v})
         }
     }
@@ -229,14 +232,14 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
         PoseSet::Planar { region, phi } => format!(
             "region {}, phi {}..{} deg",
             region.text(),
-            format_sig(phi[0].to_degrees(), 6, Round::Nearest),
-            format_sig(phi[1].to_degrees(), 6, Round::Nearest)
+            format_sig(phi[0].f.to_degrees(), 6, Round::Nearest),
+            format_sig(phi[1].f.to_degrees(), 6, Round::Nearest)
         ),
         PoseSet::Polar { theta_max, sigma } => format!(
             "theta <= {} deg, phi 0..360 deg, sigma {}..{} deg",
-            format_sig(theta_max.to_degrees(), 6, Round::Nearest),
-            format_sig(sigma[0].to_degrees(), 6, Round::Nearest),
-            format_sig(sigma[1].to_degrees(), 6, Round::Nearest)
+            format_sig(theta_max.f.to_degrees(), 6, Round::Nearest),
+            format_sig(sigma[0].f.to_degrees(), 6, Round::Nearest),
+            format_sig(sigma[1].f.to_degrees(), 6, Round::Nearest)
         ),
         PoseSet::Path { vertices } => format!(
             "path of {} vertices ({} segments)",

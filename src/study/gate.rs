@@ -436,7 +436,7 @@ pub fn check_one(
                     Ok(PoseSet::Path { vertices })
                 }
                 Target::Line { from, to } => Ok(PoseSet::Path {
-                    vertices: vec![from.map(|c| c.f), to.map(|c| c.f)],
+                    vertices: vec![*from, *to],
                 }),
                 Target::Poses(_) => unreachable!("handled above"),
             }

@@ -32,29 +32,32 @@ pub enum WorstError {
     Robot(String),
 }
 
-/// A set of nominal poses (SI units: metres, radians).
+/// A set of nominal poses (SI units: metres, radians). Every limit is a [`Real`], an
+/// enclosure of the exact value as written: the study covers the exact set, and takes lower
+/// bounds only at poses proved to lie in it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PoseSet {
     /// Planar robots: positions `(x, y)` in `region`, orientation `φ ∈ [phi[0], phi[1]]`.
     Planar {
         /// The positions.
         region: Region,
-        /// The orientation range (rad), `phi[0] ≤ phi[1]` (equal: a single orientation).
-        phi: [f64; 2],
+        /// The orientation range (rad), `phi[0] ≤ phi[1]`; `phi[0] == phi[1]` (the same
+        /// [`Real`]) is the single orientation `phi[0]`.
+        phi: [Real; 2],
     },
     /// Spherical robots: Tilt-and-Torsion orientations with tilt `θ ≤ theta_max`, any
     /// azimuth `φ ∈ [0, 2π)` and torsion `σ ∈ [sigma[0], sigma[1]]`.
     Polar {
         /// Largest tilt (rad), in `(0, π)`.
-        theta_max: f64,
-        /// The torsion range (rad).
-        sigma: [f64; 2],
+        theta_max: Real,
+        /// The torsion range (rad); `sigma[0] == sigma[1]`: the single torsion `sigma[0]`.
+        sigma: [Real; 2],
     },
     /// A polyline in pose space: straight segments between consecutive vertices (the robot's
     /// user-facing pose coordinates), at least two vertices.
     Path {
-        /// The vertices.
-        vertices: Vec<[f64; 3]>,
+        /// The vertices (exact values).
+        vertices: Vec<[Real; 3]>,
     },
 }
 
@@ -89,7 +92,7 @@ impl PoseSet {
             let region = Region::parse(region).map_err(|e| spec(e.to_string()))?;
             let phi = match phi {
                 Some(t) => parse_range(t, Kind::Angle, "phi")?,
-                None => [0.0, 0.0],
+                None => [Real::from_f64(0.0); 2],
             };
             Ok(PoseSet::Planar { region, phi })
         } else if angles == [true, true, true] {
@@ -101,16 +104,15 @@ impl PoseSet {
             }
             let tm = theta_max.ok_or_else(|| spec("theta_max is required (e.g. 60deg)".into()))?;
             let tm_v = parse_quantity(tm, Kind::Angle)
-                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?
-                .f;
-            if !(tm_v > 0.0 && tm_v < std::f64::consts::PI) {
+                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?;
+            if !(tm_v.iv.inf() > 0.0 && tm_v.iv.sup() < std::f64::consts::PI) {
                 return Err(spec(format!(
                     "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
                 )));
             }
             let sigma = match sigma {
                 Some(t) => parse_range(t, Kind::Angle, "sigma")?,
-                None => [0.0, 0.0],
+                None => [Real::from_f64(0.0); 2],
             };
             Ok(PoseSet::Polar {
                 theta_max: tm_v,
@@ -125,14 +127,13 @@ impl PoseSet {
     }
 }
 
-/// Parses a range `a..b` (or a single value `a`, the range `[a, a]`) of quantities of `kind`
-/// into SI; `a ≤ b` is required. `what` names the field in errors.
-pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[f64; 2], WorstError> {
-    let one = |s: &str| -> Result<f64, WorstError> {
-        let v = parse_quantity(s.trim(), kind)
-            .map_err(|e| WorstError::Spec(format!("{what} {text:?}: {e}")))?
-            .f;
-        Ok(v)
+/// Parses a range `a..b` (or a single value `a`, the range `[a, a]` of two equal [`Real`]s)
+/// of quantities of `kind` into SI, exactly; `a ≤ b` is required (refused when the exact
+/// values are certainly reversed). `what` names the field in errors.
+pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[Real; 2], WorstError> {
+    let one = |s: &str| -> Result<Real, WorstError> {
+        parse_quantity(s.trim(), kind)
+            .map_err(|e| WorstError::Spec(format!("{what} {text:?}: {e}")))
     };
     let r = match text.split_once("..") {
         Some((a, b)) => [one(a)?, one(b)?],
@@ -141,7 +142,7 @@ pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[f64; 2], Worst
             [v, v]
         }
     };
-    if !(r[0] <= r[1]) {
+    if !(r[0].f <= r[1].f && r[0].iv.inf() <= r[1].iv.sup()) {
         return Err(WorstError::Spec(format!(
             "{what} {text:?}: expected a..b with a ≤ b"
         )));
@@ -187,8 +188,14 @@ pub struct PathPosition {
 /// evaluated (in verified arithmetic: `value` is a lower bound of the true error there).
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorstWitness {
-    /// The nominal pose (user-facing coordinates, SI), inside the set.
+    /// The nominal pose (user-facing coordinates, SI): `exact`'s doubles, inside the set
+    /// whenever `exact` is a point.
     pub pose: [f64; 3],
+    /// The pose the certificate was made at: a pose of the set, either `pose` itself (point
+    /// enclosures, proved inside the set) or enclosures of one exact pose of the set (a
+    /// path vertex or a path point at `along`, a single orientation or torsion that is not a
+    /// double); `value` is a lower bound of the error at every pose of these enclosures.
+    pub exact: [Real; 3],
     /// The joint offsets `t = q − q0` (SI), inside their boxes.
     pub offsets: [f64; 3],
     /// The certified lower end of the error at that point (the measure's `lower`).
@@ -283,7 +290,7 @@ pub fn certify_worst(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, Wor
 /// `phi,theta,sigma`, in any order), one vertex per line, values with optional unit suffixes
 /// (bare numbers are SI). Blank lines and lines starting with `#` are skipped. Errors name the
 /// line and the column. At least two vertices are required.
-pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[f64; 3]>, WorstError> {
+pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[Real; 3]>, WorstError> {
     let labels = robot.pose_labels();
     let angles = robot.pose_is_angle();
     let mut lines = text
@@ -331,7 +338,7 @@ pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[f64; 3]>, WorstE
                 items.len()
             )));
         }
-        let mut v = [0.0; 3];
+        let mut v = [Real::from_f64(0.0); 3];
         for k in 0..3 {
             let col = order[k];
             let q = parse_quantity(items[col].trim(), Kind::of(angles[k])).map_err(|e| {
@@ -347,7 +354,7 @@ pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[f64; 3]>, WorstE
                     col + 1
                 )));
             }
-            v[k] = q.f;
+            v[k] = q;
         }
         out.push(v);
     }
@@ -360,9 +367,15 @@ pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[f64; 3]>, WorstE
     Ok(out)
 }
 
-/// The pose of a path at a position along it (nearest doubles; the vertices themselves
-/// exactly), e.g. to locate a witness.
-pub fn path_pose(vertices: &[[f64; 3]], at: &PathPosition) -> Option<[f64; 3]> {
+/// The pose of a path at a position along it (doubles near the exact point; a vertex's own
+/// doubles at the vertices), e.g. to locate a witness: the doubles of [`path_pose_exact`].
+pub fn path_pose(vertices: &[[Real; 3]], at: &PathPosition) -> Option<[f64; 3]> {
+    path_pose_exact(vertices, at).map(|p| p.map(|r| r.f))
+}
+
+/// The exact pose of a path at a position along it: `v_s + f·(v_s+1 − v_s)` for the exact
+/// vertices and the exact fraction `f`, as enclosures (a vertex itself at `f = 0` and `1`).
+pub fn path_pose_exact(vertices: &[[Real; 3]], at: &PathPosition) -> Option<[Real; 3]> {
     (at.segment + 1 < vertices.len() && (0.0..=1.0).contains(&at.fraction))
         .then(|| engine::path_point(vertices, at.segment, at.fraction))
 }
@@ -374,12 +387,12 @@ mod tests {
     #[test]
     fn ranges_parse_with_units_and_refuse_reversed_ends() {
         let r = parse_range("0deg..10deg", Kind::Angle, "phi").unwrap();
-        assert_eq!(r[0], 0.0);
-        assert!((r[1] - 10f64.to_radians()).abs() < 1e-16);
-        assert_eq!(
-            parse_range("5mm", Kind::Length, "x").unwrap(),
-            [0.005, 0.005]
-        );
+        assert_eq!(r[0], Real::from_f64(0.0));
+        assert!((r[1].f - 10f64.to_radians()).abs() < 1e-16);
+        // The exact value, enclosed (10° is not a double).
+        assert!(r[1].iv.inf() < r[1].iv.sup());
+        let five = Real::decimal("0.005").unwrap();
+        assert_eq!(parse_range("5mm", Kind::Length, "x").unwrap(), [five, five]);
         let e = parse_range("10deg..0deg", Kind::Angle, "phi").unwrap_err();
         assert!(e.to_string().contains("a ≤ b"), "{e}");
         assert!(parse_range("1..x", Kind::Angle, "phi").is_err());

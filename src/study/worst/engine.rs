@@ -35,6 +35,17 @@
 //! are *not* lower bounds at a single pose (they are uniform bounds, or midpoint estimates):
 //! lower bounds come only from ordinary point certificates at poses inside the set.
 //!
+//! # The set as written
+//! Every limit of the set is an enclosure of its exact value: the starting cells cover the
+//! enclosures (rounded outward) and a cell is dropped only when it certainly misses the exact
+//! region (`outside_region`), so the cells cover the set. A point certificate is made only
+//! at a pose proved to lie in the exact set (`in_set`: interval arithmetic on the limits'
+//! enclosures with the candidate as doubles, e.g. the even-odd rule with every decision
+//! certain for polygons), or at the enclosure of one exact pose of the set (a path's point
+//! `v_s + f·(v_s+1 − v_s)` for the double `f`, a vertex, a single orientation that is not a
+//! double): its lower bound holds at every pose of the enclosure, that exact pose included
+//! (the same argument as for cells). A candidate not proved inside is skipped.
+//!
 //! Not relied upon: the float estimates `Problem::q0`, `nom_f`, `corner_estimate`, the
 //! direction diagnostic (reported by single-pose certificates, not used here).
 //! One caveat found in the audit (not exercised by the built-ins): the 3-RRR model reduces a
@@ -69,7 +80,7 @@ use crate::model::{Model, PoseError};
 use crate::problem::{Problem, SetupError};
 use crate::robots::{Kinematics, Robot};
 use crate::scalar::Real;
-use crate::study::map::Region;
+use crate::study::map::{polygon_parity, segment_misses_box, Region};
 
 /// The length that counts as one radian when choosing the coordinate to split (m).
 pub const LENGTH_SCALE: f64 = 0.1;
@@ -99,15 +110,15 @@ struct Cell {
     reason: Option<String>,
 }
 
-/// Lower bound, witness pose, offsets and path position of one measure.
-type Best = Option<(f64, [f64; 3], [f64; 3], Option<PathPosition>)>;
+/// Lower bound, witness pose (the pose certified), offsets and path position of one measure.
+type Best = Option<(f64, [Real; 3], [f64; 3], Option<PathPosition>)>;
 
 /// Per measure, a point certificate's lower bound and its joint offsets.
 type PointLowers = Vec<Option<(f64, [f64; 3])>>;
 
 /// An evaluated cell: the cell (with its upper bounds), the point lowers at its candidate pose
 /// and that pose (with its path position).
-type Evaluated = (Cell, PointLowers, Option<([f64; 3], Option<PathPosition>)>);
+type Evaluated = (Cell, PointLowers, Option<([Real; 3], Option<PathPosition>)>);
 
 /// The result of a cell certificate.
 enum CellCert {
@@ -175,6 +186,9 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
     }
     let angles = robot.pose_is_angle();
     let fin = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let fin_r = |v: &[Real]| v.iter().all(|x| x.iv.is_bounded_nonempty());
+    // Not certainly reversed (an empty range); the cells cover `[a.inf, b.sup]`.
+    let range = |r: &[Real; 2]| fin_r(r) && r[0].iv.inf() <= r[1].iv.sup();
     match &spec.set {
         PoseSet::Planar { region, phi } => {
             if angles != [false, false, true] {
@@ -183,8 +197,8 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
                     robot.name()
                 )));
             }
-            let (lo, hi) = region.bbox();
-            if !(fin(&lo) && fin(&hi) && fin(phi) && phi[0] <= phi[1]) {
+            let (lo, hi) = region.enclosure();
+            if !(fin(&lo) && fin(&hi) && range(phi)) {
                 return Err(WorstError::Spec("the region and phi must be finite".into()));
             }
         }
@@ -195,10 +209,9 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
                     robot.name()
                 )));
             }
-            if !(*theta_max > 0.0
-                && *theta_max < std::f64::consts::PI
-                && fin(sigma)
-                && sigma[0] <= sigma[1])
+            if !(theta_max.iv.inf() > 0.0
+                && theta_max.iv.sup() < std::f64::consts::PI
+                && range(sigma))
             {
                 return Err(WorstError::Spec(
                     "theta_max must be in (0, π) and sigma a finite range a ≤ b".into(),
@@ -211,7 +224,7 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
                     "a path needs at least two vertices".into(),
                 ));
             }
-            if let Some(i) = vertices.iter().position(|v| !fin(v)) {
+            if let Some(i) = vertices.iter().position(|v| !fin_r(v)) {
                 return Err(WorstError::Spec(format!(
                     "path vertex {} is not finite",
                     i + 1
@@ -239,13 +252,13 @@ fn scaled_widths(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> [f64; 3] {
 }
 
 /// The box of the sub-segment `[s0, s1]` of segment `seg` (outward: the exact points of the
-/// sub-segment between the double vertices lie inside).
-fn path_box(v: &[[f64; 3]], seg: usize, s: [f64; 2]) -> ([f64; 3], [f64; 3]) {
+/// sub-segment between the exact vertices lie inside).
+fn path_box(v: &[[Real; 3]], seg: usize, s: [f64; 2]) -> ([f64; 3], [f64; 3]) {
     let (a, b) = (v[seg], v[seg + 1]);
     let mut lo = [0.0; 3];
     let mut hi = [0.0; 3];
     for k in 0..3 {
-        let (ai, bi) = (Interval::point(a[k]), Interval::point(b[k]));
+        let (ai, bi) = (a[k].iv, b[k].iv);
         let at = |t: f64| ai + Interval::point(t) * (bi - ai);
         let h = at(s[0]).hull(at(s[1]));
         lo[k] = h.inf();
@@ -254,95 +267,100 @@ fn path_box(v: &[[f64; 3]], seg: usize, s: [f64; 2]) -> ([f64; 3], [f64; 3]) {
     (lo, hi)
 }
 
-/// A point of the path (nearest doubles): `v_seg + s·(v_seg+1 − v_seg)`.
-pub(super) fn path_point(v: &[[f64; 3]], seg: usize, s: f64) -> [f64; 3] {
+/// The exact point `v_seg + s·(v_seg+1 − v_seg)` of the path (exact vertices, the double
+/// `s`), as enclosures (the vertices themselves at `s = 0` and `1`) with doubles near it.
+pub(super) fn path_point(v: &[[Real; 3]], seg: usize, s: f64) -> [Real; 3] {
     if s == 0.0 {
         return v[seg];
     }
     if s == 1.0 {
         return v[seg + 1];
     }
-    std::array::from_fn(|k| v[seg][k] + s * (v[seg + 1][k] - v[seg][k]))
+    std::array::from_fn(|k| {
+        let (a, b) = (v[seg][k], v[seg + 1][k]);
+        let iv = a.iv + Interval::point(s) * (b.iv - a.iv);
+        let f = (a.f + s * (b.f - a.f)).clamp(iv.inf(), iv.sup());
+        Real { iv, f }
+    })
 }
 
-/// Whether the box certainly misses the region (a conservative test: `false` when unsure).
+/// Whether the box certainly misses the exact region (decided in interval arithmetic on the
+/// limits' enclosures; `false` when unsure), so that dropping it loses no pose of the set.
 fn outside_region(region: &Region, lo: [f64; 2], hi: [f64; 2]) -> bool {
-    let (blo, bhi) = region.bbox();
-    let size = (bhi[0] - blo[0]).max(bhi[1] - blo[1]);
-    let m = 1e-9 * size;
-    if lo[0] > bhi[0] + m || hi[0] < blo[0] - m || lo[1] > bhi[1] + m || hi[1] < blo[1] - m {
+    let (blo, bhi) = region.enclosure();
+    if lo[0] > bhi[0] || hi[0] < blo[0] || lo[1] > bhi[1] || hi[1] < blo[1] {
         return true;
     }
     match region {
         Region::Rect { .. } => false,
         Region::Disk { r, cx, cy } => {
-            let dx = (cx.clamp(lo[0], hi[0]) - cx).abs();
-            let dy = (cy.clamp(lo[1], hi[1]) - cy).abs();
-            dx.hypot(dy) > r * (1.0 + 1e-9)
+            // The distance from the centre to the box, per coordinate: max(0, l − c, c − h).
+            let gap = |c: Interval, l: f64, h: f64| {
+                (Interval::point(l) - c)
+                    .max(c - Interval::point(h))
+                    .max(Interval::ZERO)
+            };
+            let d2 = gap(cx.iv, lo[0], hi[0]).sqr() + gap(cy.iv, lo[1], hi[1]).sqr();
+            d2.certainly_above(r.iv.sqr().sup())
         }
         Region::Polygon(p) => {
-            let (l, h) = ([lo[0] - m, lo[1] - m], [hi[0] + m, hi[1] + m]);
-            let inside_box =
-                |q: &[f64; 2]| l[0] <= q[0] && q[0] <= h[0] && l[1] <= q[1] && q[1] <= h[1];
-            if p.iter().any(inside_box) {
-                return false;
-            }
-            for k in 0..p.len() {
-                if segment_meets_box(p[k], p[(k + 1) % p.len()], l, h) {
-                    return false;
-                }
-            }
-            // No edge meets the box: it is wholly inside or wholly outside.
-            let c = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];
-            !region.contains(c[0], c[1])
+            // No edge meets the box: it is wholly inside or wholly outside, as is a point of it
+            // (not on the boundary, which no edge meets).
+            let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+            (0..p.len()).all(|k| segment_misses_box(p[k], p[(k + 1) % p.len()], lo, hi))
+                && polygon_parity(p, c[0], c[1]) == Some(false)
         }
     }
 }
 
-/// Liang–Barsky: whether the segment `ab` meets the box `[l, h]`.
-fn segment_meets_box(a: [f64; 2], b: [f64; 2], l: [f64; 2], h: [f64; 2]) -> bool {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for k in 0..2 {
-        for (p, q) in [(-d[k], a[k] - l[k]), (d[k], h[k] - a[k])] {
-            if p == 0.0 {
-                if q < 0.0 {
-                    return false;
-                }
-            } else {
-                let r = q / p;
-                if p < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-            }
+/// The pose to certify for the double pose `p`, when `p` is proved to lie in the exact set
+/// (interval arithmetic on the limits' enclosures): `p` itself, except that a coordinate whose
+/// range is a single value (`phi[0] == phi[1]`, `sigma[0] == sigma[1]`) that `p` does not
+/// certainly equal is that value (its enclosure). `None` when not proved (and for paths: their
+/// points come from [`path_point`]).
+fn in_set(set: &PoseSet, p: &[f64; 3]) -> Option<[Real; 3]> {
+    let within = |x: f64, r: &[Real; 2]| -> Option<Real> {
+        if r[0].iv.sup() <= x && x <= r[1].iv.inf() {
+            Some(Real::from_f64(x))
+        } else if r[0] == r[1] {
+            Some(r[0])
+        } else {
+            None
         }
-    }
-    t0 <= t1
-}
-
-/// Whether a pose (a witness candidate) lies in the set: for disks with a relative margin of
-/// 1e-12 inside the radius; boxes exactly; polygons by [`Region::contains`].
-fn in_set(set: &PoseSet, p: &[f64; 3]) -> bool {
+    };
     match set {
         PoseSet::Planar { region, phi } => {
-            let inside = match region {
-                Region::Disk { r, cx, cy } => (p[0] - cx).hypot(p[1] - cy) <= r * (1.0 - 1e-12),
-                _ => region.contains(p[0], p[1]),
-            };
-            inside && phi[0] <= p[2] && p[2] <= phi[1]
+            if !region.certainly_contains(p[0], p[1]) {
+                return None;
+            }
+            Some([
+                Real::from_f64(p[0]),
+                Real::from_f64(p[1]),
+                within(p[2], phi)?,
+            ])
         }
         PoseSet::Polar { theta_max, sigma } => {
-            (0.0..=*theta_max).contains(&p[1]) && sigma[0] <= p[2] && p[2] <= sigma[1]
+            // The azimuth in [0, 2π) (the double τ is below 2π), the tilt in [0, θ_max].
+            let ok = (0.0..=std::f64::consts::TAU).contains(&p[0])
+                && (0.0..=theta_max.iv.inf()).contains(&p[1]);
+            if !ok {
+                return None;
+            }
+            Some([
+                Real::from_f64(p[0]),
+                Real::from_f64(p[1]),
+                within(p[2], sigma)?,
+            ])
         }
-        PoseSet::Path { .. } => true,
+        PoseSet::Path { .. } => None,
     }
 }
 
 /// A pose of the set inside the cell (its centre, or for a disk cut by the boundary the
-/// nearest point of the disk), with its path position; `None` when none is found.
-fn candidate(set: &PoseSet, c: &Cell) -> Option<([f64; 3], Option<PathPosition>)> {
+/// nearest point of the disk, when proved inside the set: [`in_set`]; for paths the exact
+/// point at the middle fraction), as the pose to certify, with its path position; `None`
+/// when none is found.
+fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<PathPosition>)> {
     if let (PoseSet::Path { vertices }, Some((seg, s))) = (set, c.seg) {
         let f = 0.5 * (s[0] + s[1]);
         return Some((
@@ -354,22 +372,24 @@ fn candidate(set: &PoseSet, c: &Cell) -> Option<([f64; 3], Option<PathPosition>)
         ));
     }
     let mid: [f64; 3] = std::array::from_fn(|k| 0.5 * (c.lo[k] + c.hi[k]));
-    if in_set(set, &mid) {
-        return Some((mid, None));
+    if let Some(p) = in_set(set, &mid) {
+        return Some((p, None));
     }
     if let PoseSet::Planar {
         region: Region::Disk { r, cx, cy },
         ..
     } = set
     {
-        let (dx, dy) = (mid[0] - cx, mid[1] - cy);
+        let (dx, dy) = (mid[0] - cx.f, mid[1] - cy.f);
         let n = dx.hypot(dy);
         if n > 0.0 {
-            let k = r * (1.0 - 1e-9) / n;
-            let p = [cx + dx * k, cy + dy * k, mid[2]];
+            let k = r.f * (1.0 - 1e-9) / n;
+            let p = [cx.f + dx * k, cy.f + dy * k, mid[2]];
             let in_cell = (0..2).all(|i| c.lo[i] <= p[i] && p[i] <= c.hi[i]);
-            if in_cell && in_set(set, &p) {
-                return Some((p, None));
+            if in_cell {
+                if let Some(p) = in_set(set, &p) {
+                    return Some((p, None));
+                }
             }
         }
     }
@@ -410,19 +430,26 @@ fn initial_cells(set: &PoseSet) -> Vec<Cell> {
     };
     match set {
         PoseSet::Planar { region, phi } => {
-            let (lo, hi) = region.bbox();
-            let nphi = if phi[1] > phi[0] { 2 } else { 1 };
-            grid([lo[0], lo[1], phi[0]], [hi[0], hi[1], phi[1]], [4, 4, nphi])
+            // Outward: the cells cover the exact region and range.
+            let (lo, hi) = region.enclosure();
+            let (p0, p1) = (phi[0].iv.inf(), phi[1].iv.sup());
+            let nphi = if phi[0] != phi[1] && p1 > p0 { 2 } else { 1 };
+            grid([lo[0], lo[1], p0], [hi[0], hi[1], p1], [4, 4, nphi])
                 .into_iter()
                 .filter(|c| !outside_region(region, [c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]))
                 .collect()
         }
         PoseSet::Polar { theta_max, sigma } => {
-            let ns = if sigma[1] > sigma[0] { 2 } else { 1 };
+            let (s0, s1) = (sigma[0].iv.inf(), sigma[1].iv.sup());
+            let ns = if sigma[0] != sigma[1] && s1 > s0 {
+                2
+            } else {
+                1
+            };
             grid(
-                [0.0, 0.0, sigma[0]],
-                // φ over [0, 2π] (the double after τ: the double τ is below 2π).
-                [std::f64::consts::TAU.next_up(), *theta_max, sigma[1]],
+                [0.0, 0.0, s0],
+                // φ over [0, 2π] (the double after τ: the double τ is below 2π); outward.
+                [std::f64::consts::TAU.next_up(), theta_max.iv.sup(), s1],
                 [8, 2, ns],
             )
         }
@@ -578,13 +605,13 @@ pub fn cell_upper(
 /// Point certificate at a pose of the set: per measure its verified lower bound and offsets.
 fn certify_point<M: Model<3>>(
     model: &M,
-    pose: [f64; 3],
+    pose: [Real; 3],
     eps: &[Real; 3],
     measures: &[Measure],
     gap: f64,
 ) -> Vec<Option<(f64, [f64; 3])>> {
     let req = Request {
-        pose: pose.map(Real::from_f64),
+        pose,
         eps: *eps,
         options: Options {
             rel_tol: gap / 8.0,
@@ -878,7 +905,8 @@ fn run_model<M: Model<3>>(
             .fold(None, |a: Option<f64>, u| Some(a.map_or(u, |a| a.max(u))))
             .map(|u| u.max(lower[i]));
         let witness = best[i].as_ref().map(|(l, pose, t, along)| WorstWitness {
-            pose: *pose,
+            pose: pose.map(|r| r.f),
+            exact: *pose,
             offsets: *t,
             value: *l,
             along: along.clone(),
@@ -902,6 +930,15 @@ fn run_model<M: Model<3>>(
             )
         } else if gap_met {
             (Status::Certified, None)
+        } else if lo.is_none() {
+            (
+                Status::BudgetExhausted,
+                Some(
+                    "no pose was proved to lie in the set (is it thinner than the doubles \
+                     resolve?): no lower bound; upper covers the set"
+                        .into(),
+                ),
+            )
         } else if threshold.is_some() && budget.is_none() {
             (
                 Status::BudgetExhausted,
