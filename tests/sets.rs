@@ -163,8 +163,8 @@ fn check(
     Ok(())
 }
 
-/// The witness's orientation lies in the exact range `[a, b]` (decimal texts): a double inside
-/// it, or (a single value) an enclosure of that value.
+/// The witness's orientation lies in the exact range `[a, b]` (decimal texts, `a ≤ b`): a
+/// double inside it, or an enclosure of one of its ends.
 fn phi_inside(w: &WorstWitness, a: &str, b: &str) -> Result<(), String> {
     let x = w.exact[2];
     if x.iv.inf() == x.iv.sup() {
@@ -175,35 +175,48 @@ fn phi_inside(w: &WorstWitness, a: &str, b: &str) -> Result<(), String> {
         if w.pose[2] != x.f {
             return Err("pose and exact pose differ".into());
         }
-    } else if !(a == b && in_iv(&rat(a), x.iv)) {
-        return Err(format!(
-            "phi enclosure {:?} is not the single value {a}",
-            x.iv
-        ));
+    } else if !(in_iv(&rat(a), x.iv) || in_iv(&rat(b), x.iv)) {
+        return Err(format!("phi enclosure {:?} holds neither end", x.iv));
     }
     Ok(())
 }
 
-/// The witness's position is the double `pose` exactly (point enclosures).
-fn point_xy(w: &WorstWitness) -> Result<(BigRational, BigRational), String> {
-    for k in 0..2 {
-        let r = w.exact[k];
-        if !(r.iv.inf() == r.iv.sup() && r.f == w.pose[k] && r.iv.inf() == r.f) {
-            return Err(format!("coordinate {k} is not the point {}", w.pose[k]));
+/// The witness's position lies in the exact region: the double `pose` itself (point
+/// enclosures) with `inside` true there, exactly; or enclosures of one of the region's exact
+/// `vertices`.
+fn xy_inside(
+    w: &WorstWitness,
+    inside: &dyn Fn(&BigRational, &BigRational) -> bool,
+    vertices: &[[BigRational; 2]],
+) -> Result<(), String> {
+    let e = &w.exact;
+    let point = (0..2).all(|k| e[k].iv.inf() == e[k].iv.sup() && e[k].iv.inf() == w.pose[k]);
+    if point {
+        if !inside(&ratf(w.pose[0]), &ratf(w.pose[1])) {
+            return Err("the point is outside the region".into());
         }
+    } else if !vertices
+        .iter()
+        .any(|v| in_iv(&v[0], e[0].iv) && in_iv(&v[1], e[1].iv))
+    {
+        return Err("the enclosure holds no vertex of the region".into());
     }
-    Ok((ratf(w.pose[0]), ratf(w.pose[1])))
+    Ok(())
 }
 
-/// Inside the closed triangle with vertices `v` (decimal texts), exactly.
-fn in_triangle(v: &[[String; 2]; 3], x: &BigRational, y: &BigRational) -> bool {
-    let p: Vec<[BigRational; 2]> = v.iter().map(|[a, b]| [rat(a), rat(b)]).collect();
+/// Inside the closed triangle with vertices `p`, exactly.
+fn in_triangle(p: &[[BigRational; 2]], x: &BigRational, y: &BigRational) -> bool {
     let cross = |a: &[BigRational; 2], b: &[BigRational; 2]| {
         (&b[0] - &a[0]) * (y - &a[1]) - (x - &a[0]) * (&b[1] - &a[1])
     };
     let c: Vec<BigRational> = (0..3).map(|k| cross(&p[k], &p[(k + 1) % 3])).collect();
     let zero = BigRational::from_integer(0.into());
     c.iter().all(|c| *c >= zero) || c.iter().all(|c| *c <= zero)
+}
+
+/// The exact vertices of decimal texts.
+fn rats(v: &[[&str; 2]]) -> Vec<[BigRational; 2]> {
+    v.iter().map(|[x, y]| [rat(x), rat(y)]).collect()
 }
 
 fn rpr() -> Robot {
@@ -241,16 +254,9 @@ fn issue_19_polygon_vertex_just_inside_a_cell_midpoint() {
             m.key
         );
     }
-    let tri = [
-        [v.to_string(), v.to_string()],
-        ["0.15".into(), "0".into()],
-        ["0".into(), "0.15".into()],
-    ];
+    let tri = rats(&[[v, v], ["0.15", "0"], ["0", "0.15"]]);
     check(&robot, &r, &|w| {
-        let (x, y) = point_xy(w)?;
-        if !in_triangle(&tri, &x, &y) {
-            return Err("outside the triangle".into());
-        }
+        xy_inside(w, &|x, y| in_triangle(&tri, x, y), &tri)?;
         phi_inside(w, "0", "0")
     })
     .unwrap();
@@ -291,19 +297,12 @@ fn property_triangles_with_a_vertex_ulps_from_a_cell_midpoint() {
                 x
             };
             let v = [text_near(step(m, kx), tail), text_near(step(m, ky), tail)];
-            let tri = [
-                v.clone(),
-                [b_text.clone(), "0".into()],
-                ["0".into(), b_text.clone()],
-            ];
+            let tri = rats(&[[&v[0], &v[1]], [&b_text, "0"], ["0", &b_text]]);
             let text = format!("polygon:{},{};{b_text},0;0,{b_text}", v[0], v[1]);
             let set = PoseSet::from_texts(&robot, Some(&text), Some("0"), None, None).unwrap();
             let r = study(&robot, set, 1e-2, 40);
             check(&robot, &r, &|w| {
-                let (x, y) = point_xy(w)?;
-                if !in_triangle(&tri, &x, &y) {
-                    return Err("outside the triangle".into());
-                }
+                xy_inside(w, &|x, y| in_triangle(&tri, x, y), &tri)?;
                 phi_inside(w, "0", "0")
             })
             .map_err(|e| TestCaseError::fail(format!("{text}: {e}")))
@@ -313,6 +312,7 @@ fn property_triangles_with_a_vertex_ulps_from_a_cell_midpoint() {
 
 #[test]
 fn property_disks_and_boxes_with_decimal_limits() {
+    type Inside = Box<dyn Fn(&BigRational, &BigRational) -> bool>;
     let robot = rpr();
     let strategy = (
         any::<bool>(),
@@ -340,38 +340,40 @@ fn property_disks_and_boxes_with_decimal_limits() {
                 } else {
                     format!("{a}..{b}")
                 };
-                let (text, inside): (String, Box<dyn Fn(&BigRational, &BigRational) -> bool>) =
-                    if disk {
-                        let t = [long_decimal(r), long_decimal(cx), long_decimal(cy)];
-                        let (rr, x0, y0) = (rat(&t[0]), rat(&t[1]), rat(&t[2]));
-                        (
-                            format!("disk:{}@{},{}", t[0], t[1], t[2]),
-                            Box::new(move |x, y| {
-                                (x - &x0) * (x - &x0) + (y - &y0) * (y - &y0) <= &rr * &rr
-                            }),
-                        )
-                    } else {
-                        let t = [
-                            long_decimal(cx - r),
-                            long_decimal(cx + r),
-                            long_decimal(cy - w2),
-                            long_decimal(cy + w2),
-                        ];
-                        let q: Vec<BigRational> = t.iter().map(|s| rat(s)).collect();
-                        (
-                            format!("box:{},{},{},{}", t[0], t[1], t[2], t[3]),
-                            Box::new(move |x, y| {
-                                q[0] <= *x && *x <= q[1] && q[2] <= *y && *y <= q[3]
-                            }),
-                        )
-                    };
+                let (text, inside, corners): (String, Inside, Vec<[BigRational; 2]>) = if disk {
+                    let t = [long_decimal(r), long_decimal(cx), long_decimal(cy)];
+                    let (rr, x0, y0) = (rat(&t[0]), rat(&t[1]), rat(&t[2]));
+                    (
+                        format!("disk:{}@{},{}", t[0], t[1], t[2]),
+                        Box::new(move |x, y| {
+                            (x - &x0) * (x - &x0) + (y - &y0) * (y - &y0) <= &rr * &rr
+                        }),
+                        Vec::new(),
+                    )
+                } else {
+                    let t = [
+                        long_decimal(cx - r),
+                        long_decimal(cx + r),
+                        long_decimal(cy - w2),
+                        long_decimal(cy + w2),
+                    ];
+                    let q: Vec<BigRational> = t.iter().map(|s| rat(s)).collect();
+                    let corners = rats(&[
+                        [&t[0], &t[2]],
+                        [&t[1], &t[2]],
+                        [&t[1], &t[3]],
+                        [&t[0], &t[3]],
+                    ]);
+                    (
+                        format!("box:{},{},{},{}", t[0], t[1], t[2], t[3]),
+                        Box::new(move |x, y| q[0] <= *x && *x <= q[1] && q[2] <= *y && *y <= q[3]),
+                        corners,
+                    )
+                };
                 let set = PoseSet::from_texts(&robot, Some(&text), Some(&phi), None, None).unwrap();
                 let rep = study(&robot, set, 1e-2, 30);
                 check(&robot, &rep, &|w| {
-                    let (x, y) = point_xy(w)?;
-                    if !inside(&x, &y) {
-                        return Err("outside the region".into());
-                    }
+                    xy_inside(w, &inside, &corners)?;
                     phi_inside(w, &a, &b)
                 })
                 .map_err(|e| TestCaseError::fail(format!("{text} phi {phi}: {e}")))

@@ -287,6 +287,16 @@ impl Region {
         }
     }
 
+    /// The exact vertices of the region (polygon vertices, box corners; none for a disk):
+    /// points of the closed region.
+    pub fn vertices(&self) -> Vec<[Real; 2]> {
+        match self {
+            Region::Disk { .. } => Vec::new(),
+            Region::Rect { x0, x1, y0, y1 } => vec![[*x0, *y0], [*x1, *y0], [*x1, *y1], [*x0, *y1]],
+            Region::Polygon(p) => p.clone(),
+        }
+    }
+
     /// Whether the point `(x, y)` (doubles, exactly) certainly lies in the exact region:
     /// decided in interval arithmetic on the limits' enclosures, `false` when unsure. A
     /// `true` is a proof (lower bounds are taken only at such points).

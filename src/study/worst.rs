@@ -193,8 +193,9 @@ pub struct WorstWitness {
     pub pose: [f64; 3],
     /// The pose the certificate was made at: a pose of the set, either `pose` itself (point
     /// enclosures, proved inside the set) or enclosures of one exact pose of the set (a
-    /// path vertex or a path point at `along`, a single orientation or torsion that is not a
-    /// double); `value` is a lower bound of the error at every pose of these enclosures.
+    /// path vertex or a path point at `along`, a polygon vertex or box corner, a single
+    /// orientation or torsion that is not a double); `value` is a lower bound of the error at
+    /// every pose of these enclosures.
     pub exact: [Real; 3],
     /// The joint offsets `t = q − q0` (SI), inside their boxes.
     pub offsets: [f64; 3],

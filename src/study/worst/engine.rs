@@ -43,8 +43,9 @@
 //! enclosures with the candidate as doubles, e.g. the even-odd rule with every decision
 //! certain for polygons), or at the enclosure of one exact pose of the set (a path's point
 //! `v_s + f·(v_s+1 − v_s)` for the double `f`, a vertex, a single orientation that is not a
-//! double): its lower bound holds at every pose of the enclosure, that exact pose included
-//! (the same argument as for cells). A candidate not proved inside is skipped.
+//! double, a polygon vertex or box corner): its lower bound holds at every pose of the
+//! enclosure, that exact pose included (the same argument as for cells). A candidate not
+//! proved inside is skipped.
 //!
 //! Not relied upon: the float estimates `Problem::q0`, `nom_f`, `corner_estimate`, the
 //! direction diagnostic (reported by single-pose certificates, not used here).
@@ -786,6 +787,36 @@ fn run_model<M: Model<3>>(
                             fraction: f,
                         };
                         best[i] = Some((l, path_point(vertices, seg, f), t, Some(along)));
+                    }
+                }
+            }
+        }
+    }
+    if let PoseSet::Planar { region, phi } = set {
+        // The region's vertices (polygon vertices, box corners) at the ends of the φ range
+        // are exact poses of the set too (often where the worst case is), certified at their
+        // enclosures. The ends of φ only when both are certainly in the range.
+        let ends: Vec<Real> = if phi[0] == phi[1] {
+            vec![phi[0]]
+        } else if phi[0].iv.sup() <= phi[1].iv.inf() {
+            vec![phi[0], phi[1]]
+        } else {
+            Vec::new()
+        };
+        let poses: Vec<[Real; 3]> = region
+            .vertices()
+            .iter()
+            .flat_map(|v| ends.iter().map(move |p| [v[0], v[1], *p]))
+            .collect();
+        let pts: Vec<PointLowers> = poses
+            .par_iter()
+            .map(|p| certify_point(model, *p, &eps, &measures, gap))
+            .collect();
+        for (pose, pt) in poses.iter().zip(pts) {
+            for (i, p) in pt.into_iter().enumerate() {
+                if let Some((l, t)) = p {
+                    if best[i].as_ref().is_none_or(|b| l > b.0) {
+                        best[i] = Some((l, *pose, t, None));
                     }
                 }
             }
