@@ -8,7 +8,9 @@
 //!   midpoint, disks, boxes, orientation ranges and paths whose limits are decimals that are
 //!   not doubles. Every witness is inside the exact set, decided here in exact rational
 //!   arithmetic from the decimal texts, and every `lower` is at most the independent float
-//!   kinematics of `tests/common` at the witness (relative slack [`SLACK`] for their rounding).
+//!   kinematics of `tests/common` at the witness (relative slack [`SLACK`] for their rounding);
+//! - a set with no pose provably inside (a disk thinner than the doubles) claims no lower
+//!   bound; region enclosures hold the exact limits.
 
 // Negated comparisons are deliberate: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -22,9 +24,10 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
-use robacc_verify::bnb::Options;
+use robacc_verify::bnb::{Options, Status};
 use robacc_verify::certify::Request;
 use robacc_verify::robots::Robot;
+use robacc_verify::study::map::Region;
 use robacc_verify::study::worst::{
     certify_worst, PathPosition, PoseSet, WorstReport, WorstSpec, WorstWitness,
 };
@@ -423,4 +426,43 @@ fn property_paths_between_decimal_vertices() {
             .map_err(|e| TestCaseError::fail(format!("{texts:?}: {e}")))
         })
         .unwrap();
+}
+
+#[test]
+fn a_set_with_no_pose_proved_inside_claims_no_lower_bound() {
+    let robot = rpr();
+    // No double lies within 1e-30 of (0.05, 0.05) (not a double): no candidate is proved
+    // inside, and a disk has no vertices.
+    let set =
+        PoseSet::from_texts(&robot, Some("disk:1e-30@0.05,0.05"), Some("0"), None, None).unwrap();
+    let r = study(&robot, set, 1e-2, 20);
+    for m in &r.measures {
+        assert_eq!(m.lower, None, "{}", m.key);
+        assert!(m.witness.is_none(), "{}", m.key);
+        assert_eq!(m.status, Status::BudgetExhausted, "{}", m.key);
+        let why = m.reason.as_deref().unwrap_or("");
+        assert!(why.contains("no pose was proved"), "{why}");
+        assert!(m.upper.is_some_and(|u| u > 0.0), "{}", m.key);
+    }
+}
+
+#[test]
+fn region_enclosures_hold_the_exact_limits() {
+    for (text, lo, hi) in [
+        ("disk:0.07@0.11,0", ["0.04", "-0.07"], ["0.18", "0.07"]),
+        ("disk:70mm@0.11,-0.3", ["0.04", "-0.37"], ["0.18", "-0.23"]),
+        ("box:0.1,0.3,-0.2,0.7", ["0.1", "-0.2"], ["0.3", "0.7"]),
+        (
+            "polygon:0.1,0.2;0.3,0.1;0.2,0.35",
+            ["0.1", "0.1"],
+            ["0.3", "0.35"],
+        ),
+    ] {
+        let r = Region::parse(text).unwrap();
+        let (l, h) = r.enclosure();
+        for k in 0..2 {
+            assert!(ratf(l[k]) <= rat(lo[k]), "{text}: {l:?}");
+            assert!(rat(hi[k]) <= ratf(h[k]), "{text}: {h:?}");
+        }
+    }
 }

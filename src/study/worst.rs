@@ -136,7 +136,19 @@ pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[Real; 2], Wors
             .map_err(|e| WorstError::Spec(format!("{what} {text:?}: {e}")))
     };
     let r = match text.split_once("..") {
-        Some((a, b)) => [one(a)?, one(b)?],
+        Some((a, b)) => {
+            let r = [one(a)?, one(b)?];
+            // Equal enclosures (and doubles) of two different texts: the exact values are
+            // within one double of each other and their order is not decided, while two equal
+            // `Real`s stand for one value ([`PoseSet`]).
+            if r[0] == r[1] && a.trim() != b.trim() && r[0].iv.inf() != r[0].iv.sup() {
+                return Err(WorstError::Spec(format!(
+                    "{what} {text:?}: the ends are within one double of each other (their \
+                     order cannot be decided); write a single value"
+                )));
+            }
+            r
+        }
         None => {
             let v = one(text)?;
             [v, v]
@@ -396,6 +408,20 @@ mod tests {
         assert_eq!(parse_range("5mm", Kind::Length, "x").unwrap(), [five, five]);
         let e = parse_range("10deg..0deg", Kind::Angle, "phi").unwrap_err();
         assert!(e.to_string().contains("a ≤ b"), "{e}");
+        // Ends in the same gap between two doubles: not ordered exactly, refused (reversed
+        // here: the set would be empty); the same text twice is one value.
+        let e = parse_range("0.10000000000000000001..0.1", Kind::Angle, "phi").unwrap_err();
+        assert!(e.to_string().contains("within one double"), "{e}");
+        let r = parse_range("0.1..0.1", Kind::Angle, "phi").unwrap();
+        assert_eq!(r[0], r[1]);
+        // Ends around a double: that double is in the range.
+        let r = parse_range(
+            "0.10000000000000000001..0.100000000000000006",
+            Kind::Angle,
+            "phi",
+        );
+        let r = r.unwrap();
+        assert!(r[0].iv.sup() <= 0.1 && 0.1 <= r[1].iv.inf());
         assert!(parse_range("1..x", Kind::Angle, "phi").is_err());
     }
 
