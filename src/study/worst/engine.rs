@@ -999,3 +999,170 @@ fn run_model<M: Model<3>>(
         elapsed_s: start.elapsed().as_secs_f64(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    //! The set tests against exact rational arithmetic on the decimal limits: a box dropped
+    //! as outside misses the exact region, a pose proved inside lies in it.
+    use num_bigint::BigInt;
+    use num_rational::BigRational;
+
+    use super::*;
+
+    type Q = BigRational;
+
+    /// The exact value of a plain decimal text (`-0.0123`).
+    fn rat(t: &str) -> Q {
+        let neg = t.starts_with('-');
+        let t = t.trim_start_matches('-');
+        let (ip, fp) = t.split_once('.').unwrap_or((t, ""));
+        let n: BigInt = format!("0{ip}{fp}").parse().unwrap();
+        let r = Q::new(n, BigInt::from(10).pow(fp.len() as u32));
+        if neg {
+            -r
+        } else {
+            r
+        }
+    }
+
+    fn q(x: f64) -> Q {
+        Q::from_float(x).unwrap()
+    }
+
+    /// A deterministic generator of doubles in `[0, 1)`.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// A decimal near `x` that is not a double (20 digits after the point, ending in 7).
+    fn text(x: f64) -> String {
+        format!("{x:.19}7")
+    }
+
+    fn cross(a: &[Q; 2], b: &[Q; 2], p: &[Q; 2]) -> Q {
+        (&b[0] - &a[0]) * (&p[1] - &a[1]) - (&p[0] - &a[0]) * (&b[1] - &a[1])
+    }
+
+    /// A box near a random point of the triangle's boundary (or anywhere), of random size.
+    fn near_box(g: &mut Lcg, v: &[[f64; 2]; 3]) -> ([f64; 2], [f64; 2]) {
+        let k = (g.next() * 3.0) as usize;
+        let (a, b) = (v[k], v[(k + 1) % 3]);
+        let t = g.next();
+        let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        let w = [1e-18, 1e-16, 1e-14, 1e-9, 1e-3][(g.next() * 5.0) as usize];
+        let c = [
+            p[0] + w * (2.0 * g.next() - 1.0),
+            p[1] + w * (2.0 * g.next() - 1.0),
+        ];
+        let h = [w * g.next(), w * g.next()];
+        ([c[0] - h[0], c[1] - h[1]], [c[0] + h[0], c[1] + h[1]])
+    }
+
+    #[test]
+    fn polygon_cells_dropped_miss_and_points_proved_inside_are_in_the_exact_triangle() {
+        let mut g = Lcg(19);
+        let (mut dropped, mut proved) = (0, 0);
+        for _ in 0..200 {
+            let v: [[f64; 2]; 3] = std::array::from_fn(|_| [0.1 * g.next(), 0.1 * g.next()]);
+            let t: Vec<[String; 2]> = v.iter().map(|p| p.map(text)).collect();
+            let region = Region::parse(&format!(
+                "polygon:{},{};{},{};{},{}",
+                t[0][0], t[0][1], t[1][0], t[1][1], t[2][0], t[2][1]
+            ))
+            .unwrap();
+            let e: Vec<[Q; 2]> = t.iter().map(|p| [rat(&p[0]), rat(&p[1])]).collect();
+            let inside = |p: &[Q; 2]| {
+                let c: Vec<Q> = (0..3).map(|k| cross(&e[k], &e[(k + 1) % 3], p)).collect();
+                let z = Q::from_integer(0.into());
+                c.iter().all(|c| *c >= z) || c.iter().all(|c| *c <= z)
+            };
+            for _ in 0..20 {
+                let (lo, hi) = near_box(&mut g, &v);
+                if outside_region(&region, lo, hi) {
+                    dropped += 1;
+                    // Exact: a separating axis among x, y and the edges' normals (convex).
+                    let corners = [
+                        [lo[0], lo[1]],
+                        [hi[0], lo[1]],
+                        [hi[0], hi[1]],
+                        [lo[0], hi[1]],
+                    ]
+                    .map(|c| [q(c[0]), q(c[1])]);
+                    let by_axis = (0..2).any(|k| {
+                        e.iter().all(|p| p[k] < q(lo[k])) || e.iter().all(|p| p[k] > q(hi[k]))
+                    });
+                    let by_edge = (0..3).any(|k| {
+                        let (a, b) = (&e[k], &e[(k + 1) % 3]);
+                        let third = &e[(k + 2) % 3];
+                        let s = cross(a, b, third);
+                        let z = Q::from_integer(0.into());
+                        corners.iter().all(|c| cross(a, b, c) * &s < z)
+                    });
+                    assert!(by_axis || by_edge, "{region:?} box {lo:?} {hi:?}");
+                }
+                let p = [lo[0], lo[1], 0.0];
+                let set = PoseSet::Planar {
+                    region: region.clone(),
+                    phi: [Real::from_f64(0.0); 2],
+                };
+                if in_set(&set, &p).is_some() {
+                    proved += 1;
+                    assert!(inside(&[q(p[0]), q(p[1])]), "{region:?} {p:?}");
+                }
+            }
+        }
+        assert!(dropped > 100 && proved > 100, "{dropped} {proved}");
+    }
+
+    #[test]
+    fn disk_cells_dropped_miss_and_points_proved_inside_are_in_the_exact_disk() {
+        let mut g = Lcg(7);
+        let (mut dropped, mut proved) = (0, 0);
+        for _ in 0..200 {
+            let (r, cx, cy) = (0.01 + 0.05 * g.next(), 0.1 * g.next(), 0.1 * g.next());
+            let t = [text(r), text(cx), text(cy)];
+            let region = Region::parse(&format!("disk:{}@{},{}", t[0], t[1], t[2])).unwrap();
+            let (er, ex, ey) = (rat(&t[0]), rat(&t[1]), rat(&t[2]));
+            for _ in 0..20 {
+                let a = std::f64::consts::TAU * g.next();
+                let p = [cx + r * a.cos(), cy + r * a.sin()];
+                let (lo, hi) = near_box(&mut g, &[p, p, p]);
+                let set = PoseSet::Planar {
+                    region: region.clone(),
+                    phi: [Real::from_f64(0.0); 2],
+                };
+                if outside_region(&region, lo, hi) {
+                    dropped += 1;
+                    let gap = |c: &Q, l: f64, h: f64| {
+                        let z = Q::from_integer(0.into());
+                        let d = (q(l) - c).max(c - q(h));
+                        if d > z {
+                            d
+                        } else {
+                            z
+                        }
+                    };
+                    let (dx, dy) = (gap(&ex, lo[0], hi[0]), gap(&ey, lo[1], hi[1]));
+                    assert!(
+                        &dx * &dx + &dy * &dy > &er * &er,
+                        "{region:?} {lo:?} {hi:?}"
+                    );
+                }
+                let c = [lo[0], hi[1], 0.0];
+                if in_set(&set, &c).is_some() {
+                    proved += 1;
+                    let (dx, dy) = (q(c[0]) - &ex, q(c[1]) - &ey);
+                    assert!(&dx * &dx + &dy * &dy <= &er * &er, "{region:?} {c:?}");
+                }
+            }
+        }
+        assert!(dropped > 100 && proved > 100, "{dropped} {proved}");
+    }
+}
