@@ -154,7 +154,7 @@ pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[Real; 2], Wors
             [v, v]
         }
     };
-    if !(r[0].f <= r[1].f && r[0].iv.inf() <= r[1].iv.sup()) {
+    if !(r[0].iv.inf() <= r[1].iv.sup()) {
         return Err(WorstError::Spec(format!(
             "{what} {text:?}: expected a..b with a ≤ b"
         )));
