@@ -280,7 +280,12 @@ pub(super) fn path_point(v: &[[Real; 3]], seg: usize, s: f64) -> [Real; 3] {
     std::array::from_fn(|k| {
         let (a, b) = (v[seg][k], v[seg + 1][k]);
         let iv = a.iv + Interval::point(s) * (b.iv - a.iv);
-        let f = (a.f + s * (b.f - a.f)).clamp(iv.inf(), iv.sup());
+        let e = a.f + s * (b.f - a.f);
+        let f = if iv.is_bounded_nonempty() {
+            e.clamp(iv.inf(), iv.sup())
+        } else {
+            e
+        };
         Real { iv, f }
     })
 }
