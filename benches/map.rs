@@ -14,9 +14,10 @@ use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::Method;
 use robacc_verify::model::{rpr3::Rpr3, Model};
 use robacc_verify::output;
+use robacc_verify::sets::Region;
 use robacc_verify::solve::bnb::Options;
 use robacc_verify::solve::corners::FloatKinematics;
-use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
+use robacc_verify::study::map::{self, Domain, MapSpec, RunOptions};
 use robacc_verify::Real;
 
 /// CPU time of the process (user + system, s), from /proc (Linux; 100 ticks per second).

@@ -8,9 +8,10 @@ use std::time::{Duration, Instant};
 
 use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::Method;
+use robacc_verify::sets::{PoseSet, Region};
 use robacc_verify::solve::bnb::Options;
-use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
-use robacc_verify::study::worst::{certify_worst, PoseSet, WorstSpec};
+use robacc_verify::study::map::{self, Domain, MapSpec, RunOptions};
+use robacc_verify::study::worst::{certify_worst, WorstSpec};
 
 /// Robot, region, phi, theta_max, sigma, gap.
 type Case<'a> = (

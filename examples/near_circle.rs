@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Agreement, Method, Request};
+use robacc_verify::sets::Region;
 use robacc_verify::solve::bnb::Options;
 use robacc_verify::solve::fastpath::Check;
-use robacc_verify::study::map::{nodes, Domain, Region};
+use robacc_verify::study::map::{nodes, Domain};
 use robacc_verify::Real;
 
 fn main() {

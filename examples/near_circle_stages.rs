@@ -5,10 +5,11 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use robacc_verify::model::{rpr3::Rpr3, Model};
+use robacc_verify::sets::Region;
 use robacc_verify::solve::bnb::{maximise, Options};
 use robacc_verify::solve::fastpath::analyse;
 use robacc_verify::solve::problem::Problem;
-use robacc_verify::study::map::{nodes, Domain, Region};
+use robacc_verify::study::map::{nodes, Domain};
 use robacc_verify::Real;
 
 fn main() {

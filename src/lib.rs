@@ -109,14 +109,15 @@
 //!   (within the tolerance), `corners_underestimate` (the maximum is inside the box: by how
 //!   much and where), `undecided` (budget exhausted) or `unverified`.
 //!
-//! The solver modules (`model`, `problem`, `fastpath`, `bnb`, `measure`, `ad`, `linalg`,
-//! `corners`, `scalar`) are public for the project's tests, benchmarks and studies but hidden
-//! from this documentation: they are not a stable API.
+//! The layers below the studies (`arith`, `model`, `solve`, `certify`) are public for the
+//! project's tests, benchmarks and studies but hidden from this documentation: they are not
+//! a stable API.
 #![warn(missing_docs)]
 // Library code never prints: the binary owns stdout and stderr.
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
-// The layers, lowest first; imports only go down (README, "Layout").
+// The layers, lowest first: arith, model, sets, design, solve, certify, study, output (the
+// command line, src/cli/, on top); imports only go down (README, "Layout"; tests/layers.rs).
 #[doc(hidden)]
 pub mod arith;
 #[doc(hidden)]
@@ -125,6 +126,7 @@ pub mod design;
 #[doc(hidden)]
 pub mod model;
 pub mod output;
+pub mod sets;
 #[doc(hidden)]
 pub mod solve;
 pub mod study;

@@ -10,10 +10,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::output::{self, journal};
+use robacc_verify::sets::Region;
 use robacc_verify::solve::bnb::Options;
-use robacc_verify::study::map::{
-    self, Domain, MapError, MapSpec, Region, RunOptions, Shard, CHUNK,
-};
+use robacc_verify::study::map::{self, Domain, MapError, MapSpec, RunOptions, Shard, CHUNK};
 use robacc_verify::Real;
 
 fn tmp(name: &str) -> PathBuf {

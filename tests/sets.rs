@@ -26,10 +26,10 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::Request;
+use robacc_verify::sets::{PoseSet, Region};
 use robacc_verify::solve::bnb::{Options, Status};
-use robacc_verify::study::map::Region;
 use robacc_verify::study::worst::{
-    certify_worst, PathPosition, PoseSet, WorstReport, WorstSpec, WorstWitness,
+    certify_worst, PathPosition, WorstReport, WorstSpec, WorstWitness,
 };
 use robacc_verify::{Interval, Real};
 

@@ -24,11 +24,11 @@ use families::planar_of;
 use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Method, Request};
 use robacc_verify::design::{Design, Geometry};
+use robacc_verify::sets::{PoseSet, Region};
 use robacc_verify::solve::bnb::{Options, Status};
-use robacc_verify::study::map::{self, Domain, MapSpec, Region, RunOptions};
+use robacc_verify::study::map::{self, Domain, MapSpec, RunOptions};
 use robacc_verify::study::worst::{
-    cell_upper, certify_worst, parse_path_csv, path_pose, path_pose_exact, PoseSet, WorstReport,
-    WorstSpec,
+    cell_upper, certify_worst, parse_path_csv, path_pose, path_pose_exact, WorstReport, WorstSpec,
 };
 use robacc_verify::Real;
 

@@ -381,3 +381,12 @@ fn parse_mode(text: &str) -> Option<[i8; 3]> {
         .collect::<Option<_>>()?;
     (signs.len() == 3).then(|| [signs[0], signs[1], signs[2]])
 }
+
+impl crate::sets::PoseCoordinates for Robot {
+    fn name(&self) -> &str {
+        Robot::name(self)
+    }
+    fn pose_is_angle(&self) -> Vec<bool> {
+        Robot::pose_is_angle(self)
+    }
+}

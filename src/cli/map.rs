@@ -11,8 +11,9 @@ use robacc_verify::arith::quantity::{parse_quantity, Kind};
 use robacc_verify::certify::robots::{Robot, RobotError};
 use robacc_verify::output::journal::{self, Journal};
 use robacc_verify::output::{self, plot::deg_text, OutputError};
+use robacc_verify::sets::Region;
 use robacc_verify::solve::bnb::Options;
-use robacc_verify::study::map::{self, Domain, Map, MapError, MapSpec, Region, RunOptions, Shard};
+use robacc_verify::study::map::{self, Domain, Map, MapError, MapSpec, RunOptions, Shard};
 
 use super::args::{parse_count, parse_duration, parse_eps, parse_number, InputError, MethodArg};
 use super::{Failure, Outcome};

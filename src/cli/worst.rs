@@ -5,9 +5,10 @@ use clap::Args;
 
 use robacc_verify::certify::robots::{Robot, RobotError};
 use robacc_verify::output::worst::{json, overall_status, table};
+use robacc_verify::sets::{PoseSet, SetError};
 use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::study::worst::{
-    certify_worst, parse_path_csv, PoseSet, WorstError, WorstReport, WorstSpec,
+    certify_worst, parse_path_csv, WorstError, WorstReport, WorstSpec,
 };
 
 use super::args::{
@@ -114,7 +115,7 @@ pub struct PathArgs {
 }
 
 /// The option a set-description error is about.
-fn set_arg(e: &WorstError) -> &'static str {
+fn set_arg(e: &SetError) -> &'static str {
     let t = e.to_string();
     for (needle, arg) in [
         ("phi", "--phi"),

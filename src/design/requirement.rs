@@ -47,8 +47,7 @@ use super::{
 use crate::arith::quantity::{parse_list, Kind, ListError, Unit};
 use crate::arith::scalar::Real;
 use crate::model::gough_stewart::HEXAPOD_LABELS;
-use crate::study::map::Region;
-use crate::study::worst::parse_range;
+use crate::sets::{parse_range, Region};
 
 /// The default relative gap of the certificates behind a requirement.
 pub const DEFAULT_GAP: f64 = 1e-4;
@@ -73,7 +72,7 @@ const KEYS: &[&str] = &[
 #[derive(Clone, Debug, PartialEq)]
 pub enum Target {
     /// Planar robots: every position of `region` at every orientation of `phi` (texts as
-    /// written, validated; [`crate::study::worst::PoseSet::from_texts`] reads them).
+    /// written, validated; [`crate::sets::PoseSet::from_texts`] reads them).
     Region {
         /// `disk:R[@x,y]`, `box:x0,x1,y0,y1` or `polygon:x,y;...`.
         region: String,

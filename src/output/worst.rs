@@ -9,8 +9,9 @@ use serde_json::{json, Value};
 use crate::arith::interval::Interval;
 use crate::certify::robots::Robot;
 use crate::output::table::{format_sig, Round};
+use crate::sets::PoseSet;
 use crate::solve::bnb::Status;
-use crate::study::worst::{PoseSet, WorstReport, WorstSpec};
+use crate::study::worst::{WorstReport, WorstSpec};
 
 /// The JSON schema identifier of a worst-case report.
 pub const WORST_SCHEMA: &str = "robacc-verify/region/1";

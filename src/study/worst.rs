@@ -13,8 +13,8 @@ use crate::arith::interval::Interval;
 use crate::arith::quantity::{parse_quantity, Kind};
 use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
+use crate::sets::{PoseSet, SetError};
 use crate::solve::bnb::{Options, Status};
-use crate::study::map::Region;
 
 mod engine;
 #[doc(hidden)]
@@ -32,134 +32,13 @@ pub enum WorstError {
     Robot(String),
 }
 
-/// A set of nominal poses (SI units: metres, radians). Every limit is a [`Real`], an
-/// enclosure of the exact value as written: the study covers the exact set, and takes lower
-/// bounds only at poses proved to lie in it.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PoseSet {
-    /// Planar robots: positions `(x, y)` in `region`, orientation `φ ∈ [phi[0], phi[1]]`.
-    Planar {
-        /// The positions.
-        region: Region,
-        /// The orientation range (rad), `phi[0] ≤ phi[1]`; `phi[0] == phi[1]` (the same
-        /// [`Real`]) is the single orientation `phi[0]`.
-        phi: [Real; 2],
-    },
-    /// Spherical robots: Tilt-and-Torsion orientations with tilt `θ ≤ theta_max`, any
-    /// azimuth `φ ∈ [0, 2π)` and torsion `σ ∈ [sigma[0], sigma[1]]`.
-    Polar {
-        /// Largest tilt (rad), in `(0, π)`.
-        theta_max: Real,
-        /// The torsion range (rad); `sigma[0] == sigma[1]`: the single torsion `sigma[0]`.
-        sigma: [Real; 2],
-    },
-    /// A polyline in pose space: straight segments between consecutive vertices (the robot's
-    /// user-facing pose coordinates), at least two vertices.
-    Path {
-        /// The vertices (exact values).
-        vertices: Vec<[Real; 3]>,
-    },
-}
-
-impl PoseSet {
-    /// The set of a region description, as the `region` command and the gate's requirements
-    /// write it: planar robots take `region` (`disk:R[@x,y]`, `box:x0,x1,y0,y1`,
-    /// `polygon:x,y;...`) and `phi` (`a..b` or a single angle; default `0`); spherical
-    /// robots take `theta_max` (an angle) and `sigma` (`a..b` or a single angle; default
-    /// `0`). Angles and lengths take the usual unit suffixes.
-    pub fn from_texts(
-        robot: &Robot,
-        region: Option<&str>,
-        phi: Option<&str>,
-        theta_max: Option<&str>,
-        sigma: Option<&str>,
-    ) -> Result<PoseSet, WorstError> {
-        let angles = robot.pose_is_angle();
-        let spec = WorstError::Spec;
-        if angles == [false, false, true] {
-            if theta_max.is_some() || sigma.is_some() {
-                return Err(WorstError::Robot(format!(
-                    "robot {} is planar: give a region and phi, not theta_max/sigma",
-                    robot.name()
-                )));
-            }
-            let region = region.ok_or_else(|| {
-                spec(
-                    "a region is required (disk:R[@x,y], box:x0,x1,y0,y1 or polygon:x,y;...)"
-                        .into(),
-                )
-            })?;
-            let region = Region::parse(region).map_err(|e| spec(e.to_string()))?;
-            let phi = match phi {
-                Some(t) => parse_range(t, Kind::Angle, "phi")?,
-                None => [Real::from_f64(0.0); 2],
-            };
-            Ok(PoseSet::Planar { region, phi })
-        } else if angles == [true, true, true] {
-            if region.is_some() || phi.is_some() {
-                return Err(WorstError::Robot(format!(
-                    "robot {} is spherical: give theta_max and sigma, not a region/phi",
-                    robot.name()
-                )));
-            }
-            let tm = theta_max.ok_or_else(|| spec("theta_max is required (e.g. 60deg)".into()))?;
-            let tm_v = parse_quantity(tm, Kind::Angle)
-                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?;
-            if !(tm_v.iv.inf() > 0.0 && tm_v.iv.sup() < std::f64::consts::PI) {
-                return Err(spec(format!(
-                    "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
-                )));
-            }
-            let sigma = match sigma {
-                Some(t) => parse_range(t, Kind::Angle, "sigma")?,
-                None => [Real::from_f64(0.0); 2],
-            };
-            Ok(PoseSet::Polar {
-                theta_max: tm_v,
-                sigma,
-            })
-        } else {
-            Err(WorstError::Robot(format!(
-                "robot {}: worst-case studies are for the planar and spherical families",
-                robot.name()
-            )))
+impl From<SetError> for WorstError {
+    fn from(e: SetError) -> WorstError {
+        match e {
+            SetError::Spec(m) => WorstError::Spec(m),
+            SetError::Robot(m) => WorstError::Robot(m),
         }
     }
-}
-
-/// Parses a range `a..b` (or a single value `a`, the range `[a, a]` of two equal [`Real`]s)
-/// of quantities of `kind` into SI, exactly; `a ≤ b` is required (refused when the exact
-/// values are certainly reversed). `what` names the field in errors.
-pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[Real; 2], WorstError> {
-    let one = |s: &str| -> Result<Real, WorstError> {
-        parse_quantity(s.trim(), kind)
-            .map_err(|e| WorstError::Spec(format!("{what} {text:?}: {e}")))
-    };
-    let r = match text.split_once("..") {
-        Some((a, b)) => {
-            let r = [one(a)?, one(b)?];
-            // Equal enclosures (and doubles) of two different texts: the exact values are
-            // within one double of each other and their order is not decided, while two equal
-            // `Real`s stand for one value ([`PoseSet`]).
-            if r[0] == r[1] && a.trim() != b.trim() && r[0].iv.inf() != r[0].iv.sup() {
-                return Err(WorstError::Spec(format!(
-                    "{what} {text:?}: the ends are within one double of each other (their \
-                     order cannot be decided); write a single value"
-                )));
-            }
-            r
-        }
-        None => {
-            let v = one(text)?;
-            [v, v]
-        }
-    };
-    if !(r[0].iv.inf() <= r[1].iv.sup()) {
-        return Err(WorstError::Spec(format!(
-            "{what} {text:?}: expected a..b with a ≤ b"
-        )));
-    }
-    Ok(r)
 }
 
 /// What to certify.
@@ -396,34 +275,7 @@ pub fn path_pose_exact(vertices: &[[Real; 3]], at: &PathPosition) -> Option<[Rea
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ranges_parse_with_units_and_refuse_reversed_ends() {
-        let r = parse_range("0deg..10deg", Kind::Angle, "phi").unwrap();
-        assert_eq!(r[0], Real::from_f64(0.0));
-        assert!((r[1].f - 10f64.to_radians()).abs() < 1e-16);
-        // The exact value, enclosed (10° is not a double).
-        assert!(r[1].iv.inf() < r[1].iv.sup());
-        let five = Real::decimal("0.005").unwrap();
-        assert_eq!(parse_range("5mm", Kind::Length, "x").unwrap(), [five, five]);
-        let e = parse_range("10deg..0deg", Kind::Angle, "phi").unwrap_err();
-        assert!(e.to_string().contains("a ≤ b"), "{e}");
-        // Ends in the same gap between two doubles: not ordered exactly, refused (reversed
-        // here: the set would be empty); the same text twice is one value.
-        let e = parse_range("0.10000000000000000001..0.1", Kind::Angle, "phi").unwrap_err();
-        assert!(e.to_string().contains("within one double"), "{e}");
-        let r = parse_range("0.1..0.1", Kind::Angle, "phi").unwrap();
-        assert_eq!(r[0], r[1]);
-        // Ends around a double: that double is in the range.
-        let r = parse_range(
-            "0.10000000000000000001..0.100000000000000006",
-            Kind::Angle,
-            "phi",
-        );
-        let r = r.unwrap();
-        assert!(r[0].iv.sup() <= 0.1 && 0.1 <= r[1].iv.inf());
-        assert!(parse_range("1..x", Kind::Angle, "phi").is_err());
-    }
+    use crate::sets::PoseSet;
 
     #[test]
     fn sets_follow_the_robot_kind() {

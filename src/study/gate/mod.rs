@@ -47,9 +47,10 @@ use crate::certify::robots::{Robot, RobotError};
 use crate::certify::{Method, Request};
 use crate::design::requirement::{count_word, parse_path, unsupported_target};
 use crate::design::{Design, Family, Requirement, Target};
+use crate::sets::PoseSet;
 use crate::solve::bnb::{Options, Status};
 use crate::solve::problem::SetupError;
-use crate::study::worst::{certify_worst, FailedPart, PoseSet, WorstSpec};
+use crate::study::worst::{certify_worst, FailedPart, WorstSpec};
 
 /// The JSON schema identifier of [`crate::output::gate::json`]; bumped on any incompatible change.
 pub const CHECK_SCHEMA: &str = "robacc-verify/check/1";

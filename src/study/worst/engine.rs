@@ -70,8 +70,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::{
-    FailedPart, PathPosition, PoseSet, WorstError, WorstMeasure, WorstReport, WorstSpec,
-    WorstWitness,
+    FailedPart, PathPosition, WorstError, WorstMeasure, WorstReport, WorstSpec, WorstWitness,
 };
 use crate::arith::interval::Interval;
 use crate::arith::scalar::Real;
@@ -79,9 +78,9 @@ use crate::certify::robots::{Kinematics, Robot};
 use crate::certify::{certify_pose, Method, Request};
 use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
+use crate::sets::{polygon_parity, segment_misses_box, PoseSet, Region};
 use crate::solve::bnb::{maximise, Options, Status};
 use crate::solve::problem::{Problem, SetupError};
-use crate::study::map::{polygon_parity, segment_misses_box, Region};
 
 /// The length that counts as one radian when choosing the coordinate to split (m).
 pub const LENGTH_SCALE: f64 = 0.1;

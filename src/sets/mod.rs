@@ -1,0 +1,194 @@
+//! Sets of nominal poses, what the design files' requirements and the studies share:
+//! planar regions ([`Region`]: `disk:`, `box:`, `polygon:`), ranges `a..b` ([`parse_range`])
+//! and the sets a worst-case study covers ([`PoseSet`]: a region with an orientation range,
+//! a Tilt-and-Torsion cap, a path). Every limit is kept as the enclosure of its exact decimal.
+//! Knows no robot beyond its pose coordinates ([`PoseCoordinates`]) and no solver.
+
+mod region;
+
+pub use region::{polygon_parity, segment_misses_box, Region};
+
+use crate::arith::quantity::{parse_quantity, Kind};
+use crate::arith::scalar::Real;
+
+/// A malformed set (bad input: the message names the field and what is wrong).
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum SetError {
+    /// A malformed region, range or path.
+    #[error("{0}")]
+    Spec(String),
+    /// The set does not fit the robot (a planar region for a spherical robot...).
+    #[error("{0}")]
+    Robot(String),
+}
+
+/// What a set needs to know of a robot: its name (for messages) and which of its pose
+/// coordinates are angles (planar `x, y, φ`; spherical `φ, θ, σ`).
+pub trait PoseCoordinates {
+    /// The robot's name.
+    fn name(&self) -> &str;
+    /// Which pose coordinates are angles.
+    fn pose_is_angle(&self) -> Vec<bool>;
+}
+
+/// A set of nominal poses (SI units: metres, radians). Every limit is a [`Real`], an
+/// enclosure of the exact value as written: the study covers the exact set, and takes lower
+/// bounds only at poses proved to lie in it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PoseSet {
+    /// Planar robots: positions `(x, y)` in `region`, orientation `φ ∈ [phi[0], phi[1]]`.
+    Planar {
+        /// The positions.
+        region: Region,
+        /// The orientation range (rad), `phi[0] ≤ phi[1]`; `phi[0] == phi[1]` (the same
+        /// [`Real`]) is the single orientation `phi[0]`.
+        phi: [Real; 2],
+    },
+    /// Spherical robots: Tilt-and-Torsion orientations with tilt `θ ≤ theta_max`, any
+    /// azimuth `φ ∈ [0, 2π)` and torsion `σ ∈ [sigma[0], sigma[1]]`.
+    Polar {
+        /// Largest tilt (rad), in `(0, π)`.
+        theta_max: Real,
+        /// The torsion range (rad); `sigma[0] == sigma[1]`: the single torsion `sigma[0]`.
+        sigma: [Real; 2],
+    },
+    /// A polyline in pose space: straight segments between consecutive vertices (the robot's
+    /// user-facing pose coordinates), at least two vertices.
+    Path {
+        /// The vertices (exact values).
+        vertices: Vec<[Real; 3]>,
+    },
+}
+
+impl PoseSet {
+    /// The set of a region description, as the `region` command and the gate's requirements
+    /// write it: planar robots take `region` (`disk:R[@x,y]`, `box:x0,x1,y0,y1`,
+    /// `polygon:x,y;...`) and `phi` (`a..b` or a single angle; default `0`); spherical
+    /// robots take `theta_max` (an angle) and `sigma` (`a..b` or a single angle; default
+    /// `0`). Angles and lengths take the usual unit suffixes.
+    pub fn from_texts(
+        robot: &impl PoseCoordinates,
+        region: Option<&str>,
+        phi: Option<&str>,
+        theta_max: Option<&str>,
+        sigma: Option<&str>,
+    ) -> Result<PoseSet, SetError> {
+        let angles = robot.pose_is_angle();
+        let spec = SetError::Spec;
+        if angles == [false, false, true] {
+            if theta_max.is_some() || sigma.is_some() {
+                return Err(SetError::Robot(format!(
+                    "robot {} is planar: give a region and phi, not theta_max/sigma",
+                    robot.name()
+                )));
+            }
+            let region = region.ok_or_else(|| {
+                spec(
+                    "a region is required (disk:R[@x,y], box:x0,x1,y0,y1 or polygon:x,y;...)"
+                        .into(),
+                )
+            })?;
+            let region = Region::parse(region).map_err(|e| spec(e.to_string()))?;
+            let phi = match phi {
+                Some(t) => parse_range(t, Kind::Angle, "phi")?,
+                None => [Real::from_f64(0.0); 2],
+            };
+            Ok(PoseSet::Planar { region, phi })
+        } else if angles == [true, true, true] {
+            if region.is_some() || phi.is_some() {
+                return Err(SetError::Robot(format!(
+                    "robot {} is spherical: give theta_max and sigma, not a region/phi",
+                    robot.name()
+                )));
+            }
+            let tm = theta_max.ok_or_else(|| spec("theta_max is required (e.g. 60deg)".into()))?;
+            let tm_v = parse_quantity(tm, Kind::Angle)
+                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?;
+            if !(tm_v.iv.inf() > 0.0 && tm_v.iv.sup() < std::f64::consts::PI) {
+                return Err(spec(format!(
+                    "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
+                )));
+            }
+            let sigma = match sigma {
+                Some(t) => parse_range(t, Kind::Angle, "sigma")?,
+                None => [Real::from_f64(0.0); 2],
+            };
+            Ok(PoseSet::Polar {
+                theta_max: tm_v,
+                sigma,
+            })
+        } else {
+            Err(SetError::Robot(format!(
+                "robot {}: worst-case studies are for the planar and spherical families",
+                robot.name()
+            )))
+        }
+    }
+}
+
+/// Parses a range `a..b` (or a single value `a`, the range `[a, a]` of two equal [`Real`]s)
+/// of quantities of `kind` into SI, exactly; `a ≤ b` is required (refused when the exact
+/// values are certainly reversed). `what` names the field in errors.
+pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[Real; 2], SetError> {
+    let one = |s: &str| -> Result<Real, SetError> {
+        parse_quantity(s.trim(), kind).map_err(|e| SetError::Spec(format!("{what} {text:?}: {e}")))
+    };
+    let r = match text.split_once("..") {
+        Some((a, b)) => {
+            let r = [one(a)?, one(b)?];
+            // Equal enclosures (and doubles) of two different texts: the exact values are
+            // within one double of each other and their order is not decided, while two equal
+            // `Real`s stand for one value ([`PoseSet`]).
+            if r[0] == r[1] && a.trim() != b.trim() && r[0].iv.inf() != r[0].iv.sup() {
+                return Err(SetError::Spec(format!(
+                    "{what} {text:?}: the ends are within one double of each other (their \
+                     order cannot be decided); write a single value"
+                )));
+            }
+            r
+        }
+        None => {
+            let v = one(text)?;
+            [v, v]
+        }
+    };
+    if !(r[0].iv.inf() <= r[1].iv.sup()) {
+        return Err(SetError::Spec(format!(
+            "{what} {text:?}: expected a..b with a ≤ b"
+        )));
+    }
+    Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_parse_with_units_and_refuse_reversed_ends() {
+        let r = parse_range("0deg..10deg", Kind::Angle, "phi").unwrap();
+        assert_eq!(r[0], Real::from_f64(0.0));
+        assert!((r[1].f - 10f64.to_radians()).abs() < 1e-16);
+        // The exact value, enclosed (10° is not a double).
+        assert!(r[1].iv.inf() < r[1].iv.sup());
+        let five = Real::decimal("0.005").unwrap();
+        assert_eq!(parse_range("5mm", Kind::Length, "x").unwrap(), [five, five]);
+        let e = parse_range("10deg..0deg", Kind::Angle, "phi").unwrap_err();
+        assert!(e.to_string().contains("a ≤ b"), "{e}");
+        // Ends in the same gap between two doubles: not ordered exactly, refused (reversed
+        // here: the set would be empty); the same text twice is one value.
+        let e = parse_range("0.10000000000000000001..0.1", Kind::Angle, "phi").unwrap_err();
+        assert!(e.to_string().contains("within one double"), "{e}");
+        let r = parse_range("0.1..0.1", Kind::Angle, "phi").unwrap();
+        assert_eq!(r[0], r[1]);
+        // Ends around a double: that double is in the range.
+        let r = parse_range(
+            "0.10000000000000000001..0.100000000000000006",
+            Kind::Angle,
+            "phi",
+        );
+        let r = r.unwrap();
+        assert!(r[0].iv.sup() <= 0.1 && 0.1 <= r[1].iv.inf());
+        assert!(parse_range("1..x", Kind::Angle, "phi").is_err());
+    }
+}
