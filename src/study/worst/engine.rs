@@ -670,47 +670,37 @@ fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64, threshold: Option<Inte
     }
 }
 
-fn run_model<M: Model<3>>(
-    model: &M,
-    robot: &Robot,
-    spec: &WorstSpec,
-) -> Result<WorstReport, WorstError> {
-    let start = Instant::now();
-    check_spec(robot, spec)?;
-    let measures = selected(model.measures(), &spec.measures)?;
-    let nm = measures.len();
-    let angles = model.pose_is_angle();
-    let set = &spec.set;
-    let gap = spec.gap;
-    let eps = spec.eps;
-    let max_cells = spec.options.max_boxes.max(1);
-    let threshold = spec.threshold;
+/// What one study holds fixed while its cells are refined.
+struct Study<'a, M: Model<3>> {
+    model: &'a M,
+    set: &'a PoseSet,
+    eps: [Real; 3],
+    measures: Vec<Measure>,
+    gap: f64,
+    threshold: Option<Interval>,
+    angles: [bool; 3],
+    /// The width below which a failing cell is reported as failed rather than split.
+    min_width: f64,
+}
 
-    let mut best: Vec<Best> = vec![None; nm];
-    let mut open: Vec<Cell> = initial_cells(set);
-    let start_width = open
-        .iter()
-        .map(|c| {
-            scaled_widths(set, c, angles)
-                .into_iter()
-                .fold(0.0, f64::max)
-        })
-        .fold(0.0, f64::max);
-    let min_width = start_width * 0.5f64.powi(FAIL_DEPTH);
-    let mut settled: Vec<Cell> = Vec::new();
-    let mut failed: Vec<Cell> = Vec::new();
-    let mut cells = 0usize;
-    let mut budget: Option<String> = None;
+impl<M: Model<3>> Study<'_, M> {
+    /// The largest scaled width of a cell.
+    fn width(&self, c: &Cell) -> f64 {
+        scaled_widths(self.set, c, self.angles)
+            .into_iter()
+            .fold(0.0, f64::max)
+    }
 
-    // Evaluates a batch of fresh cells: certificate, then a point certificate in the cells
-    // that are still open against `lower` (in parallel, results in order).
-    // (`first`: the starting cells, where a point is always certified so that the report has a
-    // lower bound and a witness even when a threshold settles everything at once.)
-    let evaluate = |batch: Vec<Cell>, lower: &[f64], first: bool| -> Vec<Evaluated> {
+    /// Evaluates a batch of fresh cells: certificate, then a point certificate in the cells
+    /// that are still open against `lower` (in parallel, results in order). `first`: the
+    /// starting cells, where a point is always certified so that the report has a lower bound
+    /// and a witness even when a threshold settles everything at once.
+    fn evaluate(&self, batch: Vec<Cell>, lower: &[f64], first: bool) -> Vec<Evaluated> {
+        let (model, eps, measures, gap) = (self.model, &self.eps, &self.measures, self.gap);
         batch
             .into_par_iter()
             .map(|mut c| {
-                match certify_cell(model, &c, &eps, &measures, gap) {
+                match certify_cell(model, &c, eps, measures, gap) {
                     CellCert::Upper(u) => {
                         let u: Vec<f64> = match &c.upper {
                             Some(parent) => u.iter().zip(parent).map(|(a, b)| a.min(*b)).collect(),
@@ -727,11 +717,11 @@ fn run_model<M: Model<3>>(
                 let open = c.upper.as_ref().is_some_and(|u| {
                     u.iter()
                         .zip(lower)
-                        .any(|(u, l)| !measure_done(*u, *l, gap, threshold))
+                        .any(|(u, l)| !measure_done(*u, *l, gap, self.threshold))
                 });
-                let (pts, at) = match candidate(set, &c).filter(|_| open || first) {
+                let (pts, at) = match candidate(self.set, &c).filter(|_| open || first) {
                     Some((pose, along)) => (
-                        certify_point(model, pose, &eps, &measures, gap),
+                        certify_point(model, pose, eps, measures, gap),
                         Some((pose, along)),
                     ),
                     None => (vec![None; measures.len()], None),
@@ -739,114 +729,166 @@ fn run_model<M: Model<3>>(
                 (c, pts, at)
             })
             .collect()
-    };
-    let absorb = |results: Vec<Evaluated>, best: &mut Vec<Best>| -> Vec<Cell> {
-        let mut out = Vec::with_capacity(results.len());
-        for (c, pts, at) in results {
-            if let Some((pose, along)) = at {
-                for (i, p) in pts.into_iter().enumerate() {
-                    if let Some((l, t)) = p {
-                        if best[i].as_ref().is_none_or(|b| l > b.0) {
-                            best[i] = Some((l, pose, t, along.clone()));
-                        }
-                    }
-                }
-            }
-            out.push(c);
-        }
-        out
-    };
-    let lowers = |best: &[Best]| -> Vec<f64> {
-        best.iter()
-            .map(|b| b.as_ref().map_or(0.0, |b| b.0))
-            .collect()
-    };
+    }
 
-    cells += open.len();
-    let first = evaluate(std::mem::take(&mut open), &vec![0.0; nm], true);
-    open = absorb(first, &mut best);
-    if let PoseSet::Path { vertices } = set {
-        // The vertices are poses of the path too (often where the worst case is).
-        let at: Vec<(usize, f64)> = (0..vertices.len())
-            .map(|i| {
-                if i + 1 < vertices.len() {
-                    (i, 0.0)
+    /// The exact poses of the set certified beside the cells (often where the worst case
+    /// is): a path's vertices; a region's vertices (polygon vertices, box corners) at the ends
+    /// of the φ range, those only when both ends are certainly in order. Certified at their
+    /// enclosures.
+    fn exact_points(&self) -> Vec<([Real; 3], Option<PathPosition>)> {
+        match self.set {
+            PoseSet::Path { vertices } => (0..vertices.len())
+                .map(|i| {
+                    let (seg, f) = if i + 1 < vertices.len() {
+                        (i, 0.0)
+                    } else {
+                        (i - 1, 1.0)
+                    };
+                    let along = PathPosition {
+                        segment: seg,
+                        fraction: f,
+                    };
+                    (path_point(vertices, seg, f), Some(along))
+                })
+                .collect(),
+            PoseSet::Planar { region, phi } => {
+                let ends: Vec<Real> = if phi[0] == phi[1] {
+                    vec![phi[0]]
+                } else if phi[0].iv.sup() <= phi[1].iv.inf() {
+                    vec![phi[0], phi[1]]
                 } else {
-                    (i - 1, 1.0)
+                    Vec::new()
+                };
+                region
+                    .vertices()
+                    .iter()
+                    .flat_map(|v| ends.iter().map(move |p| ([v[0], v[1], *p], None)))
+                    .collect()
+            }
+            PoseSet::Polar { .. } => Vec::new(),
+        }
+    }
+
+    /// The parts of the set without a bound, with why (a cell still open when a budget ran
+    /// out was not split to the smallest size).
+    fn failed_parts(&self, unproved: &[&Cell], budget: &Option<String>) -> Vec<FailedPart> {
+        unproved
+            .iter()
+            .map(|c| {
+                let why = c.reason.clone().unwrap_or_else(|| "not proved".into());
+                let small = self.width(c) <= self.min_width;
+                FailedPart {
+                    extent: std::array::from_fn(|k| [c.lo[k], c.hi[k]]),
+                    along: c.seg,
+                    reason: match (budget, small) {
+                        (Some(b), false) => {
+                            format!("{b} before this part could be split further: {why}")
+                        }
+                        _ => why,
+                    },
                 }
             })
-            .collect();
-        let pts: Vec<PointLowers> = at
-            .par_iter()
-            .map(|&(seg, f)| {
-                certify_point(model, path_point(vertices, seg, f), &eps, &measures, gap)
-            })
-            .collect();
-        for (&(seg, f), pt) in at.iter().zip(pts) {
-            for (i, p) in pt.into_iter().enumerate() {
-                if let Some((l, t)) = p {
-                    if best[i].as_ref().is_none_or(|b| l > b.0) {
-                        let along = PathPosition {
-                            segment: seg,
-                            fraction: f,
-                        };
-                        best[i] = Some((l, path_point(vertices, seg, f), t, Some(along)));
-                    }
-                }
+            .collect()
+    }
+}
+
+/// Keeps, per measure, the larger verified lower bound: `pts` at `pose`.
+fn offer(best: &mut [Best], pts: PointLowers, pose: [Real; 3], along: &Option<PathPosition>) {
+    for (i, p) in pts.into_iter().enumerate() {
+        if let Some((l, t)) = p {
+            if best[i].as_ref().is_none_or(|b| l > b.0) {
+                best[i] = Some((l, pose, t, along.clone()));
             }
         }
     }
-    if let PoseSet::Planar { region, phi } = set {
-        // The region's vertices (polygon vertices, box corners) at the ends of the φ range
-        // are exact poses of the set too (often where the worst case is), certified at their
-        // enclosures. The ends of φ only when both are certainly in the range.
-        let ends: Vec<Real> = if phi[0] == phi[1] {
-            vec![phi[0]]
-        } else if phi[0].iv.sup() <= phi[1].iv.inf() {
-            vec![phi[0], phi[1]]
-        } else {
-            Vec::new()
-        };
-        let poses: Vec<[Real; 3]> = region
-            .vertices()
-            .iter()
-            .flat_map(|v| ends.iter().map(move |p| [v[0], v[1], *p]))
-            .collect();
-        let pts: Vec<PointLowers> = poses
-            .par_iter()
-            .map(|p| certify_point(model, *p, &eps, &measures, gap))
-            .collect();
-        for (pose, pt) in poses.iter().zip(pts) {
-            for (i, p) in pt.into_iter().enumerate() {
-                if let Some((l, t)) = p {
-                    if best[i].as_ref().is_none_or(|b| l > b.0) {
-                        best[i] = Some((l, *pose, t, None));
-                    }
-                }
+}
+
+/// Takes the point certificates of evaluated cells into `best`; returns the cells.
+fn absorb(results: Vec<Evaluated>, best: &mut [Best]) -> Vec<Cell> {
+    let mut out = Vec::with_capacity(results.len());
+    for (c, pts, at) in results {
+        if let Some((pose, along)) = at {
+            offer(best, pts, pose, &along);
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The current lower bound of each measure (0 before any).
+fn lowers(best: &[Best]) -> Vec<f64> {
+    best.iter()
+        .map(|b| b.as_ref().map_or(0.0, |b| b.0))
+        .collect()
+}
+
+/// The largest upper bound of each measure over the cells that have one.
+fn tops<'a>(cells: impl Iterator<Item = &'a Cell>, nm: usize) -> Vec<f64> {
+    let mut top = vec![0.0f64; nm];
+    for c in cells {
+        if let Some(u) = &c.upper {
+            for i in 0..nm {
+                top[i] = top[i].max(u[i]);
             }
         }
+    }
+    top
+}
+
+fn run_model<M: Model<3>>(
+    model: &M,
+    robot: &Robot,
+    spec: &WorstSpec,
+) -> Result<WorstReport, WorstError> {
+    let start = Instant::now();
+    check_spec(robot, spec)?;
+    let measures = selected(model.measures(), &spec.measures)?;
+    let nm = measures.len();
+    let set = &spec.set;
+    let (gap, threshold) = (spec.gap, spec.threshold);
+    let max_cells = spec.options.max_boxes.max(1);
+    let mut study = Study {
+        model,
+        set,
+        eps: spec.eps,
+        measures,
+        gap,
+        threshold,
+        angles: model.pose_is_angle(),
+        min_width: 0.0,
+    };
+
+    let mut best: Vec<Best> = vec![None; nm];
+    let mut open: Vec<Cell> = initial_cells(set);
+    let start_width = open.iter().map(|c| study.width(c)).fold(0.0, f64::max);
+    study.min_width = start_width * 0.5f64.powi(FAIL_DEPTH);
+    let study = study;
+    let mut settled: Vec<Cell> = Vec::new();
+    let mut failed: Vec<Cell> = Vec::new();
+    let mut cells = 0usize;
+    let mut budget: Option<String> = None;
+
+    cells += open.len();
+    let first = study.evaluate(std::mem::take(&mut open), &vec![0.0; nm], true);
+    open = absorb(first, &mut best);
+    let exact = study.exact_points();
+    let pts: Vec<PointLowers> = exact
+        .par_iter()
+        .map(|(p, _)| certify_point(model, *p, &study.eps, &study.measures, gap))
+        .collect();
+    for ((pose, along), pt) in exact.iter().zip(pts) {
+        offer(&mut best, pt, *pose, along);
     }
 
     loop {
         let lower = lowers(&best);
         // Failed cells at the smallest size leave the search.
-        let (small_failed, rest): (Vec<Cell>, Vec<Cell>) = open.into_iter().partition(|c| {
-            c.upper.is_none()
-                && scaled_widths(set, c, angles)
-                    .into_iter()
-                    .fold(0.0, f64::max)
-                    <= min_width
-        });
+        let (small_failed, rest): (Vec<Cell>, Vec<Cell>) = open
+            .into_iter()
+            .partition(|c| c.upper.is_none() && study.width(c) <= study.min_width);
         failed.extend(small_failed);
         open = rest;
-        let mut top = vec![0.0f64; nm];
-        for c in open.iter().chain(&settled) {
-            if let Some(u) = &c.upper {
-                for i in 0..nm {
-                    top[i] = top[i].max(u[i]);
-                }
-            }
-        }
+        let top = tops(open.iter().chain(&settled), nm);
         // Settle the cells that meet the gap.
         let (done, rest): (Vec<Cell>, Vec<Cell>) = open
             .into_iter()
@@ -888,18 +930,17 @@ fn run_model<M: Model<3>>(
         for (i, c) in open.into_iter().enumerate() {
             if next.peek() == Some(&&i) {
                 next.next();
-                children.extend(split(set, &c, angles));
+                children.extend(split(set, &c, study.angles));
             } else {
                 keep.push(c);
             }
         }
         cells += children.len();
-        let results = evaluate(children, &lower, false);
+        let results = study.evaluate(children, &lower, false);
         keep.extend(absorb(results, &mut best));
         open = keep;
     }
 
-    // The report.
     let proved: Vec<&Cell> = open
         .iter()
         .chain(&settled)
@@ -910,98 +951,107 @@ fn run_model<M: Model<3>>(
         .chain(&failed)
         .filter(|c| c.upper.is_none())
         .collect();
-    let failed_parts: Vec<FailedPart> = unproved
+    let failed_parts = study.failed_parts(&unproved, &budget);
+    let out = study
+        .measures
         .iter()
-        .map(|c| {
-            let why = c.reason.clone().unwrap_or_else(|| "not proved".into());
-            // A cell still open when a budget ran out was not split to the smallest size.
-            let small = scaled_widths(set, c, angles)
-                .into_iter()
-                .fold(0.0, f64::max)
-                <= min_width;
-            FailedPart {
-                extent: std::array::from_fn(|k| [c.lo[k], c.hi[k]]),
-                along: c.seg,
-                reason: match (&budget, small) {
-                    (Some(b), false) => {
-                        format!("{b} before this part could be split further: {why}")
-                    }
-                    _ => why,
-                },
-            }
+        .enumerate()
+        .map(|(i, m)| {
+            measure_result(
+                m,
+                i,
+                &proved,
+                &best[i],
+                &failed_parts,
+                &budget,
+                gap,
+                threshold,
+            )
         })
         .collect();
-    let lower = lowers(&best);
-    let mut out = Vec::with_capacity(nm);
-    for (i, m) in measures.iter().enumerate() {
-        let upper = proved
-            .iter()
-            .filter_map(|c| c.upper.as_ref().map(|u| u[i]))
-            .fold(None, |a: Option<f64>, u| Some(a.map_or(u, |a| a.max(u))))
-            .map(|u| u.max(lower[i]));
-        let witness = best[i].as_ref().map(|(l, pose, t, along)| WorstWitness {
-            pose: pose.map(|r| r.f),
-            exact: *pose,
-            offsets: *t,
-            value: *l,
-            along: along.clone(),
-        });
-        let lo = best[i].as_ref().map(|b| b.0);
-        let gap_met = match (lo, upper) {
-            (Some(l), Some(u)) => {
-                let g = Interval::point(u) - Interval::point(l);
-                l <= u && g.sup() <= gap * u
-            }
-            _ => false,
-        };
-        let (status, reason) = if !failed_parts.is_empty() {
-            (
-                Status::NotCertified,
-                Some(format!(
-                    "no bound is claimed for {} part(s) of the set ({}); upper covers the rest",
-                    failed_parts.len(),
-                    failed_parts[0].reason
-                )),
-            )
-        } else if gap_met {
-            (Status::Certified, None)
-        } else if lo.is_none() {
-            (
-                Status::BudgetExhausted,
-                Some(
-                    "no pose was proved to lie in the set (is it thinner than the doubles \
-                     resolve?): no lower bound; upper covers the set"
-                        .into(),
-                ),
-            )
-        } else if threshold.is_some() && budget.is_none() {
-            (
-                Status::BudgetExhausted,
-                Some("stopped once decided against the threshold".into()),
-            )
-        } else {
-            (
-                Status::BudgetExhausted,
-                Some(budget.clone().unwrap_or_else(|| {
-                    "the gap is finer than the precision of the point enclosures".into()
-                })),
-            )
-        };
-        out.push(WorstMeasure {
-            key: m.key().to_string(),
-            lower: lo,
-            upper,
-            status,
-            reason,
-            witness,
-        });
-    }
     Ok(WorstReport {
         measures: out,
         failed: failed_parts,
         cells,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The result of measure `m` (index `i`): the largest upper bound of the proved cells (at
+/// least the lower bound), the best point certificate as lower bound and witness, and the
+/// status with its reason.
+#[allow(clippy::too_many_arguments)]
+fn measure_result(
+    m: &Measure,
+    i: usize,
+    proved: &[&Cell],
+    best: &Best,
+    failed_parts: &[FailedPart],
+    budget: &Option<String>,
+    gap: f64,
+    threshold: Option<Interval>,
+) -> WorstMeasure {
+    let lo = best.as_ref().map(|b| b.0);
+    let upper = proved
+        .iter()
+        .filter_map(|c| c.upper.as_ref().map(|u| u[i]))
+        .fold(None, |a: Option<f64>, u| Some(a.map_or(u, |a| a.max(u))))
+        .map(|u| u.max(lo.unwrap_or(0.0)));
+    let witness = best.as_ref().map(|(l, pose, t, along)| WorstWitness {
+        pose: pose.map(|r| r.f),
+        exact: *pose,
+        offsets: *t,
+        value: *l,
+        along: along.clone(),
+    });
+    let gap_met = match (lo, upper) {
+        (Some(l), Some(u)) => {
+            let g = Interval::point(u) - Interval::point(l);
+            l <= u && g.sup() <= gap * u
+        }
+        _ => false,
+    };
+    let (status, reason) = if !failed_parts.is_empty() {
+        (
+            Status::NotCertified,
+            Some(format!(
+                "no bound is claimed for {} part(s) of the set ({}); upper covers the rest",
+                failed_parts.len(),
+                failed_parts[0].reason
+            )),
+        )
+    } else if gap_met {
+        (Status::Certified, None)
+    } else if lo.is_none() {
+        (
+            Status::BudgetExhausted,
+            Some(
+                "no pose was proved to lie in the set (is it thinner than the doubles \
+                 resolve?): no lower bound; upper covers the set"
+                    .into(),
+            ),
+        )
+    } else if threshold.is_some() && budget.is_none() {
+        (
+            Status::BudgetExhausted,
+            Some("stopped once decided against the threshold".into()),
+        )
+    } else {
+        (
+            Status::BudgetExhausted,
+            Some(budget.clone().unwrap_or_else(|| {
+                "the gap is finer than the precision of the point enclosures".into()
+            })),
+        )
+    };
+    WorstMeasure {
+        key: m.key().to_string(),
+        lower: lo,
+        upper,
+        status,
+        reason,
+        witness,
+    }
 }
 
 #[cfg(test)]
