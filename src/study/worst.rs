@@ -16,6 +16,7 @@ use crate::certify::robots::Robot;
 use crate::sets::{PoseSet, SetError};
 use crate::solve::bnb::{Options, Status};
 
+mod cells;
 mod engine;
 #[doc(hidden)]
 pub use engine::cell_upper;
@@ -269,7 +270,7 @@ pub fn path_pose(vertices: &[[Real; 3]], at: &PathPosition) -> Option<[f64; 3]> 
 /// vertices and the exact fraction `f`, as enclosures (a vertex itself at `f = 0` and `1`).
 pub fn path_pose_exact(vertices: &[[Real; 3]], at: &PathPosition) -> Option<[Real; 3]> {
     (at.segment + 1 < vertices.len() && (0.0..=1.0).contains(&at.fraction))
-        .then(|| engine::path_point(vertices, at.segment, at.fraction))
+        .then(|| cells::path_point(vertices, at.segment, at.fraction))
 }
 
 #[cfg(test)]

@@ -1,0 +1,474 @@
+//! The cells of a worst-case study: boxes of nominal poses covering the exact set, their
+//! widths, splitting, the test that drops a cell outside the set, and the candidate pose of
+//! a cell proved to lie in the set (where a point certificate gives a lower bound).
+
+use super::PathPosition;
+use crate::arith::interval::Interval;
+use crate::arith::scalar::Real;
+use crate::sets::{polygon_parity, segment_misses_box, PoseSet, Region};
+
+use super::engine::LENGTH_SCALE;
+
+/// A cell of nominal poses.
+#[derive(Clone, Debug)]
+pub(super) struct Cell {
+    /// The pose box (SI), containing every nominal pose of the cell.
+    pub(super) lo: [f64; 3],
+    pub(super) hi: [f64; 3],
+    /// For paths: the segment and the fraction range.
+    pub(super) seg: Option<(usize, [f64; 2])>,
+    /// Upper bound per measure (`None`: not proved).
+    pub(super) upper: Option<Vec<f64>>,
+    /// Why the certificate failed.
+    pub(super) reason: Option<String>,
+}
+
+/// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width.
+pub(super) fn scaled_widths(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> [f64; 3] {
+    if let Some((_, s)) = c.seg {
+        return [s[1] - s[0], 0.0, 0.0];
+    }
+    let _ = set;
+    std::array::from_fn(|k| {
+        let w = c.hi[k] - c.lo[k];
+        if angles[k] {
+            w
+        } else {
+            w / LENGTH_SCALE
+        }
+    })
+}
+
+/// The box of the sub-segment `[s0, s1]` of segment `seg` (outward: the exact points of the
+/// sub-segment between the exact vertices lie inside).
+pub(super) fn path_box(v: &[[Real; 3]], seg: usize, s: [f64; 2]) -> ([f64; 3], [f64; 3]) {
+    let (a, b) = (v[seg], v[seg + 1]);
+    let mut lo = [0.0; 3];
+    let mut hi = [0.0; 3];
+    for k in 0..3 {
+        let (ai, bi) = (a[k].iv, b[k].iv);
+        let at = |t: f64| ai + Interval::point(t) * (bi - ai);
+        let h = at(s[0]).hull(at(s[1]));
+        lo[k] = h.inf();
+        hi[k] = h.sup();
+    }
+    (lo, hi)
+}
+
+/// The exact point `v_seg + s·(v_seg+1 − v_seg)` of the path (exact vertices, the double
+/// `s`), as enclosures (the vertices themselves at `s = 0` and `1`) with doubles near it.
+pub(super) fn path_point(v: &[[Real; 3]], seg: usize, s: f64) -> [Real; 3] {
+    if s == 0.0 {
+        return v[seg];
+    }
+    if s == 1.0 {
+        return v[seg + 1];
+    }
+    std::array::from_fn(|k| {
+        let (a, b) = (v[seg][k], v[seg + 1][k]);
+        let iv = a.iv + Interval::point(s) * (b.iv - a.iv);
+        let e = a.f + s * (b.f - a.f);
+        let f = if iv.is_bounded_nonempty() {
+            e.clamp(iv.inf(), iv.sup())
+        } else {
+            e
+        };
+        Real { iv, f }
+    })
+}
+
+/// Whether the box certainly misses the exact region (decided in interval arithmetic on the
+/// limits' enclosures; `false` when unsure), so that dropping it loses no pose of the set.
+pub(super) fn outside_region(region: &Region, lo: [f64; 2], hi: [f64; 2]) -> bool {
+    let (blo, bhi) = region.enclosure();
+    if lo[0] > bhi[0] || hi[0] < blo[0] || lo[1] > bhi[1] || hi[1] < blo[1] {
+        return true;
+    }
+    match region {
+        Region::Rect { .. } => false,
+        Region::Disk { r, cx, cy } => {
+            // The distance from the centre to the box, per coordinate: max(0, l − c, c − h).
+            let gap = |c: Interval, l: f64, h: f64| {
+                (Interval::point(l) - c)
+                    .max(c - Interval::point(h))
+                    .max(Interval::ZERO)
+            };
+            let d2 = gap(cx.iv, lo[0], hi[0]).sqr() + gap(cy.iv, lo[1], hi[1]).sqr();
+            d2.certainly_above(r.iv.sqr().sup())
+        }
+        Region::Polygon(p) => {
+            // No edge meets the box: it is wholly inside or wholly outside, as is a point of it
+            // (not on the boundary, which no edge meets).
+            let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+            (0..p.len()).all(|k| segment_misses_box(p[k], p[(k + 1) % p.len()], lo, hi))
+                && polygon_parity(p, c[0], c[1]) == Some(false)
+        }
+    }
+}
+
+/// The pose to certify for the double pose `p`, when `p` is proved to lie in the exact set
+/// (interval arithmetic on the limits' enclosures): `p` itself, except that a coordinate whose
+/// range is a single value (`phi[0] == phi[1]`, `sigma[0] == sigma[1]`) that `p` does not
+/// certainly equal is that value (its enclosure). `None` when not proved (and for paths: their
+/// points come from [`path_point`]).
+pub(super) fn in_set(set: &PoseSet, p: &[f64; 3]) -> Option<[Real; 3]> {
+    let within = |x: f64, r: &[Real; 2]| -> Option<Real> {
+        if r[0].iv.sup() <= x && x <= r[1].iv.inf() {
+            Some(Real::from_f64(x))
+        } else if r[0] == r[1] {
+            Some(r[0])
+        } else {
+            None
+        }
+    };
+    match set {
+        PoseSet::Planar { region, phi } => {
+            if !region.certainly_contains(p[0], p[1]) {
+                return None;
+            }
+            Some([
+                Real::from_f64(p[0]),
+                Real::from_f64(p[1]),
+                within(p[2], phi)?,
+            ])
+        }
+        PoseSet::Polar { theta_max, sigma } => {
+            // The azimuth in [0, 2π) (the double τ is below 2π), the tilt in [0, θ_max].
+            let ok = (0.0..=std::f64::consts::TAU).contains(&p[0])
+                && (0.0..=theta_max.iv.inf()).contains(&p[1]);
+            if !ok {
+                return None;
+            }
+            Some([
+                Real::from_f64(p[0]),
+                Real::from_f64(p[1]),
+                within(p[2], sigma)?,
+            ])
+        }
+        PoseSet::Path { .. } => None,
+    }
+}
+
+/// A pose of the set inside the cell (its centre, or for a disk cut by the boundary the
+/// nearest point of the disk, when proved inside the set: [`in_set`]; for paths the exact
+/// point at the middle fraction), as the pose to certify, with its path position; `None`
+/// when none is found.
+pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<PathPosition>)> {
+    if let (PoseSet::Path { vertices }, Some((seg, s))) = (set, c.seg) {
+        let f = 0.5 * (s[0] + s[1]);
+        return Some((
+            path_point(vertices, seg, f),
+            Some(PathPosition {
+                segment: seg,
+                fraction: f,
+            }),
+        ));
+    }
+    let mid: [f64; 3] = std::array::from_fn(|k| 0.5 * (c.lo[k] + c.hi[k]));
+    if let Some(p) = in_set(set, &mid) {
+        return Some((p, None));
+    }
+    if let PoseSet::Planar {
+        region: Region::Disk { r, cx, cy },
+        ..
+    } = set
+    {
+        let (dx, dy) = (mid[0] - cx.f, mid[1] - cy.f);
+        let n = dx.hypot(dy);
+        if n > 0.0 {
+            let k = r.f * (1.0 - 1e-9) / n;
+            let p = [cx.f + dx * k, cy.f + dy * k, mid[2]];
+            let in_cell = (0..2).all(|i| c.lo[i] <= p[i] && p[i] <= c.hi[i]);
+            if in_cell {
+                if let Some(p) = in_set(set, &p) {
+                    return Some((p, None));
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The starting cells.
+pub(super) fn initial_cells(set: &PoseSet) -> Vec<Cell> {
+    let cell = |lo: [f64; 3], hi: [f64; 3]| Cell {
+        lo,
+        hi,
+        seg: None,
+        upper: None,
+        reason: None,
+    };
+    let grid = |lo: [f64; 3], hi: [f64; 3], n: [usize; 3]| -> Vec<Cell> {
+        let mut out = Vec::new();
+        let at = |k: usize, j: usize| {
+            if j == 0 {
+                lo[k]
+            } else if j == n[k] {
+                hi[k]
+            } else {
+                lo[k] + (hi[k] - lo[k]) * j as f64 / n[k] as f64
+            }
+        };
+        for i in 0..n[0] {
+            for j in 0..n[1] {
+                for l in 0..n[2] {
+                    out.push(cell(
+                        [at(0, i), at(1, j), at(2, l)],
+                        [at(0, i + 1), at(1, j + 1), at(2, l + 1)],
+                    ));
+                }
+            }
+        }
+        out
+    };
+    match set {
+        PoseSet::Planar { region, phi } => {
+            // Outward: the cells cover the exact region and range.
+            let (lo, hi) = region.enclosure();
+            let (p0, p1) = (phi[0].iv.inf(), phi[1].iv.sup());
+            let nphi = if phi[0] != phi[1] && p1 > p0 { 2 } else { 1 };
+            grid([lo[0], lo[1], p0], [hi[0], hi[1], p1], [4, 4, nphi])
+                .into_iter()
+                .filter(|c| !outside_region(region, [c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]))
+                .collect()
+        }
+        PoseSet::Polar { theta_max, sigma } => {
+            let (s0, s1) = (sigma[0].iv.inf(), sigma[1].iv.sup());
+            let ns = if sigma[0] != sigma[1] && s1 > s0 {
+                2
+            } else {
+                1
+            };
+            grid(
+                [0.0, 0.0, s0],
+                // φ over [0, 2π] (the double after τ: the double τ is below 2π); outward.
+                [std::f64::consts::TAU.next_up(), theta_max.iv.sup(), s1],
+                [8, 2, ns],
+            )
+        }
+        PoseSet::Path { vertices } => (0..vertices.len() - 1)
+            .map(|seg| {
+                let s = [0.0, 1.0];
+                let (lo, hi) = path_box(vertices, seg, s);
+                Cell {
+                    lo,
+                    hi,
+                    seg: Some((seg, s)),
+                    upper: None,
+                    reason: None,
+                }
+            })
+            .collect(),
+    }
+}
+
+/// The two halves of a cell along its widest scaled coordinate (those certainly outside the
+/// set dropped).
+pub(super) fn split(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> Vec<Cell> {
+    let mut out = Vec::with_capacity(2);
+    if let (PoseSet::Path { vertices }, Some((seg, s))) = (set, c.seg) {
+        let m = 0.5 * (s[0] + s[1]);
+        for h in [[s[0], m], [m, s[1]]] {
+            let (lo, hi) = path_box(vertices, seg, h);
+            out.push(Cell {
+                lo,
+                hi,
+                seg: Some((seg, h)),
+                upper: c.upper.clone(),
+                reason: None,
+            });
+        }
+        return out;
+    }
+    let w = scaled_widths(set, c, angles);
+    let k = (0..3).fold(0, |b, k| if w[k] > w[b] { k } else { b });
+    let m = 0.5 * (c.lo[k] + c.hi[k]);
+    for half in 0..2 {
+        let (mut lo, mut hi) = (c.lo, c.hi);
+        if half == 0 {
+            hi[k] = m;
+        } else {
+            lo[k] = m;
+        }
+        if let PoseSet::Planar { region, .. } = set {
+            if outside_region(region, [lo[0], lo[1]], [hi[0], hi[1]]) {
+                continue;
+            }
+        }
+        out.push(Cell {
+            lo,
+            hi,
+            seg: None,
+            upper: c.upper.clone(),
+            reason: None,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    //! The set tests against exact rational arithmetic on the decimal limits: a box dropped
+    //! as outside misses the exact region, a pose proved inside lies in it.
+    use num_bigint::BigInt;
+    use num_rational::BigRational;
+
+    use super::*;
+
+    type Q = BigRational;
+
+    /// The exact value of a plain decimal text (`-0.0123`).
+    fn rat(t: &str) -> Q {
+        let neg = t.starts_with('-');
+        let t = t.trim_start_matches('-');
+        let (ip, fp) = t.split_once('.').unwrap_or((t, ""));
+        let n: BigInt = format!("0{ip}{fp}").parse().unwrap();
+        let r = Q::new(n, BigInt::from(10).pow(fp.len() as u32));
+        if neg {
+            -r
+        } else {
+            r
+        }
+    }
+
+    fn q(x: f64) -> Q {
+        Q::from_float(x).unwrap()
+    }
+
+    /// A deterministic generator of doubles in `[0, 1)`.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// A decimal near `x` that is not a double (20 digits after the point, ending in 7).
+    fn text(x: f64) -> String {
+        format!("{x:.19}7")
+    }
+
+    fn cross(a: &[Q; 2], b: &[Q; 2], p: &[Q; 2]) -> Q {
+        (&b[0] - &a[0]) * (&p[1] - &a[1]) - (&p[0] - &a[0]) * (&b[1] - &a[1])
+    }
+
+    /// A box near a random point of the triangle's boundary (or anywhere), of random size.
+    fn near_box(g: &mut Lcg, v: &[[f64; 2]; 3]) -> ([f64; 2], [f64; 2]) {
+        let k = (g.next() * 3.0) as usize;
+        let (a, b) = (v[k], v[(k + 1) % 3]);
+        let t = g.next();
+        let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        let w = [1e-18, 1e-16, 1e-14, 1e-9, 1e-3][(g.next() * 5.0) as usize];
+        let c = [
+            p[0] + w * (2.0 * g.next() - 1.0),
+            p[1] + w * (2.0 * g.next() - 1.0),
+        ];
+        let h = [w * g.next(), w * g.next()];
+        ([c[0] - h[0], c[1] - h[1]], [c[0] + h[0], c[1] + h[1]])
+    }
+
+    #[test]
+    fn polygon_cells_dropped_miss_and_points_proved_inside_are_in_the_exact_triangle() {
+        let mut g = Lcg(19);
+        let (mut dropped, mut proved) = (0, 0);
+        for _ in 0..200 {
+            let v: [[f64; 2]; 3] = std::array::from_fn(|_| [0.1 * g.next(), 0.1 * g.next()]);
+            let t: Vec<[String; 2]> = v.iter().map(|p| p.map(text)).collect();
+            let region = Region::parse(&format!(
+                "polygon:{},{};{},{};{},{}",
+                t[0][0], t[0][1], t[1][0], t[1][1], t[2][0], t[2][1]
+            ))
+            .unwrap();
+            let e: Vec<[Q; 2]> = t.iter().map(|p| [rat(&p[0]), rat(&p[1])]).collect();
+            let inside = |p: &[Q; 2]| {
+                let c: Vec<Q> = (0..3).map(|k| cross(&e[k], &e[(k + 1) % 3], p)).collect();
+                let z = Q::from_integer(0.into());
+                c.iter().all(|c| *c >= z) || c.iter().all(|c| *c <= z)
+            };
+            for _ in 0..20 {
+                let (lo, hi) = near_box(&mut g, &v);
+                if outside_region(&region, lo, hi) {
+                    dropped += 1;
+                    // Exact: a separating axis among x, y and the edges' normals (convex).
+                    let corners = [
+                        [lo[0], lo[1]],
+                        [hi[0], lo[1]],
+                        [hi[0], hi[1]],
+                        [lo[0], hi[1]],
+                    ]
+                    .map(|c| [q(c[0]), q(c[1])]);
+                    let by_axis = (0..2).any(|k| {
+                        e.iter().all(|p| p[k] < q(lo[k])) || e.iter().all(|p| p[k] > q(hi[k]))
+                    });
+                    let by_edge = (0..3).any(|k| {
+                        let (a, b) = (&e[k], &e[(k + 1) % 3]);
+                        let third = &e[(k + 2) % 3];
+                        let s = cross(a, b, third);
+                        let z = Q::from_integer(0.into());
+                        corners.iter().all(|c| cross(a, b, c) * &s < z)
+                    });
+                    assert!(by_axis || by_edge, "{region:?} box {lo:?} {hi:?}");
+                }
+                let p = [lo[0], lo[1], 0.0];
+                let set = PoseSet::Planar {
+                    region: region.clone(),
+                    phi: [Real::from_f64(0.0); 2],
+                };
+                if in_set(&set, &p).is_some() {
+                    proved += 1;
+                    assert!(inside(&[q(p[0]), q(p[1])]), "{region:?} {p:?}");
+                }
+            }
+        }
+        assert!(dropped > 100 && proved > 100, "{dropped} {proved}");
+    }
+
+    #[test]
+    fn disk_cells_dropped_miss_and_points_proved_inside_are_in_the_exact_disk() {
+        let mut g = Lcg(7);
+        let (mut dropped, mut proved) = (0, 0);
+        for _ in 0..200 {
+            let (r, cx, cy) = (0.01 + 0.05 * g.next(), 0.1 * g.next(), 0.1 * g.next());
+            let t = [text(r), text(cx), text(cy)];
+            let region = Region::parse(&format!("disk:{}@{},{}", t[0], t[1], t[2])).unwrap();
+            let (er, ex, ey) = (rat(&t[0]), rat(&t[1]), rat(&t[2]));
+            for _ in 0..20 {
+                let a = std::f64::consts::TAU * g.next();
+                let p = [cx + r * a.cos(), cy + r * a.sin()];
+                let (lo, hi) = near_box(&mut g, &[p, p, p]);
+                let set = PoseSet::Planar {
+                    region: region.clone(),
+                    phi: [Real::from_f64(0.0); 2],
+                };
+                if outside_region(&region, lo, hi) {
+                    dropped += 1;
+                    let gap = |c: &Q, l: f64, h: f64| {
+                        let z = Q::from_integer(0.into());
+                        let d = (q(l) - c).max(c - q(h));
+                        if d > z {
+                            d
+                        } else {
+                            z
+                        }
+                    };
+                    let (dx, dy) = (gap(&ex, lo[0], hi[0]), gap(&ey, lo[1], hi[1]));
+                    assert!(
+                        &dx * &dx + &dy * &dy > &er * &er,
+                        "{region:?} {lo:?} {hi:?}"
+                    );
+                }
+                let c = [lo[0], hi[1], 0.0];
+                if in_set(&set, &c).is_some() {
+                    proved += 1;
+                    let (dx, dy) = (q(c[0]) - &ex, q(c[1]) - &ey);
+                    assert!(&dx * &dx + &dy * &dy <= &er * &er, "{region:?} {c:?}");
+                }
+            }
+        }
+        assert!(dropped > 100 && proved > 100, "{dropped} {proved}");
+    }
+}
