@@ -1,22 +1,52 @@
-//! Outward-rounded interval arithmetic: the only module that uses `inari`.
+//! Outward-rounded interval arithmetic.
 //!
-//! [`Interval`] is a thin newtype over [`inari::Interval`]. Every operation returns an
-//! interval that contains every exact result obtainable from points of the operands
-//! (inari rounds each bound outward). Nothing here ever returns a value that is only an
-//! estimate, except the explicitly named [`Interval::mid`].
+//! [`Interval`] is a thin newtype over an interval kernel. Every operation returns an
+//! interval that contains every exact result obtainable from points of the operands (each
+//! bound is rounded outward). Nothing here ever returns a value that is only an estimate,
+//! except the explicitly named [`Interval::mid`].
 //!
-//! inari is used without its `gmp` feature (no C build): the decimal input (`decimal.rs`) and
-//! the elementary functions `sin`, `cos`, `atan`, `asin`, `atan2` (`elementary.rs`) are
-//! enclosures of this crate's own, built on inari's outward-rounded `+ − × ÷ √` and, for
-//! exact comparisons and the reduction of huge angles, integer arithmetic.
+//! **Kernel.** By default the crate's own portable kernel (`kernel.rs`): inari's
+//! representation `[−inf; sup]`, rounding outward in plain round-to-nearest arithmetic with
+//! error-free transformations (Fast2Sum; FMA residuals where the target has FMA, Dekker's
+//! product otherwise), never switching the rounding mode, so it builds on any target
+//! without `RUSTFLAGS` and is as fast on CPUs without AVX-512 as with. With the cargo
+//! feature `inari-kernel` the newtype wraps [`inari`](https://docs.rs/inari) instead (needs
+//! FMA and AVX2 on x86-64; it switches the MXCSR rounding mode around every operation
+//! unless the target has AVX-512): the same benches then time either kernel. inari is also
+//! the reference of the kernel's property tests (`kernel_tests.rs`).
+//!
+//! The decimal input (`decimal.rs`) and the elementary functions `sin`, `cos`, `atan`,
+//! `asin`, `atan2` (`elementary.rs`) are enclosures of this crate's own, built on the
+//! kernel's outward-rounded `+ − × ÷ √` and, for exact comparisons and the reduction of huge
+//! angles, integer arithmetic.
 
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+#[cfg(feature = "inari-kernel")]
 use inari::Interval as Ia;
+#[cfg(not(feature = "inari-kernel"))]
+use kernel::Iv as Ia;
 
 mod decimal;
 mod elementary;
+mod kernel;
+#[cfg(test)]
+mod kernel_tests;
+
+/// `[lo, hi]` as a constant of the backend.
+#[cfg(feature = "inari-kernel")]
+macro_rules! cst {
+    ($a:expr, $b:expr) => {
+        inari::const_interval!($a, $b)
+    };
+}
+#[cfg(not(feature = "inari-kernel"))]
+macro_rules! cst {
+    ($a:expr, $b:expr) => {
+        Ia::cst($a, $b)
+    };
+}
 
 /// A closed interval of real numbers `[inf, sup]`, possibly empty, with outward rounding.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -30,11 +60,11 @@ impl Interval {
     /// An enclosure of π (the two doubles around it).
     pub const PI: Interval = Interval(Ia::PI);
     /// `[0, 0]`.
-    pub const ZERO: Interval = Interval(inari::const_interval!(0.0, 0.0));
+    pub const ZERO: Interval = Interval(cst!(0.0, 0.0));
     /// `[1, 1]`.
-    pub const ONE: Interval = Interval(inari::const_interval!(1.0, 1.0));
+    pub const ONE: Interval = Interval(cst!(1.0, 1.0));
     /// `[-1, 1]`.
-    pub const UNIT: Interval = Interval(inari::const_interval!(-1.0, 1.0));
+    pub const UNIT: Interval = Interval(cst!(-1.0, 1.0));
 
     /// The degenerate interval `[x, x]` holding exactly the double `x`.
     /// Returns the empty set for NaN and infinities (they are not real numbers).
