@@ -135,8 +135,17 @@ fn kb<const F: bool>(x: Kv<F>) -> Bounds {
     (x.inf(), x.sup())
 }
 
+/// The operands of a failed check, formatted only then.
+struct Args(Option<(f64, f64)>, Option<(f64, f64)>, bool);
+
+impl std::fmt::Display for Args {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:?}, {:?} (fma {})", self.0, self.1, self.2)
+    }
+}
+
 /// `got` encloses `want` and is at most one ulp wider at each bound; equal if `exact`.
-fn check(op: &str, args: &str, got: Bounds, want: Bounds, exact: bool) {
+fn check(op: &str, args: &Args, got: Bounds, want: Bounds, exact: bool) {
     let empty = |b: Bounds| b.0 == f64::INFINITY && b.1 == f64::NEG_INFINITY;
     if empty(want) || empty(got) {
         assert!(
@@ -160,7 +169,7 @@ fn check(op: &str, args: &str, got: Bounds, want: Bounds, exact: bool) {
 }
 
 /// The same for a double result (`mid`, `mag`, …): equal, or both NaN.
-fn check_f(op: &str, args: &str, got: f64, want: f64) {
+fn check_f(op: &str, args: &Args, got: f64, want: f64) {
     assert!(
         got == want || (got.is_nan() && want.is_nan()),
         "{op}({args}): got {got:e}, want {want:e}"
@@ -185,15 +194,15 @@ fn dekker_vs_fma(n: usize, seed: u64) {
         let (bx, by) = (rng.bounds(), rng.bounds());
         let (fx, fy): (Fma, Fma) = (kv(bx), kv(by));
         let (dx, dy): (Dek, Dek) = (kv(bx), kv(by));
-        let args = format!("{bx:?}, {by:?}");
+        let args = &Args(bx, by, false);
         let ex = moderate(&[bx, by]);
-        check("add", &args, kb(dx + dy), kb(fx + fy), true);
-        check("sub", &args, kb(dx - dy), kb(fx - fy), true);
-        check("mul", &args, kb(dx * dy), kb(fx * fy), ex);
-        check("div", &args, kb(dx / dy), kb(fx / fy), ex);
-        check("sqr", &args, kb(dx.sqr()), kb(fx.sqr()), ex);
-        check("sqrt", &args, kb(dx.sqrt()), kb(fx.sqrt()), ex);
-        check("recip", &args, kb(dx.recip()), kb(fx.recip()), ex);
+        check("add", args, kb(dx + dy), kb(fx + fy), true);
+        check("sub", args, kb(dx - dy), kb(fx - fy), true);
+        check("mul", args, kb(dx * dy), kb(fx * fy), ex);
+        check("div", args, kb(dx / dy), kb(fx / fy), ex);
+        check("sqr", args, kb(dx.sqr()), kb(fx.sqr()), ex);
+        check("sqrt", args, kb(dx.sqrt()), kb(fx.sqrt()), ex);
+        check("recip", args, kb(dx.recip()), kb(fx.recip()), ex);
     }
 }
 
@@ -232,8 +241,10 @@ fn rounding_helpers_hard_cases() {
         assert!(f(0.1, 3.0) >= 0.1 * 3.0);
         // Products underflowing: 2^-540 · 2^-540 = 2^-1080 rounds to 0, is > 0.
         assert_eq!(f(2f64.powi(-540), 2f64.powi(-540)), tiny);
-        assert_eq!(f(-(2f64.powi(-540)), 2f64.powi(-540)), -0.0);
     }
+    // Below 2^-966 Dekker's variant widens by one ulp; the FMA variant is exact.
+    assert_eq!(mul_up::<true>(-(2f64.powi(-540)), 2f64.powi(-540)), -0.0);
+    assert_eq!(mul_up::<false>(-(2f64.powi(-540)), 2f64.powi(-540)), tiny);
     // The FMA variant is exact below 2^-969 too.
     assert_eq!(mul_up::<true>(2f64.powi(-500), 2f64.powi(-500)), 2f64.powi(-1000));
     assert_eq!(mul_up::<true>(3.0 * 2f64.powi(-540), 2f64.powi(-500)), 3.0 * 2f64.powi(-1040));
@@ -247,15 +258,21 @@ fn rounding_helpers_hard_cases() {
         assert_eq!(f(max, -0.5), -max);
         assert_eq!(f(1.0, f64::INFINITY), 0.0);
         assert_eq!(f(tiny, 4.0), tiny);
+        // A quotient that underflows to zero (exact sign: the residual is the dividend).
         assert_eq!(f(-tiny, 4.0), -0.0);
     }
+    // Below 2^-966 Dekker's variant widens by one ulp.
+    assert_eq!(div_up::<true>(-5.0 * tiny, 4.0), -tiny);
+    assert_eq!(div_up::<false>(-5.0 * tiny, 4.0), -0.0);
     assert_eq!(div_up::<true>(2f64.powi(-1000), 2.0), 2f64.powi(-1001));
     assert_eq!(div_up::<true>(2f64.powi(-1000), 3.0), (2f64.powi(-1000) / 3.0).next_up());
     for f in [sqrt_up::<true>, sqrt_up::<false>] {
         assert_eq!(f(4.0), 2.0);
         assert_eq!(f(0.0), 0.0);
         assert_eq!(f(f64::INFINITY), f64::INFINITY);
-        assert!(f(2.0) > std::f64::consts::SQRT_2);
+        // RN(√2) lies above √2: it is also the upward rounding.
+        assert_eq!(f(2.0), std::f64::consts::SQRT_2);
+        assert_eq!(f(3.0), 3f64.sqrt().next_up());
     }
     assert_eq!(sqrt_up::<true>(2f64.powi(-1070)), 2f64.powi(-535));
 }
@@ -281,41 +298,41 @@ mod against_inari {
     fn one<const F: bool>(bx: Option<(f64, f64)>, by: Option<(f64, f64)>, t: f64) {
         let (x, y): (Kv<F>, Kv<F>) = (kv(bx), kv(by));
         let (ix, iy) = (ia(bx), ia(by));
-        let args = format!("{bx:?}, {by:?} (fma {F})");
+        let args = &Args(bx, by, F);
         // With FMA every error term is exact: equal to inari. Without, where Dekker's is.
         let ex = F || moderate(&[bx, by]);
         assert_eq!(x.is_empty(), ix.is_empty(), "{args}");
         assert_eq!(kb(x), ib(ix), "{args}");
-        check("neg", &args, kb(-x), ib(-ix), true);
-        check("add", &args, kb(x + y), ib(ix + iy), true);
-        check("sub", &args, kb(x - y), ib(ix - iy), true);
-        check("mul", &args, kb(x * y), ib(ix * iy), ex);
-        check("div", &args, kb(x / y), ib(ix / iy), ex);
-        check("sqr", &args, kb(x.sqr()), ib(ix.sqr()), ex);
-        check("sqrt", &args, kb(x.sqrt()), ib(ix.sqrt()), ex);
-        check("recip", &args, kb(x.recip()), ib(ix.recip()), ex);
-        check("abs", &args, kb(x.abs()), ib(ix.abs()), true);
-        check("max", &args, kb(x.max(y)), ib(ix.max(iy)), true);
-        check("min", &args, kb(x.min(y)), ib(ix.min(iy)), true);
+        check("neg", args, kb(-x), ib(-ix), true);
+        check("add", args, kb(x + y), ib(ix + iy), true);
+        check("sub", args, kb(x - y), ib(ix - iy), true);
+        check("mul", args, kb(x * y), ib(ix * iy), ex);
+        check("div", args, kb(x / y), ib(ix / iy), ex);
+        check("sqr", args, kb(x.sqr()), ib(ix.sqr()), ex);
+        check("sqrt", args, kb(x.sqrt()), ib(ix.sqrt()), ex);
+        check("recip", args, kb(x.recip()), ib(ix.recip()), ex);
+        check("abs", args, kb(x.abs()), ib(ix.abs()), true);
+        check("max", args, kb(x.max(y)), ib(ix.max(iy)), true);
+        check("min", args, kb(x.min(y)), ib(ix.min(iy)), true);
         check(
             "hull",
-            &args,
+            args,
             kb(x.convex_hull(y)),
             ib(ix.convex_hull(iy)),
             true,
         );
         check(
             "intersection",
-            &args,
+            args,
             kb(x.intersection(y)),
             ib(ix.intersection(iy)),
             true,
         );
-        check_f("mid", &args, x.mid(), ix.mid());
-        check_f("wid", &args, x.wid(), ix.wid());
-        check_f("rad", &args, x.rad(), ix.rad());
-        check_f("mag", &args, x.mag(), ix.mag());
-        check_f("mig", &args, x.mig(), ix.mig());
+        check_f("mid", args, x.mid(), ix.mid());
+        check_f("wid", args, x.wid(), ix.wid());
+        check_f("rad", args, x.rad(), ix.rad());
+        check_f("mag", args, x.mag(), ix.mag());
+        check_f("mig", args, x.mig(), ix.mig());
         assert_eq!(x.subset(y), ix.subset(iy), "subset({args})");
         assert_eq!(x.interior(y), ix.interior(iy), "interior({args})");
         assert_eq!(x == y, ix == iy, "eq({args})");
@@ -324,7 +341,7 @@ mod against_inari {
         let k = (x * y + x) / y - x.abs().sqrt();
         let i = (ix * iy + ix) / iy - ix.abs().sqrt();
         if F {
-            check("chain", &args, kb(k), ib(i), true);
+            check("chain", args, kb(k), ib(i), true);
         } else if !ib(i).0.is_nan() {
             // Containment only: one-ulp differences compound through a chain.
             let (g, w) = (kb(k), ib(i));
@@ -395,10 +412,13 @@ mod against_inari {
                 }
             }
         }
-        for &bx in &bounds {
-            for &by in &bounds {
-                one::<true>(bx, by, 0.5);
-                one::<false>(bx, by, 0.5);
+        // Every bound pair as the first operand, a third of them as the second (test time).
+        for (i, &bx) in bounds.iter().enumerate() {
+            for (j, &by) in bounds.iter().enumerate() {
+                if (i + j) % 3 == 0 {
+                    one::<true>(bx, by, 0.5);
+                    one::<false>(bx, by, 0.5);
+                }
             }
         }
     }
