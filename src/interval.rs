@@ -30,6 +30,7 @@ use kernel::Iv as Ia;
 
 mod decimal;
 mod elementary;
+#[cfg_attr(feature = "inari-kernel", allow(dead_code))]
 mod kernel;
 #[cfg(test)]
 mod kernel_tests;

@@ -442,25 +442,21 @@ impl<const F: bool> Kv<F> {
         }
     }
 
+    /// `[RD(mig²), RU(mag²)]`: inari's table in one formula (its three non-empty cases are
+    /// `[b², a²]`, `[a², b²]` and `[0, max(a², b²)]`), without a branch.
+    #[inline]
     pub(crate) fn sqr(self) -> Self {
-        let (n, p) = (self.n, self.p);
-        match self.class() {
-            Class::E => Self::EMPTY,
-            Class::Z => Self::ZERO,
-            Class::M => Kv {
-                n: 0.0,
-                p: mul_up::<F>(n, n).max(mul_up::<F>(p, p)),
-            },
-            // [b², a²]
-            Class::N0 | Class::N1 => Kv {
-                n: mul_up::<F>(p, -p),
-                p: mul_up::<F>(n, n),
-            },
-            // [a², b²]
-            Class::P0 | Class::P1 => Kv {
-                n: mul_up::<F>(n, -n),
-                p: mul_up::<F>(p, p),
-            },
+        let (an, ap) = (self.n.abs(), self.p.abs());
+        let mag = an.max(ap);
+        // 0 when the interval holds 0 (n ≥ 0 and p ≥ 0); NaN for the empty set.
+        let mig = if self.n >= 0.0 && self.p >= 0.0 {
+            0.0
+        } else {
+            an.min(ap)
+        };
+        Kv {
+            n: mul_up::<F>(mig, -mig),
+            p: mul_up::<F>(mag, mag),
         }
     }
 
@@ -559,9 +555,42 @@ impl<const F: bool> Sub for Kv<F> {
 
 impl<const F: bool> Mul for Kv<F> {
     type Output = Self;
-    /// inari's table: `x = [a, b] = [−n1; p1]`, `y = [c, d] = [−n2; p2]`.
+    /// Bounded operands (the certificates' case): the four products of the bounds, each
+    /// rounded up both ways, and their extremes: `max RU(·) = RU(max ·)` since rounding up is
+    /// monotone, so this equals inari's table without its branches on the operands' signs.
+    /// Unbounded or empty operands: [`Kv::mul_table`].
     #[inline]
     fn mul(self, o: Self) -> Self {
+        let (n1, p1, n2, p2) = (self.n, self.p, o.n, o.p);
+        let m = f64::INFINITY;
+        if n1 < m && p1 < m && n2 < m && p2 < m {
+            // a = −n1, b = p1, c = −n2, d = p2; −ac, −ad, −bc, −bd and ac, ad, bc, bd.
+            let lo = [
+                mul_up::<F>(n1, -n2),
+                mul_up::<F>(n1, p2),
+                mul_up::<F>(p1, n2),
+                mul_up::<F>(p1, -p2),
+            ];
+            let hi = [
+                mul_up::<F>(n1, n2),
+                mul_up::<F>(-n1, p2),
+                mul_up::<F>(p1, -n2),
+                mul_up::<F>(p1, p2),
+            ];
+            Kv {
+                n: lo[0].max(lo[1]).max(lo[2].max(lo[3])),
+                p: hi[0].max(hi[1]).max(hi[2].max(hi[3])),
+            }
+        } else {
+            self.mul_table(o)
+        }
+    }
+}
+
+impl<const F: bool> Kv<F> {
+    /// inari's table: `x = [a, b] = [−n1; p1]`, `y = [c, d] = [−n2; p2]`.
+    #[inline(never)]
+    fn mul_table(self, o: Self) -> Self {
         use Class::*;
         let (n1, p1, n2, p2) = (self.n, self.p, o.n, o.p);
         let m = mul_up::<F>;
