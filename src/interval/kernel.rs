@@ -88,6 +88,16 @@ fn up_if(x: f64, up: bool) -> f64 {
     f64::from_bits(b.wrapping_add(step & -(up as i64)) as u64)
 }
 
+/// `max(a, b)` for operands that are not NaN (one instruction, unlike `f64::max`).
+#[inline(always)]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
 /// `RU(a + b)` for `a, b ∈ (−∞, +∞]` or NaN.
 #[inline(always)]
 pub(crate) fn add_up(a: f64, b: f64) -> f64 {
@@ -106,7 +116,8 @@ pub(crate) fn add_up(a: f64, b: f64) -> f64 {
 #[inline(always)]
 fn prod_minus<const F: bool>(a: f64, b: f64, c: f64, out: f64) -> f64 {
     if F {
-        if c.abs() >= TINY {
+        // A zero factor makes the residual −c, exact; non-short-circuit `|`: no branch.
+        if (c.abs() >= TINY) | (a == 0.0) | (b == 0.0) {
             a.mul_add(b, -c)
         } else {
             prod_minus_tiny(a, b, c)
@@ -563,7 +574,24 @@ impl<const F: bool> Mul for Kv<F> {
     fn mul(self, o: Self) -> Self {
         let (n1, p1, n2, p2) = (self.n, self.p, o.n, o.p);
         let m = f64::INFINITY;
-        if n1 < m && p1 < m && n2 < m && p2 < m {
+        // Residuals exact for all four products (a zero factor or |product| ≥ 2⁻⁹⁶⁸): the
+        // FMA path below needs no test per product.
+        let ok = |x: f64, y: f64| ((x * y).abs() >= TINY) | (x == 0.0) | (y == 0.0);
+        if F && (n1 < m) & (p1 < m) & (n2 < m) & (p2 < m)
+            && ok(n1, n2) & ok(n1, p2) & ok(p1, n2) & ok(p1, p2)
+        {
+            // RU(x·y) by the FMA residual, for the residual known exact.
+            let up = |x: f64, y: f64| {
+                let p = x * y;
+                up_if(p, x.mul_add(y, -p) > 0.0)
+            };
+            let lo = [up(n1, -n2), up(n1, p2), up(p1, n2), up(p1, -p2)];
+            let hi = [up(n1, n2), up(-n1, p2), up(p1, -n2), up(p1, p2)];
+            Kv {
+                n: fmax(fmax(lo[0], lo[1]), fmax(lo[2], lo[3])),
+                p: fmax(fmax(hi[0], hi[1]), fmax(hi[2], hi[3])),
+            }
+        } else if n1 < m && p1 < m && n2 < m && p2 < m {
             // a = −n1, b = p1, c = −n2, d = p2; −ac, −ad, −bc, −bd and ac, ad, bc, bd.
             let lo = [
                 mul_up::<F>(n1, -n2),
@@ -578,8 +606,8 @@ impl<const F: bool> Mul for Kv<F> {
                 mul_up::<F>(p1, p2),
             ];
             Kv {
-                n: lo[0].max(lo[1]).max(lo[2].max(lo[3])),
-                p: hi[0].max(hi[1]).max(hi[2].max(hi[3])),
+                n: fmax(fmax(lo[0], lo[1]), fmax(lo[2], lo[3])),
+                p: fmax(fmax(hi[0], hi[1]), fmax(hi[2], hi[3])),
             }
         } else {
             self.mul_table(o)
