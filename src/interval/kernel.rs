@@ -580,13 +580,27 @@ impl<const F: bool> Mul for Kv<F> {
         if F && (n1 < m) & (p1 < m) & (n2 < m) & (p2 < m)
             && ok(n1, n2) & ok(n1, p2) & ok(p1, n2) & ok(p1, p2)
         {
-            // RU(x·y) by the FMA residual, for the residual known exact.
-            let up = |x: f64, y: f64| {
-                let p = x * y;
-                up_if(p, x.mul_add(y, -p) > 0.0)
-            };
-            let lo = [up(n1, -n2), up(n1, p2), up(p1, n2), up(p1, -p2)];
-            let hi = [up(n1, n2), up(-n1, p2), up(p1, -n2), up(p1, p2)];
+            // The four products once, rounded to nearest, with their exact residuals; each
+            // gives its upward rounding and (negated) its downward one.
+            let x = [n1, n1, p1, p1];
+            let y = [n2, p2, n2, p2];
+            // ac, −ad, −bc, bd
+            let pr: [f64; 4] = std::array::from_fn(|i| x[i] * y[i]);
+            let r: [f64; 4] = std::array::from_fn(|i| x[i].mul_add(y[i], -pr[i]));
+            // RU(ac), RU(ad) = −RD(−ad), RU(bc), RU(bd)
+            let hi = [
+                up_if(pr[0], r[0] > 0.0),
+                up_if(-pr[1], r[1] < 0.0),
+                up_if(-pr[2], r[2] < 0.0),
+                up_if(pr[3], r[3] > 0.0),
+            ];
+            // RU(−ac), RU(−ad), RU(−bc), RU(−bd)
+            let lo = [
+                up_if(-pr[0], r[0] < 0.0),
+                up_if(pr[1], r[1] > 0.0),
+                up_if(pr[2], r[2] > 0.0),
+                up_if(-pr[3], r[3] < 0.0),
+            ];
             Kv {
                 n: fmax(fmax(lo[0], lo[1]), fmax(lo[2], lo[3])),
                 p: fmax(fmax(hi[0], hi[1]), fmax(hi[2], hi[3])),

@@ -182,7 +182,9 @@ fn moderate(bs: &[Option<(f64, f64)>]) -> bool {
     bs.iter().all(|b| match b {
         None => true,
         Some((lo, hi)) => [*lo, *hi].iter().all(|x| {
-            *x == 0.0 || x.is_infinite() || (x.abs() >= 2f64.powi(-450) && x.abs() <= 2f64.powi(450))
+            *x == 0.0
+                || x.is_infinite()
+                || (x.abs() >= 2f64.powi(-450) && x.abs() <= 2f64.powi(450))
         }),
     })
 }
@@ -224,7 +226,10 @@ fn rounding_helpers_hard_cases() {
     let tiny = 5e-324;
     // Fast2Sum without intermediate overflow (TwoSum overflows inside here).
     let s = add_up(3.563e307, -max);
-    assert!(s >= 3.563e307 - max && s <= (3.563e307 - max).next_up(), "{s:e}");
+    assert!(
+        s >= 3.563e307 - max && s <= (3.563e307 - max).next_up(),
+        "{s:e}"
+    );
     assert_eq!(add_up(max, max), f64::INFINITY);
     assert_eq!(add_up(-max, -max), -max);
     assert_eq!(add_up(1.0, 2f64.powi(-60)), 1.0f64.next_up());
@@ -246,8 +251,14 @@ fn rounding_helpers_hard_cases() {
     assert_eq!(mul_up::<true>(-(2f64.powi(-540)), 2f64.powi(-540)), -0.0);
     assert_eq!(mul_up::<false>(-(2f64.powi(-540)), 2f64.powi(-540)), tiny);
     // The FMA variant is exact below 2^-969 too.
-    assert_eq!(mul_up::<true>(2f64.powi(-500), 2f64.powi(-500)), 2f64.powi(-1000));
-    assert_eq!(mul_up::<true>(3.0 * 2f64.powi(-540), 2f64.powi(-500)), 3.0 * 2f64.powi(-1040));
+    assert_eq!(
+        mul_up::<true>(2f64.powi(-500), 2f64.powi(-500)),
+        2f64.powi(-1000)
+    );
+    assert_eq!(
+        mul_up::<true>(3.0 * 2f64.powi(-540), 2f64.powi(-500)),
+        3.0 * 2f64.powi(-1040)
+    );
     assert_eq!(mul_up::<true>(tiny, 0.5), tiny);
     assert_eq!(mul_up::<true>(tiny, -0.5), -0.0);
     for f in [div_up::<true>, div_up::<false>] {
@@ -265,7 +276,10 @@ fn rounding_helpers_hard_cases() {
     assert_eq!(div_up::<true>(-5.0 * tiny, 4.0), -tiny);
     assert_eq!(div_up::<false>(-5.0 * tiny, 4.0), -0.0);
     assert_eq!(div_up::<true>(2f64.powi(-1000), 2.0), 2f64.powi(-1001));
-    assert_eq!(div_up::<true>(2f64.powi(-1000), 3.0), (2f64.powi(-1000) / 3.0).next_up());
+    assert_eq!(
+        div_up::<true>(2f64.powi(-1000), 3.0),
+        (2f64.powi(-1000) / 3.0).next_up()
+    );
     for f in [sqrt_up::<true>, sqrt_up::<false>] {
         assert_eq!(f(4.0), 2.0);
         assert_eq!(f(0.0), 0.0);
