@@ -265,8 +265,9 @@ impl<const F: bool> Kv<F> {
     };
     /// The two doubles around π (inari's `PI`).
     pub(crate) const PI: Self = Kv {
-        n: -3.141592653589793,
-        p: 3.1415926535897936,
+        n: -std::f64::consts::PI,
+        // The double above π (π's nearest double lies below it).
+        p: f64::from_bits(std::f64::consts::PI.to_bits() + 1),
     };
     const ZERO: Self = Kv { n: 0.0, p: 0.0 };
 

@@ -51,7 +51,7 @@ impl Lcg {
             f64::INFINITY,
             1.0000000000000002,
             0.9999999999999999,
-            2.2250738585072009e-308, // largest subnormal
+            f64::from_bits((1 << 52) - 1), // largest subnormal
         ];
         let sign = if self.next() & 1 == 0 { 1.0 } else { -1.0 };
         match self.below(10) {
@@ -72,15 +72,15 @@ impl Lcg {
             // Magnitudes around 2^±485 and 2^-969…2^-1074: products and quotients near the
             // tiny thresholds, subnormal results.
             6 => {
-                let e = 1023 - 540 + self.below(120) as u64;
+                let e = 1023 - 540 + self.below(120);
                 sign * f64::from_bits((e << 52) | (self.next() >> 12))
             }
             7 => {
-                let e = 1023 + 420 + self.below(120) as u64;
+                let e = 1023 + 420 + self.below(120);
                 sign * f64::from_bits((e << 52) | (self.next() >> 12))
             }
             8 => {
-                let e = self.below(60) as u64; // subnormal (0) and the lowest binades
+                let e = self.below(60); // subnormal (0) and the lowest binades
                 sign * f64::from_bits((e << 52) | (self.next() >> 12))
             }
             // Around the overflow threshold.
