@@ -168,14 +168,6 @@ fn check(op: &str, args: &Args, got: Bounds, want: Bounds, exact: bool) {
     }
 }
 
-/// The same for a double result (`mid`, `mag`, …): equal, or both NaN.
-fn check_f(op: &str, args: &Args, got: f64, want: f64) {
-    assert!(
-        got == want || (got.is_nan() && want.is_nan()),
-        "{op}({args}): got {got:e}, want {want:e}"
-    );
-}
-
 /// Whether every finite nonzero bound lies where Dekker's product is exact for the
 /// operations (magnitudes `2⁻⁴⁵⁰…2⁴⁵⁰`): there the Dekker variant must equal the reference.
 fn moderate(bs: &[Option<(f64, f64)>]) -> bool {
@@ -298,6 +290,14 @@ fn rounding_helpers_hard_cases() {
 mod against_inari {
     use super::*;
     use inari::Interval as Ia;
+
+    /// The same for a double result (`mid`, `mag`, …): equal, or both NaN.
+    fn check_f(op: &str, args: &Args, got: f64, want: f64) {
+        assert!(
+            got == want || (got.is_nan() && want.is_nan()),
+            "{op}({args}): got {got:e}, want {want:e}"
+        );
+    }
 
     fn ia(b: Option<(f64, f64)>) -> Ia {
         b.and_then(|(lo, hi)| Ia::try_from((lo, hi)).ok())
