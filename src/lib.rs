@@ -62,19 +62,20 @@
 //!   bound; [`output::table`] renders a [`PoseReport`] as the command line's table.
 //!
 //! # Building
-//! The interval arithmetic ([inari](https://docs.rs/inari)) needs FMA and AVX2 on x86-64
-//! (Haswell or later; AArch64 is experimental in inari). A crate that depends on this one must
-//! therefore build with a target CPU, for example in its `.cargo/config.toml`:
-//! ```toml
-//! [build]
-//! rustflags = ["-C", "target-cpu=native"]   # or "target-cpu=haswell" for a portable binary
-//! ```
-//! Without it inari stops the build with "RUSTFLAGS='-Ctarget-cpu=haswell' or later is
-//! required". With AVX-512 (`native` on such a CPU) inari rounds with embedded rounding and
-//! certificates are about 3× faster. Nothing else is needed: the build is pure Rust (no C
-//! library, no GMP/MPFR). The crate uses a patched copy of inari 2.0.0 (one register class
-//! changed so that its AVX-512 code survives link-time optimisation across crates); it comes
-//! with the crate as a path dependency, so a dependent needs no `[patch]` of its own.
+//! The build is pure Rust and needs no target CPU: a dependent builds with a plain
+//! `cargo build`, on any target. The outward rounding is the crate's own portable interval
+//! kernel, which never changes the floating-point rounding mode (error-free transformations
+//! in round-to-nearest arithmetic, a bound moved one ulp outward only where the exact error
+//! term says so). With FMA (`-C target-cpu=x86-64-v3` or later on x86-64, every AArch64) its
+//! error terms are single instructions; without it the kernel uses Dekker's product and is
+//! slower, still sound.
+//!
+//! The optional feature `inari-kernel` puts [inari](https://docs.rs/inari) behind the same
+//! `Interval` type instead (the project's benches compare both kernels; inari is also the
+//! reference of the kernel's property tests). inari needs FMA and AVX2 on x86-64
+//! (`RUSTFLAGS="-C target-cpu=x86-64-v3"`); it comes as a patched path dependency (one
+//! register class changed so that its AVX-512 code survives link-time optimisation across
+//! crates), so a dependent needs no `[patch]` of its own.
 //!
 //! The command-line tool's dependencies (clap) sit behind the default feature `cli`; a
 //! library-only dependent can use `default-features = false`.
