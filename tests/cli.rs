@@ -1335,3 +1335,120 @@ fn branch_refusals_a_designer_can_act_on() {
         &format!("orientation about {deg} deg"),
     );
 }
+
+/// A fresh directory for one test's outputs.
+fn out_dir(name: &str) -> std::path::PathBuf {
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// A design file is a robot for `map` as for every other subcommand (issue 24, item 1), and a
+/// node's certificate is the one `pose` gives at the same pose.
+#[test]
+fn map_takes_a_design_file_and_agrees_with_pose() {
+    let dir = out_dir("map-design");
+    let d = dir.to_str().unwrap();
+    let design = "examples/designs/3rrr.toml";
+    let r = run(&[
+        "map",
+        "--robot",
+        design,
+        "--region",
+        "disk:50mm",
+        "--grid",
+        "11",
+        "--out",
+        d,
+        "--no-plots",
+        "--quiet",
+    ]);
+    r.expect_code(0);
+    r.check(
+        r.stdout()
+            .contains("position phi=0deg: 81 nodes, 81 certified"),
+        "81 nodes",
+    );
+    let csv = std::fs::read_to_string(dir.join("nodes.csv")).expect("nodes.csv");
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |k: &str| head.iter().position(|h| *h == k).unwrap();
+    let node: Vec<&str> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .find(|f| f[col("x_m")] == "0.0" && f[col("y_m")] == "-0.05")
+        .expect("the node (0, -50 mm)");
+    let p = pose_json(design, "0,-0.05,0", &[]);
+    p.expect_code(0);
+    let v = p.json();
+    for (key, unit) in [("position", "m"), ("orientation", "rad")] {
+        for end in ["lower", "upper"] {
+            let at_node: f64 = node[col(&format!("{key}_{end}_{unit}"))].parse().unwrap();
+            let at_pose = num(&p, &v, &format!("/measures/{key}/{end}"));
+            p.check(
+                at_node == at_pose,
+                &format!("{key} {end}: map {at_node}, pose {at_pose}"),
+            );
+        }
+    }
+    // The hexapod has no map, and says so (before anything is written).
+    let dir = out_dir("map-hexapod");
+    let r = run(&[
+        "map",
+        "--robot",
+        "hexapod",
+        "--region",
+        "disk:50mm",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    r.expect_code(2);
+    r.check(
+        r.stderr().contains(
+            "error: --robot: robot hexapod (gough-stewart) has 6 joints: maps are for the planar \
+             and spherical (3-DOF) families",
+        ),
+        "the hexapod is refused",
+    );
+    r.check(!dir.exists(), "nothing written");
+}
+
+/// `Robot::by_name` does not offer design files, `Robot::resolve` does; both name the nearest
+/// built-in.
+#[test]
+fn unknown_robot_names_say_what_is_accepted() {
+    use robacc_verify::certify::robots::Robot;
+    let e = Robot::by_name("3rp", None).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "unknown robot '3rp': did you mean 3rpr? (known: 3rpr, 3prr, agile-eye, hexapod)"
+    );
+    let e = Robot::resolve("3rp", None).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "unknown robot '3rp': did you mean 3rpr? (known: 3rpr, 3prr, agile-eye, hexapod; or a \
+         design file ending in .toml or .json)"
+    );
+    let e = Robot::resolve("scara", None).unwrap_err().to_string();
+    assert!(e.starts_with("unknown robot 'scara' (known: "), "{e}");
+    let out = out_dir("unknown-robot");
+    let out = out.to_str().unwrap();
+    let cases: &[&[&str]] = &[
+        &["pose", "--pose", "0,0,0"],
+        &["map", "--region", "disk:1mm", "--out", out],
+        &["region", "--region", "disk:1mm"],
+        &["path", "--line", "0,0,0..0.001,0,0"],
+    ];
+    for args in cases {
+        let mut a = args.to_vec();
+        a.extend(["--robot", "3rp"]);
+        let r = run(&a);
+        r.expect_code(2);
+        r.check(
+            r.stderr().starts_with(
+                "robacc-verify: error: --robot: unknown robot '3rp': did you mean 3rpr? (known: \
+                 3rpr, 3prr, agile-eye, hexapod; or a design file ending in .toml or .json)",
+            ),
+            "did you mean 3rpr",
+        );
+    }
+}

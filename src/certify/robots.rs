@@ -52,12 +52,22 @@ pub const ROBOT_NAMES: &[&str] = &["3rpr", "3prr", "agile-eye", "hexapod"];
 /// Why a robot could not be built.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum RobotError {
-    /// Unknown name.
+    /// Unknown name: the nearest built-in name if one is near, and whether a design file
+    /// would have been accepted in its place ([`Robot::resolve`], not [`Robot::by_name`]).
     #[error(
-        "unknown robot '{0}' (known: 3rpr, 3prr, agile-eye, hexapod; or a design file ending \
-         in .toml or .json)"
+        "unknown robot '{name}'{} (known: {}{})",
+        suggestion.as_ref().map_or(String::new(), |s| format!(": did you mean {s}?")),
+        ROBOT_NAMES.join(", "),
+        if *design_files { "; or a design file ending in .toml or .json" } else { "" }
     )]
-    Unknown(String),
+    Unknown {
+        /// The name as written.
+        name: String,
+        /// The nearest built-in name, if one is near.
+        suggestion: Option<String>,
+        /// Whether a design file is accepted where the name was.
+        design_files: bool,
+    },
     /// Bad working mode.
     #[error("invalid working mode '{0}': expected three signs such as +,+,+ or +,-,+")]
     WorkingMode(String),
@@ -73,6 +83,18 @@ pub enum RobotError {
     /// A design whose geometry the family's model rejects (e.g. a degenerate axis).
     #[error("{0}")]
     Geometry(String),
+}
+
+impl RobotError {
+    /// [`RobotError::Unknown`] for `name`, with the nearest built-in name.
+    fn unknown(name: &str, design_files: bool) -> RobotError {
+        let key = name.trim().to_ascii_lowercase();
+        RobotError::Unknown {
+            name: name.to_string(),
+            suggestion: crate::design::nearest(&key, ROBOT_NAMES),
+            design_files,
+        }
+    }
 }
 
 macro_rules! dispatch {
@@ -100,18 +122,19 @@ fn recast<const A: usize, const B: usize>(req: &Request<A>) -> Option<Request<B>
 }
 
 impl Robot {
-    /// A built-in robot by name (`3rpr`, `3prr`, `agile-eye`), from its embedded design file,
-    /// with an optional working mode (`+,-,+`: one sign per leg, for the families that have
-    /// a mode per leg).
+    /// A built-in robot by name (`3rpr`, `3prr`, `agile-eye`, `hexapod`), from its embedded
+    /// design file, with an optional working mode (`+,-,+`: one sign per leg, for the
+    /// families that have a mode per leg). A design file is not a name: see
+    /// [`Robot::resolve`].
     pub fn by_name(name: &str, working_mode: Option<&str>) -> Result<Robot, RobotError> {
         let key = match name.trim().to_ascii_lowercase().as_str() {
             "3rpr" | "3-rpr" => "3rpr",
             "3prr" | "3-prr" => "3prr",
             "agile-eye" | "agileeye" | "agile_eye" => "agile-eye",
             "hexapod" | "gough-stewart-hexapod" => "hexapod",
-            _ => return Err(RobotError::Unknown(name.to_string())),
+            _ => return Err(RobotError::unknown(name, false)),
         };
-        let text = builtin(key).ok_or_else(|| RobotError::Unknown(name.to_string()))?;
+        let text = builtin(key).ok_or_else(|| RobotError::unknown(name, false))?;
         let mut r = Robot::from_design(Design::from_toml_str(text)?)?;
         r.label = key.to_string();
         if let Kinematics::Srrr3(m) = &r.kinematics {
@@ -200,7 +223,10 @@ impl Robot {
                 None => Ok(r),
             };
         }
-        Robot::by_name(t, working_mode)
+        Robot::by_name(t, working_mode).map_err(|e| match e {
+            RobotError::Unknown { .. } => RobotError::unknown(t, true),
+            e => e,
+        })
     }
 
     /// The same robot in another working mode (`+,-,+`: the IK root of each leg), for the

@@ -30,11 +30,14 @@ interruption (Ctrl-C, a kill), --resume completes the map without recomputing th
 /// The flags of `map`.
 #[derive(Args, Debug)]
 pub struct MapArgs {
-    /// Robot: 3rpr, 3prr or agile-eye.
-    #[arg(long, value_name = "NAME")]
+    /// Robot: a built-in name (3rpr, 3prr, agile-eye; see `robots list`) or a design file
+    /// (a path ending in .toml or .json) of a planar or spherical family. The hexapod (six
+    /// joints) has no map: use `pose`, or `check` with a list of poses.
+    #[arg(long, value_name = "NAME|FILE")]
     robot: String,
 
-    /// Working mode of agile-eye: three signs such as +,+,+.
+    /// Working mode, one sign per leg such as +,-,+, for the families with a mode per leg
+    /// (3prr, 3rrr, spherical-3rrr such as agile-eye). [default: the design's]
     #[arg(
         long = "working-mode",
         value_name = "SIGNS",
@@ -190,14 +193,29 @@ fn command(a: &MapArgs) -> String {
     c.join(" ")
 }
 
+/// The robot, a built-in name or a design file; a map is for the 3-DOF families (planar and
+/// spherical), so a robot with another number of joints is refused here, before anything.
 fn robot_of(name: &str, mode: Option<&str>) -> Result<Robot, InputError> {
-    Robot::by_name(name.trim(), mode).map_err(|e| {
+    let robot = Robot::resolve(name.trim(), mode).map_err(|e| {
         let arg = match e {
-            RobotError::Unknown(_) => "--robot",
-            _ => "--working-mode",
+            RobotError::WorkingMode(_) | RobotError::NoWorkingModes(_) => "--working-mode",
+            _ => "--robot",
         };
         InputError::new(arg, e)
-    })
+    })?;
+    if robot.dof() != 3 {
+        return Err(InputError::new(
+            "--robot",
+            format!(
+                "robot {} ({}) has {} joints: maps are for the planar and spherical (3-DOF) \
+                 families; for it use `pose`, or `check` with a list of poses",
+                robot.name(),
+                robot.family(),
+                robot.dof()
+            ),
+        ));
+    }
+    Ok(robot)
 }
 
 fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
@@ -244,7 +262,7 @@ fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
     let grid = parse_count(&a.grid, "--grid", map::MAX_GRID)?;
     let eps = match &a.eps {
         Some(t) => parse_eps(robot, t)?,
-        None => vec![robot.reference_eps(); robot.dof()],
+        None => robot.default_eps(),
     };
     let eps: [robacc_verify::Real; 3] = eps.try_into().map_err(|_| {
         InputError::new(

@@ -46,7 +46,7 @@ pub(super) fn expected<T>(n: &Node, path: &str, what: impl Into<String>) -> R<T>
 
 /// The nearest of `names` to `s` by edit distance, if it is near (at most a third of the
 /// length, at least 2 edits allowed).
-pub(super) fn nearest(s: &str, names: &[&str]) -> Option<String> {
+pub(crate) fn nearest(s: &str, names: &[&str]) -> Option<String> {
     // Ties go to the longer common prefix (`3rr` → `3rrr`, not `3rpr`).
     let prefix = |n: &str| s.chars().zip(n.chars()).take_while(|(a, b)| a == b).count();
     names

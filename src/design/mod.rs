@@ -41,6 +41,7 @@ mod written;
 use std::path::Path;
 
 pub use error::{DesignError, DesignErrorKind};
+pub(crate) use fields::nearest;
 pub use requirement::{Requirement, Target};
 
 use families::*;
