@@ -1452,3 +1452,71 @@ fn unknown_robot_names_say_what_is_accepted() {
         );
     }
 }
+
+/// Every subcommand's help names what it takes now: the hexapod and design files, the pose
+/// of each kind of robot, ε per joint, working modes per leg (issue 24, item 3); and it fits
+/// a 100-column terminal.
+#[test]
+fn help_is_current_and_fits_100_columns() {
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "pose",
+            &[
+                "3rpr, 3prr, agile-eye, hexapod",
+                "or a design file",
+                "x,y,phi",
+                "phi,theta,sigma",
+                "x,y,z,phi,theta,sigma for the hexapod",
+                "one value for every joint or one per joint",
+                "one sign per leg",
+                "spherical-3rrr such as agile-eye",
+            ],
+        ),
+        (
+            "map",
+            &[
+                "or a design file",
+                "The hexapod (six joints) has no map",
+                "one value for every joint or one per joint",
+                "one sign per leg",
+            ],
+        ),
+        (
+            "region",
+            &[
+                "or a design file",
+                "The hexapod",
+                "one value for every joint or one per joint",
+                "one sign per leg",
+            ],
+        ),
+        (
+            "path",
+            &["or a design file", "The hexapod", "one sign per leg"],
+        ),
+        (
+            "check",
+            &["The hexapod (six joints) takes lists of poses only"],
+        ),
+    ];
+    for (cmd, wants) in cases {
+        let r = run(&[cmd, "--help"]);
+        r.expect_code(0);
+        let out = r.stdout();
+        // Words as a reader sees them, whatever the line breaks.
+        let words = out.split_whitespace().collect::<Vec<_>>().join(" ");
+        for want in *wants {
+            r.check(words.contains(want), &format!("{cmd} --help says {want:?}"));
+        }
+        r.check(
+            !out.contains("P1,P2,P3"),
+            "no three-coordinate pose placeholder",
+        );
+        for line in out.lines() {
+            r.check(
+                line.chars().count() <= 100,
+                &format!("line too wide: {line:?}"),
+            );
+        }
+    }
+}

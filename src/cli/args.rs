@@ -104,13 +104,11 @@ pub fn parse_duration(text: &str) -> Result<Duration, InputError> {
 /// `--method` values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
-    /// Corner fast path only: certified where the interval tests prove the maximum is at a
-    /// corner, otherwise just the float corner values.
+    /// Corner fast path only: certified where the maximum is proved at a corner.
     Corners,
     /// Branch and bound only.
     Certify,
-    /// Fast path, then branch and bound where it does not prove the corners exact, and the
-    /// cross-check between them.
+    /// Fast path, branch and bound where the corners are not proved exact, cross-check.
     Both,
 }
 

@@ -10,7 +10,7 @@
 use std::io::{self, Write};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Command as ClapCommand, CommandFactory, FromArgMatches, Parser, Subcommand};
 
 mod args;
 mod check;
@@ -69,6 +69,69 @@ enum Command {
     /// The accuracy gate: certify and decide the [[requirement]]s of a design file.
     #[command(long_about = check::CHECK_ABOUT, after_help = check::CHECK_EXIT_CODES)]
     Check(check::CheckArgs),
+}
+
+/// The width `--help` is laid out for (clap is built without its `wrap_help` feature).
+const HELP_WIDTH: usize = 100;
+
+/// `text` broken at spaces into lines of at most `width` characters (a longer word stays
+/// whole); line breaks already in it are kept.
+fn wrap_text(text: &str, width: usize) -> String {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let mut cur = String::new();
+        for word in line.split(' ').filter(|w| !w.is_empty()) {
+            if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > width {
+                out.push(std::mem::take(&mut cur));
+            }
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+        out.push(cur);
+    }
+    out.join("\n")
+}
+
+/// `cmd` and its subcommands with every argument's help wrapped to fit `width` columns: the
+/// long help (`--help`) is indented by 10 columns, the short one (`-h`) starts after the
+/// widest flag.
+fn wrapped(cmd: ClapCommand, width: usize) -> ClapCommand {
+    let flag_width = cmd
+        .get_arguments()
+        .map(|a| {
+            let names = a.get_long().map_or(0, |l| l.len() + 2) + 4;
+            let value = a
+                .get_value_names()
+                .map_or(0, |v| v.iter().map(|n| n.len() + 3).sum());
+            6 + names + value
+        })
+        .max()
+        .unwrap_or(0);
+    let short_width = width.saturating_sub(flag_width + 2).max(40);
+    let cmd = cmd.mut_args(|a| {
+        let help = a.get_help().map(|h| wrap_text(&h.to_string(), short_width));
+        let long = a
+            .get_long_help()
+            .or(a.get_help())
+            .map(|h| wrap_text(&h.to_string(), width - 10));
+        let a = match help {
+            Some(h) => a.help(h),
+            None => a,
+        };
+        match long {
+            Some(h) => a.long_help(h),
+            None => a,
+        }
+    });
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|c| c.get_name().to_string())
+        .collect();
+    names
+        .iter()
+        .fold(cmd, |cmd, n| cmd.mut_subcommand(n, |c| wrapped(c, width)))
 }
 
 /// What a run established.
@@ -142,7 +205,10 @@ fn main() -> ExitCode {
             "internal error (a bug, please report it): {msg}{at}"
         ));
     }));
-    let cli = Cli::parse();
+    let cli = match Cli::from_arg_matches(&wrapped(Cli::command(), HELP_WIDTH).get_matches()) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli)));
     match result {
         Ok(Ok(Outcome::Certified)) => ExitCode::SUCCESS,
@@ -178,5 +244,6 @@ mod tests {
     fn the_command_line_is_well_formed() {
         use clap::CommandFactory;
         Cli::command().debug_assert();
+        wrapped(Cli::command(), HELP_WIDTH).debug_assert();
     }
 }

@@ -20,12 +20,13 @@ use super::{Failure, Outcome};
 
 pub const MAP_ABOUT: &str = "\
 Certify the worst-case accuracy at every node of a grid over a workspace region (planar
-robots: --region and --phi) or a Tilt-and-Torsion polar grid (agile-eye: --sigma and
---theta-max, phi over [0, 360)). Writes DIR/nodes.csv (one row per node, SI units),
-DIR/map.json (parameters, summary, reproducing command) and a PNG and SVG heat map per
-measure and layer. Finished nodes are journaled in DIR/journal/ as they complete: after an
-interruption (Ctrl-C, a kill), --resume completes the map without recomputing them.
---shard K/N computes a deterministic part; `robacc-verify merge` joins the parts.";
+robots: --region and --phi) or a Tilt-and-Torsion polar grid (spherical robots such as
+agile-eye: --sigma and --theta-max, phi over [0, 360)); not for the hexapod (six joints).
+Writes DIR/nodes.csv (one row per node, SI units), DIR/map.json (parameters, summary,
+reproducing command) and a PNG and SVG heat map per measure and layer. Finished nodes are
+journaled in DIR/journal/ as they complete: after an interruption (Ctrl-C, a kill),
+--resume completes the map without recomputing them. --shard K/N computes a deterministic
+part; `robacc-verify merge` joins the parts.";
 
 /// The flags of `map`.
 #[derive(Args, Debug)]
@@ -74,7 +75,8 @@ pub struct MapArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Both)]
     method: MethodArg,
 
-    /// Actuator error bound (as for `pose`). [default: the robot's reference value]
+    /// Actuator error bound (as for `pose`): one value for every joint or one per joint. A
+    /// length for prismatic joints, an angle for revolute ones. [default: the design's eps]
     #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
     eps: Option<String>,
 

@@ -20,14 +20,15 @@ use super::{write_stdout, Failure, Outcome};
 pub const POSE_ABOUT: &str = "\
 Certify the worst-case accuracy of a robot at one nominal pose: guaranteed bounds
 [lower, upper] on the maximum position/orientation error (planar robots) or tilt/torsion
-error (agile-eye) over every actuator error |q_i - q0_i| <= eps_i.
+error (agile-eye), or position/tilt/torsion error (hexapod), over every actuator error
+|q_i - q0_i| <= eps_i.
 
 Every quantity (--pose, --eps, --abs-tol) takes unit suffixes: lengths m, cm, mm, um (or
 µm); angles rad, mrad, urad (or µrad), deg (or °), arcmin, arcsec. Bare numbers are SI
 (metres, radians). Values are used exactly as written in decimal (0.05 is not rounded to a
 double). An angle no one could mean is refused: |phi| > 360deg for planar robots; for
-agile-eye theta outside [0, 180deg] or |phi|, |sigma| > 360deg (so --pose 0.05,-0.03,10 is
-an error: 10 rad = 573 deg; write 10deg for degrees).
+agile-eye and the hexapod theta outside [0, 180deg] or |phi|, |sigma| > 360deg (so --pose
+0.05,-0.03,10 is an error: 10 rad = 573 deg; write 10deg for degrees).
 
 The table shows positions in µm and angles in degrees and arcsec, with the digits the gap
 between the bounds justifies (--digits N to choose); JSON (--format json) keeps SI units
@@ -36,19 +37,23 @@ between the bounds justifies (--digits N to choose); JSON (--format json) keeps 
 /// The flags of `pose`, as written (validated by [`PoseConfig::from_args`]).
 #[derive(Args, Debug)]
 pub struct PoseArgs {
-    /// Robot: a built-in name (3rpr, 3prr, agile-eye; see `robots list`) or a design file
-    /// (a path ending in .toml or .json).
+    /// Robot: a built-in name (3rpr, 3prr, agile-eye, hexapod; see `robots list`) or a design
+    /// file (a path ending in .toml or .json) of any family (3rpr, 3rpr-prismatic, 3prr, 3rrr,
+    /// spherical-3rrr, gough-stewart).
     #[arg(long, value_name = "NAME|FILE")]
     robot: String,
 
-    /// Nominal pose: x,y,phi for 3rpr and 3prr (e.g. 0.05,-0.03,10deg); Tilt-and-Torsion
-    /// angles phi,theta,sigma for agile-eye (e.g. 30deg,20deg,60deg).
-    #[arg(long, value_name = "P1,P2,P3", allow_hyphen_values = true)]
+    /// Nominal pose, one value per coordinate: x,y,phi for the planar robots (3rpr, 3prr,
+    /// 3rrr; e.g. 0.05,-0.03,10deg); Tilt-and-Torsion angles phi,theta,sigma for the
+    /// spherical ones (agile-eye; e.g. 30deg,20deg,60deg); x,y,z,phi,theta,sigma for the
+    /// hexapod (e.g. 0,0,0.5,0,0,0).
+    #[arg(long, value_name = "POSE", allow_hyphen_values = true)]
     pose: String,
 
-    /// Actuator error bound: one value for every joint, or three comma-separated values. A
-    /// length for prismatic joints (3prr), an angle for revolute ones. [default: the robot's
-    /// reference value: 3rpr 2e-4 rad, 3prr 10um, agile-eye 0.01deg]
+    /// Actuator error bound: one value for every joint or one per joint (comma-separated: 3,
+    /// or 6 for the hexapod). A length for prismatic joints (3prr, 3rpr-prismatic, the
+    /// hexapod's legs), an angle for revolute ones. [default: the design's eps; built-ins:
+    /// 3rpr 2e-4 rad, 3prr 10um, agile-eye 0.01deg, hexapod 10um]
     #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
     eps: Option<String>,
 
@@ -90,7 +95,8 @@ pub struct PoseArgs {
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     edges: Option<String>,
 
-    /// Working mode of agile-eye: three signs such as +,+,+ or +,-,+. [default: +,+,+]
+    /// Working mode, one sign per leg such as +,-,+, for the families with a mode per leg
+    /// (3prr, 3rrr, spherical-3rrr such as agile-eye). [default: the design's]
     #[arg(
         long = "working-mode",
         value_name = "SIGNS",

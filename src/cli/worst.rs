@@ -23,22 +23,27 @@ actuator error |q_i - q0_i| <= eps_i, with the worst pose and joint errors found
 witness of lower). Planar robots: --region (disk:R[@x,y], box:x0,x1,y0,y1, polygon:x,y;...)
 and --phi a..b; spherical robots: --theta-max and --sigma a..b (phi over [0, 360)). Parts of
 the region where the assembly branch or the absence of singularities cannot be proved are
-reported with their extent; no bound is claimed for them (status not certified).";
+reported with their extent; no bound is claimed for them (status not certified). Not for
+the hexapod (six joints) yet: `check` takes lists of its poses.";
 
 pub const PATH_ABOUT: &str = "\
 Certify the worst case along a continuous path of nominal poses: a polyline given as a CSV
 file (--path: a header naming the pose coordinates, e.g. x,y,phi, then one vertex per line,
 values with optional units) or one segment (--line POSE..POSE, poses written as for
-`pose --pose`). The witness says where along the path (segment and fraction).";
+`pose --pose`). The witness says where along the path (segment and fraction). Not for the
+hexapod (six joints) yet: `check` takes lists of its poses.";
 
 /// Flags shared by `region` and `path`.
 #[derive(Args, Debug)]
 pub struct Common {
-    /// Robot: a built-in name (3rpr, 3prr, agile-eye) or a design file (.toml or .json).
+    /// Robot: a built-in name (3rpr, 3prr, agile-eye; see `robots list`) or a design file (a
+    /// path ending in .toml or .json) of a planar or spherical family. The hexapod (six
+    /// joints) has no region or path study yet: use `check` with a list of poses.
     #[arg(long, value_name = "NAME|FILE")]
     robot: String,
 
-    /// Working mode (three signs such as +,-,+), for the families with a mode per leg.
+    /// Working mode, one sign per leg such as +,-,+, for the families with a mode per leg
+    /// (3prr, 3rrr, spherical-3rrr such as agile-eye). [default: the design's]
     #[arg(
         long = "working-mode",
         value_name = "SIGNS",
@@ -46,7 +51,8 @@ pub struct Common {
     )]
     working_mode: Option<String>,
 
-    /// Actuator error bound: one value or three. [default: the robot's reference value]
+    /// Actuator error bound (as for `pose`): one value for every joint or one per joint. A
+    /// length for prismatic joints, an angle for revolute ones. [default: the design's eps]
     #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
     eps: Option<String>,
 
