@@ -1520,3 +1520,101 @@ fn help_is_current_and_fits_100_columns() {
         }
     }
 }
+
+/// Messages in a designer's units and magnitudes (issue 24, item 4).
+#[test]
+fn messages_in_a_designers_units() {
+    // (a) On the singular circle the linearised errors are not a figure.
+    let r = run(&["pose", "--robot", "3rpr", "--pose", "0.25,0,0"]);
+    r.expect_code(3);
+    r.check(
+        r.stderr().contains(
+            "robacc-verify: not certified: the error box is too large for the assembly branch \
+             to be isolated (linearised, the errors are unbounded: position, orientation): the \
+             pose is at or next to a Type 2 singularity",
+        ),
+        "unbounded, at a singularity",
+    );
+    r.check(
+        !r.stdout().contains("803698"),
+        "no absurd figure in the report",
+    );
+    // (b) An unreachable pose in millimetres, 6 significant digits.
+    let r = run(&[
+        "pose",
+        "--robot",
+        "examples/designs/3rrr.toml",
+        "--pose",
+        "1,0,0",
+    ]);
+    r.expect_code(2);
+    r.check(
+        r.stderr()
+            == "robacc-verify: error: --pose: pose is not reachable: leg 1 cannot reach: B1 is \
+                1044.03 mm from A1, the links reach 0 mm to 500 mm\n",
+        "in mm",
+    );
+    let r = run(&["pose", "--robot", "3prr", "--pose", "1,0,0"]);
+    r.expect_code(2);
+    r.check(
+        r.stderr()
+            .contains("slider 1 would be at q = 1312.25 mm, outside its stroke [-260 mm, 500 mm]"),
+        "a stroke in mm",
+    );
+    // (c) A design file's error starts with its path, once.
+    let dir = out_dir("check-messages");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("badgate1.toml");
+    std::fs::write(
+        &file,
+        "robot = \"3rpr\"\n[[requirement]]\nname = \"a\"\nmeasure = \"position\"\nmax = \"1mm\"\n\
+         region = \"disc:10mm\"\n",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let r = run(&["check", f]);
+    r.expect_code(2);
+    r.check(
+        r.stderr()
+            == format!(
+                "robacc-verify: error: {f}:6:10: requirement[1].region: \"disc:10mm\": unknown \
+                 region kind \"disc\": did you mean disk? (expected disk:R[@x,y], \
+                 box:x0,x1,y0,y1 or polygon:x,y;...)\n"
+            ),
+        "no FILE: prefix, did you mean disk",
+    );
+    let missing = dir.join("missing.toml");
+    let r = run(&["check", missing.to_str().unwrap()]);
+    r.expect_code(2);
+    r.check(
+        r.stderr().starts_with(&format!(
+            "robacc-verify: error: {}: cannot read",
+            missing.display()
+        )),
+        "a missing file named once",
+    );
+    // (d) did you mean, on the command line too.
+    let r = run(&["region", "--robot", "3rpr", "--region", "disc:10mm"]);
+    r.expect_code(2);
+    r.check(
+        r.stderr().contains(
+            "error: --region: \"disc:10mm\": unknown region kind \"disc\": did you mean disk?",
+        ),
+        "did you mean disk",
+    );
+    // (e) One segment is a segment.
+    let r = run(&[
+        "path",
+        "--robot",
+        "3rpr",
+        "--line",
+        "0,0,0..0.01,0,0",
+        "--gap",
+        "1e-2",
+    ]);
+    r.expect_code(0);
+    r.check(
+        r.stdout().contains("path of 2 vertices (1 segment)"),
+        "singular segment",
+    );
+}

@@ -770,7 +770,7 @@ fn error_messages_verbatim() {
         .unwrap_err();
     assert_eq!(
         e.to_string(),
-        "pose is not reachable: leg 1 cannot reach: B1 is 0.583095 m from A1, the links reach [0, 0.5] m"
+        "pose is not reachable: leg 1 cannot reach: B1 is 583.095 mm from A1, the links reach 0 mm to 500 mm"
     );
     std::fs::remove_dir_all(&dir).ok();
 }

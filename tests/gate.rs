@@ -348,7 +348,14 @@ fn each_bad_field_has_its_one_line_error() {
             "poses = [[\"0\", \"0\", \"0\"]]",
             "region = \"circle:0.1\"",
             "line 7, column 10: requirement[1].region: \"circle:0.1\": unknown region kind \
-             \"circle\"",
+             \"circle\" (expected disk:R[@x,y], box:x0,x1,y0,y1 or polygon:x,y;...)",
+        ),
+        (
+            "poses = [[\"0\", \"0\", \"0\"]]",
+            "region = \"disc:10mm\"",
+            "line 7, column 10: requirement[1].region: \"disc:10mm\": unknown region kind \
+             \"disc\": did you mean disk? (expected disk:R[@x,y], box:x0,x1,y0,y1 or \
+             polygon:x,y;...)",
         ),
         (
             "poses = [[\"0\", \"0\", \"0\"]]",

@@ -37,9 +37,30 @@ impl InputError {
     }
 }
 
+impl InputError {
+    /// An error about an input file: the message as it is when it starts with the file's
+    /// path (`gate.toml:36:11: …`), else prefixed with the path (not with `FILE`).
+    pub fn in_file(file: &std::path::Path, message: impl fmt::Display) -> InputError {
+        let path = file.display().to_string();
+        let m = message.to_string();
+        InputError {
+            arg: "",
+            message: if m.starts_with(&path) {
+                m
+            } else {
+                format!("{path}: {m}")
+            },
+        }
+    }
+}
+
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.arg, self.message)
+        if self.arg.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.arg, self.message)
+        }
     }
 }
 

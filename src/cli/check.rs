@@ -64,18 +64,12 @@ pub struct CheckArgs {
 }
 
 pub fn run_check(a: &CheckArgs) -> Result<Outcome, Failure> {
-    let design = Design::load(&a.file).map_err(|e| InputError::new("FILE", e))?;
+    let in_file = |e: &dyn std::fmt::Display| InputError::in_file(&a.file, e);
+    let design = Design::load(&a.file).map_err(|e| in_file(&e))?;
     if design.requirements.is_empty() {
-        return Err(InputError::new(
-            "FILE",
-            format!(
-                "{}: no [[requirement]] tables: nothing to check",
-                a.file.display()
-            ),
-        )
-        .into());
+        return Err(in_file(&"no [[requirement]] tables: nothing to check").into());
     }
-    let robot = gate::robot_of(&design).map_err(|e| InputError::new("FILE", e))?;
+    let robot = gate::robot_of(&design).map_err(|e| in_file(&e))?;
     let defaults = Options::default();
     let options = Options {
         max_boxes: match &a.max_boxes {
@@ -103,7 +97,7 @@ pub fn run_check(a: &CheckArgs) -> Result<Outcome, Failure> {
             .install(run),
         None => run(),
     };
-    let report = result.map_err(|e| InputError::new("FILE", e))?;
+    let report = result.map_err(|e| in_file(&e))?;
     let text = match a.format {
         Format::Table => junit::summary(&report),
         Format::Json => {

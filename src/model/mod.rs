@@ -107,6 +107,23 @@ pub trait Model<const N: usize>: Send + Sync {
     fn actual_pose(&self, nom: &Self::Nominal<f64>, d: &[f64; N]) -> [f64; N];
 }
 
+/// A length in metres as millimetres for messages, to 6 significant digits without trailing
+/// zeros (`0.019999999999999962` → `20 mm`, `1.044030650891055` → `1044.03 mm`).
+pub(crate) fn mm(x_m: f64) -> String {
+    let x = x_m * 1e3;
+    if !x.is_finite() || x == 0.0 {
+        return format!("{} mm", if x == 0.0 { 0.0 } else { x });
+    }
+    let decimals = (5 - x.abs().log10().floor() as i32).max(0) as usize;
+    let t = format!("{x:.decimals$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &t
+    };
+    format!("{} mm", if t == "-0" { "0" } else { t })
+}
+
 /// Rejects pose coordinates that are not finite or absurdly large (|x| > 1e3 m, |angle| > 1e3
 /// rad), before any kinematics: such inputs would otherwise overflow into misleading
 /// singularity reports.
@@ -279,6 +296,7 @@ pub(crate) fn half_angle_rotation<S: Scalar>(tau: S) -> (S, S) {
 
 #[cfg(test)]
 mod tests {
+
     //! The check values of the README ("The robots and their conventions"), through the generic models (float estimates
     //! and interval enclosures), independently of `crate::kin`.
     use super::agile_eye::AgileEye;
@@ -352,5 +370,16 @@ mod tests {
             .unwrap();
         let g = m.residual(&nom, &[Interval::ZERO; 3], &[Interval::ZERO; 3]);
         assert!(g.iter().all(|v| v.contains(0.0) && v.mag() < 1e-14));
+    }
+
+    #[test]
+    fn millimetres_for_messages() {
+        use super::mm;
+        assert_eq!(mm(0.019999999999999962), "20 mm");
+        assert_eq!(mm(0.5800000000000001), "580 mm");
+        assert_eq!(mm(1.044030650891055), "1044.03 mm");
+        assert_eq!(mm(0.583095189), "583.095 mm");
+        assert_eq!(mm(0.0), "0 mm");
+        assert_eq!(mm(-1.2e-6), "-0.0012 mm");
     }
 }

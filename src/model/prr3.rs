@@ -165,12 +165,12 @@ impl Model<3> for Prr3 {
             if !disc.certainly_positive() {
                 if (-disc).certainly_positive() {
                     return Err(PoseError::Unreachable(format!(
-                        "leg {} is too short (the platform joint C{} is {:.6} m from guide {}, link is {} m)",
+                        "leg {} is too short (the platform joint C{} is {} from guide {}, link is {})",
                         i + 1,
                         i + 1,
-                        nd.estimate().abs(),
+                        super::mm(nd.estimate().abs()),
                         i + 1,
-                        leg.length.f
+                        super::mm(leg.length.f)
                     )));
                 }
                 return Err(PoseError::Singular(format!(

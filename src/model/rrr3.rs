@@ -119,13 +119,13 @@ impl Model<3> for Rrr3 {
             if !sg2.certainly_positive() {
                 if (-sg2).certainly_positive() {
                     return Err(PoseError::Unreachable(format!(
-                        "leg {} cannot reach: B{} is {:.6} m from A{}, the links reach [{}, {}] m",
+                        "leg {} cannot reach: B{} is {} from A{}, the links reach {} to {}",
                         i + 1,
                         i + 1,
-                        dn.estimate(),
+                        super::mm(dn.estimate()),
                         i + 1,
-                        (leg.proximal.f - leg.distal.f).abs(),
-                        leg.proximal.f + leg.distal.f
+                        super::mm((leg.proximal.f - leg.distal.f).abs()),
+                        super::mm(leg.proximal.f + leg.distal.f)
                     )));
                 }
                 return Err(PoseError::Singular(format!(

@@ -52,13 +52,18 @@ impl Words {
             } else {
                 (lo.f, hi.f)
             };
+            let (q_s, range) = if self.unit == "m" {
+                let q = super::mm(q.estimate());
+                (q, format!("[{}, {}]", super::mm(lo_s), super::mm(hi_s)))
+            } else {
+                let q = format!("{:.6} {}", q.estimate(), self.unit);
+                (q, format!("[{lo_s}, {hi_s}] {}", self.unit))
+            };
             return Err(PoseError::Unreachable(format!(
-                "{} {} {} {:.6} {unit}, outside its stroke [{lo_s}, {hi_s}] {unit}",
+                "{} {} {} {q_s}, outside its stroke {range}",
                 self.joint,
                 i + 1,
                 self.nominal,
-                q.estimate(),
-                unit = self.unit
             )));
         }
         Ok(Some([lo_b, hi_b]))

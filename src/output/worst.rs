@@ -242,11 +242,14 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
             format_sig(sigma[0].f.to_degrees(), 6, Round::Nearest),
             format_sig(sigma[1].f.to_degrees(), 6, Round::Nearest)
         ),
-        PoseSet::Path { vertices } => format!(
-            "path of {} vertices ({} segments)",
-            vertices.len(),
-            vertices.len() - 1
-        ),
+        PoseSet::Path { vertices } => {
+            let (n, s) = (vertices.len(), vertices.len().saturating_sub(1));
+            format!(
+                "path of {n} {} ({s} {})",
+                if n == 1 { "vertex" } else { "vertices" },
+                if s == 1 { "segment" } else { "segments" }
+            )
+        }
     };
     out.push_str(&wrap(
         &format!(

@@ -106,7 +106,18 @@ impl Region {
                 }
                 Region::Polygon(pts)
             }
-            k => return Err(bad(format!("unknown region kind {k:?}"))),
+            k => {
+                // The kinds are few and short: one or two edits away is a slip (`disc`).
+                let near = ["disk", "box", "polygon"]
+                    .into_iter()
+                    .filter(|n| strsim::levenshtein(&k.to_ascii_lowercase(), n) <= 2)
+                    .min_by_key(|n| strsim::levenshtein(&k.to_ascii_lowercase(), n));
+                let hint = near.map_or(String::new(), |n| format!(": did you mean {n}?"));
+                return Err(bad(format!(
+                    "unknown region kind {k:?}{hint} (expected disk:R[@x,y], box:x0,x1,y0,y1 \
+                     or polygon:x,y;...)"
+                )));
+            }
         };
         let (lo, hi) = region.enclosure();
         if !(lo.iter().chain(&hi).all(|v| v.is_finite())) {
