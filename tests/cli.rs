@@ -1618,3 +1618,95 @@ fn messages_in_a_designers_units() {
         "singular segment",
     );
 }
+
+/// One grammar: `map` takes lists of layers, `region` ranges; each given the other form says
+/// which it expects and why (issue 24, item 2).
+#[test]
+fn lists_for_map_ranges_for_region() {
+    let dir = out_dir("grammar");
+    let d = dir.to_str().unwrap();
+    for (args, want) in [
+        (
+            &[
+                "map",
+                "--robot",
+                "3rpr",
+                "--region",
+                "disk:0.05",
+                "--phi",
+                "0deg..10deg",
+                "--out",
+                d,
+            ][..],
+            "robacc-verify: error: --phi: \"0deg..10deg\": a map takes a list of layers (e.g. \
+             0deg,10deg), one map each; a range a..b is for `region`, which covers every value \
+             from a to b\n",
+        ),
+        (
+            &[
+                "map",
+                "--robot",
+                "agile-eye",
+                "--sigma",
+                "0deg..10deg",
+                "--out",
+                d,
+            ][..],
+            "robacc-verify: error: --sigma: \"0deg..10deg\": a map takes a list of layers (e.g. \
+             0deg,10deg), one map each; a range a..b is for `region`, which covers every value \
+             from a to b\n",
+        ),
+        (
+            &[
+                "region",
+                "--robot",
+                "3rpr",
+                "--region",
+                "disk:10mm",
+                "--phi",
+                "0deg,10deg",
+            ][..],
+            "robacc-verify: error: --phi: phi \"0deg,10deg\": expected a range a..b (e.g. \
+             0deg..10deg) or one value, not a list: a study covers every value from a to b; a \
+             list of layers (one map each) is for `map`\n",
+        ),
+        (
+            &[
+                "region",
+                "--robot",
+                "agile-eye",
+                "--theta-max",
+                "10deg",
+                "--sigma",
+                "0deg,10deg",
+            ][..],
+            "robacc-verify: error: --sigma: sigma \"0deg,10deg\": expected a range a..b (e.g. \
+             0deg..10deg) or one value, not a list: a study covers every value from a to b; a \
+             list of layers (one map each) is for `map`\n",
+        ),
+    ] {
+        let r = run(args);
+        r.expect_code(2);
+        r.check(r.stdout().is_empty(), "nothing on stdout");
+        r.check(r.stderr() == want, &format!("stderr is {want:?}"));
+    }
+    assert!(!dir.exists(), "nothing written");
+    // Each form where it belongs still works.
+    let r = run(&[
+        "map",
+        "--robot",
+        "3rpr",
+        "--region",
+        "disk:0.01",
+        "--phi",
+        "0deg,10deg",
+        "--grid",
+        "2",
+        "--out",
+        d,
+        "--no-plots",
+        "--quiet",
+    ]);
+    r.expect_code(0);
+    r.check(r.stdout().contains("phi=10deg"), "two layers");
+}

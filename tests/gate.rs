@@ -364,6 +364,13 @@ fn each_bad_field_has_its_one_line_error() {
         ),
         (
             "poses = [[\"0\", \"0\", \"0\"]]",
+            "region = \"disk:0.1\"\nphi = \"0deg,10deg\"",
+            "line 8, column 7: requirement[1].phi: phi \"0deg,10deg\": expected a range a..b \
+             (e.g. 0deg..10deg) or one value, not a list: a study covers every value from a to \
+             b; a list of layers (one map each) is for `map`",
+        ),
+        (
+            "poses = [[\"0\", \"0\", \"0\"]]",
             "poses = [[\"0\", \"0\"]]",
             "line 7, column 10: requirement[1].poses[1]: expected a pose: an array of three \
              quantities (x, y, phi), found an array of 2 values",

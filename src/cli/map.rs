@@ -51,11 +51,13 @@ pub struct MapArgs {
     #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
     region: Option<String>,
 
-    /// Planar orientations, one map layer each (e.g. 0deg,10deg). [default: 0deg]
+    /// Planar orientations, a list: one map layer each (e.g. 0deg,10deg; a range a..b is for
+    /// `region`). [default: 0deg]
     #[arg(long, value_name = "ANGLES", allow_hyphen_values = true)]
     phi: Option<String>,
 
-    /// Spherical robots: torsions sigma, one polar map each (e.g. 0deg,30deg,60deg).
+    /// Spherical robots: torsions sigma, a list: one polar map each (e.g. 0deg,30deg,60deg;
+    /// a range a..b is for `region`).
     #[arg(long, value_name = "ANGLES", allow_hyphen_values = true)]
     sigma: Option<String>,
 
@@ -150,7 +152,19 @@ pub struct MergeArgs {
 
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
+/// A list of angles `a,b,...` (the layers of a map); a range `a..b` is refused with what a map
+/// takes instead (a range is a region study's).
 fn angles(text: &str, arg: &'static str) -> Result<Vec<f64>, InputError> {
+    if text.contains("..") {
+        return Err(InputError::new(
+            arg,
+            format!(
+                "{:?}: a map takes a list of layers (e.g. 0deg,10deg), one map each; a range \
+                 a..b is for `region`, which covers every value from a to b",
+                text.trim()
+            ),
+        ));
+    }
     text.split(',')
         .map(|t| {
             parse_quantity(t.trim(), Kind::Angle)

@@ -92,7 +92,8 @@ pub struct RegionArgs {
     #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
     region: Option<String>,
 
-    /// Planar robots: the orientation range a..b (or one angle). [default: 0]
+    /// Planar robots: the orientation range a..b (or one angle), every value from a to b (a
+    /// list of layers a,b is for `map`). [default: 0]
     #[arg(long, value_name = "A..B", allow_hyphen_values = true)]
     phi: Option<String>,
 

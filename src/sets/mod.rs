@@ -133,6 +133,13 @@ pub fn parse_range(text: &str, kind: Kind, what: &str) -> Result<[Real; 2], SetE
     let one = |s: &str| -> Result<Real, SetError> {
         parse_quantity(s.trim(), kind).map_err(|e| SetError::Spec(format!("{what} {text:?}: {e}")))
     };
+    if text.contains(',') && !text.contains("..") {
+        return Err(SetError::Spec(format!(
+            "{what} {text:?}: expected a range a..b (e.g. 0deg..10deg) or one value, not a \
+             list: a study covers every value from a to b; a list of layers (one map each) is \
+             for `map`"
+        )));
+    }
     let r = match text.split_once("..") {
         Some((a, b)) => {
             let r = [one(a)?, one(b)?];
@@ -173,6 +180,8 @@ mod tests {
         assert!(r[1].iv.inf() < r[1].iv.sup());
         let five = Real::decimal("0.005").unwrap();
         assert_eq!(parse_range("5mm", Kind::Length, "x").unwrap(), [five, five]);
+        let e = parse_range("0deg,10deg", Kind::Angle, "phi").unwrap_err();
+        assert!(e.to_string().contains("expected a range a..b"), "{e}");
         let e = parse_range("10deg..0deg", Kind::Angle, "phi").unwrap_err();
         assert!(e.to_string().contains("a ≤ b"), "{e}");
         // Ends in the same gap between two doubles: not ordered exactly, refused (reversed
