@@ -1710,3 +1710,34 @@ fn lists_for_map_ranges_for_region() {
     r.expect_code(0);
     r.check(r.stdout().contains("phi=10deg"), "two layers");
 }
+
+/// The plots' footer counts the unreachable (light grey) nodes as it counts the hatched ones,
+/// and says when the 3-RPR's singularity circle lies outside the plot (issue 24, item 6).
+#[test]
+fn plot_footers_count_unreachable_nodes() {
+    let dir = out_dir("plot-footer");
+    let d = dir.to_str().unwrap();
+    let r = run(&[
+        "map", "--robot", "3prr", "--region", "disk:0.3", "--grid", "11", "--method", "corners",
+        "--out", d, "--quiet",
+    ]);
+    r.expect_code(3);
+    let csv = std::fs::read_to_string(dir.join("nodes.csv")).unwrap();
+    let unreachable = csv.lines().filter(|l| l.contains(",unreachable,")).count();
+    r.check(unreachable > 0, "some nodes are unreachable");
+    let svg = std::fs::read_to_string(dir.join("position_phi0deg.svg")).unwrap();
+    let want = format!("light grey: unreachable ({unreachable})");
+    r.check(svg.contains(&want), &format!("the footer says {want:?}"));
+    let dir = out_dir("plot-circle");
+    let d = dir.to_str().unwrap();
+    let r = run(&[
+        "map", "--robot", "3rpr", "--region", "disk:0.1", "--grid", "5", "--method", "corners",
+        "--out", d, "--quiet",
+    ]);
+    r.expect_code(0);
+    let svg = std::fs::read_to_string(dir.join("position_phi0deg.svg")).unwrap();
+    r.check(
+        svg.contains("light grey: unreachable (0); Type 2 singularity circle outside the plot"),
+        "the circle is said to be outside",
+    );
+}

@@ -229,6 +229,62 @@ fn frame(domain: &Domain) -> ([f64; 2], [f64; 2]) {
     }
 }
 
+/// The parts of a polyline inside the box `[lo, hi]` (each segment clipped, Liang–Barsky),
+/// as polylines: a curve leaving the box is cut at the frame, never drawn along it.
+fn clip_polyline(points: &[(f64, f64)], lo: [f64; 2], hi: [f64; 2]) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for w in points.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let d = (q.0 - p.0, q.1 - p.1);
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        let mut inside = true;
+        for (num, den) in [
+            (p.0 - lo[0], -d.0),
+            (hi[0] - p.0, d.0),
+            (p.1 - lo[1], -d.1),
+            (hi[1] - p.1, d.1),
+        ] {
+            // The segment is inside where den·t ≤ num.
+            if den == 0.0 {
+                if num < 0.0 {
+                    inside = false;
+                }
+            } else {
+                let t = num / den;
+                if den < 0.0 {
+                    t0 = t0.max(t);
+                } else {
+                    t1 = t1.min(t);
+                }
+            }
+        }
+        if !inside || t0 > t1 {
+            if !cur.is_empty() {
+                out.push(std::mem::take(&mut cur));
+            }
+            continue;
+        }
+        let a = (p.0 + t0 * d.0, p.1 + t0 * d.1);
+        let b = (p.0 + t1 * d.0, p.1 + t1 * d.1);
+        if cur.last() != Some(&a) {
+            if !cur.is_empty() {
+                out.push(std::mem::take(&mut cur));
+            }
+            cur.push(a);
+        }
+        cur.push(b);
+        if t1 < 1.0 {
+            out.push(std::mem::take(&mut cur));
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out.retain(|piece| piece.len() >= 2);
+    out
+}
+
 /// The node nearest a data point.
 fn node_at<'a>(domain: &Domain, layer: &Layer<'a>, x: f64, y: f64) -> Option<&'a NodeResult> {
     let n = layer.n;
@@ -450,6 +506,7 @@ fn draw<DB: DrawingBackend>(
         })
         .count();
     let uncert = shades.iter().filter(|v| **v == Shade::Uncertified).count();
+    let unreachable = shades.iter().filter(|v| **v == Shade::Unreachable).count();
     let measure = &map.params.measures[s.measure];
     let lname = match domain {
         Domain::Planar { .. } => "φ",
@@ -464,14 +521,36 @@ fn draw<DB: DrawingBackend>(
     let root = root
         .titled(&title, (FAMILY, 19).into_font())
         .map_err(&err)?;
-    let foot = format!(
-        "{nodes_here} nodes, {certified} certified ({}%); hatched: no proved bound ({uncert}); light grey: unreachable{}",
-        share_pct(certified, nodes_here),
-        if map.params.robot == "3rpr" && matches!(domain, Domain::Planar { .. }) {
-            "; red: Type 2 singularity circle"
-        } else {
-            ""
+    let (lo, hi) = frame(&domain);
+    // The built-in 3-RPR's Type 2 singularity circle, clipped to the frame (only what lies
+    // inside is drawn; none of it may).
+    let singular: Vec<Vec<(f64, f64)>> = match &domain {
+        Domain::Planar { .. } if map.params.robot == "3rpr" => {
+            let r = (0.35f64 * 0.35 + 0.1 * 0.1 - 2.0 * 0.35 * 0.1 * lv.cos()).sqrt();
+            let circle: Vec<(f64, f64)> = (0..=720)
+                .map(|k| {
+                    let a = (k as f64 / 2.0).to_radians();
+                    (r * a.cos(), r * a.sin())
+                })
+                .collect();
+            clip_polyline(&circle, lo, hi)
         }
+        _ => Vec::new(),
+    };
+    let circle_note = match &domain {
+        Domain::Planar { .. } if map.params.robot == "3rpr" => {
+            if singular.is_empty() {
+                "; Type 2 singularity circle outside the plot"
+            } else {
+                "; red: Type 2 singularity circle"
+            }
+        }
+        _ => "",
+    };
+    let foot = format!(
+        "{nodes_here} nodes, {certified} certified ({}%); hatched: no proved bound ({uncert}); \
+         light grey: unreachable ({unreachable}){circle_note}",
+        share_pct(certified, nodes_here),
     );
     let (main, bottom) = root.split_vertically(SIZE.1 as i32 - 50);
     bottom
@@ -480,7 +559,6 @@ fn draw<DB: DrawingBackend>(
     // A square plotting area: the left part is as wide as the plot is high, plus the labels.
     let main_h = main.dim_in_pixel().1 as i32;
     let (left, right) = main.split_horizontally((main_h + 20).min(SIZE.0 as i32 - 150));
-    let (lo, hi) = frame(&domain);
     let (xd, yd) = match domain {
         Domain::Planar { .. } => ("x (m)", "y (m)"),
         Domain::Polar { .. } => ("θ cos φ (deg)", "θ sin φ (deg)"),
@@ -563,15 +641,12 @@ fn draw<DB: DrawingBackend>(
     }
     // Overlays.
     match &domain {
-        Domain::Planar { .. } if map.params.robot == "3rpr" => {
-            let r = (0.35f64 * 0.35 + 0.1 * 0.1 - 2.0 * 0.35 * 0.1 * lv.cos()).sqrt();
-            let circle = (0..=360).map(|k| {
-                let a = (k as f64).to_radians();
-                (r * a.cos(), r * a.sin())
-            });
-            chart
-                .draw_series(LineSeries::new(circle, RED.stroke_width(2)))
-                .map_err(&err)?;
+        Domain::Planar { .. } => {
+            for piece in singular {
+                chart
+                    .draw_series(LineSeries::new(piece, RED.stroke_width(2)))
+                    .map_err(&err)?;
+            }
         }
         Domain::Polar { theta_max, .. } => {
             let tm = theta_max.to_degrees();
@@ -607,7 +682,6 @@ fn draw<DB: DrawingBackend>(
                     .map_err(&err)?;
             }
         }
-        _ => {}
     }
     // The colour bar, drawn by hand (linear or logarithmic ticks).
     let (bw, bh) = right.dim_in_pixel();
@@ -665,6 +739,40 @@ fn draw<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn curves_are_clipped_to_the_frame_not_clamped() {
+        let (lo, hi) = ([-1.0, -1.0], [1.0, 1.0]);
+        // Wholly inside: one piece, as given.
+        let p = [(0.0, 0.0), (0.5, 0.0), (0.5, 0.5)];
+        assert_eq!(clip_polyline(&p, lo, hi), vec![p.to_vec()]);
+        // Wholly outside: nothing (not a line along the frame).
+        assert!(clip_polyline(&[(2.0, 0.0), (2.0, 3.0), (3.0, 3.0)], lo, hi).is_empty());
+        // Out, in, out: one piece cut at the frame.
+        let c = clip_polyline(&[(-2.0, 0.0), (0.0, 0.0), (2.0, 0.0)], lo, hi);
+        assert_eq!(c, vec![vec![(-1.0, 0.0), (0.0, 0.0), (1.0, 0.0)]]);
+        // In, out, in: two pieces.
+        let c = clip_polyline(&[(0.0, 0.0), (0.0, 3.0), (0.5, 0.0)], lo, hi);
+        assert_eq!(c.len(), 2);
+        assert!(c
+            .iter()
+            .flatten()
+            .all(|&(x, y)| x.abs() <= 1.0 && y.abs() <= 1.0));
+        // A circle of radius 1.25 about a frame of half-width 1: four corner arcs, every
+        // point inside.
+        let circle: Vec<(f64, f64)> = (0..=720)
+            .map(|k| {
+                let a = (k as f64 / 2.0).to_radians();
+                (1.25 * a.cos(), 1.25 * a.sin())
+            })
+            .collect();
+        let c = clip_polyline(&circle, lo, hi);
+        assert_eq!(c.len(), 4);
+        assert!(c
+            .iter()
+            .flatten()
+            .all(|&(x, y)| x.abs() <= 1.0 + 1e-12 && y.abs() <= 1.0 + 1e-12));
+    }
 
     #[test]
     fn colours_run_from_viridis_start_to_end() {
