@@ -1410,6 +1410,26 @@ fn map_takes_a_design_file_and_agrees_with_pose() {
         "the hexapod is refused",
     );
     r.check(!dir.exists(), "nothing written");
+    for args in [
+        &["region", "--robot", "hexapod", "--region", "disk:1mm"][..],
+        &[
+            "path",
+            "--robot",
+            "hexapod",
+            "--line",
+            "0,0,0.5,0,0,0..0,0,0.5,0,0,1deg",
+        ][..],
+    ] {
+        let r = run(args);
+        r.expect_code(2);
+        r.check(
+            r.stderr().contains(
+                "error: --robot: robot hexapod (gough-stewart) has 6 joints: region and path \
+                 studies are for the planar and spherical (3-DOF) families for now",
+            ),
+            "the hexapod is refused naming --robot",
+        );
+    }
 }
 
 /// `Robot::by_name` does not offer design files, `Robot::resolve` does; both name the nearest

@@ -128,6 +128,7 @@ fn set_arg(e: &SetError) -> &'static str {
         ("phi", "--phi"),
         ("sigma", "--sigma"),
         ("theta_max", "--theta-max"),
+        ("robot ", "--robot"),
     ] {
         if t.starts_with(needle) {
             return arg;
@@ -136,14 +137,30 @@ fn set_arg(e: &SetError) -> &'static str {
     "--region"
 }
 
+/// The robot, a built-in name or a design file; the studies are for the 3-DOF families, so a
+/// robot with another number of joints is refused here, naming `--robot`.
 fn robot_of(c: &Common) -> Result<Robot, InputError> {
-    Robot::resolve(c.robot.trim(), c.working_mode.as_deref()).map_err(|e| {
+    let robot = Robot::resolve(c.robot.trim(), c.working_mode.as_deref()).map_err(|e| {
         let arg = match e {
             RobotError::WorkingMode(_) | RobotError::NoWorkingModes(_) => "--working-mode",
             _ => "--robot",
         };
         InputError::new(arg, e)
-    })
+    })?;
+    if robot.dof() != 3 {
+        return Err(InputError::new(
+            "--robot",
+            format!(
+                "robot {} ({}) has {} joints: region and path studies are for the planar and \
+                 spherical (3-DOF) families for now; for it use `pose`, or `check` with a list \
+                 of poses",
+                robot.name(),
+                robot.family(),
+                robot.dof()
+            ),
+        ));
+    }
+    Ok(robot)
 }
 
 /// The three values of a 3-joint robot (the worst-case studies are for those for now).
