@@ -1538,6 +1538,12 @@ fn help_is_current_and_fits_100_columns() {
                 &format!("line too wide: {line:?}"),
             );
         }
+        let r = run(&[cmd, "-h"]);
+        r.expect_code(0);
+        for line in r.stdout().lines() {
+            let wide = line.chars().count() > 100;
+            r.check(!wide, &format!("-h line too wide: {line:?}"));
+        }
     }
 }
 

@@ -74,9 +74,11 @@ enum Command {
 /// The width `--help` is laid out for (clap is built without its `wrap_help` feature).
 const HELP_WIDTH: usize = 100;
 
-/// `text` broken at spaces into lines of at most `width` characters (a longer word stays
-/// whole); line breaks already in it are kept.
+/// `text` broken at spaces into lines of at most `width` characters (a longer word, or
+/// `[default: x]`, stays whole); line breaks already in it are kept.
 fn wrap_text(text: &str, width: usize) -> String {
+    // `[default: x]` stays on one line.
+    let text = text.replace("[default: ", "[default:\u{a0}");
     let mut out = Vec::new();
     for line in text.lines() {
         let mut cur = String::new();
@@ -91,7 +93,7 @@ fn wrap_text(text: &str, width: usize) -> String {
         }
         out.push(cur);
     }
-    out.join("\n")
+    out.join("\n").replace('\u{a0}', " ")
 }
 
 /// `cmd` and its subcommands with every argument's help wrapped to fit `width` columns: the
@@ -111,7 +113,33 @@ fn wrapped(cmd: ClapCommand, width: usize) -> ClapCommand {
         .unwrap_or(0);
     let short_width = width.saturating_sub(flag_width + 2).max(40);
     let cmd = cmd.mut_args(|a| {
-        let help = a.get_help().map(|h| wrap_text(&h.to_string(), short_width));
+        // `-h` appends ` [default: …]` and ` [possible values: …]` to the last line: when they
+        // would not fit, they go on a line of their own.
+        let defaults: Vec<String> = a
+            .get_default_values()
+            .iter()
+            .map(|v| v.to_string_lossy().into_owned())
+            .collect();
+        let values: Vec<String> = a
+            .get_possible_values()
+            .iter()
+            .map(|v| v.get_name().to_string())
+            .collect();
+        let mut suffix = 0;
+        if !defaults.is_empty() {
+            suffix += " [default: ]".len() + defaults.join(", ").len();
+        }
+        if !values.is_empty() {
+            suffix += " [possible values: ]".len() + values.join(", ").len();
+        }
+        let help = a.get_help().map(|h| {
+            let mut t = wrap_text(&h.to_string(), short_width);
+            let last = t.rsplit('\n').next().map_or(0, |l| l.chars().count());
+            if a.get_action().takes_values() && suffix > 0 && last + suffix > short_width {
+                t.push('\n');
+            }
+            t
+        });
         let long = a
             .get_long_help()
             .or(a.get_help())
