@@ -155,7 +155,8 @@ pub struct WorstReport {
 /// report ([`WorstReport::failed`], status `NotCertified`).
 ///
 /// ```
-/// use robacc_verify::study::worst::{certify_worst, PoseSet, WorstSpec};
+/// use robacc_verify::sets::PoseSet;
+/// use robacc_verify::study::worst::{certify_worst, WorstSpec};
 /// use robacc_verify::{Options, Robot, Status};
 ///
 /// let robot = Robot::by_name("3rpr", None).unwrap();
