@@ -1335,3 +1335,435 @@ fn branch_refusals_a_designer_can_act_on() {
         &format!("orientation about {deg} deg"),
     );
 }
+
+/// A fresh directory for one test's outputs.
+fn out_dir(name: &str) -> std::path::PathBuf {
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// A design file is a robot for `map` as for every other subcommand (issue 24, item 1), and a
+/// node's certificate is the one `pose` gives at the same pose.
+#[test]
+fn map_takes_a_design_file_and_agrees_with_pose() {
+    let dir = out_dir("map-design");
+    let d = dir.to_str().unwrap();
+    let design = "examples/designs/3rrr.toml";
+    let r = run(&[
+        "map",
+        "--robot",
+        design,
+        "--region",
+        "disk:50mm",
+        "--grid",
+        "11",
+        "--out",
+        d,
+        "--no-plots",
+        "--quiet",
+    ]);
+    r.expect_code(0);
+    r.check(
+        r.stdout()
+            .contains("position phi=0deg: 81 nodes, 81 certified"),
+        "81 nodes",
+    );
+    let csv = std::fs::read_to_string(dir.join("nodes.csv")).expect("nodes.csv");
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |k: &str| head.iter().position(|h| *h == k).unwrap();
+    let node: Vec<&str> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .find(|f| f[col("x_m")] == "0.0" && f[col("y_m")] == "-0.05")
+        .expect("the node (0, -50 mm)");
+    let p = pose_json(design, "0,-0.05,0", &[]);
+    p.expect_code(0);
+    let v = p.json();
+    for (key, unit) in [("position", "m"), ("orientation", "rad")] {
+        for end in ["lower", "upper"] {
+            let at_node: f64 = node[col(&format!("{key}_{end}_{unit}"))].parse().unwrap();
+            let at_pose = num(&p, &v, &format!("/measures/{key}/{end}"));
+            p.check(
+                at_node == at_pose,
+                &format!("{key} {end}: map {at_node}, pose {at_pose}"),
+            );
+        }
+    }
+    // The hexapod has no map, and says so (before anything is written).
+    let dir = out_dir("map-hexapod");
+    let r = run(&[
+        "map",
+        "--robot",
+        "hexapod",
+        "--region",
+        "disk:50mm",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    r.expect_code(2);
+    r.check(
+        r.stderr().contains(
+            "error: --robot: robot hexapod (gough-stewart) has 6 joints: maps are for the planar \
+             and spherical (3-DOF) families",
+        ),
+        "the hexapod is refused",
+    );
+    r.check(!dir.exists(), "nothing written");
+    for args in [
+        &["region", "--robot", "hexapod", "--region", "disk:1mm"][..],
+        &[
+            "path",
+            "--robot",
+            "hexapod",
+            "--line",
+            "0,0,0.5,0,0,0..0,0,0.5,0,0,1deg",
+        ][..],
+    ] {
+        let r = run(args);
+        r.expect_code(2);
+        r.check(
+            r.stderr().contains(
+                "error: --robot: robot hexapod (gough-stewart) has 6 joints: region and path \
+                 studies are for the planar and spherical (3-DOF) families for now",
+            ),
+            "the hexapod is refused naming --robot",
+        );
+    }
+}
+
+/// `Robot::by_name` does not offer design files, `Robot::resolve` does; both name the nearest
+/// built-in.
+#[test]
+fn unknown_robot_names_say_what_is_accepted() {
+    use robacc_verify::certify::robots::Robot;
+    let e = Robot::by_name("3rp", None).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "unknown robot '3rp': did you mean 3rpr? (known: 3rpr, 3prr, agile-eye, hexapod)"
+    );
+    let e = Robot::resolve("3rp", None).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "unknown robot '3rp': did you mean 3rpr? (known: 3rpr, 3prr, agile-eye, hexapod; or a \
+         design file ending in .toml or .json)"
+    );
+    let e = Robot::resolve("scara", None).unwrap_err().to_string();
+    assert!(e.starts_with("unknown robot 'scara' (known: "), "{e}");
+    let out = out_dir("unknown-robot");
+    let out = out.to_str().unwrap();
+    let cases: &[&[&str]] = &[
+        &["pose", "--pose", "0,0,0"],
+        &["map", "--region", "disk:1mm", "--out", out],
+        &["region", "--region", "disk:1mm"],
+        &["path", "--line", "0,0,0..0.001,0,0"],
+    ];
+    for args in cases {
+        let mut a = args.to_vec();
+        a.extend(["--robot", "3rp"]);
+        let r = run(&a);
+        r.expect_code(2);
+        r.check(
+            r.stderr().starts_with(
+                "robacc-verify: error: --robot: unknown robot '3rp': did you mean 3rpr? (known: \
+                 3rpr, 3prr, agile-eye, hexapod; or a design file ending in .toml or .json)",
+            ),
+            "did you mean 3rpr",
+        );
+    }
+}
+
+/// Every subcommand's help names what it takes now: the hexapod and design files, the pose
+/// of each kind of robot, ε per joint, working modes per leg (issue 24, item 3); and it fits
+/// a 100-column terminal.
+#[test]
+fn help_is_current_and_fits_100_columns() {
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "pose",
+            &[
+                "3rpr, 3prr, agile-eye, hexapod",
+                "or a design file",
+                "x,y,phi",
+                "phi,theta,sigma",
+                "x,y,z,phi,theta,sigma for the hexapod",
+                "one value for every joint or one per joint",
+                "one sign per leg",
+                "spherical-3rrr such as agile-eye",
+            ],
+        ),
+        (
+            "map",
+            &[
+                "or a design file",
+                "The hexapod (six joints) has no map",
+                "one value for every joint or one per joint",
+                "one sign per leg",
+            ],
+        ),
+        (
+            "region",
+            &[
+                "or a design file",
+                "The hexapod",
+                "one value for every joint or one per joint",
+                "one sign per leg",
+            ],
+        ),
+        (
+            "path",
+            &["or a design file", "The hexapod", "one sign per leg"],
+        ),
+        (
+            "check",
+            &["The hexapod (six joints) takes lists of poses only"],
+        ),
+    ];
+    for (cmd, wants) in cases {
+        let r = run(&[cmd, "--help"]);
+        r.expect_code(0);
+        let out = r.stdout();
+        // Words as a reader sees them, whatever the line breaks.
+        let words = out.split_whitespace().collect::<Vec<_>>().join(" ");
+        for want in *wants {
+            r.check(words.contains(want), &format!("{cmd} --help says {want:?}"));
+        }
+        r.check(
+            !out.contains("P1,P2,P3"),
+            "no three-coordinate pose placeholder",
+        );
+        for line in out.lines() {
+            r.check(
+                line.chars().count() <= 100,
+                &format!("line too wide: {line:?}"),
+            );
+        }
+        let r = run(&[cmd, "-h"]);
+        r.expect_code(0);
+        for line in r.stdout().lines() {
+            let wide = line.chars().count() > 100;
+            r.check(!wide, &format!("-h line too wide: {line:?}"));
+        }
+    }
+}
+
+/// Messages in a designer's units and magnitudes (issue 24, item 4).
+#[test]
+fn messages_in_a_designers_units() {
+    // (a) On the singular circle the linearised errors are not a figure.
+    let r = run(&["pose", "--robot", "3rpr", "--pose", "0.25,0,0"]);
+    r.expect_code(3);
+    r.check(
+        r.stderr().contains(
+            "robacc-verify: not certified: the error box is too large for the assembly branch \
+             to be isolated (linearised, the errors are unbounded: position, orientation): the \
+             pose is at or next to a Type 2 singularity",
+        ),
+        "unbounded, at a singularity",
+    );
+    r.check(
+        !r.stdout().contains("803698"),
+        "no absurd figure in the report",
+    );
+    // (b) An unreachable pose in millimetres, 6 significant digits.
+    let r = run(&[
+        "pose",
+        "--robot",
+        "examples/designs/3rrr.toml",
+        "--pose",
+        "1,0,0",
+    ]);
+    r.expect_code(2);
+    r.check(
+        r.stderr()
+            == "robacc-verify: error: --pose: pose is not reachable: leg 1 cannot reach: B1 is \
+                1044.03 mm from A1, the links reach 0 mm to 500 mm\n",
+        "in mm",
+    );
+    let r = run(&["pose", "--robot", "3prr", "--pose", "1,0,0"]);
+    r.expect_code(2);
+    r.check(
+        r.stderr()
+            .contains("slider 1 would be at q = 1312.25 mm, outside its stroke [-260 mm, 500 mm]"),
+        "a stroke in mm",
+    );
+    // (c) A design file's error starts with its path, once.
+    let dir = out_dir("check-messages");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("badgate1.toml");
+    std::fs::write(
+        &file,
+        "robot = \"3rpr\"\n[[requirement]]\nname = \"a\"\nmeasure = \"position\"\nmax = \"1mm\"\n\
+         region = \"disc:10mm\"\n",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let r = run(&["check", f]);
+    r.expect_code(2);
+    r.check(
+        r.stderr()
+            == format!(
+                "robacc-verify: error: {f}:6:10: requirement[1].region: \"disc:10mm\": unknown \
+                 region kind \"disc\": did you mean disk? (expected disk:R[@x,y], \
+                 box:x0,x1,y0,y1 or polygon:x,y;...)\n"
+            ),
+        "no FILE: prefix, did you mean disk",
+    );
+    let missing = dir.join("missing.toml");
+    let r = run(&["check", missing.to_str().unwrap()]);
+    r.expect_code(2);
+    r.check(
+        r.stderr().starts_with(&format!(
+            "robacc-verify: error: {}: cannot read",
+            missing.display()
+        )),
+        "a missing file named once",
+    );
+    // (d) did you mean, on the command line too.
+    let r = run(&["region", "--robot", "3rpr", "--region", "disc:10mm"]);
+    r.expect_code(2);
+    r.check(
+        r.stderr().contains(
+            "error: --region: \"disc:10mm\": unknown region kind \"disc\": did you mean disk?",
+        ),
+        "did you mean disk",
+    );
+    // (e) One segment is a segment.
+    let r = run(&[
+        "path",
+        "--robot",
+        "3rpr",
+        "--line",
+        "0,0,0..0.01,0,0",
+        "--gap",
+        "1e-2",
+    ]);
+    r.expect_code(0);
+    r.check(
+        r.stdout().contains("path of 2 vertices (1 segment)"),
+        "singular segment",
+    );
+}
+
+/// One grammar: `map` takes lists of layers, `region` ranges; each given the other form says
+/// which it expects and why (issue 24, item 2).
+#[test]
+fn lists_for_map_ranges_for_region() {
+    let dir = out_dir("grammar");
+    let d = dir.to_str().unwrap();
+    for (args, want) in [
+        (
+            &[
+                "map",
+                "--robot",
+                "3rpr",
+                "--region",
+                "disk:0.05",
+                "--phi",
+                "0deg..10deg",
+                "--out",
+                d,
+            ][..],
+            "robacc-verify: error: --phi: \"0deg..10deg\": a map takes a list of layers (e.g. \
+             0deg,10deg), one map each; a range a..b is for `region`, which covers every value \
+             from a to b\n",
+        ),
+        (
+            &[
+                "map",
+                "--robot",
+                "agile-eye",
+                "--sigma",
+                "0deg..10deg",
+                "--out",
+                d,
+            ][..],
+            "robacc-verify: error: --sigma: \"0deg..10deg\": a map takes a list of layers (e.g. \
+             0deg,10deg), one map each; a range a..b is for `region`, which covers every value \
+             from a to b\n",
+        ),
+        (
+            &[
+                "region",
+                "--robot",
+                "3rpr",
+                "--region",
+                "disk:10mm",
+                "--phi",
+                "0deg,10deg",
+            ][..],
+            "robacc-verify: error: --phi: phi \"0deg,10deg\": expected a range a..b (e.g. \
+             0deg..10deg) or one value, not a list: a study covers every value from a to b; a \
+             list of layers (one map each) is for `map`\n",
+        ),
+        (
+            &[
+                "region",
+                "--robot",
+                "agile-eye",
+                "--theta-max",
+                "10deg",
+                "--sigma",
+                "0deg,10deg",
+            ][..],
+            "robacc-verify: error: --sigma: sigma \"0deg,10deg\": expected a range a..b (e.g. \
+             0deg..10deg) or one value, not a list: a study covers every value from a to b; a \
+             list of layers (one map each) is for `map`\n",
+        ),
+    ] {
+        let r = run(args);
+        r.expect_code(2);
+        r.check(r.stdout().is_empty(), "nothing on stdout");
+        r.check(r.stderr() == want, &format!("stderr is {want:?}"));
+    }
+    assert!(!dir.exists(), "nothing written");
+    // Each form where it belongs still works.
+    let r = run(&[
+        "map",
+        "--robot",
+        "3rpr",
+        "--region",
+        "disk:0.01",
+        "--phi",
+        "0deg,10deg",
+        "--grid",
+        "2",
+        "--out",
+        d,
+        "--no-plots",
+        "--quiet",
+    ]);
+    r.expect_code(0);
+    r.check(r.stdout().contains("phi=10deg"), "two layers");
+}
+
+/// The plots' footer counts the unreachable (light grey) nodes as it counts the hatched ones,
+/// and says when the 3-RPR's singularity circle lies outside the plot (issue 24, item 6).
+#[test]
+fn plot_footers_count_unreachable_nodes() {
+    let dir = out_dir("plot-footer");
+    let d = dir.to_str().unwrap();
+    let r = run(&[
+        "map", "--robot", "3prr", "--region", "disk:0.3", "--grid", "11", "--method", "corners",
+        "--out", d, "--quiet",
+    ]);
+    r.expect_code(3);
+    let csv = std::fs::read_to_string(dir.join("nodes.csv")).unwrap();
+    let unreachable = csv.lines().filter(|l| l.contains(",unreachable,")).count();
+    r.check(unreachable > 0, "some nodes are unreachable");
+    let svg = std::fs::read_to_string(dir.join("position_phi0deg.svg")).unwrap();
+    let want = format!("light grey: unreachable ({unreachable})");
+    r.check(svg.contains(&want), &format!("the footer says {want:?}"));
+    let dir = out_dir("plot-circle");
+    let d = dir.to_str().unwrap();
+    let r = run(&[
+        "map", "--robot", "3rpr", "--region", "disk:0.1", "--grid", "5", "--method", "corners",
+        "--out", d, "--quiet",
+    ]);
+    r.expect_code(0);
+    let svg = std::fs::read_to_string(dir.join("position_phi0deg.svg")).unwrap();
+    r.check(
+        svg.contains("light grey: unreachable (0); Type 2 singularity circle outside the plot"),
+        "the circle is said to be outside",
+    );
+}

@@ -348,12 +348,26 @@ fn each_bad_field_has_its_one_line_error() {
             "poses = [[\"0\", \"0\", \"0\"]]",
             "region = \"circle:0.1\"",
             "line 7, column 10: requirement[1].region: \"circle:0.1\": unknown region kind \
-             \"circle\"",
+             \"circle\" (expected disk:R[@x,y], box:x0,x1,y0,y1 or polygon:x,y;...)",
+        ),
+        (
+            "poses = [[\"0\", \"0\", \"0\"]]",
+            "region = \"disc:10mm\"",
+            "line 7, column 10: requirement[1].region: \"disc:10mm\": unknown region kind \
+             \"disc\": did you mean disk? (expected disk:R[@x,y], box:x0,x1,y0,y1 or \
+             polygon:x,y;...)",
         ),
         (
             "poses = [[\"0\", \"0\", \"0\"]]",
             "region = \"disk:0.1\"\nphi = \"10deg..0deg\"",
             "line 8, column 7: requirement[1].phi: phi \"10deg..0deg\": expected a..b with a ≤ b",
+        ),
+        (
+            "poses = [[\"0\", \"0\", \"0\"]]",
+            "region = \"disk:0.1\"\nphi = \"0deg,10deg\"",
+            "line 8, column 7: requirement[1].phi: phi \"0deg,10deg\": expected a range a..b \
+             (e.g. 0deg..10deg) or one value, not a list: a study covers every value from a to \
+             b; a list of layers (one map each) is for `map`",
         ),
         (
             "poses = [[\"0\", \"0\", \"0\"]]",

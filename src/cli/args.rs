@@ -37,9 +37,30 @@ impl InputError {
     }
 }
 
+impl InputError {
+    /// An error about an input file: the message as it is when it starts with the file's
+    /// path (`gate.toml:36:11: …`), else prefixed with the path (not with `FILE`).
+    pub fn in_file(file: &std::path::Path, message: impl fmt::Display) -> InputError {
+        let path = file.display().to_string();
+        let m = message.to_string();
+        InputError {
+            arg: "",
+            message: if m.starts_with(&path) {
+                m
+            } else {
+                format!("{path}: {m}")
+            },
+        }
+    }
+}
+
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.arg, self.message)
+        if self.arg.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.arg, self.message)
+        }
     }
 }
 
@@ -104,13 +125,11 @@ pub fn parse_duration(text: &str) -> Result<Duration, InputError> {
 /// `--method` values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
-    /// Corner fast path only: certified where the interval tests prove the maximum is at a
-    /// corner, otherwise just the float corner values.
+    /// Corner fast path only: certified where the maximum is proved at a corner.
     Corners,
     /// Branch and bound only.
     Certify,
-    /// Fast path, then branch and bound where it does not prove the corners exact, and the
-    /// cross-check between them.
+    /// Fast path, branch and bound where the corners are not proved exact, cross-check.
     Both,
 }
 

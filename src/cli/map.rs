@@ -20,21 +20,25 @@ use super::{Failure, Outcome};
 
 pub const MAP_ABOUT: &str = "\
 Certify the worst-case accuracy at every node of a grid over a workspace region (planar
-robots: --region and --phi) or a Tilt-and-Torsion polar grid (agile-eye: --sigma and
---theta-max, phi over [0, 360)). Writes DIR/nodes.csv (one row per node, SI units),
-DIR/map.json (parameters, summary, reproducing command) and a PNG and SVG heat map per
-measure and layer. Finished nodes are journaled in DIR/journal/ as they complete: after an
-interruption (Ctrl-C, a kill), --resume completes the map without recomputing them.
---shard K/N computes a deterministic part; `robacc-verify merge` joins the parts.";
+robots: --region and --phi) or a Tilt-and-Torsion polar grid (spherical robots such as
+agile-eye: --sigma and --theta-max, phi over [0, 360)); not for the hexapod (six joints).
+Writes DIR/nodes.csv (one row per node, SI units), DIR/map.json (parameters, summary,
+reproducing command) and a PNG and SVG heat map per measure and layer. Finished nodes are
+journaled in DIR/journal/ as they complete: after an interruption (Ctrl-C, a kill),
+--resume completes the map without recomputing them. --shard K/N computes a deterministic
+part; `robacc-verify merge` joins the parts.";
 
 /// The flags of `map`.
 #[derive(Args, Debug)]
 pub struct MapArgs {
-    /// Robot: 3rpr, 3prr or agile-eye.
-    #[arg(long, value_name = "NAME")]
+    /// Robot: a built-in name (3rpr, 3prr, agile-eye; see `robots list`) or a design file
+    /// (a path ending in .toml or .json) of a planar or spherical family. The hexapod (six
+    /// joints) has no map: use `pose`, or `check` with a list of poses.
+    #[arg(long, value_name = "NAME|FILE")]
     robot: String,
 
-    /// Working mode of agile-eye: three signs such as +,+,+.
+    /// Working mode, one sign per leg such as +,-,+, for the families with a mode per leg
+    /// (3prr, 3rrr, spherical-3rrr such as agile-eye). [default: the design's]
     #[arg(
         long = "working-mode",
         value_name = "SIGNS",
@@ -47,11 +51,13 @@ pub struct MapArgs {
     #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
     region: Option<String>,
 
-    /// Planar orientations, one map layer each (e.g. 0deg,10deg). [default: 0deg]
+    /// Planar orientations, a list: one map layer each (e.g. 0deg,10deg; a range a..b is for
+    /// `region`). [default: 0deg]
     #[arg(long, value_name = "ANGLES", allow_hyphen_values = true)]
     phi: Option<String>,
 
-    /// Spherical robots: torsions sigma, one polar map each (e.g. 0deg,30deg,60deg).
+    /// Spherical robots: torsions sigma, a list: one polar map each (e.g. 0deg,30deg,60deg;
+    /// a range a..b is for `region`).
     #[arg(long, value_name = "ANGLES", allow_hyphen_values = true)]
     sigma: Option<String>,
 
@@ -71,7 +77,8 @@ pub struct MapArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Both)]
     method: MethodArg,
 
-    /// Actuator error bound (as for `pose`). [default: the robot's reference value]
+    /// Actuator error bound (as for `pose`): one value for every joint or one per joint. A
+    /// length for prismatic joints, an angle for revolute ones. [default: the design's eps]
     #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
     eps: Option<String>,
 
@@ -145,7 +152,19 @@ pub struct MergeArgs {
 
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
+/// A list of angles `a,b,...` (the layers of a map); a range `a..b` is refused with what a map
+/// takes instead (a range is a region study's).
 fn angles(text: &str, arg: &'static str) -> Result<Vec<f64>, InputError> {
+    if text.contains("..") {
+        return Err(InputError::new(
+            arg,
+            format!(
+                "{:?}: a map takes a list of layers (e.g. 0deg,10deg), one map each; a range \
+                 a..b is for `region`, which covers every value from a to b",
+                text.trim()
+            ),
+        ));
+    }
     text.split(',')
         .map(|t| {
             parse_quantity(t.trim(), Kind::Angle)
@@ -190,14 +209,29 @@ fn command(a: &MapArgs) -> String {
     c.join(" ")
 }
 
+/// The robot, a built-in name or a design file; a map is for the 3-DOF families (planar and
+/// spherical), so a robot with another number of joints is refused here, before anything.
 fn robot_of(name: &str, mode: Option<&str>) -> Result<Robot, InputError> {
-    Robot::by_name(name.trim(), mode).map_err(|e| {
+    let robot = Robot::resolve(name.trim(), mode).map_err(|e| {
         let arg = match e {
-            RobotError::Unknown(_) => "--robot",
-            _ => "--working-mode",
+            RobotError::WorkingMode(_) | RobotError::NoWorkingModes(_) => "--working-mode",
+            _ => "--robot",
         };
         InputError::new(arg, e)
-    })
+    })?;
+    if robot.dof() != 3 {
+        return Err(InputError::new(
+            "--robot",
+            format!(
+                "robot {} ({}) has {} joints: maps are for the planar and spherical (3-DOF) \
+                 families; for it use `pose`, or `check` with a list of poses",
+                robot.name(),
+                robot.family(),
+                robot.dof()
+            ),
+        ));
+    }
+    Ok(robot)
 }
 
 fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
@@ -244,7 +278,7 @@ fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
     let grid = parse_count(&a.grid, "--grid", map::MAX_GRID)?;
     let eps = match &a.eps {
         Some(t) => parse_eps(robot, t)?,
-        None => vec![robot.reference_eps(); robot.dof()],
+        None => robot.default_eps(),
     };
     let eps: [robacc_verify::Real; 3] = eps.try_into().map_err(|_| {
         InputError::new(
