@@ -1,6 +1,6 @@
 //! Rotations and 3-vectors shared by the spatial models: the Tilt-and-Torsion rotation
 //! ([`tt_rotation`], [`tt_angles`]), the Gibbs (Cayley) increments of the pose unknown
-//! ([`gibbs_increment_matrix`], [`gibbs_increment`]), and the small vector and matrix
+//! (`gibbs_increment_matrix`, `gibbs_increment`), and the small vector and matrix
 //! products, generic over the number types of the models.
 
 use crate::arith::scalar::{Base, Real, Scalar};
