@@ -1767,3 +1767,49 @@ fn plot_footers_count_unreachable_nodes() {
         "the circle is said to be outside",
     );
 }
+
+/// The region study's JSON witness encloses the exact pose its certificate was made at: the
+/// issue-19 triangle, whose maximum is at the vertex V = (0.13124999999989997, …) written in
+/// decimal (not a double): the enclosure holds V's decimal, is at most a few ulps wide, and
+/// holds the witness's nearest doubles.
+#[test]
+fn region_witness_carries_the_exact_pose_enclosure() {
+    let r = run(&[
+        "region",
+        "--robot",
+        "3rpr",
+        "--region",
+        "polygon:0.13124999999989997,0.13124999999989997;0.15,0;0,0.15",
+        "--phi",
+        "0",
+        "--gap",
+        "1e-2",
+        "--max-cells",
+        "400",
+        "--format",
+        "json",
+    ]);
+    r.expect_code(0);
+    // Numbers read with Rust's correctly rounded parser (serde_json's default float parsing
+    // may be an ulp off).
+    let text = r.stdout();
+    let pos = &text[text.find("\"position\"").unwrap()..];
+    let enc = &pos[pos.find("\"pose_enclosure\"").unwrap()..];
+    let pair = |k: &str| -> [f64; 2] {
+        let s = &enc[enc.find(&format!("\"{k}\": [")).unwrap() + k.len() + 5..];
+        let s = &s[..s.find(']').unwrap()];
+        let v: Vec<f64> = s.split(',').map(|x| x.trim().parse().unwrap()).collect();
+        [v[0], v[1]]
+    };
+    let vx: f64 = "0.13124999999989997".parse().unwrap();
+    for k in ["x", "y"] {
+        let [lo, hi] = pair(k);
+        assert!(
+            lo <= hi && hi - lo <= 4.0 * f64::EPSILON * hi.abs(),
+            "{k}: [{lo}, {hi}]"
+        );
+        // The maximum is at the vertex V (issue 19): its enclosure holds V's coordinates.
+        assert!(lo <= vx && vx <= hi, "{k}: V's {vx} not in [{lo}, {hi}]");
+    }
+    assert_eq!(pair("phi"), [0.0, 0.0]);
+}

@@ -7,6 +7,7 @@
 use serde_json::{json, Value};
 
 use crate::arith::interval::Interval;
+use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
 use crate::output::table::{format_sig, Round};
 use crate::sets::PoseSet;
@@ -75,6 +76,15 @@ fn pose_json(labels: &[&str], p: &[f64; 3]) -> Value {
     Value::Object(m)
 }
 
+/// The enclosure of the exact pose a certificate was made at, per coordinate `[lo, hi]`.
+fn enclosure_json(labels: &[&str], p: &[Real; 3]) -> Value {
+    let mut m = serde_json::Map::new();
+    for k in 0..3 {
+        m.insert(labels[k].to_string(), json!([p[k].iv.inf(), p[k].iv.sup()]));
+    }
+    Value::Object(m)
+}
+
 /// The report as JSON (schema [`WORST_SCHEMA`]), SI units throughout (a `units` object names
 /// them):
 /// ```text
@@ -84,13 +94,17 @@ fn pose_json(labels: &[&str], p: &[f64; 3]) -> Value {
 ///          "sigma"} | {"kind": "path", "vertices": [{"x": .., ..}, ..]},
 ///   "eps": [..], "gap": 1e-4, "status": "certified" | "budget_exhausted" | "not_certified",
 ///   "measures": {"<key>": {"unit", "lower", "upper", "gap", "rel_gap", "status", "reason",
-///       "witness": {"pose": {"x": ..}, "offset": [..], "value",
+///       "witness": {"pose": {"x": ..}, "pose_enclosure": {"x": [lo, hi], ..},
+///                   "offset": [..], "value",
 ///                   "along": {"segment", "fraction"} | null} | null}},
 ///   "failed": [{"extent": {"x": [lo, hi], ..}, "along": {"segment", "fraction": [f0, f1]}
 ///               | null, "reason"}],
 ///   "cells": 1234, "elapsed_s": 1.5 }
 /// ```
-/// `upper` is over the set minus the `failed` parts; `null` bounds claim nothing.
+/// `upper` is over the set minus the `failed` parts; `null` bounds claim nothing. The
+/// witness's `pose` is the nearest doubles of the pose its certificate was made at, for
+/// reading; `pose_enclosure` encloses that exact pose (a polygon vertex, a path point `v + f·(w
+/// − v)`), which is in the set even where its nearest double may lie an ulp outside it.
 pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
     let labels = robot.pose_labels();
     let pose_units: serde_json::Map<String, Value> = labels
@@ -115,6 +129,7 @@ pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
         let witness = m.witness.as_ref().map(|w| {
             json!({
                 "pose": pose_json(&labels, &w.pose),
+                "pose_enclosure": enclosure_json(&labels, &w.exact),
                 "offset": w.offsets,
                 "value": w.value,
                 "along": w.along.as_ref().map(|a| json!({
