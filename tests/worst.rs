@@ -28,7 +28,8 @@ use robacc_verify::sets::{PoseSet, Region};
 use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::study::map::{self, Domain, MapSpec, RunOptions};
 use robacc_verify::study::worst::{
-    cell_upper, certify_worst, parse_path_csv, path_pose, path_pose_exact, WorstReport, WorstSpec,
+    cell_upper, cell_upper_second_order, certify_worst, parse_path_csv, path_pose, path_pose_exact,
+    WorstReport, WorstSpec,
 };
 use robacc_verify::Real;
 
@@ -78,8 +79,27 @@ fn random_rrr(rng: &mut Rng) -> Robot {
 /// Checks a cell certificate against dense samples; returns the number of samples, or
 /// `None` if the cell was not proved.
 fn check_cell(robot: &Robot, lo: [f64; 3], hi: [f64; 3], rng: &mut Rng) -> Option<usize> {
-    let errors = independent(robot);
     let upper = cell_upper(robot, lo, hi, &robot.default_eps_n::<3>().unwrap(), 1e-4).ok()?;
+    check_upper(robot, lo, hi, &upper, rng)
+}
+
+/// [`check_cell`] for the second-order bound.
+fn check_cell_second(robot: &Robot, lo: [f64; 3], hi: [f64; 3], rng: &mut Rng) -> Option<usize> {
+    let eps = robot.default_eps_n::<3>().unwrap();
+    let upper = cell_upper_second_order(robot, lo, hi, &eps).ok()?;
+    check_upper(robot, lo, hi, &upper, rng)
+}
+
+/// Checks upper bounds of a cell against dense independent samples (every vertex of the cell
+/// and random poses inside, times the corners, edges, faces and interior of the error box).
+fn check_upper(
+    robot: &Robot,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    upper: &[f64],
+    rng: &mut Rng,
+) -> Option<usize> {
+    let errors = independent(robot);
     let eps = eps_f(robot);
     let mut poses: Vec<[f64; 3]> = (0..8)
         .map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { hi[k] } else { lo[k] }))
@@ -112,6 +132,18 @@ fn check_cell(robot: &Robot, lo: [f64; 3], hi: [f64; 3], rng: &mut Rng) -> Optio
 }
 
 fn random_cells(robot: &Robot, centre: impl Fn(&mut Rng) -> [f64; 3], half: [f64; 3], seed: u64) {
+    random_cells_with(robot, centre, half, seed, check_cell)
+}
+
+type CellCheck = fn(&Robot, [f64; 3], [f64; 3], &mut Rng) -> Option<usize>;
+
+fn random_cells_with(
+    robot: &Robot,
+    centre: impl Fn(&mut Rng) -> [f64; 3],
+    half: [f64; 3],
+    seed: u64,
+    check_cell: CellCheck,
+) {
     let mut rng = Rng(seed);
     let (mut proved, mut samples) = (0, 0);
     let cases = 12;
@@ -135,6 +167,83 @@ fn random_cells(robot: &Robot, centre: impl Fn(&mut Rng) -> [f64; 3], half: [f64
         "{}: too few cells proved",
         robot.name()
     );
+}
+
+/// The second-order cell bound (`solve::pose_cell`) against dense independent samples, at
+/// cells small enough for it (joint offsets within twice ε), for every planar family, near
+/// the Type 2 circle of the 3-RPR too. Checked by hand (2026-12-22): dropping the linear term
+/// `g·s` fails it; dropping the Hessian terms of `∂D/∂a` does not (a term of the second order
+/// in the cell's size, below what the samples resolve).
+#[test]
+fn second_order_cells_bound_dense_samples() {
+    let r3 = |r: &mut Rng, a: f64, b: f64| [r.range(-a, a), r.range(-a, a), r.range(-b, b)];
+    let rpr = Robot::by_name("3rpr", None).unwrap();
+    random_cells_with(
+        &rpr,
+        |r| r3(r, 0.15, 0.2),
+        [4e-5, 4e-5, 1e-4],
+        11,
+        check_cell_second,
+    );
+    // Near the Type 2 circle (r = 0.25 m): 8 to 15 mm from it.
+    random_cells_with(
+        &rpr,
+        |r| {
+            let (rad, th) = (r.range(0.235, 0.242), r.range(0.0, std::f64::consts::TAU));
+            [rad * th.cos(), rad * th.sin(), 0.0]
+        },
+        [5e-6, 5e-6, 1e-5],
+        12,
+        check_cell_second,
+    );
+    let prr = Robot::by_name("3prr", None).unwrap();
+    random_cells_with(
+        &prr,
+        |r| r3(r, 0.06, 0.1),
+        [4e-6, 4e-6, 1e-5],
+        13,
+        check_cell_second,
+    );
+    let mut rng = Rng(14);
+    let rrr = random_rrr(&mut rng);
+    random_cells_with(
+        &rrr,
+        |r| r3(r, 0.04, 0.1),
+        [2e-5, 2e-5, 1e-4],
+        15,
+        check_cell_second,
+    );
+    let prism = Robot::resolve("examples/designs/3rpr-prismatic.toml", None).unwrap();
+    random_cells_with(
+        &prism,
+        |r| r3(r, 0.1, 0.2),
+        [4e-6, 4e-6, 1e-5],
+        16,
+        check_cell_second,
+    );
+}
+
+/// Once a cell is small against the error box, the second-order bound's excess over the
+/// centre's value is less than half the first-order bound's (both sound).
+#[test]
+fn second_order_cells_are_tighter_than_first_order_ones() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let eps = robot.default_eps_n::<3>().unwrap();
+    for (c, h) in [([0.05, 0.05, 0.08], 1e-5), ([0.0, -0.2, 0.0], 3e-5)] {
+        let lo = [c[0] - h, c[1] - h, c[2] - h];
+        let hi = [c[0] + h, c[1] + h, c[2] + h];
+        let point = cell_upper(&robot, c, c, &eps, 1e-9).unwrap();
+        let first = cell_upper(&robot, lo, hi, &eps, 1e-6).unwrap();
+        let second = cell_upper_second_order(&robot, lo, hi, &eps).unwrap();
+        for i in 0..2 {
+            assert!(second[i] >= point[i], "{c:?}: below the centre's value");
+            let (e1, e2) = (first[i] - point[i], second[i] - point[i]);
+            assert!(
+                e2 < 0.5 * e1,
+                "{c:?} measure {i}: excess {e2:e} vs first order {e1:e}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -456,7 +565,7 @@ fn agile_eye_polar_set_has_sound_bounds() {
             let e = errors(&p, &t).unwrap();
             for i in 0..2 {
                 let u = r.measures[i]
-                    .upper
+                    .upper_proved_part
                     .expect("an upper where a pose is proved");
                 assert!(e[i] <= u * (1.0 + SLACK), "{p:?} {t:?}: {:e} > {u:e}", e[i]);
             }
@@ -501,6 +610,10 @@ fn a_region_touching_the_singular_circle_is_refused_in_part() {
     for m in &r.measures {
         assert_eq!(m.status, Status::NotCertified, "{m:?}");
         assert!(m.reason.as_deref().unwrap().contains("no bound is claimed"));
+        // No bound over the set (issue 22, item 5): the partial one has its own name.
+        assert_eq!(m.upper, None, "{m:?}");
+        let part = m.upper_proved_part.expect("a bound over the proved part");
+        assert!(m.lower.is_some_and(|l| l <= part), "{m:?}");
     }
     // The failed parts lie near the circle (radius 0.25 m, its points at distance ≥ 0.2 m).
     for f in &r.failed {
@@ -647,6 +760,17 @@ fn cli_region_and_path_json_and_exit_codes() {
     let j: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(j["status"], "not_certified");
     assert!(!j["failed"].as_array().unwrap().is_empty());
+    for key in ["position", "orientation"] {
+        let m = &j["measures"][key];
+        assert!(
+            m["upper"].is_null(),
+            "{key}: upper must bound the whole set: {m}"
+        );
+        assert!(
+            m["upper_proved_part"].as_f64().is_some_and(|u| u > 0.0),
+            "{key}: {m}"
+        );
+    }
     // Bad input: exit 2, the option named.
     let (code, out, err) = cli(&[
         "region",

@@ -40,6 +40,21 @@ macro_rules! planar_model_common {
         fn actual_pose(&self, nom: &Self::Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
             $crate::model::planar_actual_pose(&nom.pose, d)
         }
+        fn pose_offset<S: $crate::arith::scalar::Scalar>(
+            &self,
+            _nom: &Self::Nominal<S::Base>,
+            s: &[S; 3],
+        ) -> Option<[S; 3]> {
+            Some($crate::model::planar_pose_offset(s))
+        }
+        fn relative_increment<S: $crate::arith::scalar::Scalar>(
+            &self,
+            _nom: &Self::Nominal<S::Base>,
+            u: &[S; 3],
+            d: &[S; 3],
+        ) -> Option<[S; 3]> {
+            Some($crate::model::planar_relative_increment(u, d))
+        }
     };
 }
 
@@ -105,6 +120,28 @@ pub trait Model<const N: usize>: Send + Sync {
     fn condition_name(&self, k: usize) -> String;
     /// The actual user-facing pose for an increment `δ` (estimate).
     fn actual_pose(&self, nom: &Self::Nominal<f64>, d: &[f64; N]) -> [f64; N];
+
+    /// The increment `u` (relative to the nominal pose `p_c` of `nom`) of the pose `p_c + s`,
+    /// for a user-coordinate offset `s`: exact formulas (no estimate), so that over an
+    /// interval `s` it encloses every increment. `None` when the model does not provide it:
+    /// the second-order bounds over cells of nominal poses (the solver's `pose_cell` module) are
+    /// then not used for it.
+    fn pose_offset<S: Scalar>(&self, _nom: &Self::Nominal<S::Base>, _s: &[S; N]) -> Option<[S; N]> {
+        None
+    }
+
+    /// For increments relative to the nominal pose `p_c` of `nom`: the increment, relative to
+    /// the pose `p_c ⊕ u`, of the pose `p_c ⊕ (u + d)` (what a measure sees when `p_c ⊕ u` is
+    /// the nominal pose), written with `d` explicit so that its derivatives in `u` carry the
+    /// factor `d`. `None` as for [`Model::pose_offset`].
+    fn relative_increment<S: Scalar>(
+        &self,
+        _nom: &Self::Nominal<S::Base>,
+        _u: &[S; N],
+        _d: &[S; N],
+    ) -> Option<[S; N]> {
+        None
+    }
 }
 
 /// A length in metres as millimetres for messages, to 6 significant digits without trailing
@@ -243,6 +280,20 @@ impl<B: Base> PlanarFrame<B> {
 /// `(x0 + dx, y0 + dy, φ0 + 2·atan(τ))`.
 pub(crate) fn planar_actual_pose(pose: &[f64; 3], d: &[f64; 3]) -> [f64; 3] {
     [pose[0] + d[0], pose[1] + d[1], pose[2] + 2.0 * d[2].atan()]
+}
+
+/// The planar increment `(Δx, Δy, tan(Δφ/2))` of the pose offset `s = (Δx, Δy, Δφ)`:
+/// `tan(Δφ/2) = sin Δφ / (2 + (cos Δφ − 1))`.
+pub(crate) fn planar_pose_offset<S: Scalar>(s: &[S; 3]) -> [S; 3] {
+    let (sn, vers) = s[2].sin_vers_small();
+    [s[0], s[1], sn / (S::cst(2.0) + vers)]
+}
+
+/// The planar increment relative to `p_c ⊕ u` of `p_c ⊕ (u + d)`: positions subtract; the
+/// half-angle tangents compose as `tan((β − α)/2) = (τ_β − τ_α)/(1 + τ_α·τ_β)` with
+/// `τ_β − τ_α = d₂`: `d₂ / (1 + u₂·(u₂ + d₂))`.
+pub(crate) fn planar_relative_increment<S: Scalar>(u: &[S; 3], d: &[S; 3]) -> [S; 3] {
+    [d[0], d[1], d[2] / (S::cst(1.0) + u[2] * (u[2] + d[2]))]
 }
 
 /// `Rot(φ0)·b` and `(sin φ0, cos φ0)` helpers: `Rot(φ0)` applied to a platform point.

@@ -143,6 +143,7 @@ pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
                 "unit": unit,
                 "lower": m.lower,
                 "upper": m.upper,
+                "upper_proved_part": m.upper_proved_part,
                 "gap": gap,
                 "rel_gap": rel_gap,
                 "status": m.status,
@@ -336,6 +337,17 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
                     m.key,
                     p.join(", "),
                     t.join(", ")
+                ),
+                2,
+            ));
+        }
+        if let (None, Some(u)) = (m.upper, m.upper_proved_part) {
+            let a = measure_is_angle(&m.key);
+            out.push_str(&wrap(
+                &format!(
+                    "{}: at most {} over the proved part only (no bound over the set)",
+                    m.key,
+                    shown(u, a, Round::Up, 9)
                 ),
                 2,
             ));

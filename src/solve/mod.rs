@@ -5,4 +5,5 @@
 pub mod bnb;
 pub mod corners;
 pub mod fastpath;
+pub mod pose_cell;
 pub mod problem;

@@ -19,7 +19,7 @@ use crate::solve::bnb::{Options, Status};
 mod cells;
 mod engine;
 #[doc(hidden)]
-pub use engine::cell_upper;
+pub use engine::{cell_upper, cell_upper_second_order};
 pub use engine::{BATCH, FAIL_DEPTH, LENGTH_SCALE};
 
 /// Why a worst-case study could not be run (bad input; a failed proof is not an error).
@@ -104,12 +104,17 @@ pub struct WorstMeasure {
     pub key: String,
     /// Lower bound of the maximum (attained by `witness`); `None` if no pose was evaluated.
     pub lower: Option<f64>,
-    /// Upper bound of the maximum over the certified part of the set (every nominal pose
-    /// outside [`WorstReport::failed`]); `None` when no part was certified.
+    /// Upper bound of the maximum over the **whole** set; `None` when some part of the set
+    /// could not be proved ([`WorstReport::failed`]): then no bound over the set is claimed,
+    /// and [`WorstMeasure::upper_proved_part`] bounds the rest.
     pub upper: Option<f64>,
+    /// Upper bound of the maximum over the proved part of the set (every nominal pose outside
+    /// [`WorstReport::failed`]; the whole set when nothing failed, then equal to `upper`);
+    /// `None` when no part was proved.
+    pub upper_proved_part: Option<f64>,
     /// `Certified` (the whole set proved and the gap met), `BudgetExhausted` (the whole set
-    /// proved, the gap not met), `NotCertified` (some part failed: see `failed`; `upper`
-    /// covers the rest only).
+    /// proved, the gap not met), `NotCertified` (some part failed: see `failed`; no `upper`,
+    /// `upper_proved_part` covers the rest only).
     pub status: Status,
     /// Why the status is not `Certified`, in a designer's terms.
     pub reason: Option<String>,

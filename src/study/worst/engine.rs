@@ -69,7 +69,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::cells::{candidate, initial_cells, path_point, scaled_widths, split, Cell};
+use super::cells::{candidate, in_set, initial_cells, path_point, scaled_widths, split, Cell};
 use super::{
     FailedPart, PathPosition, WorstError, WorstMeasure, WorstReport, WorstSpec, WorstWitness,
 };
@@ -81,6 +81,7 @@ use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
 use crate::sets::PoseSet;
 use crate::solve::bnb::{maximise, Options, Status};
+use crate::solve::pose_cell::{corner_cell_bounds, PoseCell};
 use crate::solve::problem::{Problem, SetupError};
 
 /// The length that counts as one radian when choosing the coordinate to split (m).
@@ -103,13 +104,15 @@ type Best = Option<(f64, [Real; 3], [f64; 3], Option<PathPosition>)>;
 /// Per measure, a point certificate's lower bound and its joint offsets.
 type PointLowers = Vec<Option<(f64, [f64; 3])>>;
 
-/// An evaluated cell: the cell (with its upper bounds), the point lowers at its candidate pose
-/// and that pose (with its path position).
-type Evaluated = (Cell, PointLowers, Option<([Real; 3], Option<PathPosition>)>);
+/// An evaluated cell: the cell (with its upper bounds), and the point lowers at its candidate
+/// poses with those poses (and their path positions).
+type Evaluated = (Cell, Vec<(PointLowers, [Real; 3], Option<PathPosition>)>);
 
 /// The result of a cell certificate.
 enum CellCert {
-    Upper(Vec<f64>),
+    /// Upper bounds per measure; with the second-order bound, the cell's parametrisation and
+    /// per measure the parameter vertex where the bound's linear part is largest.
+    Upper(Vec<f64>, Option<(PoseCell<3>, Vec<Vec<f64>>)>),
     Failed(String),
 }
 
@@ -223,8 +226,88 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
 }
 
 /// The certificate of a cell: an upper bound per measure valid at every nominal pose of the
-/// cell (see the module documentation), or why it failed.
+/// cell (see the module documentation), or why it failed. The second-order bound of
+/// [`corner_cell_bounds`] first, where the model and the set allow it; else (or where it
+/// cannot be proved) the first-order certificate with the cell as an interval pose.
 fn certify_cell<M: Model<3>>(
+    model: &M,
+    set: &PoseSet,
+    c: &Cell,
+    eps: &[Real; 3],
+    measures: &[Measure],
+    gap: f64,
+) -> CellCert {
+    if let Some(pc) = pose_cell_of(set, c) {
+        let r = corner_cell_bounds(model, &pc, eps, measures);
+        if let Ok(b) = r {
+            let upper = b.iter().map(|b| b.upper).collect();
+            let ascent = b.into_iter().map(|b| b.ascent).collect();
+            return CellCert::Upper(upper, Some((pc, ascent)));
+        }
+    }
+    first_order_cell(model, c, eps, measures, gap)
+}
+
+/// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions as boxes around
+/// the cell's midpoint, path cells as the sub-segment around its middle fraction; `None`
+/// for other sets.
+fn pose_cell_of(set: &PoseSet, c: &Cell) -> Option<PoseCell<3>> {
+    let hull: [Interval; 3] =
+        std::array::from_fn(|k| Interval::new(c.lo[k], c.hi[k]).unwrap_or(Interval::EMPTY));
+    if !hull.iter().all(|v| v.is_bounded_nonempty()) {
+        return None;
+    }
+    match (set, c.seg) {
+        (PoseSet::Planar { .. }, None) => {
+            let centre: [f64; 3] = std::array::from_fn(|k| 0.5 * c.lo[k] + 0.5 * c.hi[k]);
+            let xi: Vec<Interval> = (0..3)
+                .map(|k| hull[k] - Interval::point(centre[k]))
+                .collect();
+            let w = (0..3)
+                .map(|j| {
+                    std::array::from_fn(|i| {
+                        if i == j {
+                            Interval::ONE
+                        } else {
+                            Interval::ZERO
+                        }
+                    })
+                })
+                .collect();
+            Some(PoseCell {
+                centre,
+                e: [Interval::ZERO; 3],
+                w,
+                xi,
+                hull,
+            })
+        }
+        (PoseSet::Path { vertices }, Some((seg, f))) => {
+            let fc = 0.5 * f[0] + 0.5 * f[1];
+            let exact = path_point(vertices, seg, fc);
+            let centre: [f64; 3] = exact.map(|r| r.f);
+            let e: [Interval; 3] =
+                std::array::from_fn(|k| exact[k].iv - Interval::point(centre[k]));
+            let dir: [Interval; 3] =
+                std::array::from_fn(|k| vertices[seg + 1][k].iv - vertices[seg][k].iv);
+            let xi = Interval::new(f[0], f[1])? - Interval::point(fc);
+            // The hull must hold the centre's enclosure too (it does: fc ∈ [f0, f1]).
+            let hull: [Interval; 3] = std::array::from_fn(|k| hull[k].hull(exact[k].iv));
+            Some(PoseCell {
+                centre,
+                e,
+                w: vec![dir],
+                xi: vec![xi],
+                hull,
+            })
+        }
+        _ => None,
+    }
+}
+
+/// The first-order certificate of a cell: one single-pose certificate with the cell as its
+/// interval pose (see the module documentation).
+fn first_order_cell<M: Model<3>>(
     model: &M,
     c: &Cell,
     eps: &[Real; 3],
@@ -269,7 +352,7 @@ fn certify_cell<M: Model<3>>(
         }
         out.push(b.upper);
     }
-    CellCert::Upper(out)
+    CellCert::Upper(out, None)
 }
 
 /// The certificate of one cell of nominal poses `[lo, hi]` (SI, per pose coordinate): per
@@ -284,8 +367,8 @@ pub fn cell_upper(
     gap: f64,
 ) -> Result<Vec<f64>, String> {
     fn go<M: Model<3>>(m: &M, c: &Cell, eps: &[Real; 3], gap: f64) -> Result<Vec<f64>, String> {
-        match certify_cell(m, c, eps, m.measures(), gap) {
-            CellCert::Upper(u) => Ok(u),
+        match first_order_cell(m, c, eps, m.measures(), gap) {
+            CellCert::Upper(u, _) => Ok(u),
             CellCert::Failed(why) => Err(why),
         }
     }
@@ -308,6 +391,87 @@ pub fn cell_upper(
         Kinematics::GoughStewart(_) => {
             Err("worst-case cells are for robots of three joints".into())
         }
+    }
+}
+
+/// The poses where the second-order bounds of a cell predict the worst errors (one per
+/// distinct parameter vertex of [`crate::solve::pose_cell::CellBound::ascent`]), proved inside the set: for paths the
+/// exact point at the vertex's fraction; for regions the vertex, else the first of the
+/// points `centre + λ·ξ*` (λ = 0.9, 0.75, 0.5, 0.25) proved inside.
+fn ascent_candidates(
+    set: &PoseSet,
+    c: &Cell,
+    pc: &PoseCell<3>,
+    ascent: &[Vec<f64>],
+) -> Vec<([Real; 3], Option<PathPosition>)> {
+    let mut seen: Vec<&Vec<f64>> = Vec::new();
+    let mut out = Vec::new();
+    for xi in ascent {
+        if seen.contains(&xi) {
+            continue;
+        }
+        seen.push(xi);
+        match (set, c.seg) {
+            (PoseSet::Path { vertices }, Some((seg, f))) => {
+                let fc = 0.5 * f[0] + 0.5 * f[1];
+                let fr = (fc + xi[0]).clamp(f[0], f[1]);
+                out.push((
+                    path_point(vertices, seg, fr),
+                    Some(PathPosition {
+                        segment: seg,
+                        fraction: fr,
+                    }),
+                ));
+            }
+            _ => {
+                for lambda in [1.0, 0.9, 0.75, 0.5, 0.25] {
+                    let p: [f64; 3] = std::array::from_fn(|k| {
+                        (pc.centre[k] + lambda * xi[k]).clamp(c.lo[k], c.hi[k])
+                    });
+                    if let Some(r) = in_set(set, &p) {
+                        out.push((r, None));
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// [`cell_upper`] with the second-order bound of [`corner_cell_bounds`] (the cell a box of
+/// planar poses): per measure the upper bound, or why it could not be proved. For tests.
+pub fn cell_upper_second_order(
+    robot: &Robot,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    eps: &[Real; 3],
+) -> Result<Vec<f64>, String> {
+    fn go<M: Model<3>>(m: &M, pc: &PoseCell<3>, eps: &[Real; 3]) -> Result<Vec<f64>, String> {
+        corner_cell_bounds(m, pc, eps, m.measures()).map(|b| b.iter().map(|b| b.upper).collect())
+    }
+    let c = Cell {
+        lo,
+        hi,
+        seg: None,
+        upper: None,
+        reason: None,
+    };
+    let set = PoseSet::Planar {
+        region: crate::sets::Region::Disk {
+            r: Real::from_f64(1.0),
+            cx: Real::from_f64(0.0),
+            cy: Real::from_f64(0.0),
+        },
+        phi: [Real::from_f64(lo[2]), Real::from_f64(hi[2])],
+    };
+    let pc = pose_cell_of(&set, &c).ok_or("expected lo ≤ hi in every coordinate")?;
+    match robot.kinematics() {
+        Kinematics::Rpr3(m) => go(m, &pc, eps),
+        Kinematics::Rpr3Prismatic(m) => go(m, &pc, eps),
+        Kinematics::Prr3(m) => go(m, &pc, eps),
+        Kinematics::Rrr3(m) => go(m, &pc, eps),
+        _ => Err("second-order cells are for the planar families".into()),
     }
 }
 
@@ -404,8 +568,12 @@ impl<M: Model<3>> Study<'_, M> {
         batch
             .into_par_iter()
             .map(|mut c| {
-                match certify_cell(model, &c, eps, measures, gap) {
-                    CellCert::Upper(u) => {
+                let mut guesses = Vec::new();
+                match certify_cell(model, self.set, &c, eps, measures, gap) {
+                    CellCert::Upper(u, second) => {
+                        if let Some((pc, ascent)) = second {
+                            guesses = ascent_candidates(self.set, &c, &pc, &ascent);
+                        }
                         let u: Vec<f64> = match &c.upper {
                             Some(parent) => u.iter().zip(parent).map(|(a, b)| a.min(*b)).collect(),
                             None => u,
@@ -423,14 +591,20 @@ impl<M: Model<3>> Study<'_, M> {
                         .zip(lower)
                         .any(|(u, l)| !measure_done(*u, *l, gap, self.threshold))
                 });
-                let (pts, at) = match candidate(self.set, &c).filter(|_| open || first) {
-                    Some((pose, along)) => (
-                        certify_point(model, pose, eps, measures, gap),
-                        Some((pose, along)),
-                    ),
-                    None => (vec![None; measures.len()], None),
-                };
-                (c, pts, at)
+                if !(open || first) {
+                    return (c, Vec::new());
+                }
+                let mut tries = guesses;
+                if tries.is_empty() {
+                    tries.extend(candidate(self.set, &c));
+                }
+                let pts = tries
+                    .into_iter()
+                    .map(|(pose, along)| {
+                        (certify_point(model, pose, eps, measures, gap), pose, along)
+                    })
+                    .collect();
+                (c, pts)
             })
             .collect()
     }
@@ -510,9 +684,9 @@ fn offer(best: &mut [Best], pts: PointLowers, pose: [Real; 3], along: &Option<Pa
 /// Takes the point certificates of evaluated cells into `best`; returns the cells.
 fn absorb(results: Vec<Evaluated>, best: &mut [Best]) -> Vec<Cell> {
     let mut out = Vec::with_capacity(results.len());
-    for (c, pts, at) in results {
-        if let Some((pose, along)) = at {
-            offer(best, pts, pose, &along);
+    for (c, pts) in results {
+        for (pt, pose, along) in pts {
+            offer(best, pt, pose, &along);
         }
         out.push(c);
     }
@@ -696,7 +870,7 @@ fn measure_result(
     threshold: Option<Interval>,
 ) -> WorstMeasure {
     let lo = best.as_ref().map(|b| b.0);
-    let upper = proved
+    let upper_proved_part = proved
         .iter()
         .filter_map(|c| c.upper.as_ref().map(|u| u[i]))
         .fold(None, |a: Option<f64>, u| Some(a.map_or(u, |a| a.max(u))))
@@ -708,6 +882,7 @@ fn measure_result(
         value: *l,
         along: along.clone(),
     });
+    let upper = upper_proved_part.filter(|_| failed_parts.is_empty());
     let gap_met = match (lo, upper) {
         (Some(l), Some(u)) => {
             let g = Interval::point(u) - Interval::point(l);
@@ -719,7 +894,8 @@ fn measure_result(
         (
             Status::NotCertified,
             Some(format!(
-                "no bound is claimed for {} part(s) of the set ({}); upper covers the rest",
+                "no bound is claimed for {} part(s) of the set ({}), so none for the set; \
+                 upper_proved_part covers the rest",
                 failed_parts.len(),
                 failed_parts[0].reason
             )),
@@ -752,6 +928,7 @@ fn measure_result(
         key: m.key().to_string(),
         lower: lo,
         upper,
+        upper_proved_part,
         status,
         reason,
         witness,
