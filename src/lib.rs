@@ -142,7 +142,7 @@ pub use arith::scalar::Scalar;
 pub use certify::robots::{Robot, RobotError};
 pub use certify::{Agreement, FastPathReport, MeasureReport, Method, PoseReport, Request, Witness};
 pub use design::{Design, DesignError, Family};
-pub use model::measure::Unit;
+pub use model::measure::SiUnit;
 pub use model::PoseError;
 pub use solve::bnb::{Options, Stats, Status};
 pub use solve::problem::SetupError;

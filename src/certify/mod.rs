@@ -661,8 +661,8 @@ fn empty_measure(m: &Measure, corner: Option<SampleMax>) -> MeasureReport {
     MeasureReport {
         key: m.key(),
         unit: match m.unit() {
-            crate::model::measure::Unit::Length => "m",
-            crate::model::measure::Unit::Angle => "rad",
+            crate::model::measure::SiUnit::Length => "m",
+            crate::model::measure::SiUnit::Angle => "rad",
         },
         lower: None,
         upper: None,
@@ -708,8 +708,8 @@ fn base_report<const N: usize>(
         rel_tol: req.options.rel_tol,
         abs_tol: req.options.abs_tol,
         abs_tol_unit: req.options.abs_tol_unit.map(|u| match u {
-            crate::model::measure::Unit::Length => "m",
-            crate::model::measure::Unit::Angle => "rad",
+            crate::model::measure::SiUnit::Length => "m",
+            crate::model::measure::SiUnit::Angle => "rad",
         }),
         method: req.method,
         branch_proved: false,

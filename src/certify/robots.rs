@@ -251,8 +251,8 @@ impl Robot {
         Ok(r.with_design_json())
     }
 
-    /// The model, by family (for code that runs the solver on it directly).
-    pub fn kinematics(&self) -> &Kinematics {
+    /// The model, by family (for the studies that run the solver on it directly).
+    pub(crate) fn kinematics(&self) -> &Kinematics {
         &self.kinematics
     }
 

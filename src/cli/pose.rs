@@ -6,7 +6,7 @@ use clap::Args;
 use robacc_verify::arith::quantity::{parse_quantity_any, Kind};
 use robacc_verify::certify::robots::{Robot, RobotError};
 use robacc_verify::certify::{PoseReport, Request};
-use robacc_verify::model::measure::Unit;
+use robacc_verify::SiUnit;
 use robacc_verify::output::table;
 use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::solve::problem::SetupError;
@@ -196,7 +196,7 @@ impl PoseConfig {
 /// `--abs-tol`: a quantity of either kind (its unit says which measures it applies to) or a
 /// bare SI number (every measure); the lower end of its enclosure (a gap within it is within
 /// the tolerance as written).
-fn parse_abs_tol(text: &str) -> Result<(f64, Option<Unit>), InputError> {
+fn parse_abs_tol(text: &str) -> Result<(f64, Option<SiUnit>), InputError> {
     let (r, kind) = parse_quantity_any(text).map_err(|e| InputError::new("--abs-tol", e))?;
     if !(r.iv.inf() >= 0.0) {
         return Err(InputError::new(
@@ -205,8 +205,8 @@ fn parse_abs_tol(text: &str) -> Result<(f64, Option<Unit>), InputError> {
         ));
     }
     let unit = kind.map(|k| match k {
-        Kind::Length => Unit::Length,
-        Kind::Angle => Unit::Angle,
+        Kind::Length => SiUnit::Length,
+        Kind::Angle => SiUnit::Angle,
     });
     Ok((r.iv.inf().max(0.0), unit))
 }

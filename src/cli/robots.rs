@@ -25,13 +25,17 @@ pub fn run_robots(what: &RobotsCommand) -> Result<Outcome, Failure> {
             .map(|(name, about, _)| format!("{name:<12} {about}\n"))
             .collect(),
         RobotsCommand::Show { name } => {
-            let file = builtin(name.trim()).ok_or_else(|| {
-                let known: Vec<&str> = BUILTIN.iter().map(|b| b.0).collect();
-                InputError::new(
-                    "NAME",
-                    format!("unknown robot '{name}' (known: {})", known.join(", ")),
-                )
-            })?;
+            let file = match builtin(name.trim()) {
+                Some(file) => file,
+                // The message (and its "did you mean") of the other robot options; an alias
+                // such as `3-rpr` is shown as the built-in it names.
+                None => match robacc_verify::Robot::by_name(name, None) {
+                    Ok(r) => builtin(r.name()).ok_or_else(|| {
+                        Failure::Internal(format!("built-in {name} has no design file"))
+                    })?,
+                    Err(e) => return Err(InputError::new("NAME", e.to_string()).into()),
+                },
+            };
             let d = Design::from_toml_str(file)
                 .map_err(|e| Failure::Internal(format!("built-in design {name}: {e}")))?;
             d.to_toml_string()

@@ -299,3 +299,23 @@ pub(super) fn stroke(n: Option<&Node>, path: &str, kind: Kind) -> R<Option<[Real
 pub(super) fn differ<const K: usize>(a: &[Real; K], b: &[Real; K]) -> bool {
     (0..K).any(|k| !(a[k].iv - b[k].iv).contains(0.0))
 }
+
+/// Pairwise distinct points, or a degenerate-geometry error naming them.
+pub(super) fn distinct(points: &[[Real; 2]; 3], what: &str, letter: &str, legs: &[&Node]) -> R<()> {
+    for i in 0..3 {
+        for j in i + 1..3 {
+            if !differ(&points[i], &points[j]) {
+                return fail(
+                    &legs[j].span,
+                    &format!("leg[{}]", j + 1),
+                    DesignErrorKind::Degenerate(format!(
+                        "{what} {letter}{} and {letter}{} coincide",
+                        i + 1,
+                        j + 1
+                    )),
+                );
+            }
+        }
+    }
+    Ok(())
+}

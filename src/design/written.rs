@@ -2,27 +2,6 @@
 
 use super::node::{Node, V};
 use super::*;
-use crate::arith::scalar::Real;
-
-/// Pairwise distinct points, or a degenerate-geometry error naming them.
-pub(super) fn distinct(points: &[[Real; 2]; 3], what: &str, letter: &str, legs: &[&Node]) -> R<()> {
-    for i in 0..3 {
-        for j in i + 1..3 {
-            if !differ(&points[i], &points[j]) {
-                return fail(
-                    &legs[j].span,
-                    &format!("leg[{}]", j + 1),
-                    DesignErrorKind::Degenerate(format!(
-                        "{what} {letter}{} and {letter}{} coincide",
-                        i + 1,
-                        j + 1
-                    )),
-                );
-            }
-        }
-    }
-    Ok(())
-}
 
 pub(super) fn mirror(n: &Node) -> Mv {
     match &n.v {

@@ -36,9 +36,10 @@ pub enum MeasureKind {
     Torsion,
 }
 
-/// Physical unit of a measure.
+/// The SI unit of a measure: metres (lengths) or radians (angles). Not a unit suffix
+/// ([`crate::quantity::Unit`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Unit {
+pub enum SiUnit {
     /// metres
     Length,
     /// radians
@@ -111,10 +112,10 @@ impl Measure {
     }
 
     /// The unit of [`Measure::value`].
-    pub fn unit(&self) -> Unit {
+    pub fn unit(&self) -> SiUnit {
         match self.kind {
-            MeasureKind::Position => Unit::Length,
-            _ => Unit::Angle,
+            MeasureKind::Position => SiUnit::Length,
+            _ => SiUnit::Angle,
         }
     }
 

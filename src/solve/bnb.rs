@@ -30,7 +30,7 @@ use std::time::{Duration, Instant};
 use serde::Serialize;
 
 use crate::arith::interval::Interval;
-use crate::model::measure::{Measure, Unit};
+use crate::model::measure::{Measure, SiUnit};
 use crate::model::Model;
 use crate::solve::problem::{IBox, Problem};
 
@@ -45,7 +45,7 @@ pub struct Options {
     /// Which measures `abs_tol` applies to: those of this unit (a tolerance written as a
     /// length applies to position errors, one written as an angle to angular errors), or
     /// every measure when `None` (default; a bare number in SI units).
-    pub abs_tol_unit: Option<Unit>,
+    pub abs_tol_unit: Option<SiUnit>,
     /// Maximum number of processed nodes per measure (default 200 000).
     pub max_boxes: usize,
     /// Maximum wall time per measure (default 30 s).

@@ -81,7 +81,7 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
     /// linearised angle saturates) is not printed: the errors are then `unbounded (…)`, the
     /// pose being at or next to a singularity.
     fn linearised_errors(&self) -> Linearised {
-        use crate::model::measure::Unit;
+        use crate::model::measure::SiUnit;
         let x: IBox<N> = std::array::from_fn(|i| {
             let r: f64 = (0..N).map(|k| self.jf[i][k].abs() * self.eps[k].f).sum();
             Interval::point(0.0).inflate(r)
@@ -94,11 +94,11 @@ impl<'m, M: Model<N>, const N: usize> Problem<'m, M, N> {
                 let val = m.value_f64(s.sup());
                 let shown = match m.unit() {
                     _ if !val.is_finite() => None,
-                    Unit::Length if val > ABSURD_LENGTH => None,
-                    Unit::Length if val >= 1e-3 => Some(format!("{} mm", sig3(val * 1e3))),
-                    Unit::Length => Some(format!("{} µm", sig3(val * 1e6))),
-                    Unit::Angle if val.to_degrees() >= ABSURD_ANGLE_DEG => None,
-                    Unit::Angle => Some(format!("{} deg", sig3(val.to_degrees()))),
+                    SiUnit::Length if val > ABSURD_LENGTH => None,
+                    SiUnit::Length if val >= 1e-3 => Some(format!("{} mm", sig3(val * 1e3))),
+                    SiUnit::Length => Some(format!("{} µm", sig3(val * 1e6))),
+                    SiUnit::Angle if val.to_degrees() >= ABSURD_ANGLE_DEG => None,
+                    SiUnit::Angle => Some(format!("{} deg", sig3(val.to_degrees()))),
                 };
                 (m.key(), shown)
             })
