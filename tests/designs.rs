@@ -646,6 +646,47 @@ fn to_toml_string_parses_back_to_the_same_design() {
     }
 }
 
+/// A JSON number is the nearest double (serde_json's `float_roundtrip`): the default parser
+/// read `0.13124999999989997` as the next double up, `0.1312499999999`, so a JSON design
+/// differed from the same TOML one in the last bit.
+#[test]
+fn json_numbers_are_the_nearest_double() {
+    let text = "0.13124999999989997";
+    let nearest: f64 = text.parse().unwrap();
+    let legs = |leg: &dyn Fn(u32) -> String| (0..3).map(|k| leg(90 + 120 * k)).collect::<Vec<_>>();
+    let toml = format!(
+        "family = \"3rpr\"\neps = {text}\n{}",
+        legs(&|a| format!(
+            "[[leg]]\nbase = {{ radius = \"0.35\", angle = \"{a}deg\" }}\n\
+             platform = {{ radius = \"0.10\", angle = \"{a}deg\" }}\n"
+        ))
+        .join("")
+    );
+    let json = format!(
+        r#"{{"family": "3rpr", "eps": {text}, "leg": [{}]}}"#,
+        legs(&|a| format!(
+            r#"{{"base": {{"radius": "0.35", "angle": "{a}deg"}}, "platform": {{"radius": "0.10", "angle": "{a}deg"}}}}"#
+        ))
+        .join(", ")
+    );
+    let (t, j) = (
+        Design::from_toml_str(&toml).unwrap(),
+        Design::from_json_str(&json).unwrap(),
+    );
+    let (te, je) = (t.eps.clone().unwrap(), j.eps.clone().unwrap());
+    // TOML: the exact decimal, enclosed; JSON: the double nearest to it, then its shortest
+    // text, the same decimal here.
+    assert!(te[0].iv.inf() <= nearest && nearest <= te[0].iv.sup());
+    assert!(
+        je[0].iv.inf() <= nearest && nearest <= je[0].iv.sup(),
+        "{:?}",
+        je[0]
+    );
+    assert!(!(je[0].iv.inf() <= 0.1312499999999 && 0.1312499999999 <= je[0].iv.sup()));
+    assert_eq!(je, te);
+    assert_eq!(j, t);
+}
+
 #[test]
 fn json_is_the_same_structure() {
     let json = r#"{"family": "3rpr", "eps": "2e-4", "leg": [

@@ -405,11 +405,13 @@ fn the_readme_commands_print_what_the_readme_shows() {
         let half = runs.len().div_ceil(2);
         let handles: Vec<_> = runs
             .chunks(half)
-            .map(|part| s.spawn(move || part.iter().filter_map(|r| run(r).err()).collect()))
+            .map(|part| {
+                s.spawn(move || part.iter().filter_map(|r| run(r).err()).collect::<Vec<_>>())
+            })
             .collect();
         handles
             .into_iter()
-            .flat_map(|h| h.join().expect("no panic") as Vec<String>)
+            .flat_map(|h| h.join().expect("no panic"))
             .collect()
     });
     assert!(
@@ -444,8 +446,14 @@ fn the_files_the_readme_shows_are_the_files() {
 
 #[test]
 fn masking_hides_durations_only() {
-    assert_eq!(mask("status: certified (every measure); 0.302 ms"), "status: certified (every measure); <time>");
-    assert_eq!(mask("VIOLATED: 0 passed (0.000919 s)"), "VIOLATED: 0 passed (<time>)");
+    assert_eq!(
+        mask("status: certified (every measure); 0.302 ms"),
+        "status: certified (every measure); <time>"
+    );
+    assert_eq!(
+        mask("VIOLATED: 0 passed (0.000919 s)"),
+        "VIOLATED: 0 passed (<time>)"
+    );
     assert_eq!(mask("| a | 1.3 s  |  x"), "| a | <time> | x");
     assert_eq!(mask("took 12µs, 2e-3 s"), "took <time>, <time>");
     // Not durations: lengths, counts, words starting with s, names with digits.
@@ -463,6 +471,16 @@ fn masking_hides_durations_only() {
     assert!(!matches(&["a", "...", "d"], &["a", "b"]));
     assert!(!matches(&["a", "b"], &["a", "c"]));
     let (w, c) = words(r#"robacc-verify map --region 'polygon:0,0.3;1,2' --out x   # exit 3"#);
-    assert_eq!(w, ["robacc-verify", "map", "--region", "polygon:0,0.3;1,2", "--out", "x"]);
+    assert_eq!(
+        w,
+        [
+            "robacc-verify",
+            "map",
+            "--region",
+            "polygon:0,0.3;1,2",
+            "--out",
+            "x"
+        ]
+    );
     assert_eq!(exit_code(&c), 3);
 }

@@ -124,7 +124,7 @@ impl Unit {
     /// For units that are a power of ten of the SI unit, that power (`mm`: −3). Such values
     /// are converted by shifting the decimal exponent of the text, so `50mm` is enclosed
     /// exactly like `0.05` (the tightest enclosure of the same decimal).
-    pub fn decimal_exponent(self) -> Option<i64> {
+    pub(crate) fn decimal_exponent(self) -> Option<i64> {
         match self {
             Unit::M | Unit::Rad => Some(0),
             Unit::Cm => Some(-2),

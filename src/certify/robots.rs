@@ -213,6 +213,25 @@ impl Robot {
 
     /// A built-in robot by name, or the robot of a design file (a path ending in `.toml` or
     /// `.json`), with an optional working mode (`+,-,+`).
+    ///
+    /// ```
+    /// use robacc_verify::{Robot, RobotError};
+    ///
+    /// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/designs/3rrr.toml");
+    /// let robot = Robot::resolve(file, None)?;
+    /// assert_eq!((robot.name(), robot.family(), robot.dof()), ("symmetric 3-RRR", "3rrr", 3));
+    /// assert_eq!(robot.working_mode().as_deref(), Some("+,+,+"));
+    /// let other = Robot::resolve(file, Some("+,-,+"))?;
+    /// assert_eq!(other.working_mode().as_deref(), Some("+,-,+"));
+    /// assert_eq!(Robot::resolve("3rpr", None)?.name(), "3rpr");
+    /// // A near miss is named, with the nearest built-in.
+    /// assert_eq!(
+    ///     Robot::resolve("3rp", None).unwrap_err().to_string(),
+    ///     "unknown robot '3rp': did you mean 3rpr? (known: 3rpr, 3prr, agile-eye, hexapod; \
+    ///      or a design file ending in .toml or .json)"
+    /// );
+    /// # Ok::<(), RobotError>(())
+    /// ```
     pub fn resolve(name_or_path: &str, working_mode: Option<&str>) -> Result<Robot, RobotError> {
         let t = name_or_path.trim();
         let lower = t.to_ascii_lowercase();
@@ -251,8 +270,11 @@ impl Robot {
         Ok(r.with_design_json())
     }
 
-    /// The model, by family (for the studies that run the solver on it directly).
-    pub(crate) fn kinematics(&self) -> &Kinematics {
+    /// The model, by family, for the code that runs the solver on it directly: the studies,
+    /// and the project's tests, benches and examples. Hidden from the documentation like the
+    /// `model` module its type comes from (not a stable API).
+    #[doc(hidden)]
+    pub fn kinematics(&self) -> &Kinematics {
         &self.kinematics
     }
 

@@ -17,7 +17,7 @@ use crate::solve::fastpath::analyse;
 use crate::solve::problem::{Problem, SetupError};
 
 /// Most measures a summary holds (every model has two).
-pub const MAX_MEASURES: usize = 4;
+pub(crate) const MAX_MEASURES: usize = 4;
 
 /// The certificate of one measure (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,11 +6,11 @@ use clap::Args;
 use robacc_verify::arith::quantity::{parse_quantity_any, Kind};
 use robacc_verify::certify::robots::{Robot, RobotError};
 use robacc_verify::certify::{PoseReport, Request};
-use robacc_verify::SiUnit;
 use robacc_verify::output::table;
 use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::solve::problem::SetupError;
 use robacc_verify::Real;
+use robacc_verify::SiUnit;
 
 use super::args::{
     parse_count, parse_duration, parse_eps, parse_number, parse_pose, Format, InputError, MethodArg,

@@ -265,6 +265,27 @@ impl Design {
     }
 
     /// Reads a design file, TOML or JSON by its extension; errors name the file.
+    ///
+    /// ```
+    /// use robacc_verify::{Design, DesignError, Family};
+    ///
+    /// let design = Design::load(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/designs/3rrr.toml"))?;
+    /// assert_eq!(design.family, Family::Rrr3);
+    /// assert_eq!(design.name.as_deref(), Some("symmetric 3-RRR"));
+    /// // ε as written, `eps = "2e-4"`, for each of the three joints: an enclosure of 2e-4 rad.
+    /// let eps = design.default_eps();
+    /// assert_eq!(eps.len(), 3);
+    /// assert!(eps.iter().all(|e| e.iv.inf() <= 2e-4 && 2e-4 <= e.iv.sup()));
+    /// assert!(design.requirements.is_empty());
+    ///
+    /// // What is wrong, where, and the nearest valid name.
+    /// let err = Design::load("no-such-robot.toml").unwrap_err();
+    /// assert!(err.to_string().starts_with("no-such-robot.toml: "), "{err}");
+    /// let err = Design::from_toml_str("family = \"3rr\"").unwrap_err();
+    /// assert!(err.to_string().contains("unknown family \"3rr\""), "{err}");
+    /// assert!(err.to_string().ends_with("(did you mean \"3rrr\"?)"), "{err}");
+    /// # Ok::<(), DesignError>(())
+    /// ```
     pub fn load(path: impl AsRef<Path>) -> Result<Design, DesignError> {
         let path = path.as_ref();
         let file = Some(path.display().to_string());

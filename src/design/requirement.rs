@@ -125,7 +125,7 @@ impl Target {
 /// Why a target other than `poses` is refused for a robot of `dof` joints (six): the region
 /// and path studies ([`crate::study::worst`]) handle robots of three joints only. `labels`
 /// are the robot's pose coordinates (for the hint).
-pub fn unsupported_target(key: &str, dof: usize, labels: &[&str]) -> String {
+pub(crate) fn unsupported_target(key: &str, dof: usize, labels: &[&str]) -> String {
     let what = match key {
         "theta_max" => "a theta_max target (every tilt of a cone)",
         "region" => "a region target",

@@ -29,7 +29,7 @@ use crate::solve::bnb::Status;
 use crate::study::map::{Domain, MapError, MeasureCell, Node, NodeResult, Parameters, Refusal};
 
 /// Units of the pose coordinates (`m` or `rad`).
-pub fn pose_units(params: &Parameters) -> [&'static str; 3] {
+pub(crate) fn pose_units(params: &Parameters) -> [&'static str; 3] {
     match params.domain() {
         Ok(Domain::Polar { .. }) => ["rad", "rad", "rad"],
         _ => ["m", "m", "rad"],
@@ -37,7 +37,7 @@ pub fn pose_units(params: &Parameters) -> [&'static str; 3] {
 }
 
 /// The column names with their unit and meaning (also recorded in `map.json`).
-pub fn columns(params: &Parameters) -> Vec<(String, &'static str, String)> {
+pub(crate) fn columns(params: &Parameters) -> Vec<(String, &'static str, String)> {
     let mut c: Vec<(String, &'static str, String)> = vec![
         ("node".into(), "", "node number in the whole map".into()),
         (
@@ -98,7 +98,7 @@ pub fn columns(params: &Parameters) -> Vec<(String, &'static str, String)> {
 }
 
 /// The header line (without newline).
-pub fn header(params: &Parameters) -> String {
+pub(crate) fn header(params: &Parameters) -> String {
     columns(params)
         .into_iter()
         .map(|c| c.0)
@@ -136,7 +136,7 @@ fn parse_verdict(s: &str) -> Option<Agreement> {
 }
 
 /// Appends one row (with its newline) of a map with `n_measures` measures.
-pub fn write_row(r: &NodeResult, n_measures: usize, s: &mut String) {
+pub(crate) fn write_row(r: &NodeResult, n_measures: usize, s: &mut String) {
     let n = &r.node;
     let _ = write!(
         s,
@@ -170,7 +170,7 @@ pub fn write_row(r: &NodeResult, n_measures: usize, s: &mut String) {
 }
 
 /// Rows of `nodes` for a map with `n_measures` measures, in order (formatted in parallel).
-pub fn write_rows(nodes: &[NodeResult], n_measures: usize) -> String {
+pub(crate) fn write_rows(nodes: &[NodeResult], n_measures: usize) -> String {
     nodes
         .par_chunks(4096)
         .map(|ch| {
@@ -185,7 +185,7 @@ pub fn write_rows(nodes: &[NodeResult], n_measures: usize) -> String {
 }
 
 /// Parses one row (without newline) of a map with `n_measures` measures.
-pub fn parse_row(line: &str, n_measures: usize) -> Result<NodeResult, String> {
+pub(crate) fn parse_row(line: &str, n_measures: usize) -> Result<NodeResult, String> {
     let f: Vec<&str> = line.split(',').collect();
     if f.len() != 9 + 6 * n_measures {
         return Err(format!(
@@ -246,14 +246,6 @@ pub fn parse_row(line: &str, n_measures: usize) -> Result<NodeResult, String> {
     })
 }
 
-/// The whole file: header and rows.
-pub fn csv_text(params: &Parameters, nodes: &[NodeResult]) -> String {
-    let mut s = header(params);
-    s.push('\n');
-    s.push_str(&write_rows(nodes, params.measures.len()));
-    s
-}
-
 /// Writes the whole file to `path` atomically (a temporary file renamed over it), formatting
 /// and writing it in pieces so that the text of a large map is never all in memory.
 pub fn write_csv(path: &Path, params: &Parameters, nodes: &[NodeResult]) -> Result<(), MapError> {
@@ -279,7 +271,7 @@ pub fn write_csv(path: &Path, params: &Parameters, nodes: &[NodeResult]) -> Resu
 }
 
 /// Reads `nodes.csv` of a map with these parameters.
-pub fn read_csv(path: &Path, params: &Parameters) -> Result<Vec<NodeResult>, MapError> {
+pub(crate) fn read_csv(path: &Path, params: &Parameters) -> Result<Vec<NodeResult>, MapError> {
     let text = fs::read_to_string(path).map_err(|source| MapError::Io {
         path: path.to_path_buf(),
         source,

@@ -271,7 +271,7 @@ fn straddle_text(req: &Requirement, lower: Option<f64>, upper: Option<f64>) -> S
 
 /// The display unit of a requirement: the unit its `max` was written in, or µm / deg for a
 /// bare SI number.
-pub fn display_unit(req: &Requirement) -> Unit {
+pub(crate) fn display_unit(req: &Requirement) -> Unit {
     req.max_unit.unwrap_or(match req.kind {
         Kind::Length => Unit::Um,
         Kind::Angle => Unit::Deg,
@@ -279,7 +279,7 @@ pub fn display_unit(req: &Requirement) -> Unit {
 }
 
 /// The name of a display unit (`µm`, `deg`, `arcsec`, …).
-pub fn unit_name(u: Unit) -> &'static str {
+pub(crate) fn unit_name(u: Unit) -> &'static str {
     match u {
         Unit::M => "m",
         Unit::Cm => "cm",
@@ -311,7 +311,7 @@ fn per_si(u: Unit) -> Interval {
 /// An SI value in a unit, to `digits` significant digits, with the unit name; rounded as
 /// `round` says (the conversion is outward rounded, so a printed lower bound is never above
 /// the exact converted value and a printed upper bound never below).
-pub fn format_in(si: f64, unit: Unit, digits: usize, round: Round) -> String {
+pub(crate) fn format_in(si: f64, unit: Unit, digits: usize, round: Round) -> String {
     let v = Interval::point(si) * per_si(unit);
     let x = match round {
         Round::Down => v.inf(),
@@ -327,7 +327,7 @@ fn show(si: f64, req: &Requirement, round: Round) -> String {
 }
 
 /// `max` as written, with a space before its unit (`20 µm`).
-pub fn show_max(req: &Requirement) -> String {
+pub(crate) fn show_max(req: &Requirement) -> String {
     match req.max_unit {
         Some(u) => {
             let t = req.max_text.trim();
@@ -341,7 +341,7 @@ pub fn show_max(req: &Requirement) -> String {
 }
 
 /// A pose in user units: `(50 mm, 20 mm, 5°)` (any number of coordinates).
-pub fn pose_text(p: &[f64], is_angle: &[bool]) -> String {
+pub(crate) fn pose_text(p: &[f64], is_angle: &[bool]) -> String {
     let v: Vec<String> = p
         .iter()
         .zip(is_angle)
@@ -357,7 +357,7 @@ pub fn pose_text(p: &[f64], is_angle: &[bool]) -> String {
 }
 
 /// Joint offsets in units of ε: `(+1,-1,+0.37)·ε` (one per joint).
-pub fn offsets_text(offset: &[f64], eps: &[f64]) -> String {
+pub(crate) fn offsets_text(offset: &[f64], eps: &[f64]) -> String {
     let v: Vec<String> = offset
         .iter()
         .zip(eps)

@@ -25,7 +25,7 @@ use crate::output::table::{format_sig, Round};
 use crate::study::gate::{GateReport, RequirementResult, Verdict};
 
 /// Width of the summary's lines.
-pub const WIDTH: usize = 100;
+pub(crate) const WIDTH: usize = 100;
 
 /// Replaces the characters XML 1.0 cannot carry.
 fn xml_safe(s: &str) -> String {

@@ -8,6 +8,7 @@ pub mod journal;
 pub mod junit;
 pub mod plot;
 pub mod table;
+mod text;
 pub mod worst;
 
 use std::fs;
@@ -19,7 +20,7 @@ use crate::study::map::{Map, MapError, Refusal};
 use journal::write_atomic;
 
 /// The version tag of `map.json`.
-pub const MAP_FORMAT: &str = "robacc-verify map 1";
+pub(crate) const MAP_FORMAT: &str = "robacc-verify map 1";
 
 /// Why the files of a map could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -88,6 +89,39 @@ pub fn map_json(map: &Map, plots: &[String]) -> Result<String, OutputError> {
 
 /// Writes `nodes.csv`, the plots (when `plots`) and `map.json` (last) into `dir`; returns
 /// the paths written.
+///
+/// ```
+/// use robacc_verify::sets::Region;
+/// use robacc_verify::study::map::{run, Domain, MapSpec, RunOptions};
+/// use robacc_verify::{output, Method, Options, Robot};
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let robot = Robot::by_name("3rpr", None)?;
+/// let spec = MapSpec {
+///     domain: Domain::Planar { region: Region::parse("disk:0.1")?, phi: vec![0.0] },
+///     grid: 5,
+///     eps: robot.default_eps_n().ok_or("three joints")?,
+///     options: Options { direction_diagnostic: false, ..Options::default() },
+///     method: Method::Both,
+///     command: "robacc-verify map --robot 3rpr --region disk:0.1 --grid 5".into(),
+/// };
+/// let map = run(&robot, &spec, &RunOptions::default())?;
+/// let dir = std::env::temp_dir().join(format!("robacc-write-map-{}", std::process::id()));
+/// let written = output::write_map(&map, &dir, true)?;
+/// let names: Vec<_> = written.iter().filter_map(|p| p.file_name()?.to_str()).collect();
+/// assert_eq!(
+///     names,
+///     ["nodes.csv", "position_phi0deg.png", "position_phi0deg.svg",
+///      "orientation_phi0deg.png", "orientation_phi0deg.svg", "map.json"]
+/// );
+/// // One row per node after the header; the nodes inside the disk of a 5 × 5 grid.
+/// let csv = std::fs::read_to_string(dir.join("nodes.csv"))?;
+/// assert_eq!(csv.lines().count(), 1 + map.nodes.len());
+/// assert_eq!(map.nodes.len(), 13);
+/// std::fs::remove_dir_all(&dir)?;
+/// # Ok(())
+/// # }
+/// ```
 pub fn write_map(map: &Map, dir: &Path, plots: bool) -> Result<Vec<PathBuf>, OutputError> {
     fs::create_dir_all(dir).map_err(|source| MapError::Io {
         path: dir.to_path_buf(),

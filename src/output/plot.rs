@@ -9,20 +9,23 @@
 //! radius `sqrt(0.35² + 0.1² − 2·0.35·0.1·cos φ)` is drawn in red. Spherical maps are polar
 //! plots: radius θ, angle φ.
 //!
-//! The text uses DejaVu Sans, embedded (no system fonts needed).
+//! The text uses DejaVu Sans, embedded (no system fonts needed), laid out by
+//! [`super::text`] with the font's advances, side bearings and kerning.
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
+use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
 
+use super::text::{Label, Style};
 use crate::study::map::{Domain, Map, NodeResult};
 
 /// DejaVu Sans (Bitstream Vera licence, `fonts/DejaVu-LICENSE.txt`).
-static FONT: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
+pub(super) static FONT: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 
 static REGISTER: Once = Once::new();
@@ -48,15 +51,19 @@ pub enum PlotError {
 
 fn register_font() -> Result<(), PlotError> {
     let mut ok = true;
+    // plotters' own text (the axes' empty tick labels) needs the font registered; every
+    // visible text is a [`Label`].
     REGISTER.call_once(|| {
         ok = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok();
     });
-    ok.then_some(()).ok_or(PlotError::Font)
+    (ok && super::text::font_ok())
+        .then_some(())
+        .ok_or(PlotError::Font)
 }
 
 /// What a plot shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Quantity {
+pub(crate) enum Quantity {
     /// The certified upper bound of the maximum error.
     Upper,
     /// The direction diagnostic (deg).
@@ -65,7 +72,7 @@ pub enum Quantity {
 
 /// One plot: which measure, layer and quantity.
 #[derive(Clone, Debug)]
-pub struct PlotSpec {
+pub(crate) struct PlotSpec {
     /// Measure index.
     pub measure: usize,
     /// Layer index.
@@ -85,7 +92,7 @@ pub fn deg_text(rad: f64) -> String {
 
 /// The plots of a map: one per measure and layer, and one per measure and layer for the
 /// direction diagnostic where it was computed.
-pub fn plot_specs(map: &Map) -> Result<Vec<PlotSpec>, PlotError> {
+pub(crate) fn plot_specs(map: &Map) -> Result<Vec<PlotSpec>, PlotError> {
     let domain = map
         .params
         .domain()
@@ -518,9 +525,14 @@ fn draw<DB: DrawingBackend>(
     };
     root.fill(&WHITE).map_err(&err)?;
     let title = format!("{}: {what}, {lname} = {}°", map.params.robot, deg_text(lv));
-    let root = root
-        .titled(&title, (FAMILY, 19).into_font())
-        .map_err(&err)?;
+    // The title, centred at the top (where plotters' `titled` put it).
+    let (top, root) = root.split_vertically(25);
+    top.draw(&Label::new(
+        title,
+        (SIZE.0 as i32 / 2, 5),
+        Style::new(19.0).pos(Pos::new(HPos::Center, VPos::Top)),
+    ))
+    .map_err(&err)?;
     let (lo, hi) = frame(&domain);
     // The built-in 3-RPR's Type 2 singularity circle, clipped to the frame (only what lies
     // inside is drawn; none of it may).
@@ -554,7 +566,7 @@ fn draw<DB: DrawingBackend>(
     );
     let (main, bottom) = root.split_vertically(SIZE.1 as i32 - 50);
     bottom
-        .draw_text(&foot, &(FAMILY, 13).into_text_style(&bottom), (12, 14))
+        .draw(&Label::new(foot, (12, 14), Style::new(13.0)))
         .map_err(&err)?;
     // A square plotting area: the left part is as wide as the plot is high, plus the labels.
     let main_h = main.dim_in_pixel().1 as i32;
@@ -567,24 +579,64 @@ fn draw<DB: DrawingBackend>(
         Domain::Planar { .. } => 2,
         Domain::Polar { .. } => 0,
     };
-    let axis_fmt = |v: &f64| axis_label(*v, axis_dec);
     let mut chart = ChartBuilder::on(&left)
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(lo[0]..hi[0], lo[1]..hi[1])
         .map_err(&err)?;
+    // The axes and their tick marks by plotters, the labels as [`Label`]s where plotters
+    // puts them (ticks of 5 px, labels 10 px from the axis, descriptions at the far edge of
+    // the label areas).
+    let no_label = |_: &f64| String::new();
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(xd)
-        .y_desc(yd)
-        .x_label_formatter(&axis_fmt)
-        .y_label_formatter(&axis_fmt)
-        .label_style((FAMILY, 13))
-        .axis_desc_style((FAMILY, 14))
+        .x_label_formatter(&no_label)
+        .y_label_formatter(&no_label)
         .draw()
         .map_err(&err)?;
+    {
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        let b = left.get_base_pixel();
+        let at = |x: f64, y: f64| {
+            let p = chart.backend_coord(&(x, y));
+            (p.0 - b.0, p.1 - b.1)
+        };
+        let label = Style::new(13.0);
+        for v in chart.as_coord_spec().x_spec().key_points(BoldPoints(11)) {
+            let (px, _) = at(v, lo[1]);
+            let l = Label::new(
+                axis_label(v, axis_dec),
+                (px, yr.end - b.1 + 10),
+                label.pos(Pos::new(HPos::Center, VPos::Top)),
+            );
+            left.draw(&l).map_err(&err)?;
+        }
+        for v in chart.as_coord_spec().y_spec().key_points(BoldPoints(11)) {
+            let (_, py) = at(lo[0], v);
+            let l = Label::new(
+                axis_label(v, axis_dec),
+                (xr.start - b.0 - 10, py),
+                label.pos(Pos::new(HPos::Right, VPos::Center)),
+            );
+            left.draw(&l).map_err(&err)?;
+        }
+        let (cx, cy) = ((xr.start + xr.end) / 2 - b.0, (yr.start + yr.end) / 2 - b.1);
+        let desc = Style::new(14.0);
+        left.draw(&Label::new(
+            xd,
+            (cx, yr.end - b.1 + 40),
+            desc.pos(Pos::new(HPos::Center, VPos::Bottom)),
+        ))
+        .map_err(&err)?;
+        left.draw(&Label::new(
+            yd,
+            (xr.start - b.0 - 60, cy),
+            desc.pos(Pos::new(HPos::Center, VPos::Top)).upwards(),
+        ))
+        .map_err(&err)?;
+    }
     // The raster, in backend pixels.
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     let (w, h) = ((xr.end - xr.start) as f64, (yr.end - yr.start) as f64);
@@ -671,12 +723,11 @@ fn draw<DB: DrawingBackend>(
                     .map_err(&err)?;
                 let (lx, ly) = (1.055 * tm * a.cos(), 1.055 * tm * a.sin());
                 chart
-                    .draw_series(std::iter::once(Text::new(
+                    .draw_series(std::iter::once(Label::new(
                         format!("{}°", 30 * k),
                         (lx, ly),
-                        (FAMILY, 12)
-                            .into_font()
-                            .color(&grey)
+                        Style::new(12.0)
+                            .color(grey)
                             .pos(Pos::new(HPos::Center, VPos::Center)),
                     )))
                     .map_err(&err)?;
@@ -700,10 +751,7 @@ fn draw<DB: DrawingBackend>(
     right
         .draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))
         .map_err(&err)?;
-    let label_style = (FAMILY, 13)
-        .into_font()
-        .into_text_style(&right)
-        .pos(Pos::new(HPos::Left, VPos::Center));
+    let label_style = Style::new(13.0).pos(Pos::new(HPos::Left, VPos::Center));
     for v in scale.ticks() {
         let y = y1 - (scale.t(v) * (y1 - y0) as f64).round() as i32;
         right
@@ -713,23 +761,15 @@ fn draw<DB: DrawingBackend>(
             ))
             .map_err(&err)?;
         right
-            .draw(&Text::new(scale.label(v), (x1 + 8, y), label_style.clone()))
+            .draw(&Label::new(scale.label(v), (x1 + 8, y), label_style))
             .map_err(&err)?;
     }
     right
-        .draw(&Text::new(
-            unit.to_string(),
-            (x0, y0 - 26),
-            (FAMILY, 15).into_font().into_text_style(&right),
-        ))
+        .draw(&Label::new(unit, (x0, y0 - 26), Style::new(15.0)))
         .map_err(&err)?;
     if scale.log {
         right
-            .draw(&Text::new(
-                "log scale".to_string(),
-                (x0, y1 + 10),
-                (FAMILY, 12).into_font().into_text_style(&right),
-            ))
+            .draw(&Label::new("log scale", (x0, y1 + 10), Style::new(12.0)))
             .map_err(&err)?;
     }
     root.present().map_err(&err)?;

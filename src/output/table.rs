@@ -17,7 +17,7 @@ use crate::solve::bnb::Status;
 
 /// The most significant digits the table shows by default (enough that a relative gap of
 /// 1e-9 shows in the digits); fewer when the gap does not justify them.
-pub const BOUND_DIGITS: usize = 12;
+pub(crate) const BOUND_DIGITS: usize = 12;
 
 /// Significant digits of pose, ε and joint values in the header.
 const INPUT_DIGITS: usize = 10;
@@ -275,12 +275,12 @@ fn eps_text(si: f64, is_angle: bool) -> String {
 
 /// Width the table keeps to (every line of [`table`] is at most this many characters with
 /// up to 12 significant digits).
-pub const WIDTH: usize = 100;
+pub(crate) const WIDTH: usize = 100;
 
 /// The default number of significant digits of a measure's bounds: enough that the printed
 /// lower and upper bounds differ in the last digit or two (`⌈−log₁₀ rel_gap⌉ + 1`), at least
 /// 3 and at most [`BOUND_DIGITS`].
-pub fn justified_digits(m: &MeasureReport) -> usize {
+pub(crate) fn justified_digits(m: &MeasureReport) -> usize {
     match (m.lower, m.upper) {
         (Some(l), Some(u)) if u > 0.0 && u >= l => {
             let rel = (u - l) / u;

@@ -13,7 +13,9 @@ use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
 use plotters::element::{Drawable, PointCollection};
 use plotters::style::text_anchor::Pos;
 use plotters::style::{Color, FontFamily, FontStyle, FontTransform, RGBColor};
-use plotters_backend::{BackendColor, BackendCoord, BackendTextStyle, DrawingBackend, DrawingErrorKind};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendTextStyle, DrawingBackend, DrawingErrorKind,
+};
 
 /// The family name the SVG files name (as plotters' own text did).
 const FAMILY: &str = "sans-serif";
@@ -37,12 +39,13 @@ pub(crate) struct FontMissing;
 
 /// A text style: size in pixels (the font's ascent minus descent, as plotters' sizes), colour,
 /// anchor and rotation.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy)]
 pub(crate) struct Style {
     size: f64,
     color: RGBColor,
     anchor: Pos,
-    transform: FontTransform,
+    /// Turned a quarter anticlockwise (reading upwards: the y axis' description).
+    upwards: bool,
 }
 
 impl Style {
@@ -51,7 +54,7 @@ impl Style {
             size,
             color: RGBColor(0, 0, 0),
             anchor: Pos::default(),
-            transform: FontTransform::None,
+            upwards: false,
         }
     }
     pub(crate) fn color(self, color: RGBColor) -> Style {
@@ -60,8 +63,11 @@ impl Style {
     pub(crate) fn pos(self, anchor: Pos) -> Style {
         Style { anchor, ..self }
     }
-    pub(crate) fn rotated(self, transform: FontTransform) -> Style {
-        Style { transform, ..self }
+    pub(crate) fn upwards(self) -> Style {
+        Style {
+            upwards: true,
+            ..self
+        }
     }
 }
 
@@ -86,7 +92,8 @@ fn layout(font: &FontRef<'static>, size: f64, text: &str) -> (Vec<ab_glyph::Glyp
 }
 
 /// The width of `text` in pixels at `size` (0 without the font).
-pub(crate) fn width(size: f64, text: &str) -> f64 {
+#[cfg(test)]
+fn width(size: f64, text: &str) -> f64 {
     font().map_or(0.0, |f| f64::from(layout(f, size, text).1))
 }
 
@@ -100,7 +107,11 @@ impl BackendTextStyle for Style {
         self.size
     }
     fn transform(&self) -> FontTransform {
-        self.transform.clone()
+        if self.upwards {
+            FontTransform::Rotate270
+        } else {
+            FontTransform::None
+        }
     }
     fn style(&self) -> FontStyle {
         FontStyle::Normal
@@ -203,7 +214,9 @@ mod tests {
         // (plus kerning): "max" is as wide as "m", "a", "x" laid end to end.
         let (g, w) = layout(f, 19.0, "max");
         assert_eq!(g.len(), 3);
-        assert!(g[0].position.x == 0.0 && g[1].position.x > 0.0 && g[2].position.x > g[1].position.x);
+        assert!(
+            g[0].position.x == 0.0 && g[1].position.x > 0.0 && g[2].position.x > g[1].position.x
+        );
         let sum = width(19.0, "m") + width(19.0, "a") + width(19.0, "x");
         assert!((f64::from(w) - sum).abs() < 1.0, "{w} vs {sum}");
         // Ink gaps between letters follow the font, not the bitmap's left edge: the gap

@@ -6,7 +6,8 @@
 
 mod region;
 
-pub use region::{polygon_parity, segment_misses_box, Region};
+pub use region::Region;
+pub(crate) use region::{polygon_parity, segment_misses_box};
 
 use crate::arith::quantity::{parse_quantity, Kind};
 use crate::arith::scalar::Real;

@@ -257,7 +257,7 @@ fn in_polygon(p: &[[f64; 2]], x: f64, y: f64) -> bool {
 /// `(b_x − a_x)(y − a_y) − (x − a_x)(b_y − a_y)` has the sign of `b_y − a_y`. With every
 /// decision exact, the parity is the exact even-odd rule (for a point on the boundary either
 /// answer is a point of the closed polygon, or, when an edge through it is crossed, `None`).
-pub fn polygon_parity(p: &[[Real; 2]], x: f64, y: f64) -> Option<bool> {
+pub(crate) fn polygon_parity(p: &[[Real; 2]], x: f64, y: f64) -> Option<bool> {
     let (px, py) = (Interval::point(x), Interval::point(y));
     // `Some(v > y)` when certain.
     let above = |v: Interval| {
@@ -295,7 +295,7 @@ pub fn polygon_parity(p: &[[Real; 2]], x: f64, y: f64) -> Option<bool> {
 
 /// Whether the segment between the exact points `a` and `b` certainly misses the box
 /// `[l, h]` (a separating axis proved in interval arithmetic; `false` when unsure).
-pub fn segment_misses_box(a: [Real; 2], b: [Real; 2], l: [f64; 2], h: [f64; 2]) -> bool {
+pub(crate) fn segment_misses_box(a: [Real; 2], b: [Real; 2], l: [f64; 2], h: [f64; 2]) -> bool {
     let (a, b) = (a.map(|r| r.iv), b.map(|r| r.iv));
     for k in 0..2 {
         if (a[k].sup() < l[k] && b[k].sup() < l[k]) || (a[k].inf() > h[k] && b[k].inf() > h[k]) {

@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
-use crate::certify::{Agreement, Method, PoseReport, Request};
+use crate::certify::{Agreement, Method, Request};
 use crate::model::PoseError;
 use crate::sets::{Region, SetError};
 use crate::solve::bnb::{Options, Status};
@@ -250,7 +250,7 @@ impl Parameters {
 }
 
 /// The spelling of a method in files.
-pub fn method_str(m: Method) -> &'static str {
+pub(crate) fn method_str(m: Method) -> &'static str {
     match m {
         Method::Corners => "corners",
         Method::Certify => "certify",
@@ -529,21 +529,6 @@ pub struct NodeResult {
     pub measures: Vec<MeasureCell>,
 }
 
-fn cell_of(m: &crate::certify::MeasureReport) -> MeasureCell {
-    MeasureCell {
-        lower: m.lower,
-        upper: m.upper,
-        status: m.status,
-        verdict: m.fast_path.verdict,
-        corner: m.corner.as_ref().map(|c| c.value),
-        direction_deg: m.fast_path.direction_variation_deg.as_ref().map(|v| {
-            v.iter()
-                .map(|d| d.unwrap_or(f64::INFINITY))
-                .fold(0.0, f64::max)
-        }),
-    }
-}
-
 /// The refusal a setup error stands for.
 fn refusal_of(e: &SetupError) -> Result<Refusal, MapError> {
     Ok(match e {
@@ -555,42 +540,9 @@ fn refusal_of(e: &SetupError) -> Result<Refusal, MapError> {
     })
 }
 
-/// The node's result from a single-pose report (or refusal).
-pub fn node_result(
-    node: Node,
-    report: Result<PoseReport, SetupError>,
-    measures: &[String],
-) -> Result<NodeResult, MapError> {
-    let refused = |r| NodeResult {
-        node,
-        refused: Some(r),
-        branch_proved: false,
-        measures: Vec::new(),
-    };
-    Ok(match report {
-        Err(e) => refused(refusal_of(&e)?),
-        Ok(r) => {
-            let cells = measures
-                .iter()
-                .map(|k| {
-                    r.measure(k).map(cell_of).ok_or_else(|| {
-                        MapError::Robot(format!("robot {} has no measure {k}", r.robot))
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            NodeResult {
-                node,
-                refused: None,
-                branch_proved: r.branch_proved,
-                measures: cells,
-            }
-        }
-    })
-}
-
 /// Certifies one node: the lean certificate of [`crate::certify::summary::certify_summary`] (the
 /// bounds, statuses and verdicts of [`Robot::certify`] bit for bit, without its report).
-pub fn certify_node(
+pub(crate) fn certify_node(
     robot: &Robot,
     spec: &MapSpec,
     measures: &[String],
@@ -728,6 +680,38 @@ impl ChunkStore for NoStore {
 }
 
 /// Computes a map (this shard's nodes) in memory.
+///
+/// ```
+/// use robacc_verify::sets::Region;
+/// use robacc_verify::study::map::{run, Domain, MapSpec, RunOptions};
+/// use robacc_verify::{Method, Options, Robot};
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let robot = Robot::by_name("3rpr", None)?;
+/// let spec = MapSpec {
+///     // 11 × 11 nodes over the disk r ≤ 0.2 m (spacing 4 cm), one layer, φ = 0.
+///     domain: Domain::Planar { region: Region::parse("disk:0.2")?, phi: vec![0.0] },
+///     grid: 11,
+///     eps: robot.default_eps_n().ok_or("three joints")?,
+///     options: Options { direction_diagnostic: false, ..Options::default() },
+///     method: Method::Both,
+///     command: String::new(),
+/// };
+/// let map = run(&robot, &spec, &RunOptions { threads: Some(1), ..Default::default() })?;
+/// assert!(map.all_certified());
+/// let position = &map.summary()[0];
+/// assert_eq!(position.measure, "position");
+/// assert_eq!(position.nodes, map.nodes.len());
+/// assert_eq!(position.certified, position.nodes);
+/// // The largest certified node value (not a bound between nodes): 320.0006 µm at the node
+/// // (0, −0.2 m), as `pose --robot 3rpr --pose 0,-0.2,0` certifies.
+/// let max = position.upper_max.ok_or("a certified node")?;
+/// assert!((320.0005e-6..320.0006e-6).contains(&max), "{max}");
+/// let [x, y, _] = position.upper_max_pose.ok_or("its pose")?;
+/// assert!(x.abs() < 1e-12 && (y + 0.2).abs() < 1e-12);
+/// # Ok(())
+/// # }
+/// ```
 pub fn run(robot: &Robot, spec: &MapSpec, opts: &RunOptions) -> Result<Map, MapError> {
     run_stored(robot, spec, opts, &mut NoStore)
 }

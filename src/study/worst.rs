@@ -20,7 +20,6 @@ mod cells;
 mod engine;
 #[doc(hidden)]
 pub use engine::cell_upper;
-pub use engine::{BATCH, FAIL_DEPTH, LENGTH_SCALE};
 
 /// Why a worst-case study could not be run (bad input; a failed proof is not an error).
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]

@@ -302,6 +302,26 @@ pub fn robot_of(design: &Design) -> Result<Robot, RobotError> {
 
 /// Certifies and decides every requirement, in order (poses of a requirement in parallel on
 /// rayon's current pool).
+///
+/// ```
+/// use robacc_verify::study::gate::{check, robot_of, GateOptions, Verdict};
+/// use robacc_verify::Design;
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// // max = "100um" at two poses of the built-in 3-RPR: proved violated at the second.
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/designs/gate-fails.toml");
+/// let design = Design::load(file)?;
+/// let robot = robot_of(&design)?;
+/// let report = check(&robot, &design.requirements, &GateOptions::default())?;
+/// assert_eq!((report.verdict(), report.exit_code(), report.counts()), (Verdict::Violated, 1, (0, 1, 0)));
+/// let r = &report.results[0];
+/// // A verified error of 115.85 µm > 100 µm, at nominal pose 2, (-100 mm, -100 mm, 10°).
+/// let lower = r.lower.ok_or("a lower bound")?;
+/// assert!((115.84e-6..115.86e-6).contains(&lower), "{lower}");
+/// assert_eq!(r.witness.as_ref().and_then(|w| w.pose_index), Some(1));
+/// # Ok(())
+/// # }
+/// ```
 pub fn check(
     robot: &Robot,
     requirements: &[Requirement],
@@ -327,7 +347,7 @@ pub fn check(
 }
 
 /// Certifies and decides one requirement.
-pub fn check_one(
+pub(crate) fn check_one(
     robot: &Robot,
     req: &Requirement,
     opts: &GateOptions,

@@ -84,12 +84,12 @@ use crate::solve::bnb::{maximise, Options, Status};
 use crate::solve::problem::{Problem, SetupError};
 
 /// The length that counts as one radian when choosing the coordinate to split (m).
-pub const LENGTH_SCALE: f64 = 0.1;
+pub(crate) const LENGTH_SCALE: f64 = 0.1;
 /// Cells split per round.
-pub const BATCH: usize = 32;
+pub(crate) const BATCH: usize = 32;
 /// How many halvings (of the widest starting scaled width) a failing cell is split before it
 /// is reported as failed.
-pub const FAIL_DEPTH: i32 = 10;
+pub(crate) const FAIL_DEPTH: i32 = 10;
 /// Branch-and-bound nodes per measure for one cell certificate; its upper is sound whatever
 /// the budget. Measured (2026-12-21, 3-RPR disk 0.05 m and a path, gaps 0.1 to 1e-5): 20 to
 /// 400 nodes give the same cells and bounds; 50 keeps a margin, 8 is worse.
