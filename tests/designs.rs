@@ -974,7 +974,20 @@ fn cli_design_files_and_robots_commands() {
     assert_eq!(code, 2);
     assert_eq!(
         err.trim(),
-        "robacc-verify: error: NAME: unknown robot '4rpr' (known: 3rpr, 3prr, agile-eye, hexapod)"
+        "robacc-verify: error: NAME: unknown robot '4rpr': did you mean 3rpr? (known: 3rpr, 3prr, \
+         agile-eye, hexapod)"
+    );
+    // Far from every name: no suggestion; an alias names its built-in.
+    let (code, _, err) = cli(&["robots", "show", "stewart"]);
+    assert_eq!(code, 2);
+    assert_eq!(
+        err.trim(),
+        "robacc-verify: error: NAME: unknown robot 'stewart' (known: 3rpr, 3prr, agile-eye, hexapod)"
+    );
+    let (code, out, _) = cli(&["robots", "show", "3-RPR"]);
+    assert_eq!(
+        (code, out.as_str()),
+        (0, cli(&["robots", "show", "3rpr"]).1.as_str())
     );
 
     let file = format!("{}/examples/designs/3rrr.toml", env!("CARGO_MANIFEST_DIR"));

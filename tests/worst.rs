@@ -19,7 +19,7 @@ mod families;
 
 use std::process::Command;
 
-use common::{ae_mode, box_points, AeDd, Dd, Rng};
+use common::{ae_mode, box_points, scaled, AeDd, Dd, Rng};
 use families::planar_of;
 use robacc_verify::certify::robots::Robot;
 use robacc_verify::certify::{Method, Request};
@@ -431,7 +431,8 @@ fn agile_eye_polar_set_has_sound_bounds() {
         PoseSet::from_texts(&robot, None, None, Some("5deg"), Some("0deg..2deg")).unwrap(),
         &robot,
         5e-2,
-        1500,
+        // 500 cells by default (about 13 CPU-s), 1500 in CI (`ROBACC_TEST_SCALE=3`).
+        scaled(500) as usize,
     );
     let r = certify_worst(&robot, &s).unwrap();
     let errors = independent(&robot);
@@ -642,6 +643,9 @@ fn cli_region_and_path_json_and_exit_codes() {
         "0.5",
         "--format",
         "json",
+        // Enough cells to find parts that fail (the default budget runs into --max-time).
+        "--max-cells",
+        "500",
     ]);
     assert_eq!(code, 3);
     let j: serde_json::Value = serde_json::from_str(&out).unwrap();

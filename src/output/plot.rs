@@ -21,11 +21,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
 
-use super::text::{Label, Style};
+use super::text::{Label, Style, FONT};
 use crate::study::map::{Domain, Map, NodeResult};
 
-/// DejaVu Sans (Bitstream Vera licence, `fonts/DejaVu-LICENSE.txt`).
-pub(super) static FONT: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 
 static REGISTER: Once = Once::new();
@@ -585,15 +583,14 @@ fn draw<DB: DrawingBackend>(
         .y_label_area_size(60)
         .build_cartesian_2d(lo[0]..hi[0], lo[1]..hi[1])
         .map_err(&err)?;
-    // The axes and their tick marks by plotters, the labels as [`Label`]s where plotters
-    // puts them (ticks of 5 px, labels 10 px from the axis, descriptions at the far edge of
-    // the label areas).
-    let no_label = |_: &f64| String::new();
+    // The axes by plotters; their ticks and labels here, where plotters puts them (ticks of
+    // 5 px at plotters' key points, labels 10 px from the axis, descriptions at the far edge
+    // of the label areas), the labels as [`Label`]s.
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_label_formatter(&no_label)
-        .y_label_formatter(&no_label)
+        .x_labels(0)
+        .y_labels(0)
         .draw()
         .map_err(&err)?;
     {
@@ -606,6 +603,12 @@ fn draw<DB: DrawingBackend>(
         let label = Style::new(13.0);
         for v in chart.as_coord_spec().x_spec().key_points(BoldPoints(11)) {
             let (px, _) = at(v, lo[1]);
+            let y = yr.end - b.1;
+            left.draw(&PathElement::new(
+                [(px, y), (px, y + 5)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(&err)?;
             let l = Label::new(
                 axis_label(v, axis_dec),
                 (px, yr.end - b.1 + 10),
@@ -615,6 +618,12 @@ fn draw<DB: DrawingBackend>(
         }
         for v in chart.as_coord_spec().y_spec().key_points(BoldPoints(11)) {
             let (_, py) = at(lo[0], v);
+            let x = xr.start - b.0 - 1;
+            left.draw(&PathElement::new(
+                [(x - 5, py), (x, py)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(&err)?;
             let l = Label::new(
                 axis_label(v, axis_dec),
                 (xr.start - b.0 - 10, py),

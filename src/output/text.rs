@@ -17,13 +17,17 @@ use plotters_backend::{
     BackendColor, BackendCoord, BackendTextStyle, DrawingBackend, DrawingErrorKind,
 };
 
+/// DejaVu Sans (Bitstream Vera licence, `fonts/DejaVu-LICENSE.txt`).
+pub(super) static FONT: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
+
 /// The family name the SVG files name (as plotters' own text did).
 const FAMILY: &str = "sans-serif";
 
 /// The embedded font (`None`: it cannot be parsed, a bug reported by [`font`]'s callers).
 fn font() -> Option<&'static FontRef<'static>> {
-    static FONT: OnceLock<Option<FontRef<'static>>> = OnceLock::new();
-    FONT.get_or_init(|| FontRef::try_from_slice(super::plot::FONT).ok())
+    static PARSED: OnceLock<Option<FontRef<'static>>> = OnceLock::new();
+    PARSED
+        .get_or_init(|| FontRef::try_from_slice(FONT).ok())
         .as_ref()
 }
 

@@ -1172,3 +1172,16 @@ impl AeDd {
         Some([tilt, y.atan2(x).abs()])
     }
 }
+
+/// The size of the heavy property runs: `ROBACC_TEST_SCALE` (a positive number, default 1)
+/// times `cases`, at least 1. `cargo test` runs the default size, chosen so that the whole
+/// suite stays under 10 CPU-minutes on a 2-core CPU without AVX-512; CI (`.ci/run`) runs the
+/// heavy binaries again at `ROBACC_TEST_SCALE=4`, the former full size.
+pub fn scaled(cases: u32) -> u32 {
+    let scale = std::env::var("ROBACC_TEST_SCALE")
+        .ok()
+        .and_then(|s| s.trim().parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .unwrap_or(1.0);
+    ((f64::from(cases) * scale).round() as u32).max(1)
+}
