@@ -137,7 +137,7 @@ impl Unit {
     /// The factor to the SI unit, as an enclosure of its exact value, for the units that are
     /// not a power of ten of it (`deg`: π/180, `arcmin`: π/10800, `arcsec`: π/648000); `None`
     /// for the others
-    /// (see [`Unit::decimal_exponent`]).
+    /// (see `Unit::decimal_exponent`).
     pub fn factor(self) -> Option<Real> {
         match self {
             Unit::M | Unit::Cm | Unit::Rad | Unit::Mm | Unit::Mrad | Unit::Um | Unit::Urad => None,

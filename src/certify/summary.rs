@@ -84,7 +84,7 @@ fn direction_of(v: &Option<Vec<Option<f64>>>) -> Option<f64> {
 /// Certifies the measures of `model` at one nominal pose, as [`crate::certify::certify_pose`]
 /// does (same errors: invalid input; a pose on a singularity is a summary with every measure
 /// `not_certified`), returning only the summary. Edge sampling (`req.edges`) is not done: it
-/// changes no bound. At most [`MAX_MEASURES`] measures are summarised.
+/// changes no bound. At most 4 measures (`MAX_MEASURES`) are summarised.
 pub fn certify_summary<M: Model<N>, const N: usize>(
     model: &M,
     req: &Request<N>,

@@ -34,7 +34,7 @@
 //! Robots of six joints (`gough-stewart`, the built-in `hexapod`: measures `position`, `tilt`,
 //! `torsion`) take `poses` targets only: the region and path studies are for robots of three
 //! joints, and the other targets are refused with a message naming the requirement
-//! ([`unsupported_target`]). `eps` is then one quantity or an array of six.
+//! (`unsupported_target`). `eps` is then one quantity or an array of six.
 
 use std::ops::Deref;
 use std::path::{Path, PathBuf};
@@ -90,7 +90,7 @@ pub enum Target {
     /// These nominal poses (exact values, the robot's pose coordinates in SI units: three
     /// per pose, or six for `gough-stewart`).
     Poses(Vec<Vec<Real>>),
-    /// The polyline through the poses of a CSV file ([`parse_path`]), read when the
+    /// The polyline through the poses of a CSV file (`parse_path`), read when the
     /// requirement is checked.
     Path {
         /// The file name as written.
@@ -243,7 +243,7 @@ impl Requirement {
 }
 
 /// The measures of a family: key and kind, in report order.
-pub fn measures_of(family: Family) -> &'static [(&'static str, Kind)] {
+pub(crate) fn measures_of(family: Family) -> &'static [(&'static str, Kind)] {
     match family {
         Family::Spherical3rrr => &[("tilt", Kind::Angle), ("torsion", Kind::Angle)],
         Family::GoughStewart => &[
@@ -257,7 +257,7 @@ pub fn measures_of(family: Family) -> &'static [(&'static str, Kind)] {
 
 /// The pose coordinates of a family: names and kinds (the `--pose` order; three, or six for
 /// `gough-stewart`).
-pub fn pose_coordinates(family: Family) -> (&'static [&'static str], &'static [Kind]) {
+pub(crate) fn pose_coordinates(family: Family) -> (&'static [&'static str], &'static [Kind]) {
     use Kind::{Angle, Length};
     match family {
         Family::Spherical3rrr => (&["phi", "theta", "sigma"], &[Angle; 3]),
@@ -325,7 +325,7 @@ fn pose_text(text: &str, labels: &[&str], kinds: &[Kind]) -> Result<[Real; 3], S
 /// `phi,theta,sigma`, unit suffixes allowed, bare numbers SI); blank lines, lines starting
 /// with `#` and a first line naming the coordinates (`x,y,phi`) are skipped. At least two
 /// poses. Returns the poses (exact values, SI) or a message `line N: ...`.
-pub fn parse_path(text: &str, family: Family) -> Result<Vec<[Real; 3]>, String> {
+pub(crate) fn parse_path(text: &str, family: Family) -> Result<Vec<[Real; 3]>, String> {
     let (labels, kinds) = pose_coordinates(family);
     if labels.len() != 3 {
         return Err(unsupported_target("path", labels.len(), labels));

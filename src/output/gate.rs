@@ -1,7 +1,7 @@
 //! The accuracy gate's results for people and scripts: the reason of each result in words
 //! ([`reason_text`]), the JSON of `check` ([`json()`]), the messages of [`GateError`], and the
-//! numbers in the requirement's units ([`format_in`], [`show_max`], [`pose_text`],
-//! [`offsets_text`]). Nothing here computes a bound.
+//! numbers in the requirement's units (`format_in`, `show_max`, `pose_text`,
+//! `offsets_text`). Nothing here computes a bound.
 
 use std::fmt;
 

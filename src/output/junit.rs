@@ -165,7 +165,7 @@ fn fit(s: &str, n: usize) -> String {
     }
 }
 
-/// The human summary of a gate run, at most [`WIDTH`] columns: a header line, then one line
+/// The human summary of a gate run, at most 100 columns: a header line, then one line
 /// per requirement (verdict, name, measure, certified bound vs max in the requirement's unit)
 /// and, for requirements that did not pass, the reason or the violating witness on the
 /// following indented lines; a closing line with the counts and the overall verdict.

@@ -1,4 +1,4 @@
-//! Writing a map: `nodes.csv` ([`csv`]), `map.json` ([`map_json`]) and the plots
+//! Writing a map: `nodes.csv` ([`csv`]), `map.json` (`map_json`) and the plots
 //! ([`plot`]); the accuracy gate's JUnit XML and summary ([`junit`]). Nothing here computes
 //! a bound.
 
@@ -38,7 +38,7 @@ pub enum OutputError {
 
 /// `map.json`: parameters, shard, columns of the CSV, summary, the reproducing command and
 /// the plot files. Deterministic (no timing, no paths).
-pub fn map_json(map: &Map, plots: &[String]) -> Result<String, OutputError> {
+pub(crate) fn map_json(map: &Map, plots: &[String]) -> Result<String, OutputError> {
     let mut refused = serde_json::Map::new();
     for r in [
         Refusal::Unreachable,

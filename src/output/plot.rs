@@ -10,7 +10,7 @@
 //! plots: radius θ, angle φ.
 //!
 //! The text uses DejaVu Sans, embedded (no system fonts needed), laid out by
-//! [`super::text`] with the font's advances, side bearings and kerning.
+//! `output/text.rs` with the font's advances, side bearings and kerning.
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;

@@ -4,9 +4,9 @@
 //! Units: positions in µm, angles in degrees and seconds of arc, pose lengths in mm. Certified
 //! bounds are converted with outward-rounded interval arithmetic and printed with directed
 //! decimal rounding (a printed lower bound is never above the proved one, a printed upper bound
-//! never below), to the digits the gap between them justifies (3 to [`BOUND_DIGITS`]
+//! never below), to the digits the gap between them justifies (3 to 12
 //! significant digits, or as asked). Corner values are float estimates and are printed to the
-//! nearest digit. Every line fits [`WIDTH`] columns.
+//! nearest digit. Every line fits 100 columns.
 
 use std::fmt::Write as _;
 use std::time::Duration;
@@ -393,8 +393,8 @@ fn wrap(text: &str, indent: usize) -> String {
     out
 }
 
-/// The human-readable table of one pose, at most [`WIDTH`] columns wide, with the digits the
-/// gap between the bounds justifies ([`justified_digits`]) — see [`table_with`].
+/// The human-readable table of one pose, at most 100 columns wide, with the digits the
+/// gap between the bounds justifies — see [`table_with`].
 pub fn table(report: &PoseReport) -> String {
     table_with(report, None)
 }

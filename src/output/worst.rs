@@ -18,7 +18,7 @@ use crate::study::worst::{WorstReport, WorstSpec};
 pub const WORST_SCHEMA: &str = "robacc-verify/region/1";
 
 /// Width of the table (columns).
-pub const WIDTH: usize = 100;
+pub(crate) const WIDTH: usize = 100;
 
 fn si_unit(is_angle: bool) -> &'static str {
     if is_angle {
@@ -238,7 +238,7 @@ fn wrap(text: &str, indent: usize) -> String {
     out
 }
 
-/// The report as a table of at most [`WIDTH`] columns: positions in µm, angles in degrees,
+/// The report as a table of at most 100 columns: positions in µm, angles in degrees,
 /// the witness pose in mm and degrees.
 pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
     let labels = robot.pose_labels();
