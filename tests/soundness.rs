@@ -598,7 +598,7 @@ fn agile_eye_near_singularity_curves() {
         0..4usize,
         any::<u64>(),
     );
-    // 50 cases by default (about 8 CPU-s), 150 in CI (`ROBACC_TEST_SCALE=3`).
+    // 50 cases by default (about 8 CPU-s), 150 in CI (`ROBACC_TEST_SCALE=3`, 22 CPU-s).
     let res = runner(scaled(50)).run(&strat, |(leg, neg, about, dir, um, mode, im, seed)| {
         // A singular orientation (v_leg = ±u_leg), rotated away by 1e-4 to 3e-2 rad.
         let sign = if neg { -1.0 } else { 1.0 };

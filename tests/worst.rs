@@ -431,7 +431,7 @@ fn agile_eye_polar_set_has_sound_bounds() {
         PoseSet::from_texts(&robot, None, None, Some("5deg"), Some("0deg..2deg")).unwrap(),
         &robot,
         5e-2,
-        // 500 cells by default (about 13 CPU-s), 1500 in CI (`ROBACC_TEST_SCALE=3`).
+        // 500 cells by default (about 15 CPU-s), 1500 in CI (`ROBACC_TEST_SCALE=3`, 37 CPU-s).
         scaled(500) as usize,
     );
     let r = certify_worst(&robot, &s).unwrap();
