@@ -124,7 +124,7 @@ impl Unit {
     /// For units that are a power of ten of the SI unit, that power (`mm`: −3). Such values
     /// are converted by shifting the decimal exponent of the text, so `50mm` is enclosed
     /// exactly like `0.05` (the tightest enclosure of the same decimal).
-    pub fn decimal_exponent(self) -> Option<i64> {
+    pub(crate) fn decimal_exponent(self) -> Option<i64> {
         match self {
             Unit::M | Unit::Rad => Some(0),
             Unit::Cm => Some(-2),
@@ -137,7 +137,7 @@ impl Unit {
     /// The factor to the SI unit, as an enclosure of its exact value, for the units that are
     /// not a power of ten of it (`deg`: π/180, `arcmin`: π/10800, `arcsec`: π/648000); `None`
     /// for the others
-    /// (see [`Unit::decimal_exponent`]).
+    /// (see `Unit::decimal_exponent`).
     pub fn factor(self) -> Option<Real> {
         match self {
             Unit::M | Unit::Cm | Unit::Rad | Unit::Mm | Unit::Mrad | Unit::Um | Unit::Urad => None,
