@@ -567,46 +567,65 @@ impl<const F: bool> Sub for Kv<F> {
 
 impl<const F: bool> Mul for Kv<F> {
     type Output = Self;
-    /// Bounded operands (the certificates' case): the four products of the bounds, each
-    /// rounded up both ways, and their extremes: `max RU(·) = RU(max ·)` since rounding up is
-    /// monotone, so this equals inari's table without its branches on the operands' signs.
-    /// Unbounded or empty operands: [`Kv::mul_table`].
+    /// Bounded operands whose non-zero bounds all have magnitudes `≥ 2⁻⁴⁸⁴` (the
+    /// certificates' case), with FMA: for `x = [a, b]`, `y = [c, d]`, the exact product is
+    /// `[min(a·y_a, b·y_b), max(a·z_a, b·z_b)]` with `z_v = d` and `y_v = c` where `v ≥ 0`
+    /// (else `z_v = c`, `y_v = d`): for a fixed factor `v`, `v·y` is linear in `y`, so its
+    /// extremes over `[c, d]` are at the end chosen by the sign of `v`. Four products, each
+    /// rounded one way only (`max RU(·) = RU(max ·)`: rounding up is monotone), so this equals
+    /// inari's table without its branches on the operands' signs (the selections are
+    /// branch-free). Every non-zero product of two such bounds is `≥ 2⁻⁹⁶⁸` in magnitude, so
+    /// its FMA residual is exact (see the module doc); a zero bound gives an exact zero
+    /// product, whatever end the selection picks. Other operands: [`Kv::mul_general`].
     #[inline]
     fn mul(self, o: Self) -> Self {
         let (n1, p1, n2, p2) = (self.n, self.p, o.n, o.p);
-        let m = f64::INFINITY;
-        // Residuals exact for all four products (a zero factor or |product| ≥ 2⁻⁹⁶⁸): the
-        // FMA path below needs no test per product.
-        let ok = |x: f64, y: f64| ((x * y).abs() >= TINY) | (x == 0.0) | (y == 0.0);
-        if F && (n1 < m) & (p1 < m) & (n2 < m) & (p2 < m)
-            && ok(n1, n2) & ok(n1, p2) & ok(p1, n2) & ok(p1, p2)
-        {
-            // The four products once, rounded to nearest, with their exact residuals; each
-            // gives its upward rounding and (negated) its downward one.
-            let x = [n1, n1, p1, p1];
-            let y = [n2, p2, n2, p2];
-            // ac, −ad, −bc, bd
+        // Zero, or finite with magnitude ≥ 2⁻⁴⁸⁴ (false for NaN, i.e. the empty set, and ∞).
+        let ok = |x: f64| {
+            let a = x.abs();
+            (a == 0.0) | ((a >= OPERAND_TINY) & (a < f64::INFINITY))
+        };
+        if F && ok(n1) & ok(p1) & ok(n2) & ok(p2) {
+            // a = −n1, b = p1, c = −n2, d = p2.
+            // sup = max(RU(a·z_a), RU(b·z_b)): a ≥ 0 ⟺ n1 ≤ 0.
+            //   a·z_a = n1·(−p2) (a ≥ 0) or n1·n2 (a < 0); b·z_b = p1·p2 or p1·(−n2).
+            // −inf = max(RU(−a·y_a), RU(−b·y_b)):
+            //   −a·y_a = n1·(−n2) (a ≥ 0) or n1·p2; −b·y_b = p1·n2 (b ≥ 0) or p1·(−p2).
+            let (a_nonneg, b_nonneg) = (n1 <= 0.0, p1 >= 0.0);
+            let x = [n1, p1, n1, p1];
+            let y = [
+                if a_nonneg { -p2 } else { n2 },
+                if b_nonneg { p2 } else { -n2 },
+                if a_nonneg { -n2 } else { p2 },
+                if b_nonneg { n2 } else { -p2 },
+            ];
             let pr: [f64; 4] = std::array::from_fn(|i| x[i] * y[i]);
-            let r: [f64; 4] = std::array::from_fn(|i| x[i].mul_add(y[i], -pr[i]));
-            // RU(ac), RU(ad) = −RD(−ad), RU(bc), RU(bd)
-            let hi = [
-                up_if(pr[0], r[0] > 0.0),
-                up_if(-pr[1], r[1] < 0.0),
-                up_if(-pr[2], r[2] < 0.0),
-                up_if(pr[3], r[3] > 0.0),
-            ];
-            // RU(−ac), RU(−ad), RU(−bc), RU(−bd)
-            let lo = [
-                up_if(-pr[0], r[0] < 0.0),
-                up_if(pr[1], r[1] > 0.0),
-                up_if(pr[2], r[2] > 0.0),
-                up_if(-pr[3], r[3] < 0.0),
-            ];
+            let up: [f64; 4] =
+                std::array::from_fn(|i| up_if(pr[i], x[i].mul_add(y[i], -pr[i]) > 0.0));
             Kv {
-                n: fmax(fmax(lo[0], lo[1]), fmax(lo[2], lo[3])),
-                p: fmax(fmax(hi[0], hi[1]), fmax(hi[2], hi[3])),
+                n: fmax(up[2], up[3]),
+                p: fmax(up[0], up[1]),
             }
-        } else if n1 < m && p1 < m && n2 < m && p2 < m {
+        } else {
+            self.mul_general(o)
+        }
+    }
+}
+
+/// `2⁻⁴⁸⁴`: products of two non-zero doubles at least this large in magnitude are at least
+/// `2⁻⁹⁶⁸` (the product fast path's condition for exact FMA residuals).
+const OPERAND_TINY: f64 = pow2(-484);
+
+impl<const F: bool> Kv<F> {
+    /// The product outside the fast path of [`Mul`]: without FMA, with a bound of magnitude
+    /// below `2⁻⁴⁸⁴`, or with unbounded or empty operands. Bounded operands: the four products
+    /// of the bounds, each rounded up both ways ([`mul_up`], scaled where tiny), and their
+    /// extremes; otherwise [`Kv::mul_table`].
+    #[inline(never)]
+    fn mul_general(self, o: Self) -> Self {
+        let (n1, p1, n2, p2) = (self.n, self.p, o.n, o.p);
+        let m = f64::INFINITY;
+        if n1 < m && p1 < m && n2 < m && p2 < m {
             // a = −n1, b = p1, c = −n2, d = p2; −ac, −ad, −bc, −bd and ac, ad, bc, bd.
             let lo = [
                 mul_up::<F>(n1, -n2),
