@@ -170,7 +170,8 @@ impl<S: Scalar, const K: usize> Scalar for Dual<S, K> {
         if self.nz == 0 {
             return Dual::constant(self.v.sqr());
         }
-        let two_v = S::cst(2.0) * self.v;
+        // `v + v` is `2·v` exactly (also over intervals): a sum instead of a product.
+        let two_v = self.v + self.v;
         self.chain(self.v.sqr(), two_v)
     }
     fn sqrt(self) -> Self {
@@ -178,7 +179,7 @@ impl<S: Scalar, const K: usize> Scalar for Dual<S, K> {
         if self.nz == 0 {
             return Dual::constant(r);
         }
-        let dv = (S::cst(2.0) * r).recip();
+        let dv = (r + r).recip();
         self.chain(r, dv)
     }
     fn sin_vers_small(self) -> (Self, Self) {
@@ -272,13 +273,14 @@ impl<S: Scalar> Scalar for Jet2<S> {
     fn sqr(self) -> Self {
         Jet2::new(
             self.v.sqr(),
-            S::cst(2.0) * self.v * self.d1,
-            S::cst(2.0) * self.v * self.d2 + self.d1.sqr(),
+            // `v + v` is `2·v` exactly (also over intervals).
+            (self.v + self.v) * self.d1,
+            (self.v + self.v) * self.d2 + self.d1.sqr(),
         )
     }
     fn sqrt(self) -> Self {
         let s = self.v.sqrt();
-        let inv2s = (S::cst(2.0) * s).recip();
+        let inv2s = (s + s).recip();
         let s1 = self.d1 * inv2s;
         let s2 = (self.d2 - s1.sqr()) * inv2s;
         Jet2::new(s, s1, s2)

@@ -291,7 +291,9 @@ pub(crate) fn lift2<S: Scalar>(v: [S::Base; 2]) -> [S; 2] {
 pub(crate) fn half_angle_rotation<S: Scalar>(tau: S) -> (S, S) {
     let t2 = tau.sqr();
     let den = S::cst(1.0) + t2;
-    (-(S::cst(2.0) * t2) / den, S::cst(2.0) * tau / den)
+    // `x + x` is `2·x` exactly (as an interval too: both bounds double exactly), one sum
+    // instead of a product.
+    (-(t2 + t2) / den, (tau + tau) / den)
 }
 
 #[cfg(test)]

@@ -205,8 +205,8 @@ impl Model<3> for Prr3 {
         std::array::from_fn(|i| {
             let dd = leg_increment(nom, d, t, i, cm1, sn);
             let d0: [S; 2] = lift2(nom.d0[i]);
-            let two = S::cst(2.0);
-            dd[0] * (two * d0[0] + dd[0]) + dd[1] * (two * d0[1] + dd[1])
+            // `d0 + d0` is `2·d0` exactly (a sum instead of a product).
+            dd[0] * (d0[0] + d0[0] + dd[0]) + dd[1] * (d0[1] + d0[1] + dd[1])
         })
     }
 

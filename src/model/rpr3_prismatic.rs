@@ -92,12 +92,13 @@ impl Model<3> for Rpr3Prismatic {
         t: &[S; 3],
     ) -> [S; 3] {
         let (cm1, sn) = half_angle_rotation(d[2]);
-        let two = S::cst(2.0);
         std::array::from_fn(|i| {
             let dl = platform_increment(d, cm1, sn, lift2(nom.rb[i]));
             let l0: [S; 2] = lift2(nom.l0[i]);
             let q0 = S::lift(nom.q0[i]);
-            dl[0] * (two * l0[0] + dl[0]) + dl[1] * (two * l0[1] + dl[1]) - t[i] * (two * q0 + t[i])
+            // `x + x` is `2·x` exactly (a sum instead of a product).
+            dl[0] * (l0[0] + l0[0] + dl[0]) + dl[1] * (l0[1] + l0[1] + dl[1])
+                - t[i] * (q0 + q0 + t[i])
         })
     }
 

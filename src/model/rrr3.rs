@@ -177,11 +177,11 @@ impl Model<3> for Rrr3 {
     #[inline]
     fn residual<S: Scalar>(&self, nom: &Rrr3Nominal<S::Base>, d: &[S; 3], t: &[S; 3]) -> [S; 3] {
         let (cm1, sn) = half_angle_rotation(d[2]);
-        let two = S::cst(2.0);
         std::array::from_fn(|i| {
             let de = distal_increment(nom, d, t, i, cm1, sn);
             let e0: [S; 2] = lift2(nom.e0[i]);
-            de[0] * (two * e0[0] + de[0]) + de[1] * (two * e0[1] + de[1])
+            // `e0 + e0` is `2·e0` exactly (a sum instead of a product).
+            de[0] * (e0[0] + e0[0] + de[0]) + de[1] * (e0[1] + e0[1] + de[1])
         })
     }
 
