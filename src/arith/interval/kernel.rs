@@ -578,6 +578,8 @@ impl<const F: bool> Mul for Kv<F> {
     /// its FMA residual is exact (see the module doc); a zero bound gives an exact zero
     /// product, whatever end the selection picks. Other operands: [`Kv::mul_general`].
     #[inline]
+    // Non-short-circuit `&`/`|` (no branch per operand), not `Range::contains`.
+    #[allow(clippy::manual_range_contains)]
     fn mul(self, o: Self) -> Self {
         let (n1, p1, n2, p2) = (self.n, self.p, o.n, o.p);
         // Zero, or finite with magnitude ≥ 2⁻⁴⁸⁴ (false for NaN, i.e. the empty set, and ∞).
