@@ -33,6 +33,10 @@
 //!   `p = −∞` from finite operands has residual `+∞` and becomes `−MAX`. An infinite operand
 //!   gives a NaN residual (`∞ − ∞`): the product is then exact in the extended reals (the
 //!   interval tables never multiply `∞` by zero) and stays.
+//!   The interval product's fast path ([`Mul`] for `Kv`) uses the unscaled residual only when
+//!   every non-zero bound of both operands is at least `2⁻⁴⁸⁴` in magnitude, so that every
+//!   product of two bounds it rounds is zero or at least `2⁻⁹⁶⁸`; other operands go through
+//!   [`mul_up`] above (`Kv::mul_general`).
 //!   Without FMA: Dekker's TwoProduct (Veltkamp split), exact when both operands are normal,
 //!   `|a|, |b| ≤ 2⁹⁹⁵` (no overflow in the split) and `2⁻⁹⁶⁶ ≤ |p| ≤ 2¹⁰²⁰`
 //!   (`e_a + e_b ≥ e_min + p − 1`, no overflow of the partial products). Outside that
