@@ -770,8 +770,13 @@ fn cli_region_and_path_json_and_exit_codes() {
             m["upper"].is_null(),
             "{key}: upper must bound the whole set: {m}"
         );
+        // With 500 cells nothing may be proved yet; where something is, it bounds that part.
+        let part = &m["upper_proved_part"];
         assert!(
-            m["upper_proved_part"].as_f64().is_some_and(|u| u > 0.0),
+            part.is_null()
+                || part
+                    .as_f64()
+                    .is_some_and(|u| u >= m["lower"].as_f64().unwrap()),
             "{key}: {m}"
         );
     }

@@ -894,10 +894,14 @@ fn measure_result(
         (
             Status::NotCertified,
             Some(format!(
-                "no bound is claimed for {} part(s) of the set ({}), so none for the set; \
-                 upper_proved_part covers the rest",
+                "no bound is claimed for {} part(s) of the set ({}), so none for the set; {}",
                 failed_parts.len(),
-                failed_parts[0].reason
+                failed_parts[0].reason,
+                if upper_proved_part.is_some() {
+                    "upper_proved_part covers the rest"
+                } else {
+                    "no part was proved"
+                }
             )),
         )
     } else if gap_met {
