@@ -169,6 +169,233 @@ fn random_cells_with(
     );
 }
 
+/// Merits (the solver's smooth functions of the measures) of the independent errors: `e²` for
+/// positions, `tan²(e/2)` for planar orientation and torsion, `sin²(e/2)` for tilt.
+fn merits_of(robot: &Robot, e: [f64; 2]) -> [f64; 2] {
+    if robot.name() == "agile-eye" || robot.pose_is_angle() == [true, true, true] {
+        [(e[0] / 2.0).sin().powi(2), (e[1] / 2.0).tan().powi(2)]
+    } else {
+        [e[0] * e[0], (e[1] / 2.0).tan().powi(2)]
+    }
+}
+
+/// `PoseSlope::merit_gradient` (the merit's derivative in the nominal pose, implicit-function
+/// theorem over the nominal data in `PoseDual` numbers) against central differences of the
+/// independent errors in the nominal pose at fixed joint offsets: at a point pose (tight
+/// enclosures, compared to 1e-5 of the gradient) and over a cell (each sampled pose's
+/// difference quotient inside the cell's enclosure).
+fn check_pose_gradient(
+    robot: &Robot,
+    pose: [f64; 3],
+    half: [f64; 3],
+    step: [f64; 3],
+    rng: &mut Rng,
+) {
+    use robacc_verify::certify::robots::Kinematics;
+    use robacc_verify::model::Model;
+    use robacc_verify::solve::pose_slope::PoseSlope;
+    use robacc_verify::solve::problem::Problem;
+    use robacc_verify::Interval;
+
+    fn go<M: Model<3>>(
+        m: &M,
+        robot: &Robot,
+        pose: [f64; 3],
+        half: [f64; 3],
+        step: [f64; 3],
+        rng: &mut Rng,
+    ) {
+        let errors = independent(robot);
+        let merit = |p: &[f64; 3], t: &[f64; 3]| errors(p, t).map(|e| merits_of(robot, e));
+        let eps = robot.default_eps_n::<3>().unwrap();
+        let eps_f = eps_f(robot);
+        let fd = |p: &[f64; 3], t: &[f64; 3], k: usize| -> [f64; 2] {
+            let (mut a, mut b) = (*p, *p);
+            a[k] += step[k];
+            b[k] -= step[k];
+            let (fa, fb) = (merit(&a, t).unwrap(), merit(&b, t).unwrap());
+            std::array::from_fn(|i| (fa[i] - fb[i]) / (2.0 * step[k]))
+        };
+        let corners: Vec<[f64; 3]> = (0..8)
+            .map(|c| std::array::from_fn(|k| if c >> k & 1 == 1 { eps_f[k] } else { -eps_f[k] }))
+            .collect();
+        // Where a merit is near zero its difference quotient is the independent kinematics'
+        // rounding (orientation errors of 1e-11 rad and less): such corners are skipped.
+        let top: Vec<f64> = (0..2)
+            .map(|i| {
+                corners
+                    .iter()
+                    .map(|t| merit(&pose, t).unwrap()[i])
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let tiny = |t: &[f64; 3], i: usize| merit(&pose, t).unwrap()[i] < 1e-4 * top[i];
+        // At the point pose.
+        let pr = pose.map(Real::from_f64);
+        let p = Problem::new(m, &pr, &eps).unwrap();
+        let root = *p.root.as_ref().unwrap();
+        let slope = PoseSlope::new(&p, &pr).unwrap();
+        for t in &corners {
+            let ti = t.map(Interval::point);
+            let x = p.enclose_point(&ti, &root).unwrap();
+            for (i, meas) in m.measures().iter().enumerate() {
+                if tiny(t, i) {
+                    continue;
+                }
+                let g = slope.merit_gradient(meas, &x, &ti).unwrap();
+                let scale = g.iter().map(|v| v.mag()).fold(0.0, f64::max);
+                for k in 0..3 {
+                    let d = fd(&pose, t, k)[i];
+                    // The quotient's rounding: errors good to about 1e-16 of the pose.
+                    let noise = 1e-14 * merit(&pose, t).unwrap()[i].sqrt() / step[k];
+                    assert!(
+                        (d - g[k].mid()).abs() <= 0.5 * g[k].wid() + 1e-5 * scale + noise,
+                        "{}: d merit {i} / d p{k} at {pose:?}, t {t:?}: difference {d:e}, \
+                         enclosure {:?}",
+                        robot.name(),
+                        g[k]
+                    );
+                }
+            }
+        }
+        // Over a cell around the pose.
+        let cell: [Real; 3] = std::array::from_fn(|k| Real {
+            iv: Interval::new(pose[k] - half[k], pose[k] + half[k]).unwrap(),
+            f: pose[k],
+        });
+        let pc = Problem::new(m, &cell, &eps).unwrap();
+        let root = *pc.root.as_ref().unwrap();
+        let slope = PoseSlope::new(&pc, &cell).unwrap();
+        for t in &corners {
+            let ti = t.map(Interval::point);
+            let x = pc.enclose_point(&ti, &root).unwrap();
+            for (i, meas) in m.measures().iter().enumerate() {
+                if tiny(t, i) {
+                    continue;
+                }
+                let g = slope.merit_gradient(meas, &x, &ti).unwrap();
+                let scale = g.iter().map(|v| v.mag()).fold(0.0, f64::max);
+                for _ in 0..3 {
+                    let q: [f64; 3] =
+                        std::array::from_fn(|k| pose[k] + half[k] * rng.range(-0.9, 0.9));
+                    for k in 0..3 {
+                        let d = fd(&q, t, k)[i];
+                        let noise = 1e-14 * merit(&q, t).unwrap()[i].sqrt() / step[k];
+                        assert!(
+                            g[k].inflate(1e-6 * scale + noise).contains(d),
+                            "{}: d merit {i} / d p{k} at {q:?} in the cell around {pose:?}, \
+                             t {t:?}: difference {d:e} outside the cell's enclosure {:?}",
+                            robot.name(),
+                            g[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+    match robot.kinematics() {
+        Kinematics::Rpr3(m) => go(m, robot, pose, half, step, rng),
+        Kinematics::Rpr3Prismatic(m) => go(m, robot, pose, half, step, rng),
+        Kinematics::Prr3(m) => go(m, robot, pose, half, step, rng),
+        Kinematics::Rrr3(m) => go(m, robot, pose, half, step, rng),
+        Kinematics::Srrr3(m) => go(m, robot, pose, half, step, rng),
+        Kinematics::GoughStewart(_) => unreachable!("three joints"),
+    }
+}
+
+/// `PoseSlope::improvable` proves a true direction of increase and refuses a false one: on a
+/// 3-RPR cell near its Type 2 circle (below the disk of the study above), the position error
+/// grows toward the circle (−y), checked on the independent kinematics at the cell's poses and
+/// corners that reach the lower bound, and decreases the other way. Checked by hand
+/// (2026-12-22): with the directional derivative's sign flipped in `improvable`, it fails.
+#[test]
+fn monotonicity_proves_true_directions_only() {
+    use robacc_verify::certify::robots::Kinematics;
+    use robacc_verify::model::measure::Measure;
+    use robacc_verify::solve::pose_slope::PoseSlope;
+    use robacc_verify::solve::problem::Problem;
+    use robacc_verify::Interval;
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let Kinematics::Rpr3(m) = robot.kinematics() else {
+        unreachable!()
+    };
+    let (c, h) = ([0.0, -0.205, 0.0], [2e-4, 2e-4, 1e-3]);
+    let errors = independent(&robot);
+    let eps = eps_f(&robot);
+    let mut rng = Rng(0xa11);
+    // The sampled maximum of the position error over the cell, and the independent check of
+    // the direction: wherever the error is within 2 % of it, a step toward −y increases it.
+    let mut top = 0.0f64;
+    let mut pts = Vec::new();
+    for _ in 0..30 {
+        let p: [f64; 3] = std::array::from_fn(|k| c[k] + h[k] * rng.range(-1.0, 1.0));
+        for t in box_points(&eps, 0, 0, 0, &mut rng) {
+            let e = errors(&p, &t).unwrap()[0];
+            top = top.max(e);
+            pts.push((p, t, e));
+        }
+    }
+    let lower = 0.98 * top;
+    for (p, t, e) in &pts {
+        if *e >= lower {
+            let q = [p[0], p[1] - 1e-6, p[2]];
+            assert!(
+                errors(&q, t).unwrap()[0] > *e,
+                "the error does not grow toward −y"
+            );
+        }
+    }
+    let cell: [Real; 3] = std::array::from_fn(|k| Real {
+        iv: Interval::new(c[k] - h[k], c[k] + h[k]).unwrap(),
+        f: c[k],
+    });
+    let p = Problem::new(m, &cell, &robot.default_eps_n::<3>().unwrap()).unwrap();
+    let slope = PoseSlope::new(&p, &cell).unwrap();
+    let y = |s: f64| [Interval::ZERO, Interval::point(s), Interval::ZERO];
+    let pos = Measure::PLANAR_POSITION;
+    assert!(slope.improvable(&pos, lower, &[y(-1.0)], 256).is_ok());
+    assert!(slope.improvable(&pos, lower, &[y(1.0)], 256).is_err());
+    assert!(slope
+        .improvable(&pos, lower, &[y(1.0), y(-1.0)], 256)
+        .is_ok());
+}
+
+/// The pose gradients of the monotonicity test against finite differences, every family with
+/// three joints, near the 3-RPR's Type 2 circle too.
+#[test]
+fn pose_gradients_contain_finite_differences() {
+    let mut rng = Rng(0x5107e);
+    let rpr = Robot::by_name("3rpr", None).unwrap();
+    let (h, a) = (1e-5, 1e-5);
+    for pose in [[0.05, -0.03, 0.17], [0.0, -0.2, 0.0], [0.12, 0.08, -0.1]] {
+        check_pose_gradient(&rpr, pose, [2e-4, 2e-4, 2e-3], [h, h, a], &mut rng);
+    }
+    let prr = Robot::by_name("3prr", None).unwrap();
+    for pose in [[0.0, 0.0, 0.0], [0.05, -0.04, 0.1]] {
+        check_pose_gradient(&prr, pose, [1e-4, 1e-4, 1e-3], [h, h, a], &mut rng);
+    }
+    let rrr = random_rrr(&mut rng);
+    check_pose_gradient(
+        &rrr,
+        [0.02, 0.01, 0.05],
+        [1e-4, 1e-4, 1e-3],
+        [h, h, a],
+        &mut rng,
+    );
+    let pri = Robot::resolve("examples/designs/3rpr-prismatic.toml", None).unwrap();
+    check_pose_gradient(
+        &pri,
+        [0.03, -0.02, 0.1],
+        [1e-4, 1e-4, 1e-3],
+        [h, h, a],
+        &mut rng,
+    );
+    let ae = Robot::by_name("agile-eye", None).unwrap();
+    for pose in [[0.5, 0.4, 0.3], [2.0, 0.8, -0.5]] {
+        check_pose_gradient(&ae, pose, [2e-3, 2e-3, 2e-3], [a, a, a], &mut rng);
+    }
+}
+
 /// The second-order cell bound (`solve::pose_cell`) against dense independent samples, at
 /// cells small enough for it (joint offsets within twice ε), for every planar family, near
 /// the Type 2 circle of the 3-RPR too. Checked by hand (2026-12-22): dropping the linear term
@@ -455,6 +682,74 @@ fn region_bounds_the_map_and_dense_samples_and_its_witness_is_reproduced() {
         }
     }
     check_witnesses(&robot, &s, &r);
+}
+
+/// The monotonicity test in the pose: on a disk near the 3-RPR's Type 2 circle, where the
+/// error grows steeply toward it, cells are set aside as holding no maximiser, and the set's
+/// upper bound still holds every dense independent sample, those on the boundary arc (where
+/// the maximum is) and at both ends of the φ range included (the test of the sign itself is
+/// `monotonicity_proves_true_directions_only`).
+#[test]
+fn monotonicity_sets_aside_cells_without_the_maximum() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let region = Region::parse("disk:0.01@0,-0.2").unwrap();
+    let phi1 = 2f64.to_radians();
+    let s = spec(
+        PoseSet::Planar {
+            region: region.clone(),
+            phi: [Real::from_f64(0.0), Real::from_f64(phi1)],
+        },
+        &robot,
+        1e-3,
+        3000,
+    );
+    let r = certify_worst(&robot, &s).unwrap();
+    assert!(r.failed.is_empty(), "{:?}", r.failed);
+    assert!(r.discarded > 0, "no cell set aside");
+    let errors = independent(&robot);
+    let eps = eps_f(&robot);
+    let mut rng = Rng(0xd15c);
+    let mut poses = Vec::new();
+    for j in 0..120 {
+        let a = j as f64 * std::f64::consts::TAU / 120.0;
+        let rr = 0.01 * (1.0 - 1e-9);
+        for phi in [0.0, 0.5 * phi1, phi1] {
+            poses.push([rr * a.cos(), -0.2 + rr * a.sin(), phi]);
+        }
+    }
+    for _ in 0..40 {
+        let p = loop {
+            let p = [
+                rng.range(-0.01, 0.01),
+                rng.range(-0.21, -0.19),
+                rng.range(0.0, phi1),
+            ];
+            if region.contains(p[0], p[1]) {
+                break p;
+            }
+        };
+        poses.push(p);
+    }
+    let mut top = [0.0f64; 2];
+    for p in &poses {
+        for t in box_points(&eps, 0, 0, 1, &mut rng) {
+            let e = errors(p, &t).unwrap();
+            for i in 0..2 {
+                top[i] = top[i].max(e[i]);
+                let u = r.measures[i].upper.unwrap();
+                assert!(e[i] <= u * (1.0 + SLACK), "{p:?} {t:?}: {:e} > {u:e}", e[i]);
+            }
+        }
+    }
+    for (i, m) in r.measures.iter().enumerate() {
+        // The bound is near the sampled maximum (the test would not notice a loose bound).
+        let (l, u) = (m.lower.unwrap(), m.upper.unwrap());
+        assert!(
+            l <= top[i] * (1.0 + SLACK) && u <= top[i] * 1.05,
+            "{m:?} vs {:e}",
+            top[i]
+        );
+    }
 }
 
 #[test]

@@ -10,7 +10,8 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::arith::scalar::{Base, Scalar};
+use crate::arith::interval::Interval;
+use crate::arith::scalar::{Base, Real, Scalar};
 
 /// A value with `K` first partial derivatives (`K ≤ 32`).
 ///
@@ -192,6 +193,116 @@ impl<S: Scalar, const K: usize> Scalar for Dual<S, K> {
     }
     fn value(self) -> S::Base {
         self.v.value()
+    }
+}
+
+/// A number of a model's *nominal data* with its `K` derivatives with respect to the nominal
+/// pose: a [`Dual`] over intervals that is itself a [`Base`], so that the models' nominal
+/// set-up (written over `B: Base`) carries the pose derivatives through, and their residual
+/// over it gives `∂G/∂p` at fixed increment and joint offsets. The pose coordinates enter as
+/// variables through [`Base::pose_coordinate`]; every other real constant has zero
+/// derivatives. Over an interval pose (a cell of poses) each derivative is enclosed over the
+/// whole cell, as the value is.
+#[derive(Clone, Copy, Debug)]
+pub struct PoseDual<const K: usize>(pub Dual<Interval, K>);
+
+impl<const K: usize> Add for PoseDual<K> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        PoseDual(self.0 + o.0)
+    }
+}
+impl<const K: usize> Sub for PoseDual<K> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        PoseDual(self.0 - o.0)
+    }
+}
+impl<const K: usize> Mul for PoseDual<K> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        PoseDual(self.0 * o.0)
+    }
+}
+impl<const K: usize> Div for PoseDual<K> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        PoseDual(self.0 / o.0)
+    }
+}
+impl<const K: usize> Neg for PoseDual<K> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        PoseDual(-self.0)
+    }
+}
+
+impl<const K: usize> Scalar for PoseDual<K> {
+    type Base = Self;
+    fn lift(b: Self) -> Self {
+        b
+    }
+    fn sqr(self) -> Self {
+        PoseDual(self.0.sqr())
+    }
+    fn sqrt(self) -> Self {
+        PoseDual(self.0.sqrt())
+    }
+    fn sin_vers_small(self) -> (Self, Self) {
+        let (s, v) = self.0.sin_vers_small();
+        (PoseDual(s), PoseDual(v))
+    }
+    fn value(self) -> Self {
+        self
+    }
+}
+
+impl<const K: usize> Base for PoseDual<K> {
+    const RIGOROUS: bool = true;
+    fn from_real(r: Real) -> Self {
+        PoseDual(Dual::constant(r.iv))
+    }
+    fn pose_coordinate(r: Real, k: usize) -> Self {
+        if k < K {
+            PoseDual(Dual::var(r.iv, k))
+        } else {
+            Self::from_real(r)
+        }
+    }
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.0.v.sin_cos();
+        if self.0.nz == 0 {
+            return (PoseDual(Dual::constant(s)), PoseDual(Dual::constant(c)));
+        }
+        (PoseDual(self.0.chain(s, c)), PoseDual(self.0.chain(c, -s)))
+    }
+    fn atan2(self, x: Self) -> Self {
+        // d atan2(y, x) = (x·dy − y·dx) / (x² + y²).
+        let (y, x) = (self.0, x.0);
+        let v = y.v.atan2(x.v);
+        let r = (x.v.sqr() + y.v.sqr()).recip();
+        let (xr, yr) = (x.v * r, y.v * r);
+        PoseDual(y.zip_nz(
+            x,
+            v,
+            |dy, dx| xr * dy - yr * dx,
+            |dy| xr * dy,
+            |dx| -(yr * dx),
+        ))
+    }
+    fn certainly_positive(self) -> bool {
+        self.0.v.certainly_positive()
+    }
+    fn maybe_zero(self, tiny: f64) -> bool {
+        self.0.v.maybe_zero(tiny)
+    }
+    fn estimate(self) -> f64 {
+        self.0.v.estimate()
     }
 }
 

@@ -149,6 +149,12 @@ pub trait Base: Scalar<Base = Self> {
     fn maybe_zero(self, tiny: f64) -> bool;
     /// A double estimate (the midpoint for intervals).
     fn estimate(self) -> f64;
+    /// Pose coordinate `k` of a nominal pose, as the models' nominal set-up reads it: the
+    /// constant [`Base::from_real`] for plain numbers; the `k`-th variable for
+    /// [`crate::arith::ad::PoseDual`] (derivatives with respect to the nominal pose).
+    fn pose_coordinate(r: Real, _k: usize) -> Self {
+        Self::from_real(r)
+    }
 }
 
 impl Scalar for f64 {

@@ -37,7 +37,7 @@ use crate::arith::interval::Interval;
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::measure::Measure;
 use crate::model::rotation::{
-    cross, dot, gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation,
+    cross, dot, gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation_at,
 };
 use crate::model::stroke::{self, LEG_LENGTH};
 use crate::model::{check_pose, Model, PoseError};
@@ -246,8 +246,8 @@ impl Model<6> for GoughStewart {
 
     fn nominal<B: Base>(&self, pose: &[Real; 6]) -> Result<GoughStewartNominal<B>, PoseError> {
         check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
-        let r0 = tt_rotation::<B>(&[pose[3], pose[4], pose[5]]);
-        let p0 = [pose[0], pose[1], pose[2]].map(B::real);
+        let r0 = tt_rotation_at::<B>(&[pose[3], pose[4], pose[5]], 3);
+        let p0: [B; 3] = std::array::from_fn(|k| B::pose_coordinate(pose[k], k));
         let zero = B::cst(0.0);
         let mut nom = GoughStewartNominal {
             r0,

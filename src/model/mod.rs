@@ -259,9 +259,12 @@ impl<B: Base> PlanarFrame<B> {
     /// The pose `(x0, y0, φ0)`, once [`check_pose`] accepts it.
     pub(crate) fn new(pose: &[Real; 3]) -> Result<PlanarFrame<B>, PoseError> {
         check_pose(pose, PLANAR_LABELS, PLANAR_IS_ANGLE)?;
-        let (s, c) = B::real(pose[2]).sin_cos();
+        let (s, c) = B::pose_coordinate(pose[2], 2).sin_cos();
         Ok(PlanarFrame {
-            p: [B::real(pose[0]), B::real(pose[1])],
+            p: [
+                B::pose_coordinate(pose[0], 0),
+                B::pose_coordinate(pose[1], 1),
+            ],
             s,
             c,
             pose: [pose[0].f, pose[1].f, pose[2].f],

@@ -42,20 +42,25 @@ pub(crate) fn rz<B: Base>(s: B, c: B) -> [[B; 3]; 3] {
 /// φ at small tilt the enclosure stays narrow (the product `Rz(φ)·…·Rz(σ − φ)` would enclose
 /// each factor over the whole φ range and lose the cancellation).
 pub fn tt_rotation<B: Base>(pose: &[Real; 3]) -> [[B; 3]; 3] {
-    let (s, c) = B::real(pose[0]).sin_cos();
-    let st = B::real(pose[1]).sin_cos().0;
-    let half = Real {
-        iv: pose[1].iv / crate::arith::interval::Interval::point(2.0),
-        f: pose[1].f / 2.0,
-    };
-    let v = B::cst(2.0) * B::real(half).sin_cos().0.sqr();
+    tt_rotation_at(pose, 0)
+}
+
+/// [`tt_rotation`] for angles that are the pose coordinates `first..first + 3` (their index
+/// for [`Base::pose_coordinate`]: derivatives with respect to the pose).
+pub(crate) fn tt_rotation_at<B: Base>(pose: &[Real; 3], first: usize) -> [[B; 3]; 3] {
+    let (s, c) = B::pose_coordinate(pose[0], first).sin_cos();
+    let theta = B::pose_coordinate(pose[1], first + 1);
+    let st = theta.sin_cos().0;
+    // θ/2 exactly (halving a double or an interval's bounds is exact).
+    let half = theta * B::cst(0.5);
+    let v = B::cst(2.0) * half.sin_cos().0.sqr();
     let one = B::cst(1.0);
     let a = [
         [one - v * c.sqr(), -(v * s * c), st * c],
         [-(v * s * c), one - v * s.sqr(), st * s],
         [-(st * c), -(st * s), one - v],
     ];
-    let (ss, cs) = B::real(pose[2]).sin_cos();
+    let (ss, cs) = B::pose_coordinate(pose[2], first + 2).sin_cos();
     mat_mul(&a, &rz(ss, cs))
 }
 

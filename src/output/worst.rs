@@ -99,7 +99,7 @@ fn enclosure_json(labels: &[&str], p: &[Real; 3]) -> Value {
 ///                   "along": {"segment", "fraction"} | null} | null}},
 ///   "failed": [{"extent": {"x": [lo, hi], ..}, "along": {"segment", "fraction": [f0, f1]}
 ///               | null, "reason"}],
-///   "cells": 1234, "elapsed_s": 1.5 }
+///   "cells": 1234, "discarded": 12, "elapsed_s": 1.5 }
 /// ```
 /// `upper` is over the set minus the `failed` parts; `null` bounds claim nothing. The
 /// witness's `pose` is the nearest doubles of the pose its certificate was made at, for
@@ -181,6 +181,7 @@ pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
         "measures": measures,
         "failed": failed,
         "cells": r.cells,
+        "discarded": r.discarded,
         "elapsed_s": r.elapsed_s,
     })
 }
@@ -378,8 +379,16 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
             out.push_str(&wrap(&format!("  {}: {}", e.join(", "), f.reason), 4));
         }
     }
+    let discarded = if r.discarded > 0 {
+        format!(
+            " ({} set aside: no maximiser, by monotonicity)",
+            r.discarded
+        )
+    } else {
+        String::new()
+    };
     out.push_str(&format!(
-        "cells: {}, elapsed: {:.2} s\n",
+        "cells: {}{discarded}, elapsed: {:.2} s\n",
         r.cells, r.elapsed_s
     ));
     out

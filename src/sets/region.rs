@@ -212,6 +212,39 @@ impl Region {
     }
 }
 
+impl Region {
+    /// Whether the box `[lo, hi]` certainly lies in the exact region (decided in interval
+    /// arithmetic on the limits' enclosures, `false` when unsure).
+    pub fn certainly_contains_box(&self, lo: [f64; 2], hi: [f64; 2]) -> bool {
+        if !(lo[0] <= hi[0] && lo[1] <= hi[1]) {
+            return false;
+        }
+        match self {
+            Region::Disk { r, cx, cy } => {
+                // The farthest point of the box from the centre.
+                let far = |c: Interval, l: f64, h: f64| {
+                    (Interval::point(l) - c)
+                        .abs()
+                        .max((Interval::point(h) - c).abs())
+                };
+                let d2 = far(cx.iv, lo[0], hi[0]).sqr() + far(cy.iv, lo[1], hi[1]).sqr();
+                d2.certainly_below(r.iv.sqr().inf())
+            }
+            Region::Rect { x0, x1, y0, y1 } => {
+                x0.iv.sup() <= lo[0]
+                    && hi[0] <= x1.iv.inf()
+                    && y0.iv.sup() <= lo[1]
+                    && hi[1] <= y1.iv.inf()
+            }
+            Region::Polygon(p) => {
+                // No edge meets the box, and a point of it is inside.
+                (0..p.len()).all(|k| segment_misses_box(p[k], p[(k + 1) % p.len()], lo, hi))
+                    && polygon_parity(p, lo[0], lo[1]) == Some(true)
+            }
+        }
+    }
+}
+
 fn bbox_of<T>(
     p: &[[T; 2]],
     lo_of: impl Fn(&T) -> f64,

@@ -6,4 +6,5 @@ pub mod bnb;
 pub mod corners;
 pub mod fastpath;
 pub mod pose_cell;
+pub mod pose_slope;
 pub mod problem;

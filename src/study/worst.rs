@@ -142,6 +142,9 @@ pub struct WorstReport {
     pub failed: Vec<FailedPart>,
     /// Cells of nominal poses processed.
     pub cells: usize,
+    /// Cells of the final partition set aside for at least one measure by the monotonicity
+    /// test in the pose (proved to hold no maximiser of the set: their bounds are not needed).
+    pub discarded: usize,
     /// Wall time (s).
     pub elapsed_s: f64,
 }

@@ -21,6 +21,45 @@ pub(super) struct Cell {
     pub(super) upper: Option<Vec<f64>>,
     /// Why the certificate failed.
     pub(super) reason: Option<String>,
+    /// Per measure: proved to hold no maximiser of the set (the monotonicity test in the
+    /// pose, see the engine's documentation); empty when not tested.
+    pub(super) dominated: Vec<bool>,
+    /// Per measure, how near the monotonicity test came to passing in this cell or the
+    /// nearest tested ancestor (`PoseSlope::improvable`'s ratio, grown by the splits since),
+    /// or empty: where it is far below 1 the test is not tried.
+    pub(super) slope_hint: Vec<f64>,
+}
+
+impl Cell {
+    /// A cell without bounds yet.
+    pub(super) fn new(lo: [f64; 3], hi: [f64; 3], seg: Option<(usize, [f64; 2])>) -> Cell {
+        Cell {
+            lo,
+            hi,
+            seg,
+            upper: None,
+            reason: None,
+            dominated: Vec::new(),
+            slope_hint: Vec::new(),
+        }
+    }
+
+    /// A child of `parent` over `[lo, hi]`: the parent's upper bounds, no reason, untested.
+    fn child(parent: &Cell, lo: [f64; 3], hi: [f64; 3], seg: Option<(usize, [f64; 2])>) -> Cell {
+        // A split halves one coordinate of three (of one, for paths): the enclosures' radii
+        // shrink by about 2^(1/3) (2).
+        let grow = if seg.is_some() { 2.0 } else { 2f64.cbrt() };
+        Cell {
+            upper: parent.upper.clone(),
+            slope_hint: parent.slope_hint.iter().map(|h| h * grow).collect(),
+            ..Cell::new(lo, hi, seg)
+        }
+    }
+
+    /// Whether measure `i` was proved to hold no maximiser of the set in this cell.
+    pub(super) fn is_dominated(&self, i: usize) -> bool {
+        self.dominated.get(i).copied().unwrap_or(false)
+    }
 }
 
 /// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width.
@@ -189,15 +228,79 @@ pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<Pa
     None
 }
 
+/// The directions `v` (in pose coordinates, enclosed) along which every pose of the set in the
+/// cell can move a little and stay in the set (for the monotonicity test: see the engine's
+/// documentation), each proved in interval arithmetic on the limits' enclosures:
+/// - planar regions: `±x`, `±y` when the cell's box pushed one double further that way lies in
+///   the region; `±φ` when the cell's φ range ends (one double further) inside the set's;
+/// - the Tilt-and-Torsion set: `±φ` always (every azimuth is in the set), `+θ` below θ_max,
+///   `−θ` above 0, `±σ` inside the σ range;
+/// - paths: along the segment (the exact direction lies in the enclosure of
+///   `v_{s+1} − v_s`), forward when the cell ends before the segment's end, backward when it
+///   starts after its start.
+pub(super) fn improving_directions(set: &PoseSet, c: &Cell) -> Vec<[Interval; 3]> {
+    let unit = |k: usize, sign: f64| -> [Interval; 3] {
+        std::array::from_fn(|i| Interval::point(if i == k { sign } else { 0.0 }))
+    };
+    // Inside `[a, b]` (exact limits): `x` certainly below `b`, certainly above `a`.
+    let below = |x: f64, r: &[Real; 2]| x.next_up() <= r[1].iv.inf();
+    let above = |x: f64, r: &[Real; 2]| x.next_down() >= r[0].iv.sup();
+    let mut out = Vec::new();
+    match (set, c.seg) {
+        (PoseSet::Planar { region, phi }, None) => {
+            for k in 0..2 {
+                let (lo, hi) = ([c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]);
+                let (mut up, mut down) = ((lo, hi), (lo, hi));
+                up.1[k] = hi[k].next_up();
+                down.0[k] = lo[k].next_down();
+                if region.certainly_contains_box(up.0, up.1) {
+                    out.push(unit(k, 1.0));
+                }
+                if region.certainly_contains_box(down.0, down.1) {
+                    out.push(unit(k, -1.0));
+                }
+            }
+            if below(c.hi[2], phi) {
+                out.push(unit(2, 1.0));
+            }
+            if above(c.lo[2], phi) {
+                out.push(unit(2, -1.0));
+            }
+        }
+        (PoseSet::Polar { theta_max, sigma }, None) => {
+            out.push(unit(0, 1.0));
+            out.push(unit(0, -1.0));
+            if c.hi[1].next_up() <= theta_max.iv.inf() {
+                out.push(unit(1, 1.0));
+            }
+            if c.lo[1] > 0.0 {
+                out.push(unit(1, -1.0));
+            }
+            if below(c.hi[2], sigma) {
+                out.push(unit(2, 1.0));
+            }
+            if above(c.lo[2], sigma) {
+                out.push(unit(2, -1.0));
+            }
+        }
+        (PoseSet::Path { vertices }, Some((seg, f))) => {
+            let dir: [Interval; 3] =
+                std::array::from_fn(|k| vertices[seg + 1][k].iv - vertices[seg][k].iv);
+            if f[1] < 1.0 {
+                out.push(dir);
+            }
+            if f[0] > 0.0 {
+                out.push(dir.map(|v| -v));
+            }
+        }
+        _ => {}
+    }
+    out
+}
+
 /// The starting cells.
 pub(super) fn initial_cells(set: &PoseSet) -> Vec<Cell> {
-    let cell = |lo: [f64; 3], hi: [f64; 3]| Cell {
-        lo,
-        hi,
-        seg: None,
-        upper: None,
-        reason: None,
-    };
+    let cell = |lo: [f64; 3], hi: [f64; 3]| Cell::new(lo, hi, None);
     let grid = |lo: [f64; 3], hi: [f64; 3], n: [usize; 3]| -> Vec<Cell> {
         let mut out = Vec::new();
         let at = |k: usize, j: usize| {
@@ -250,13 +353,7 @@ pub(super) fn initial_cells(set: &PoseSet) -> Vec<Cell> {
             .map(|seg| {
                 let s = [0.0, 1.0];
                 let (lo, hi) = path_box(vertices, seg, s);
-                Cell {
-                    lo,
-                    hi,
-                    seg: Some((seg, s)),
-                    upper: None,
-                    reason: None,
-                }
+                Cell::new(lo, hi, Some((seg, s)))
             })
             .collect(),
     }
@@ -270,13 +367,7 @@ pub(super) fn split(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> Vec<Cell> {
         let m = 0.5 * (s[0] + s[1]);
         for h in [[s[0], m], [m, s[1]]] {
             let (lo, hi) = path_box(vertices, seg, h);
-            out.push(Cell {
-                lo,
-                hi,
-                seg: Some((seg, h)),
-                upper: c.upper.clone(),
-                reason: None,
-            });
+            out.push(Cell::child(c, lo, hi, Some((seg, h))));
         }
         return out;
     }
@@ -295,13 +386,7 @@ pub(super) fn split(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> Vec<Cell> {
                 continue;
             }
         }
-        out.push(Cell {
-            lo,
-            hi,
-            seg: None,
-            upper: c.upper.clone(),
-            reason: None,
-        });
+        out.push(Cell::child(c, lo, hi, None));
     }
     out
 }

@@ -55,6 +55,32 @@
 //! shifted by `2π` for part of the cell. Strokes of revolute joints far from `±π` (as
 //! written by designers) are unaffected.
 //!
+//! # Cells that hold no maximiser (monotonicity in the pose)
+//! A first-order cell still open against the current verified lower bound `L` of a measure
+//! (the largest point certificate's lower end, a value the error reaches at a pose of the set)
+//! is tested with [`PoseSlope::improvable`] along the directions in which every pose of the set
+//! in the cell can move a little and stay in the set ([`improving_directions`]: the box pushed
+//! one double further lies in the region, the φ range does not end there, a path's segment
+//! goes on). When it passes, every point `(p, t)` of the cell × the joint box whose error may
+//! reach `L` is one where the error increases strictly along one of those directions, with `t`
+//! fixed. Let `(p*, t*)` maximise the error over the set × the joint box (it exists when every
+//! part is proved: the set is compact and the error continuous on the proved branch). Its
+//! error is at least `L`, so if `p*` were in the cell, `p* + h·v` would be a pose of the set
+//! with a larger error for a small `h > 0` (the joint box is the same at every pose): no
+//! maximiser lies in the cell. The cell is then *set aside* for that measure (`Cell::dominated`):
+//! it is not refined, and with every part proved its bound is left out of `upper` (the maximum
+//! is attained in another cell, whose bound covers it). When some part failed, the argument
+//! does not hold (the maximum may lie in a failed part, beyond the cell's direction), so the
+//! set-aside cells' own bounds count in `upper_proved_part`. The test is tried only where it
+//! may pass: the ratio of the directional derivative's midpoint to its radius at the failing
+//! vertex is kept ([`Cell::slope_hint`]), grown by `2^(1/3)` per split (one coordinate of three
+//! halved), and the test is tried again once it reaches [`SLOPE_HINT`].
+//!
+//! A *failed part* is a cell whose certificate could not be proved down to the smallest size
+//! (a singularity may lie in it, the branch or the assembly mode could not be isolated there,
+//! or a budget ran out before it was split further): no bound is claimed for it, so none for
+//! the set (`upper` is `None`), and `upper_proved_part` bounds the rest.
+//!
 //! # The search
 //! Cells are split at the midpoint of their widest scaled coordinate (lengths divided by
 //! [`LENGTH_SCALE`], angles in radians, path fractions as they are). Each round takes the
@@ -69,7 +95,9 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::cells::{candidate, in_set, initial_cells, path_point, scaled_widths, split, Cell};
+use super::cells::{
+    candidate, improving_directions, in_set, initial_cells, path_point, scaled_widths, split, Cell,
+};
 use super::{
     FailedPart, PathPosition, WorstError, WorstMeasure, WorstReport, WorstSpec, WorstWitness,
 };
@@ -82,6 +110,7 @@ use crate::model::{Model, PoseError};
 use crate::sets::PoseSet;
 use crate::solve::bnb::{maximise, Options, Status};
 use crate::solve::pose_cell::{corner_cell_bounds, PoseCell};
+use crate::solve::pose_slope::PoseSlope;
 use crate::solve::problem::{Problem, SetupError};
 
 /// The length that counts as one radian when choosing the coordinate to split (m).
@@ -95,6 +124,12 @@ pub(crate) const FAIL_DEPTH: i32 = 10;
 /// the budget. Measured (2026-12-21, 3-RPR disk 0.05 m and a path, gaps 0.1 to 1e-5): 20 to
 /// 400 nodes give the same cells and bounds; 50 keeps a margin, 8 is worse.
 const CELL_BOXES: usize = 50;
+/// Sub-boxes of the joint box per measure for the monotonicity test of a cell
+/// ([`PoseSlope::improvable`]).
+const SLOPE_BOXES: usize = 64;
+/// The monotonicity test is tried on a cell when its hint ([`Cell::slope_hint`]) is at least
+/// this.
+const SLOPE_HINT: f64 = 0.7;
 /// Branch-and-bound nodes per measure of a point certificate (lower bounds).
 const POINT_BOXES: usize = 20_000;
 
@@ -112,7 +147,14 @@ type Evaluated = (Cell, Vec<(PointLowers, [Real; 3], Option<PathPosition>)>);
 enum CellCert {
     /// Upper bounds per measure; with the second-order bound, the cell's parametrisation and
     /// per measure the parameter vertex where the bound's linear part is largest.
-    Upper(Vec<f64>, Option<(PoseCell<3>, Vec<Vec<f64>>)>),
+    /// Also, per measure, whether the cell was proved to hold no maximiser of the set, and
+    /// the monotonicity test's hints ([`Cell::slope_hint`]).
+    Upper(
+        Vec<f64>,
+        Option<Box<(PoseCell<3>, Vec<Vec<f64>>)>>,
+        Vec<bool>,
+        Vec<f64>,
+    ),
     Failed(String),
 }
 
@@ -229,6 +271,10 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
 /// cell (see the module documentation), or why it failed. The second-order bound of
 /// [`corner_cell_bounds`] first, where the model and the set allow it; else (or where it
 /// cannot be proved) the first-order certificate with the cell as an interval pose.
+///
+/// `lower` (per measure, the current verified lower bound of the set's maximum, 0 when none):
+/// the first-order certificate then also runs the monotonicity test in the pose on every
+/// measure it leaves open.
 fn certify_cell<M: Model<3>>(
     model: &M,
     set: &PoseSet,
@@ -236,16 +282,23 @@ fn certify_cell<M: Model<3>>(
     eps: &[Real; 3],
     measures: &[Measure],
     gap: f64,
+    lower: &[f64],
 ) -> CellCert {
     if let Some(pc) = pose_cell_of(set, c) {
         let r = corner_cell_bounds(model, &pc, eps, measures);
         if let Ok(b) = r {
             let upper = b.iter().map(|b| b.upper).collect();
             let ascent = b.into_iter().map(|b| b.ascent).collect();
-            return CellCert::Upper(upper, Some((pc, ascent)));
+            return CellCert::Upper(
+                upper,
+                Some(Box::new((pc, ascent))),
+                Vec::new(),
+                c.slope_hint.clone(),
+            );
         }
     }
-    first_order_cell(model, c, eps, measures, gap)
+    let directions = improving_directions(set, c);
+    first_order_cell(model, c, eps, measures, gap, lower, &directions)
 }
 
 /// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions as boxes around
@@ -306,13 +359,17 @@ fn pose_cell_of(set: &PoseSet, c: &Cell) -> Option<PoseCell<3>> {
 }
 
 /// The first-order certificate of a cell: one single-pose certificate with the cell as its
-/// interval pose (see the module documentation).
+/// interval pose (see the module documentation); then, for each measure whose upper bound is
+/// still open against `lower` (which may be empty: no test), the monotonicity test in the pose
+/// along `directions` ([`improving_directions`]).
 fn first_order_cell<M: Model<3>>(
     model: &M,
     c: &Cell,
     eps: &[Real; 3],
     measures: &[Measure],
     gap: f64,
+    lower: &[f64],
+    directions: &[[Interval; 3]],
 ) -> CellCert {
     let pose: [Real; 3] = std::array::from_fn(|k| match Interval::new(c.lo[k], c.hi[k]) {
         Some(iv) => Real { iv, f: iv.mid() },
@@ -352,7 +409,32 @@ fn first_order_cell<M: Model<3>>(
         }
         out.push(b.upper);
     }
-    CellCert::Upper(out, None)
+    let mut dominated = vec![false; measures.len()];
+    let mut hints = c.slope_hint.clone();
+    hints.resize(measures.len(), f64::INFINITY);
+    if !directions.is_empty() {
+        let mut slope = None;
+        for (i, m) in measures.iter().enumerate() {
+            let Some(&l) = lower.get(i) else { continue };
+            if !(l > 0.0) || measure_done(out[i], l, gap, None) || hints[i] < SLOPE_HINT {
+                continue;
+            }
+            if slope.is_none() {
+                slope = PoseSlope::new(&p, &pose);
+                if slope.is_none() {
+                    break;
+                }
+            }
+            if let Some(s) = &slope {
+                match s.improvable(m, l, directions, SLOPE_BOXES) {
+                    Ok(()) => dominated[i] = true,
+                    // An unknown distance: try again after about one halving of the cell.
+                    Err(r) => hints[i] = if r > 0.0 { r } else { 0.5 },
+                }
+            }
+        }
+    }
+    CellCert::Upper(out, None, dominated, hints)
 }
 
 /// The certificate of one cell of nominal poses `[lo, hi]` (SI, per pose coordinate): per
@@ -367,21 +449,15 @@ pub fn cell_upper(
     gap: f64,
 ) -> Result<Vec<f64>, String> {
     fn go<M: Model<3>>(m: &M, c: &Cell, eps: &[Real; 3], gap: f64) -> Result<Vec<f64>, String> {
-        match first_order_cell(m, c, eps, m.measures(), gap) {
-            CellCert::Upper(u, _) => Ok(u),
+        match first_order_cell(m, c, eps, m.measures(), gap, &[], &[]) {
+            CellCert::Upper(u, ..) => Ok(u),
             CellCert::Failed(why) => Err(why),
         }
     }
     if (0..3).any(|k| !(lo[k] <= hi[k])) {
         return Err("expected lo ≤ hi in every coordinate".into());
     }
-    let c = Cell {
-        lo,
-        hi,
-        seg: None,
-        upper: None,
-        reason: None,
-    };
+    let c = Cell::new(lo, hi, None);
     match robot.kinematics() {
         Kinematics::Rpr3(m) => go(m, &c, eps, gap),
         Kinematics::Rpr3Prismatic(m) => go(m, &c, eps, gap),
@@ -450,13 +526,7 @@ pub fn cell_upper_second_order(
     fn go<M: Model<3>>(m: &M, pc: &PoseCell<3>, eps: &[Real; 3]) -> Result<Vec<f64>, String> {
         corner_cell_bounds(m, pc, eps, m.measures()).map(|b| b.iter().map(|b| b.upper).collect())
     }
-    let c = Cell {
-        lo,
-        hi,
-        seg: None,
-        upper: None,
-        reason: None,
-    };
+    let c = Cell::new(lo, hi, None);
     let set = PoseSet::Planar {
         region: crate::sets::Region::Disk {
             r: Real::from_f64(1.0),
@@ -528,7 +598,7 @@ fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64, threshold: Option<Inte
             .enumerate()
             .map(|(i, &u)| {
                 let target = lower[i] / (1.0 - gap);
-                if measure_done(u, lower[i], gap, threshold) {
+                if c.is_dominated(i) || measure_done(u, lower[i], gap, threshold) {
                     f64::NEG_INFINITY
                 } else {
                     (u - target) / top[i].max(f64::MIN_POSITIVE)
@@ -569,9 +639,12 @@ impl<M: Model<3>> Study<'_, M> {
             .into_par_iter()
             .map(|mut c| {
                 let mut guesses = Vec::new();
-                match certify_cell(model, self.set, &c, eps, measures, gap) {
-                    CellCert::Upper(u, second) => {
-                        if let Some((pc, ascent)) = second {
+                match certify_cell(model, self.set, &c, eps, measures, gap, lower) {
+                    CellCert::Upper(u, second, dominated, hints) => {
+                        c.dominated = dominated;
+                        c.slope_hint = hints;
+                        if let Some(second) = second {
+                            let (pc, ascent) = *second;
                             guesses = ascent_candidates(self.set, &c, &pc, &ascent);
                         }
                         let u: Vec<f64> = match &c.upper {
@@ -587,9 +660,9 @@ impl<M: Model<3>> Study<'_, M> {
                     }
                 }
                 let open = c.upper.as_ref().is_some_and(|u| {
-                    u.iter()
-                        .zip(lower)
-                        .any(|(u, l)| !measure_done(*u, *l, gap, self.threshold))
+                    u.iter().zip(lower).enumerate().any(|(i, (u, l))| {
+                        !c.is_dominated(i) && !measure_done(*u, *l, gap, self.threshold)
+                    })
                 });
                 if !(open || first) {
                     return (c, Vec::new());
@@ -830,6 +903,10 @@ fn run_model<M: Model<3>>(
         .filter(|c| c.upper.is_none())
         .collect();
     let failed_parts = study.failed_parts(&unproved, &budget);
+    let discarded = proved
+        .iter()
+        .filter(|c| (0..nm).any(|i| c.is_dominated(i)))
+        .count();
     let out = study
         .measures
         .iter()
@@ -851,6 +928,7 @@ fn run_model<M: Model<3>>(
         measures: out,
         failed: failed_parts,
         cells,
+        discarded,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
 }
@@ -870,8 +948,13 @@ fn measure_result(
     threshold: Option<Interval>,
 ) -> WorstMeasure {
     let lo = best.as_ref().map(|b| b.0);
+    // With every part proved, the cells proved to hold no maximiser are left out (the set's
+    // maximum is attained in another cell); otherwise they count, with their own bounds (the
+    // argument needs the maximum over the whole set).
+    let whole = failed_parts.is_empty();
     let upper_proved_part = proved
         .iter()
+        .filter(|c| !(whole && c.is_dominated(i)))
         .filter_map(|c| c.upper.as_ref().map(|u| u[i]))
         .fold(None, |a: Option<f64>, u| Some(a.map_or(u, |a| a.max(u))))
         .map(|u| u.max(lo.unwrap_or(0.0)));
