@@ -752,6 +752,74 @@ fn monotonicity_sets_aside_cells_without_the_maximum() {
     }
 }
 
+/// Faces: on a disk near the 3-RPR's Type 2 circle with φ ∈ [2°, 4°] the maximum is on the
+/// boundary arc at φ = 2° (the error falls with φ there); cells whose maximiser is proved to
+/// lie on the face φ = 2° are replaced by that face, and the upper bound still holds dense
+/// independent samples, on the arc at both ends of the φ range included, and stays near their
+/// maximum (the faces' geometry itself: the unit test `faces_lie_on_the_limits_and_point_to_them`
+/// in `study/worst/cells.rs`).
+#[test]
+fn faces_of_the_set_keep_the_maximum() {
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let region = Region::parse("disk:0.01@0,-0.2").unwrap();
+    let (phi0, phi1) = (2f64.to_radians(), 4f64.to_radians());
+    let s = spec(
+        PoseSet::Planar {
+            region: region.clone(),
+            phi: [Real::from_f64(phi0), Real::from_f64(phi1)],
+        },
+        &robot,
+        1e-2,
+        3000,
+    );
+    let r = certify_worst(&robot, &s).unwrap();
+    assert!(r.failed.is_empty(), "{:?}", r.failed);
+    assert!(r.faces > 0, "no cell reduced to a face");
+    let errors = independent(&robot);
+    let eps = eps_f(&robot);
+    let mut rng = Rng(0xface);
+    let mut poses = Vec::new();
+    for j in 0..120 {
+        let a = j as f64 * std::f64::consts::TAU / 120.0;
+        let rr = 0.01 * (1.0 - 1e-9);
+        for phi in [phi0, 0.5 * (phi0 + phi1), phi1] {
+            poses.push([rr * a.cos(), -0.2 + rr * a.sin(), phi]);
+        }
+    }
+    for _ in 0..30 {
+        let p = loop {
+            let p = [
+                rng.range(-0.01, 0.01),
+                rng.range(-0.21, -0.19),
+                rng.range(phi0, phi1),
+            ];
+            if region.contains(p[0], p[1]) {
+                break p;
+            }
+        };
+        poses.push(p);
+    }
+    let mut top = [0.0f64; 2];
+    for p in &poses {
+        for t in box_points(&eps, 0, 0, 1, &mut rng) {
+            let e = errors(p, &t).unwrap();
+            for i in 0..2 {
+                top[i] = top[i].max(e[i]);
+                let u = r.measures[i].upper.unwrap();
+                assert!(e[i] <= u * (1.0 + SLACK), "{p:?} {t:?}: {:e} > {u:e}", e[i]);
+            }
+        }
+    }
+    for (i, m) in r.measures.iter().enumerate() {
+        let (l, u) = (m.lower.unwrap(), m.upper.unwrap());
+        assert!(
+            l <= top[i] * (1.0 + SLACK) && u <= top[i] * 1.05,
+            "{m:?} vs {:e}",
+            top[i]
+        );
+    }
+}
+
 #[test]
 fn a_small_region_is_certified() {
     let robot = Robot::by_name("3rpr", None).unwrap();

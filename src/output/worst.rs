@@ -99,7 +99,7 @@ fn enclosure_json(labels: &[&str], p: &[Real; 3]) -> Value {
 ///                   "along": {"segment", "fraction"} | null} | null}},
 ///   "failed": [{"extent": {"x": [lo, hi], ..}, "along": {"segment", "fraction": [f0, f1]}
 ///               | null, "reason"}],
-///   "cells": 1234, "discarded": 12, "elapsed_s": 1.5 }
+///   "cells": 1234, "discarded": 12, "faces": 3, "elapsed_s": 1.5 }
 /// ```
 /// `upper` is over the set minus the `failed` parts; `null` bounds claim nothing. The
 /// witness's `pose` is the nearest doubles of the pose its certificate was made at, for
@@ -182,6 +182,7 @@ pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
         "failed": failed,
         "cells": r.cells,
         "discarded": r.discarded,
+        "faces": r.faces,
         "elapsed_s": r.elapsed_s,
     })
 }
@@ -379,13 +380,17 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
             out.push_str(&wrap(&format!("  {}: {}", e.join(", "), f.reason), 4));
         }
     }
-    let discarded = if r.discarded > 0 {
-        format!(
-            " ({} set aside: no maximiser, by monotonicity)",
-            r.discarded
-        )
-    } else {
+    let mut notes = Vec::new();
+    if r.discarded > 0 {
+        notes.push(format!("{} set aside: no maximiser", r.discarded));
+    }
+    if r.faces > 0 {
+        notes.push(format!("{} reduced to a face of the set", r.faces));
+    }
+    let discarded = if notes.is_empty() {
         String::new()
+    } else {
+        format!(" ({}; by monotonicity)", notes.join(", "))
     };
     out.push_str(&format!(
         "cells: {}{discarded}, elapsed: {:.2} s\n",

@@ -145,6 +145,9 @@ pub struct WorstReport {
     /// Cells of the final partition set aside for at least one measure by the monotonicity
     /// test in the pose (proved to hold no maximiser of the set: their bounds are not needed).
     pub discarded: usize,
+    /// Cells of the final partition that are faces of the set's limits (a cell whose
+    /// maximiser was proved to lie on its face on a limit of the set is replaced by the face).
+    pub faces: usize,
     /// Wall time (s).
     pub elapsed_s: f64,
 }

@@ -28,6 +28,9 @@ pub(super) struct Cell {
     /// nearest tested ancestor (`PoseSlope::improvable`'s ratio, grown by the splits since),
     /// or empty: where it is far below 1 the test is not tried.
     pub(super) slope_hint: Vec<f64>,
+    /// Bit `k`: the cell is a face of its parent on the set's limit in coordinate `k` (bit 0
+    /// for a path's end), not to be reduced again.
+    pub(super) on_face: u8,
 }
 
 impl Cell {
@@ -41,6 +44,7 @@ impl Cell {
             reason: None,
             dominated: Vec::new(),
             slope_hint: Vec::new(),
+            on_face: 0,
         }
     }
 
@@ -52,6 +56,7 @@ impl Cell {
         Cell {
             upper: parent.upper.clone(),
             slope_hint: parent.slope_hint.iter().map(|h| h * grow).collect(),
+            on_face: parent.on_face,
             ..Cell::new(lo, hi, seg)
         }
     }
@@ -232,7 +237,8 @@ pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<Pa
 /// cell can move a little and stay in the set (for the monotonicity test: see the engine's
 /// documentation), each proved in interval arithmetic on the limits' enclosures:
 /// - planar regions: `±x`, `±y` when the cell's box pushed one double further that way lies in
-///   the region; `±φ` when the cell's φ range ends (one double further) inside the set's;
+///   the region (for a box region: when the cell's range in that coordinate ends, one double
+///   further, inside the box's); `±φ` when the cell's φ range ends so inside the set's;
 /// - the Tilt-and-Torsion set: `±φ` always (every azimuth is in the set), `+θ` below θ_max,
 ///   `−θ` above 0, `±σ` inside the σ range;
 /// - paths: along the segment (the exact direction lies in the enclosure of
@@ -248,7 +254,21 @@ pub(super) fn improving_directions(set: &PoseSet, c: &Cell) -> Vec<[Interval; 3]
     let mut out = Vec::new();
     match (set, c.seg) {
         (PoseSet::Planar { region, phi }, None) => {
+            if let Region::Rect { x0, x1, y0, y1 } = region {
+                // One coordinate at a time: a pose of the set keeps the other in its range.
+                for (k, r) in [(0, [*x0, *x1]), (1, [*y0, *y1])] {
+                    if below(c.hi[k], &r) {
+                        out.push(unit(k, 1.0));
+                    }
+                    if above(c.lo[k], &r) {
+                        out.push(unit(k, -1.0));
+                    }
+                }
+            }
             for k in 0..2 {
+                if matches!(region, Region::Rect { .. }) {
+                    break;
+                }
                 let (lo, hi) = ([c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]);
                 let (mut up, mut down) = ((lo, hi), (lo, hi));
                 up.1[k] = hi[k].next_up();
@@ -291,6 +311,84 @@ pub(super) fn improving_directions(set: &PoseSet, c: &Cell) -> Vec<[Interval; 3]
             }
             if f[0] > 0.0 {
                 out.push(dir.map(|v| -v));
+            }
+        }
+        _ => {}
+    }
+    out
+}
+
+/// The faces of a cell on the set's limits: per face, the direction `v` toward the limit (in
+/// pose coordinates) and the face as a cell (the limit's enclosure in that coordinate). A cell
+/// has a face on a limit when the limit lies within the cell's range in that coordinate and
+/// moving along `v` from any pose of the set keeps it in the set up to the limit:
+/// - planar sets: the φ range's ends; a box region's edges (not a disk's or a polygon's, which
+///   are not coordinate planes);
+/// - the Tilt-and-Torsion set: `θ = θ_max` and the σ range's ends;
+/// - paths: the segment's ends (the face is the vertex, `f = 0` or `1`).
+///
+/// So if every pose of the cell whose error may reach the lower bound improves along `v`, a
+/// maximiser over the cell lies on the face (see the engine's documentation).
+pub(super) fn faces(set: &PoseSet, c: &Cell) -> Vec<([Interval; 3], Cell)> {
+    let unit = |k: usize, sign: f64| -> [Interval; 3] {
+        std::array::from_fn(|i| Interval::point(if i == k { sign } else { 0.0 }))
+    };
+    let mut out = Vec::new();
+    // The face of the box at the limit `r` of coordinate `k` (`up`: an upper limit).
+    let limit = |k: usize, r: Real, up: bool, out: &mut Vec<([Interval; 3], Cell)>| {
+        if c.on_face >> k & 1 == 1 || c.lo[k] == c.hi[k] {
+            return;
+        }
+        let (l, h) = (r.iv.inf(), r.iv.sup());
+        let (mut lo, mut hi) = (c.lo, c.hi);
+        // The face is the limit's enclosure (inside the cell): the poses of the cell beyond
+        // the limit are not in the set.
+        let reaches = if up {
+            c.lo[k] < l && h <= c.hi[k]
+        } else {
+            c.lo[k] <= l && h < c.hi[k]
+        };
+        if !reaches {
+            return;
+        }
+        lo[k] = l;
+        hi[k] = h;
+        let mut face = Cell::child(c, lo, hi, c.seg);
+        face.slope_hint = c.slope_hint.clone();
+        face.on_face |= 1 << k;
+        out.push((unit(k, if up { 1.0 } else { -1.0 }), face));
+    };
+    match (set, c.seg) {
+        (PoseSet::Planar { region, phi }, None) => {
+            if let Region::Rect { x0, x1, y0, y1 } = region {
+                limit(0, *x1, true, &mut out);
+                limit(0, *x0, false, &mut out);
+                limit(1, *y1, true, &mut out);
+                limit(1, *y0, false, &mut out);
+            }
+            if phi[0] != phi[1] {
+                limit(2, phi[1], true, &mut out);
+                limit(2, phi[0], false, &mut out);
+            }
+        }
+        (PoseSet::Polar { theta_max, sigma }, None) => {
+            limit(1, *theta_max, true, &mut out);
+            if sigma[0] != sigma[1] {
+                limit(2, sigma[1], true, &mut out);
+                limit(2, sigma[0], false, &mut out);
+            }
+        }
+        (PoseSet::Path { vertices }, Some((seg, f))) if c.on_face & 1 == 0 && f[0] < f[1] => {
+            let dir: [Interval; 3] =
+                std::array::from_fn(|k| vertices[seg + 1][k].iv - vertices[seg][k].iv);
+            for (end, v) in [(1.0, dir), (0.0, dir.map(|x| -x))] {
+                if f[0] <= end && end <= f[1] {
+                    let (lo, hi) = path_box(vertices, seg, [end, end]);
+                    let mut face = Cell::child(c, lo, hi, Some((seg, [end, end])));
+                    face.slope_hint = c.slope_hint.clone();
+                    face.on_face |= 1;
+                    out.push((v, face));
+                }
             }
         }
         _ => {}
@@ -555,5 +653,69 @@ mod tests {
             }
         }
         assert!(dropped > 100 && proved > 100, "{dropped} {proved}");
+    }
+
+    /// The faces of cells on the set's limits lie on the exact limits (their range holds the
+    /// limit's enclosure, inside the cell), point toward them, are offered only to cells that
+    /// reach the limit, and once only; the directions of cells inside the set push them the
+    /// right way.
+    #[test]
+    fn faces_lie_on_the_limits_and_point_to_them() {
+        let dec = |t: &str| Real::decimal(t).unwrap();
+        let set = PoseSet::Planar {
+            region: Region::parse("box:-0.1,0.1,-0.2,-0.05").unwrap(),
+            phi: [dec("0.1"), dec("0.3")],
+        };
+        let (x1, phi0, phi1) = (dec("0.1"), dec("0.1"), dec("0.3"));
+        let c = Cell::new([0.05, -0.1, 0.0], [0.1f64.next_up(), -0.08, 0.15], None);
+        let f = faces(&set, &c);
+        // The x face (x1 = 0.1 lies in [0.05, 0.1⁺]) and the lower φ face (0.1 ∈ [0, 0.15]).
+        assert_eq!(f.len(), 2, "{f:?}");
+        for (v, face) in &f {
+            let k = (0..3).find(|&k| v[k] != Interval::ZERO).unwrap();
+            let (lim, up) = if k == 0 { (x1, true) } else { (phi0, false) };
+            assert_eq!(v[k], Interval::point(if up { 1.0 } else { -1.0 }));
+            assert!(
+                face.lo[k] <= lim.iv.inf() && lim.iv.sup() <= face.hi[k],
+                "{face:?}"
+            );
+            assert!(c.lo[k] <= face.lo[k] && face.hi[k] <= c.hi[k]);
+            // Thin: the limit's enclosure, not the cell's range.
+            assert!(face.hi[k] - face.lo[k] <= 4.0 * f64::EPSILON, "{face:?}");
+            for j in (0..3).filter(|&j| j != k) {
+                assert!(face.lo[j] == c.lo[j] && face.hi[j] == c.hi[j]);
+            }
+            assert!(faces(&set, face)
+                .iter()
+                .all(|(w, _)| w[k] == Interval::ZERO));
+        }
+        // A cell reaching the upper φ limit: the face is at φ = 0.3, pointing up.
+        let c = Cell::new([-0.05, -0.1, 0.25], [0.0, -0.08, 0.35], None);
+        let f = faces(&set, &c);
+        assert_eq!(f.len(), 1);
+        assert_eq!(f[0].0[2], Interval::ONE);
+        assert!(f[0].1.lo[2] <= phi1.iv.inf() && phi1.iv.sup() <= f[0].1.hi[2]);
+        assert!(f[0].1.lo[2] >= 0.25 && f[0].1.hi[2] <= 0.35 && f[0].1.lo[2] > 0.29);
+        // Inside the set: no face, and the directions are the ones that stay inside.
+        let c = Cell::new([-0.05, -0.1, 0.15], [0.0, -0.08, 0.2], None);
+        assert!(faces(&set, &c).is_empty());
+        assert_eq!(improving_directions(&set, &c).len(), 6);
+        let c = Cell::new([-0.05, -0.2, 0.15], [0.0, -0.18, 0.2], None);
+        let d = improving_directions(&set, &c);
+        assert_eq!(d.len(), 5);
+        assert!(d.iter().all(|v| v[1] != Interval::point(-1.0)), "{d:?}");
+        // Paths: the end of the segment is the face (the vertex).
+        let v = vec![
+            [dec("0"), dec("0"), dec("0")],
+            [dec("0.05"), dec("0.02"), dec("0.1")],
+        ];
+        let set = PoseSet::Path {
+            vertices: v.clone(),
+        };
+        let (lo, hi) = path_box(&v, 0, [0.5, 1.0]);
+        let f = faces(&set, &Cell::new(lo, hi, Some((0, [0.5, 1.0]))));
+        assert_eq!(f.len(), 1);
+        assert_eq!(f[0].1.seg, Some((0, [1.0, 1.0])));
+        assert_eq!(f[0].0[0], v[1][0].iv - v[0][0].iv);
     }
 }

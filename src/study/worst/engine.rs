@@ -96,7 +96,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::cells::{
-    candidate, improving_directions, in_set, initial_cells, path_point, scaled_widths, split, Cell,
+    candidate, faces, improving_directions, in_set, initial_cells, path_point, scaled_widths,
+    split, Cell,
 };
 use super::{
     FailedPart, PathPosition, WorstError, WorstMeasure, WorstReport, WorstSpec, WorstWitness,
@@ -155,6 +156,10 @@ enum CellCert {
         Vec<bool>,
         Vec<f64>,
     ),
+    /// Every measure's maximiser over the cell (where the error reaches the lower bound) lies
+    /// on this face of it on the set's limit: the cell is replaced by the face (its upper
+    /// bounds, the cell's, still to be tightened by the face's own certificate).
+    Face(Box<Cell>),
     Failed(String),
 }
 
@@ -298,7 +303,8 @@ fn certify_cell<M: Model<3>>(
         }
     }
     let directions = improving_directions(set, c);
-    first_order_cell(model, c, eps, measures, gap, lower, &directions)
+    let faces = faces(set, c);
+    first_order_cell(model, c, eps, measures, gap, lower, &directions, &faces)
 }
 
 /// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions as boxes around
@@ -361,7 +367,9 @@ fn pose_cell_of(set: &PoseSet, c: &Cell) -> Option<PoseCell<3>> {
 /// The first-order certificate of a cell: one single-pose certificate with the cell as its
 /// interval pose (see the module documentation); then, for each measure whose upper bound is
 /// still open against `lower` (which may be empty: no test), the monotonicity test in the pose
-/// along `directions` ([`improving_directions`]).
+/// along `directions` ([`improving_directions`]), and when no measure is set aside, the test
+/// of each face on the set's limits ([`faces`]) for every measure.
+#[allow(clippy::too_many_arguments)]
 fn first_order_cell<M: Model<3>>(
     model: &M,
     c: &Cell,
@@ -370,6 +378,7 @@ fn first_order_cell<M: Model<3>>(
     gap: f64,
     lower: &[f64],
     directions: &[[Interval; 3]],
+    faces: &[([Interval; 3], Cell)],
 ) -> CellCert {
     let pose: [Real; 3] = std::array::from_fn(|k| match Interval::new(c.lo[k], c.hi[k]) {
         Some(iv) => Real { iv, f: iv.mid() },
@@ -434,6 +443,26 @@ fn first_order_cell<M: Model<3>>(
             }
         }
     }
+    let all_lower = lower.len() == measures.len() && lower.iter().all(|l| *l > 0.0);
+    if !faces.is_empty() && all_lower && !dominated.iter().any(|d| *d) {
+        if let Some(slope) = PoseSlope::new(&p, &pose) {
+            for (v, face) in faces {
+                let reduces = measures.iter().zip(lower).all(|(m, l)| {
+                    slope
+                        .improvable(m, *l, std::slice::from_ref(v), SLOPE_BOXES)
+                        .is_ok()
+                });
+                if reduces {
+                    let mut face = face.clone();
+                    face.upper = Some(match &c.upper {
+                        Some(parent) => out.iter().zip(parent).map(|(a, b)| a.min(*b)).collect(),
+                        None => out,
+                    });
+                    return CellCert::Face(Box::new(face));
+                }
+            }
+        }
+    }
     CellCert::Upper(out, None, dominated, hints)
 }
 
@@ -449,9 +478,10 @@ pub fn cell_upper(
     gap: f64,
 ) -> Result<Vec<f64>, String> {
     fn go<M: Model<3>>(m: &M, c: &Cell, eps: &[Real; 3], gap: f64) -> Result<Vec<f64>, String> {
-        match first_order_cell(m, c, eps, m.measures(), gap, &[], &[]) {
+        match first_order_cell(m, c, eps, m.measures(), gap, &[], &[], &[]) {
             CellCert::Upper(u, ..) => Ok(u),
             CellCert::Failed(why) => Err(why),
+            CellCert::Face(_) => Err("no face without a lower bound".into()),
         }
     }
     if (0..3).any(|k| !(lo[k] <= hi[k])) {
@@ -639,7 +669,18 @@ impl<M: Model<3>> Study<'_, M> {
             .into_par_iter()
             .map(|mut c| {
                 let mut guesses = Vec::new();
-                match certify_cell(model, self.set, &c, eps, measures, gap, lower) {
+                let mut cert = certify_cell(model, self.set, &c, eps, measures, gap, lower);
+                // The maximiser lies on a face: the cell is the face from now on (a face of a
+                // face too, each coordinate once).
+                let mut reductions = 0;
+                while let CellCert::Face(face) = cert {
+                    c = *face;
+                    reductions += 1;
+                    let lower = if reductions < 4 { lower } else { &[] };
+                    cert = certify_cell(model, self.set, &c, eps, measures, gap, lower);
+                }
+                match cert {
+                    CellCert::Face(_) => unreachable!("the loop above takes every face"),
                     CellCert::Upper(u, second, dominated, hints) => {
                         c.dominated = dominated;
                         c.slope_hint = hints;
@@ -907,6 +948,7 @@ fn run_model<M: Model<3>>(
         .iter()
         .filter(|c| (0..nm).any(|i| c.is_dominated(i)))
         .count();
+    let faces = proved.iter().filter(|c| c.on_face != 0).count();
     let out = study
         .measures
         .iter()
@@ -929,6 +971,7 @@ fn run_model<M: Model<3>>(
         failed: failed_parts,
         cells,
         discarded,
+        faces,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
 }
