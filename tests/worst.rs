@@ -396,11 +396,96 @@ fn pose_gradients_contain_finite_differences() {
     }
 }
 
+/// The slope of the second-order cell bound (`solve::pose_cell`, step 4: each corner's merit
+/// gradient with respect to the pose offset, enclosed over the cell through `∂D/∂a`) against
+/// central differences of the independent kinematics at poses spread over the cell, corners of
+/// the cell included: every difference quotient must lie in the enclosure. Checked by hand
+/// (2026-12-22): dropping the Hessian terms of `∂D/∂a` (the enclosure then holds the centre's
+/// slope only) fails it, as does dropping `∂a/∂s`.
+#[test]
+fn second_order_slopes_contain_finite_differences() {
+    use robacc_verify::certify::robots::Kinematics;
+    use robacc_verify::model::Model;
+    use robacc_verify::solve::pose_cell::{corner_cell_bounds_with, PoseCell};
+    use robacc_verify::Interval;
+    let robot = Robot::by_name("3rpr", None).unwrap();
+    let Kinematics::Rpr3(m) = robot.kinematics() else {
+        unreachable!()
+    };
+    let eps = robot.default_eps_n::<3>().unwrap();
+    let eps_f = eps_f(&robot);
+    let errors = independent(&robot);
+    let merit = |p: &[f64; 3], t: &[f64; 3]| errors(p, t).map(|e| merits_of(&robot, e)).unwrap();
+    let mut rng = Rng(0x510);
+    let mut checked = 0;
+    for (centre, half) in [
+        ([0.05, -0.03, 0.17], [2e-5, 2e-5, 1e-4]),
+        ([0.0, -0.2, 0.0], [1e-5, 1e-5, 5e-5]),
+    ] {
+        let hull: [Interval; 3] = std::array::from_fn(|k| {
+            Interval::new(centre[k] - half[k], centre[k] + half[k]).unwrap()
+        });
+        let cell = PoseCell {
+            centre,
+            e: [Interval::ZERO; 3],
+            w: (0..3)
+                .map(|j| std::array::from_fn(|i| Interval::point(if i == j { 1.0 } else { 0.0 })))
+                .collect(),
+            xi: (0..3)
+                .map(|k| hull[k] - Interval::point(centre[k]))
+                .collect(),
+            hull,
+        };
+        let mut slopes = Vec::new();
+        corner_cell_bounds_with(m, &cell, &eps, m.measures(), |c, i, g| {
+            slopes.push((c, i, *g))
+        })
+        .unwrap();
+        assert_eq!(slopes.len(), 16);
+        let step = [2e-7, 2e-7, 2e-7];
+        let mut poses: Vec<[f64; 3]> = (0..8)
+            .map(|c| {
+                std::array::from_fn(|k| {
+                    centre[k] + if c >> k & 1 == 1 { 1.0 } else { -1.0 } * 0.99 * half[k]
+                })
+            })
+            .collect();
+        for _ in 0..4 {
+            poses.push(std::array::from_fn(|k| {
+                centre[k] + half[k] * rng.range(-0.99, 0.99)
+            }));
+        }
+        for (c, i, g) in &slopes {
+            let t: [f64; 3] =
+                std::array::from_fn(|k| if c >> k & 1 == 1 { eps_f[k] } else { -eps_f[k] });
+            let scale = g.iter().map(|v| v.mag()).fold(0.0, f64::max);
+            for p in &poses {
+                let noise = 1e-14 * merit(p, &t)[*i].sqrt() / step[0];
+                for k in 0..3 {
+                    let (mut a, mut b) = (*p, *p);
+                    a[k] += step[k];
+                    b[k] -= step[k];
+                    let d = (merit(&a, &t)[*i] - merit(&b, &t)[*i]) / (2.0 * step[k]);
+                    assert!(
+                        g[k].inflate(1e-6 * scale + noise).contains(d),
+                        "corner {c} measure {i} at {p:?} (cell around {centre:?}): d/ds{k} = \
+                         {d:e} outside {:?}",
+                        g[k]
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 500, "{checked}");
+}
+
 /// The second-order cell bound (`solve::pose_cell`) against dense independent samples, at
 /// cells small enough for it (joint offsets within twice ε), for every planar family, near
 /// the Type 2 circle of the 3-RPR too. Checked by hand (2026-12-22): dropping the linear term
 /// `g·s` fails it; dropping the Hessian terms of `∂D/∂a` does not (a term of the second order
-/// in the cell's size, below what the samples resolve).
+/// in the cell's size, below what the samples resolve; `second_order_slopes_contain_finite_differences`
+/// catches it).
 #[test]
 fn second_order_cells_bound_dense_samples() {
     let r3 = |r: &mut Rng, a: f64, b: f64| [r.range(-a, a), r.range(-a, a), r.range(-b, b)];

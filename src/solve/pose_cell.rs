@@ -94,6 +94,21 @@ pub fn corner_cell_bounds<M: Model<N>, const N: usize>(
     eps: &[Real; N],
     measures: &[Measure],
 ) -> Result<Vec<CellBound>, String> {
+    corner_cell_bounds_with(model, cell, eps, measures, |_, _, _| {})
+}
+
+/// [`corner_cell_bounds`], handing `slope(corner, measure, g)` each corner's enclosure `g` of
+/// the merit's gradient with respect to the pose offset `s` over the cell (the slope of the
+/// mean-value form, step 4; `corner` as a bit mask over the joints, bit set: `+ε`). For tests
+/// of that enclosure.
+#[doc(hidden)]
+pub fn corner_cell_bounds_with<M: Model<N>, const N: usize>(
+    model: &M,
+    cell: &PoseCell<N>,
+    eps: &[Real; N],
+    measures: &[Measure],
+    mut slope: impl FnMut(usize, usize, &[Interval; N]),
+) -> Result<Vec<CellBound>, String> {
     let m = cell.xi.len();
     if cell.w.len() != m || m == 0 || N > 16 {
         return Err("malformed cell".into());
@@ -267,6 +282,7 @@ pub fn corner_cell_bounds<M: Model<N>, const N: usize>(
             let f = meas.merit(&r_dual);
             let f0 = meas.merit(&r0);
             let g = f.d;
+            slope(mask, mi, &g);
             let mut lin = f0;
             for i in 0..N {
                 lin = lin + g[i] * cell.e[i];
