@@ -8,7 +8,16 @@
 //! - refusal where the region touches a singularity;
 //! - paths: the bound contains a fine sampling along the path; the witness's `along` is
 //!   consistent with its pose;
-//! - the command line: JSON, exit codes, a bad option named.
+//! - the command line: JSON, exit codes, a bad option named;
+//! - the pose derivatives (`solve::pose_slope`, `solve::pose_cell`) against finite differences,
+//!   the monotonicity test's sign, cells set aside and faces against dense samples.
+//!
+//! Mutations checked by hand (2026-12-22), each fails a test here: the first-order cell made at
+//! its centre pose instead of the whole cell (`wide_pose_cells_bound_dense_samples_*`); in the
+//! second-order bound, the linear term dropped (`second_order_cells_bound_dense_samples`), the
+//! Hessian terms of `∂D/∂a` or `∂a/∂s` dropped, or the Krawczyk test of the joint offsets made
+//! at the centre (`second_order_slopes_contain_finite_differences`); the monotonicity test's
+//! sign flipped (`monotonicity_proves_true_directions_only`).
 
 // Negated comparisons are deliberate: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
