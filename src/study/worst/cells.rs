@@ -28,6 +28,8 @@ pub(super) struct Cell {
     /// nearest tested ancestor (`PoseSlope::improvable`'s ratio, grown by the splits since),
     /// or empty: where it is far below 1 the test is not tried.
     pub(super) slope_hint: Vec<f64>,
+    /// [`Cell::slope_hint`] for the faces' test (over every measure and face).
+    pub(super) face_hint: f64,
     /// Bit `k`: the cell is a face of its parent on the set's limit in coordinate `k` (bit 0
     /// for a path's end), not to be reduced again.
     pub(super) on_face: u8,
@@ -44,6 +46,7 @@ impl Cell {
             reason: None,
             dominated: Vec::new(),
             slope_hint: Vec::new(),
+            face_hint: f64::INFINITY,
             on_face: 0,
         }
     }
@@ -56,6 +59,7 @@ impl Cell {
         Cell {
             upper: parent.upper.clone(),
             slope_hint: parent.slope_hint.iter().map(|h| h * grow).collect(),
+            face_hint: parent.face_hint * grow,
             on_face: parent.on_face,
             ..Cell::new(lo, hi, seg)
         }

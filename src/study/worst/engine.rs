@@ -149,12 +149,12 @@ enum CellCert {
     /// Upper bounds per measure; with the second-order bound, the cell's parametrisation and
     /// per measure the parameter vertex where the bound's linear part is largest.
     /// Also, per measure, whether the cell was proved to hold no maximiser of the set, and
-    /// the monotonicity test's hints ([`Cell::slope_hint`]).
+    /// the monotonicity test's hints ([`Cell::slope_hint`], [`Cell::face_hint`]).
     Upper(
         Vec<f64>,
         Option<Box<(PoseCell<3>, Vec<Vec<f64>>)>>,
         Vec<bool>,
-        Vec<f64>,
+        (Vec<f64>, f64),
     ),
     /// Every measure's maximiser over the cell (where the error reaches the lower bound) lies
     /// on this face of it on the set's limit: the cell is replaced by the face (its upper
@@ -298,7 +298,7 @@ fn certify_cell<M: Model<3>>(
                 upper,
                 Some(Box::new((pc, ascent))),
                 Vec::new(),
-                c.slope_hint.clone(),
+                (c.slope_hint.clone(), c.face_hint),
             );
         }
     }
@@ -444,15 +444,25 @@ fn first_order_cell<M: Model<3>>(
         }
     }
     let all_lower = lower.len() == measures.len() && lower.iter().all(|l| *l > 0.0);
-    if !faces.is_empty() && all_lower && !dominated.iter().any(|d| *d) {
+    let mut face_hint = c.face_hint;
+    if !faces.is_empty() && all_lower && !dominated.iter().any(|d| *d) && c.face_hint >= SLOPE_HINT
+    {
         if let Some(slope) = PoseSlope::new(&p, &pose) {
+            face_hint = 0.0;
             for (v, face) in faces {
-                let reduces = measures.iter().zip(lower).all(|(m, l)| {
-                    slope
-                        .improvable(m, *l, std::slice::from_ref(v), SLOPE_BOXES)
-                        .is_ok()
-                });
-                if reduces {
+                // How near this face came: the least ratio over the measures.
+                let mut near = f64::INFINITY;
+                for (m, l) in measures.iter().zip(lower) {
+                    match slope.improvable(m, *l, std::slice::from_ref(v), SLOPE_BOXES) {
+                        Ok(()) => {}
+                        Err(r) => {
+                            near = if r > 0.0 { r } else { 0.5 };
+                            break;
+                        }
+                    }
+                }
+                face_hint = face_hint.max(near);
+                if near == f64::INFINITY {
                     let mut face = face.clone();
                     face.upper = Some(match &c.upper {
                         Some(parent) => out.iter().zip(parent).map(|(a, b)| a.min(*b)).collect(),
@@ -463,7 +473,7 @@ fn first_order_cell<M: Model<3>>(
             }
         }
     }
-    CellCert::Upper(out, None, dominated, hints)
+    CellCert::Upper(out, None, dominated, (hints, face_hint))
 }
 
 /// The certificate of one cell of nominal poses `[lo, hi]` (SI, per pose coordinate): per
@@ -683,7 +693,7 @@ impl<M: Model<3>> Study<'_, M> {
                     CellCert::Face(_) => unreachable!("the loop above takes every face"),
                     CellCert::Upper(u, second, dominated, hints) => {
                         c.dominated = dominated;
-                        c.slope_hint = hints;
+                        (c.slope_hint, c.face_hint) = hints;
                         if let Some(second) = second {
                             let (pc, ascent) = *second;
                             guesses = ascent_candidates(self.set, &c, &pc, &ascent);
