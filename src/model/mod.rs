@@ -89,6 +89,36 @@ pub enum PoseError {
     Singular(String),
 }
 
+/// A geometric parameter of a design that a tolerance may bound (a point, a direction or a
+/// length of one leg): its name (`leg.2.base`), its kind (`base`: the leg key, the name of
+/// the default of all legs), the names of its components, and its unit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GeoParam {
+    /// The parameter's name, `leg.<i>.<key>` (legs counted from 1).
+    pub name: String,
+    /// Its kind: the leg key (`base`, `platform`, `guide_origin`, …).
+    pub kind: &'static str,
+    /// The names of its components (`x`, `y`; a single component: `""`).
+    pub components: &'static [&'static str],
+    /// Whether its components are angles (rad); else lengths (m).
+    pub angle: bool,
+}
+
+/// A passive joint whose centre may lie anywhere in a disk (planar) or a ball (spatial) of
+/// a clearance radius about its nominal place.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ClearanceJoint {
+    /// The joint's name, `leg.<i>.<key>`.
+    pub name: String,
+    /// Its kind (the name of the default of all legs).
+    pub kind: &'static str,
+    /// The dimension of the disk (2) or ball (3).
+    pub dim: usize,
+}
+
+/// The planar components of a point.
+pub(crate) const XY: &[&str] = &["x", "y"];
+
 /// A robot model with `N` active joints and `N` pose coordinates.
 pub trait Model<const N: usize>: Send + Sync {
     /// Data computed once per nominal pose (inverse kinematics and derived constants).
@@ -128,6 +158,45 @@ pub trait Model<const N: usize>: Send + Sync {
     /// then not used for it.
     fn pose_offset<S: Scalar>(&self, _nom: &Self::Nominal<S::Base>, _s: &[S; N]) -> Option<[S; N]> {
         None
+    }
+
+    /// The geometric parameters that tolerances may bound, in the order of their components
+    /// in the perturbation vector `g` of [`Model::residual_src`] (default: none).
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        Vec::new()
+    }
+
+    /// The passive joints that may have a clearance; their displacements follow the
+    /// geometric parameters' components in `g` (default: none).
+    fn clearance_joints(&self) -> Vec<ClearanceJoint> {
+        Vec::new()
+    }
+
+    /// The residual with the geometry perturbed: `g` holds the perturbations of the
+    /// components of [`Model::geometric_parameters`] (SI units, in the frame each parameter
+    /// is written in), then the displacements of the centres of [`Model::clearance_joints`]
+    /// (base frame). `G(0, 0, 0) = 0` exactly. The default (no sources) is
+    /// [`Model::residual`]; a model with sources must override it and
+    /// [`Model::conditions_src`].
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &Self::Nominal<S::Base>,
+        d: &[S; N],
+        t: &[S; N],
+        _g: &[S],
+    ) -> [S; N] {
+        self.residual(nom, d, t)
+    }
+
+    /// The validity conditions with the geometry perturbed (as [`Model::residual_src`]).
+    fn conditions_src<S: Scalar>(
+        &self,
+        nom: &Self::Nominal<S::Base>,
+        d: &[S; N],
+        t: &[S; N],
+        _g: &[S],
+    ) -> Vec<S> {
+        self.conditions(nom, d, t)
     }
 
     /// For increments relative to the nominal pose `p_c` of `nom`: the increment, relative to

@@ -15,7 +15,7 @@ use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
 use crate::model::{
     half_angle_rotation, lift2, platform_increment, polar_point, rotated_unit, unit_increment,
-    Model, PlanarFrame, PoseError,
+    ClearanceJoint, GeoParam, Model, PlanarFrame, PoseError, XY,
 };
 
 /// The words of the passive leg lengths' strokes.
@@ -77,6 +77,8 @@ pub struct Rpr3Nominal<B> {
     pose: [f64; 3],
     /// Nominal joint angles (estimates, for reports).
     q0: [f64; 3],
+    /// `(sin φ0, cos φ0)`: rotates perturbations of the platform points.
+    rot: [B; 2],
 }
 
 impl Model<3> for Rpr3 {
@@ -119,6 +121,7 @@ impl Model<3> for Rpr3 {
             stroke,
             pose: frame.pose,
             q0,
+            rot: [frame.s, frame.c],
         })
     }
 
@@ -157,6 +160,74 @@ impl Model<3> for Rpr3 {
         out
     }
 
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        let mut out = Vec::with_capacity(6);
+        for i in 1..=3 {
+            for kind in ["base", "platform"] {
+                out.push(GeoParam {
+                    name: format!("leg.{i}.{kind}"),
+                    kind,
+                    components: XY,
+                    angle: false,
+                });
+            }
+        }
+        out
+    }
+
+    fn clearance_joints(&self) -> Vec<ClearanceJoint> {
+        (1..=3)
+            .map(|i| ClearanceJoint {
+                name: format!("leg.{i}.platform"),
+                kind: "platform",
+                dim: 2,
+            })
+            .collect()
+    }
+
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &Rpr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> [S; 3] {
+        if g.is_empty() {
+            return self.residual(nom, d, t);
+        }
+        let (cm1, sn) = half_angle_rotation(d[2]);
+        std::array::from_fn(|i| {
+            let l0: [S; 2] = lift2(nom.l0[i]);
+            let u0: [S; 2] = lift2(nom.u0[i]);
+            let dl = leg_increment_src(nom, d, g, i, cm1, sn);
+            let du = unit_increment(u0, t[i]);
+            let u = [u0[0] + du[0], u0[1] + du[1]];
+            (l0[0] * du[1] - l0[1] * du[0]) + (dl[0] * u[1] - dl[1] * u[0])
+        })
+    }
+
+    fn conditions_src<S: Scalar>(
+        &self,
+        nom: &Rpr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> Vec<S> {
+        if g.is_empty() {
+            return self.conditions(nom, d, t);
+        }
+        let (cm1, sn) = half_angle_rotation(d[2]);
+        let rho: [S; 3] = std::array::from_fn(|i| {
+            let dl = leg_increment_src(nom, d, g, i, cm1, sn);
+            let l = [S::lift(nom.l0[i][0]) + dl[0], S::lift(nom.l0[i][1]) + dl[1]];
+            let u = rotated_unit(lift2(nom.u0[i]), t[i]);
+            l[0] * u[0] + l[1] * u[1]
+        });
+        let mut out = rho.to_vec();
+        stroke::push_conditions(&mut out, &nom.stroke, |i| rho[i]);
+        out
+    }
+
     fn condition_name(&self, k: usize) -> String {
         if k < 3 {
             return format!(
@@ -166,4 +237,30 @@ impl Model<3> for Rpr3 {
         }
         STROKE.condition_name(self.stroke.iter().map(Option::is_some), 3, k)
     }
+}
+
+/// `ΔL_i` with the geometry perturbed: `g = (ΔA_1, Δb_1, ΔA_2, Δb_2, ΔA_3, Δb_3, c_1, c_2,
+/// c_3)` (2 components each; `Δb_i` in the platform frame, the clearance displacements `c_i`
+/// of the platform revolutes in the base frame):
+/// `ΔL_i = (dx, dy) + (Rot(Δφ) − I)·(R0 b_i + R0 Δb_i) + R0 Δb_i − ΔA_i + c_i`.
+#[inline]
+fn leg_increment_src<S: Scalar>(
+    nom: &Rpr3Nominal<S::Base>,
+    d: &[S; 3],
+    g: &[S],
+    i: usize,
+    cm1: S,
+    sn: S,
+) -> [S; 2] {
+    let (sr, cr) = (S::lift(nom.rot[0]), S::lift(nom.rot[1]));
+    let (da, db, c) = (
+        [g[4 * i], g[4 * i + 1]],
+        [g[4 * i + 2], g[4 * i + 3]],
+        [g[12 + 2 * i], g[12 + 2 * i + 1]],
+    );
+    let w = [cr * db[0] - sr * db[1], sr * db[0] + cr * db[1]];
+    let rb: [S; 2] = lift2(nom.rb[i]);
+    let b = [rb[0] + w[0], rb[1] + w[1]];
+    let dl = platform_increment(d, cm1, sn, b);
+    [dl[0] + w[0] - da[0] + c[0], dl[1] + w[1] - da[1] + c[1]]
 }

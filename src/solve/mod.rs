@@ -7,3 +7,4 @@ pub mod corners;
 pub mod fastpath;
 pub mod pose_cell;
 pub mod problem;
+pub mod sources;

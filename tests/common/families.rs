@@ -125,46 +125,89 @@ impl Planar {
 
     /// The constraints `F(p, q) = 0` in absolute coordinates.
     pub fn constraints(&self, p: &[f64; 3], q: &[f64; 3]) -> [f64; 3] {
+        self.constraints_c(p, q, &[[[0.0; 2]; 2]; 3])
+    }
+
+    /// The constraints with the centres of the passive joints displaced (base frame) by
+    /// `clear[i] = [base-side joint, platform joint]` (the base-side one: `3rpr-prismatic`'s
+    /// `A_i`, `3prr`'s slider joint, `3rrr`'s elbow; `3rpr` has only the platform one).
+    pub fn constraints_c(&self, p: &[f64; 3], q: &[f64; 3], clear: &[[[f64; 2]; 2]; 3]) -> [f64; 3] {
+        let add = |u: [f64; 2], v: [f64; 2]| [u[0] + v[0], u[1] + v[1]];
         std::array::from_fn(|i| match self {
             Planar::Rpr { a, b } => {
-                let bb = plat(p, b[i]);
+                let bb = add(plat(p, b[i]), clear[i][1]);
                 let (sq, cq) = q[i].sin_cos();
                 (bb[0] - a[i][0]) * sq - (bb[1] - a[i][1]) * cq
             }
             Planar::RprPrismatic { a, b } => {
-                let bb = plat(p, b[i]);
-                let (dx, dy) = (bb[0] - a[i][0], bb[1] - a[i][1]);
+                let bb = add(plat(p, b[i]), clear[i][1]);
+                let aa = add(a[i], clear[i][0]);
+                let (dx, dy) = (bb[0] - aa[0], bb[1] - aa[1]);
                 dx * dx + dy * dy - q[i] * q[i]
             }
             Planar::Prr { g, t, l, c, .. } => {
                 let th = unit(t[i]);
-                let cc = plat(p, c[i]);
+                let cc = add(plat(p, c[i]), clear[i][1]);
                 let (dx, dy) = (
-                    cc[0] - g[i][0] - q[i] * th[0],
-                    cc[1] - g[i][1] - q[i] * th[1],
+                    cc[0] - g[i][0] - q[i] * th[0] - clear[i][0][0],
+                    cc[1] - g[i][1] - q[i] * th[1] - clear[i][0][1],
                 );
                 dx * dx + dy * dy - l[i] * l[i]
             }
             Planar::Rrr { a, l1, l2, b, .. } => {
-                let bb = plat(p, b[i]);
+                let bb = add(plat(p, b[i]), clear[i][1]);
                 let (sq, cq) = q[i].sin_cos();
-                let (dx, dy) = (bb[0] - a[i][0] - l1[i] * cq, bb[1] - a[i][1] - l1[i] * sq);
+                let (dx, dy) = (
+                    bb[0] - a[i][0] - l1[i] * cq - clear[i][0][0],
+                    bb[1] - a[i][1] - l1[i] * sq - clear[i][0][1],
+                );
                 dx * dx + dy * dy - l2[i] * l2[i]
             }
         })
     }
 
+    /// Direct kinematics of the geometry with joint clearances `clear` at joints `q0 + t`,
+    /// continued from `p0` (as [`Planar::dk`]).
+    pub fn dk_c(
+        &self,
+        p0: &[f64; 3],
+        q0: &[f64; 3],
+        t: &[f64; 3],
+        clear: &[[[f64; 2]; 2]; 3],
+    ) -> Option<[f64; 3]> {
+        let mut p = *p0;
+        for step in 1..=8 {
+            let s = step as f64 / 8.0;
+            let q: [f64; 3] = std::array::from_fn(|k| q0[k] + s * t[k]);
+            let c = clear.map(|l| l.map(|v| [s * v[0], s * v[1]]));
+            p = self.newton_with(&q, p, &c)?;
+        }
+        Some(p)
+    }
+
     /// Newton's method for `F(p, q) = 0` from `p`, with a central-difference Jacobian.
-    pub fn newton(&self, q: &[f64; 3], mut p: [f64; 3]) -> Option<[f64; 3]> {
+    pub fn newton(&self, q: &[f64; 3], p: [f64; 3]) -> Option<[f64; 3]> {
+        self.newton_with(q, p, &[[[0.0; 2]; 2]; 3])
+    }
+
+    fn newton_with(
+        &self,
+        q: &[f64; 3],
+        mut p: [f64; 3],
+        clear: &[[[f64; 2]; 2]; 3],
+    ) -> Option<[f64; 3]> {
         for _ in 0..30 {
-            let f = self.constraints(&p, q);
+            let f = self.constraints_c(&p, q, clear);
             let mut j = [[0.0; 3]; 3];
             for k in 0..3 {
                 let h = 1e-7;
                 let (mut pp, mut pm) = (p, p);
                 pp[k] += h;
                 pm[k] -= h;
-                let (fp, fm) = (self.constraints(&pp, q), self.constraints(&pm, q));
+                let (fp, fm) = (
+                    self.constraints_c(&pp, q, clear),
+                    self.constraints_c(&pm, q, clear),
+                );
                 for i in 0..3 {
                     j[i][k] = (fp[i] - fm[i]) / (2.0 * h);
                 }
@@ -177,7 +220,7 @@ impl Planar {
                 break;
             }
         }
-        let f = self.constraints(&p, q);
+        let f = self.constraints_c(&p, q, clear);
         f.iter().all(|x| x.abs() < 1e-13).then_some(p)
     }
 

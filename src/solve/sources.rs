@@ -1,0 +1,986 @@
+//! Certified bounds over every error source: the actuator box × the geometric tolerance box ×
+//! the clearance disks (balls), independent of any robot, measure layout or output format.
+//!
+//! The error sources are one vector `e = (t, g)`: the joint offsets `t` (`N`), then the
+//! perturbations `g` of the model's geometric parameters and the displacements of its
+//! passive joints' centres ([`crate::model::Model::residual_src`]). Each coordinate lies in
+//! `[−r_k, r_k]`, except the coordinates of a *ball* (a clearance), which lie together in
+//! the ball `‖e_B‖ ≤ r_B`. The increment `δ(e)` solves `G(δ, e) = 0`.
+//!
+//! 1. **Branch**: the parametric Krawczyk test over the whole set `E` (balls enclosed by
+//!    their boxes) proves that for every `e ∈ E` the constraints have exactly one solution
+//!    in a box `X` (the branch through the nominal pose), and the validity conditions are
+//!    proved positive over `X × E`.
+//! 2. **First order**: `J0` (float estimate of `dδ/de` at `e = 0`). By the mean-value
+//!    theorem applied to each component, `δ_i(e) − J0_i·e = (∇δ_i(ξ) − J0_i)·e` for some
+//!    `ξ ∈ E`, and `∇δ_i(ξ)` lies in the enclosure `J(X, E)` of
+//!    `−(∂G/∂δ)⁻¹ ∂G/∂e` over `X × E`: the *remainder* `r_i(e) ∈ Σ_k (J_ik − J0_ik)·E_k`,
+//!    second order in the size of `E` (it also absorbs the float error of `J0`).
+//! 3. **Maximum of the first-order term**: for a norm measure `‖P δ‖`,
+//!    `max_{e∈E} ‖P J0 e‖ = max_{‖u‖=1} h(u)` with the support function
+//!    `h(u) = Σ_k r_k |u·M_k| + Σ_B r_B ‖M_Bᵀ u‖` (`M = P J0`). In one dimension this is a
+//!    sum; in two, `h(w)/‖w‖` is bounded by interval branch and bound over the boundary of
+//!    the square (`w = (±1, s)`, `(s, ±1)`), all in outward-rounded arithmetic.
+//!    `upper = g(h_max + ‖r‖)`, the measure's increasing function `g` of the norm.
+//! 4. **Lower bound**: the maximising direction's point `e*` (signs of `u·M_k`, the balls'
+//!    unit vectors `M_Bᵀu/‖M_Bᵀu‖`), taken inside the exact set, is solved and its solution
+//!    enclosed (Krawczyk contraction from `X`, which holds the branch's unique solution):
+//!    the measure there, rounded down, is a verified lower bound attained at `e*`.
+//! 5. **Branch and bound** when the gap is not met: the box coordinates are bisected (the
+//!    widest contribution to the remainder first), each piece bounded as above around the
+//!    solution at its centre; balls are never split.
+//!
+//! The breakdown reports, per group of sources, the maximum of its first-order term alone
+//! over its own set (`h` with only its columns), the first-order maximum of all sources
+//! together, and the remainder bound.
+
+use crate::arith::ad::Dual;
+use crate::arith::interval::Interval;
+use crate::arith::linalg::{fmat_ivec, identity_minus, inf_norm_upper, inverse, mat_vec, Mat};
+use crate::arith::scalar::{Base, Real};
+use crate::model::measure::{Measure, MeasureKind};
+use crate::model::Model;
+use crate::solve::bnb::Status;
+use crate::solve::problem::{IBox, SetupError};
+
+/// A group of coordinates of `e` for the breakdown (the joints, one tolerance, the
+/// clearances).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SourceGroup {
+    /// Its label (`joints`, `leg.2.base`, `clearances`).
+    pub label: String,
+    /// Its coordinates in `e`.
+    pub coords: Vec<usize>,
+}
+
+/// Which sources a scale factor multiplies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScaleWhat {
+    /// The actuator errors ε.
+    Eps,
+    /// The geometric tolerances.
+    Tolerances,
+    /// The clearances.
+    Clearances,
+    /// All of them.
+    All,
+}
+
+/// The set of error sources `E`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sources {
+    /// The radius of each coordinate of `e = (t, g)` (for a ball's coordinates: the ball's
+    /// radius); `≥ 0`, SI units.
+    pub radius: Vec<Real>,
+    /// The balls: first coordinate and dimension.
+    pub balls: Vec<(usize, usize)>,
+    /// The groups of the breakdown.
+    pub groups: Vec<SourceGroup>,
+    /// The number of joints `N` (the first coordinates).
+    pub joints: usize,
+}
+
+impl Sources {
+    /// The same sources with the radii of `what` multiplied by `s` (enclosed exactly:
+    /// [`Real::scaled`]).
+    pub fn scaled(&self, what: ScaleWhat, s: Real) -> Sources {
+        let mut out = self.clone();
+        for (k, r) in out.radius.iter_mut().enumerate() {
+            let in_ball = self.balls.iter().any(|&(b, d)| (b..b + d).contains(&k));
+            let class = if k < self.joints {
+                ScaleWhat::Eps
+            } else if in_ball {
+                ScaleWhat::Clearances
+            } else {
+                ScaleWhat::Tolerances
+            };
+            if what == ScaleWhat::All || what == class {
+                *r = r.scaled(s);
+            }
+        }
+        out
+    }
+
+    /// The sources of a model: ε per joint, the tolerance of each component of its
+    /// geometric parameters (`within`, in the order of
+    /// [`crate::model::Model::geometric_parameters`]; zero: exact), the clearance radius of
+    /// each of its clearance joints (zero: none). Groups: `joints`, each toleranced
+    /// parameter, `clearances`.
+    pub fn new(
+        eps: &[Real],
+        params: &[crate::model::GeoParam],
+        within: &[Real],
+        joints: &[crate::model::ClearanceJoint],
+        clearance: &[Real],
+    ) -> Sources {
+        let n = eps.len();
+        let mut radius = eps.to_vec();
+        let mut groups = vec![SourceGroup {
+            label: "joints".into(),
+            coords: (0..n).collect(),
+        }];
+        let mut k = 0;
+        for p in params {
+            let coords: Vec<usize> = (0..p.components.len()).map(|j| n + k + j).collect();
+            let mut any = false;
+            for j in 0..p.components.len() {
+                let w = within.get(k + j).copied().unwrap_or(Real::from_f64(0.0));
+                any |= w.iv.sup() > 0.0;
+                radius.push(w);
+            }
+            k += p.components.len();
+            if any {
+                groups.push(SourceGroup {
+                    label: p.name.clone(),
+                    coords,
+                });
+            }
+        }
+        let mut balls = Vec::new();
+        let mut cl = Vec::new();
+        for (j, jt) in joints.iter().enumerate() {
+            let r = clearance.get(j).copied().unwrap_or(Real::from_f64(0.0));
+            let first = radius.len();
+            for _ in 0..jt.dim {
+                radius.push(r);
+            }
+            balls.push((first, jt.dim));
+            if r.iv.sup() > 0.0 {
+                cl.extend(first..first + jt.dim);
+            }
+        }
+        if !cl.is_empty() {
+            groups.push(SourceGroup {
+                label: "clearances".into(),
+                coords: cl,
+            });
+        }
+        Sources {
+            radius,
+            balls,
+            groups,
+            joints: n,
+        }
+    }
+
+    fn ball_of(&self, k: usize) -> Option<usize> {
+        self.balls.iter().position(|&(b, d)| (b..b + d).contains(&k))
+    }
+}
+
+/// Why a set of sources is not usable.
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum SourcesError {
+    /// The problem cannot be set up (pose, ε).
+    #[error("{0}")]
+    Setup(#[from] SetupError),
+    /// A radius is negative or not finite, or the layout does not fit the model.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The certified bound of one measure over all sources.
+#[derive(Clone, Debug)]
+pub struct SourceBound {
+    /// The measure.
+    pub measure: Measure,
+    /// Verified lower bound of the maximum (attained at `witness`), SI.
+    pub lower: Option<f64>,
+    /// Certified upper bound of the maximum, SI.
+    pub upper: Option<f64>,
+    /// Certified (gap met), budget exhausted (bounds proved, gap not met) or not certified.
+    pub status: Status,
+    /// Why not certified.
+    pub reason: Option<String>,
+    /// The point `e*` of all sources where `lower` is attained (SI units).
+    pub witness: Option<Vec<f64>>,
+    /// Upper bound of the maximum of the first-order term of all sources together (in the
+    /// measure's norm: m, or `tan(Δφ/2)` for angles).
+    pub first_order: f64,
+    /// Upper bound of the remainder's contribution (same unit).
+    pub remainder: f64,
+    /// Per group: upper bound of the maximum of its first-order term alone over its set.
+    pub shares: Vec<f64>,
+    /// Pieces of the branch and bound.
+    pub pieces: usize,
+}
+
+/// The result over all sources at one pose.
+#[derive(Clone, Debug)]
+pub struct SourceReport<const N: usize> {
+    /// The proved branch enclosure over the whole set, or why it could not be proved.
+    pub branch: Result<IBox<N>, String>,
+    /// One bound per measure.
+    pub bounds: Vec<SourceBound>,
+}
+
+/// Options of [`certify_sources`].
+#[derive(Clone, Copy, Debug)]
+pub struct SourceOptions {
+    /// Certified when `upper − lower ≤ rel_tol·upper`.
+    pub rel_tol: f64,
+    /// Or when `upper − lower ≤ abs_tol`.
+    pub abs_tol: f64,
+    /// Most pieces of the branch and bound per measure.
+    pub max_pieces: usize,
+}
+
+impl Default for SourceOptions {
+    fn default() -> Self {
+        SourceOptions {
+            rel_tol: 1e-3,
+            abs_tol: 0.0,
+            max_pieces: 64,
+        }
+    }
+}
+
+fn residual_e<M: Model<N>, S: crate::arith::scalar::Scalar, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<S::Base>,
+    d: &[S; N],
+    e: &[S],
+) -> [S; N] {
+    let t: [S; N] = std::array::from_fn(|k| e[k]);
+    m.residual_src(nom, d, &t, &e[N..])
+}
+
+fn jac_d<M: Model<N>, B: Base, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<B>,
+    x: &[B; N],
+    e: &[B],
+) -> Mat<B, N> {
+    let d: [Dual<B, N>; N] = std::array::from_fn(|i| Dual::var(x[i], i));
+    let ee: Vec<Dual<B, N>> = e.iter().map(|&v| Dual::constant(v)).collect();
+    let r = residual_e(m, nom, &d, &ee);
+    std::array::from_fn(|i| r[i].d)
+}
+
+/// Columns `∂G/∂e_k` for the coordinates `active`.
+fn jac_e<M: Model<N>, B: Base, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<B>,
+    x: &[B; N],
+    e: &[B],
+    active: &[usize],
+) -> Vec<[B; N]> {
+    const K: usize = 8;
+    let mut out = Vec::with_capacity(active.len());
+    let d: [Dual<B, K>; N] = x.map(Dual::constant);
+    for chunk in active.chunks(K) {
+        let mut ee: Vec<Dual<B, K>> = e.iter().map(|&v| Dual::constant(v)).collect();
+        for (j, &k) in chunk.iter().enumerate() {
+            ee[k] = Dual::var(e[k], j);
+        }
+        let r = residual_e(m, nom, &d, &ee);
+        for j in 0..chunk.len() {
+            out.push(std::array::from_fn(|i| r[i].d[j]));
+        }
+    }
+    out
+}
+
+/// A prepared problem over all sources.
+struct Prepared<'m, M: Model<N>, const N: usize> {
+    model: &'m M,
+    nom_f: M::Nominal<f64>,
+    nom_i: M::Nominal<Interval>,
+    /// Outer radii and inner radii.
+    r_out: Vec<f64>,
+    r_in: Vec<f64>,
+    /// Coordinates with a non-zero radius.
+    active: Vec<usize>,
+    /// Preconditioner at the nominal pose.
+    c: Mat<f64, N>,
+    sources: Sources,
+}
+
+/// One piece of `E`: the box coordinates' intervals (the balls' coordinates keep their
+/// bounding boxes), the solution enclosure at its centre,
+/// the float Jacobian there and the remainder enclosure.
+#[derive(Clone)]
+struct Piece<const N: usize> {
+    e: Vec<Interval>,
+    centre: Vec<f64>,
+    xc: IBox<N>,
+    j: Vec<[f64; N]>,
+    rem: IBox<N>,
+}
+
+impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
+    fn outer_box(&self) -> Vec<Interval> {
+        self.r_out
+            .iter()
+            .map(|&r| Interval::new(-r, r).unwrap_or(Interval::ZERO))
+            .collect()
+    }
+
+    /// Krawczyk with ε-inflation over `E` (interval box), centred at `xc` (float solution
+    /// at the centre `ec` of `E`): the proved enclosure and `I − C·∂G/∂δ(X, E)` with its
+    /// norm bound.
+    fn krawczyk(
+        &self,
+        e: &[Interval],
+        ec: &[f64],
+        xc: &[f64; N],
+        x0: IBox<N>,
+        c: &Mat<f64, N>,
+    ) -> Result<IBox<N>, String> {
+        let ci: IBox<N> = xc.map(Interval::point);
+        let eci: Vec<Interval> = ec.iter().map(|&v| Interval::point(v)).collect();
+        // C·G(xc, E): the natural form ∩ the mean-value form in e.
+        let g_nat = residual_e(self.model, &self.nom_i, &ci, e);
+        let g0 = residual_e(self.model, &self.nom_i, &ci, &eci);
+        let ge = jac_e(self.model, &self.nom_i, &ci, e, &self.active);
+        let g: IBox<N> = std::array::from_fn(|i| {
+            let mut s = g0[i];
+            for (col, &k) in ge.iter().zip(&self.active) {
+                s = s + col[i] * (e[k] - eci[k]);
+            }
+            s.intersect(g_nat[i])
+        });
+        let cg = fmat_ivec(c, &g);
+        let mut x = x0;
+        for _ in 0..30 {
+            let a = jac_d(self.model, &self.nom_i, &x, e);
+            let em = identity_minus(c, &a);
+            let dx: IBox<N> = std::array::from_fn(|i| x[i] - ci[i]);
+            let ed = mat_vec(&em, &dx);
+            let k: IBox<N> = std::array::from_fn(|i| ci[i] - cg[i] + ed[i]);
+            if !k.iter().all(|v| v.is_bounded_nonempty()) {
+                return Err("the pose Jacobian is unbounded over the error set".into());
+            }
+            if (0..N).all(|i| k[i].interior(x[i])) {
+                if !(inf_norm_upper(&em) < 1.0) {
+                    return Err("the preconditioned pose Jacobian is not near the identity".into());
+                }
+                return Ok(k);
+            }
+            x = std::array::from_fn(|i| {
+                let h = k[i].hull(x[i]);
+                h.inflate(0.1 * h.wid() + 1e-300)
+            });
+            if !x.iter().all(|v| v.wid() < 1.0) {
+                break;
+            }
+        }
+        Err("Krawczyk's test failed over the whole error set (the sources may be too large, or \
+             the pose near a singularity)"
+            .into())
+    }
+
+    /// Float solution at the point `e` by chord iterations from `x`.
+    fn solve_f(&self, e: &[f64], mut x: [f64; N]) -> Option<[f64; N]> {
+        for _ in 0..40 {
+            let g = residual_e(self.model, &self.nom_f, &x, e);
+            let a = jac_d(self.model, &self.nom_f, &x, e);
+            let ai = inverse(&a)?;
+            let dx = mat_vec(&ai, &g);
+            let mut small = true;
+            for i in 0..N {
+                x[i] -= dx[i];
+                small &= dx[i].abs() <= 1e-17 + 1e-15 * x[i].abs();
+            }
+            if !x.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+            if small {
+                break;
+            }
+        }
+        Some(x)
+    }
+
+    /// Enclosure of the branch's solution at the point (or small box) `e`, contracted from
+    /// `x` (which contains it: the branch's unique solution over a set holding `e`).
+    fn contract(&self, e: &[Interval], guess: &[f64; N], x: &IBox<N>) -> Option<IBox<N>> {
+        let c = inverse(&jac_d(self.model, &self.nom_f, guess, &mid(e)))?;
+        let ci: IBox<N> = guess.map(Interval::point);
+        let g = residual_e(self.model, &self.nom_i, &ci, e);
+        let cg = fmat_ivec(&c, &g);
+        let mut x = *x;
+        for _ in 0..8 {
+            let a = jac_d(self.model, &self.nom_i, &x, e);
+            let em = identity_minus(&c, &a);
+            let dx: IBox<N> = std::array::from_fn(|i| x[i] - ci[i]);
+            let ed = mat_vec(&em, &dx);
+            let k: IBox<N> = std::array::from_fn(|i| (ci[i] - cg[i] + ed[i]).intersect(x[i]));
+            if k.iter().any(|v| v.is_empty()) {
+                return None;
+            }
+            let done = (0..N).all(|i| k[i].wid() >= 0.9 * x[i].wid());
+            x = k;
+            if done {
+                break;
+            }
+        }
+        Some(x)
+    }
+
+    /// The piece over the box `e` (a sub-box of the outer box), inside the proved `x_all`.
+    fn piece(&self, e: Vec<Interval>, x_all: &IBox<N>, whole: bool) -> Option<Piece<N>> {
+        let centre: Vec<f64> = e
+            .iter()
+            .enumerate()
+            .map(|(k, v)| {
+                if self.sources.ball_of(k).is_some() || whole {
+                    0.0
+                } else {
+                    v.mid()
+                }
+            })
+            .collect();
+        let centre = if whole {
+            vec![0.0; e.len()]
+        } else {
+            centre
+        };
+        let (xf, xc) = if whole {
+            ([0.0; N], [Interval::ZERO; N])
+        } else {
+            let xf = self.solve_f(&centre, [0.0; N])?;
+            let ci: Vec<Interval> = centre.iter().map(|&v| Interval::point(v)).collect();
+            (xf, self.contract(&ci, &xf, x_all)?)
+        };
+        // The enclosure over the piece: contracted from the whole set's.
+        let x = if whole {
+            *x_all
+        } else {
+            self.contract(&e, &xf, x_all)?
+        };
+        let c = inverse(&jac_d(self.model, &self.nom_f, &xf, &centre))?;
+        let bf = jac_e(self.model, &self.nom_f, &xf, &centre, &self.active);
+        let j: Vec<[f64; N]> = bf
+            .iter()
+            .map(|col| {
+                let v = mat_vec(&c, col);
+                v.map(|z| -z)
+            })
+            .collect();
+        // J(X, E) column by column.
+        let a = jac_d(self.model, &self.nom_i, &x, &e);
+        let em = identity_minus(&c, &a);
+        let en = inf_norm_upper(&em);
+        let bi = jac_e(self.model, &self.nom_i, &x, &e, &self.active);
+        let mut rem = [Interval::ZERO; N];
+        for ((col, &k), jf) in bi.iter().zip(&self.active).zip(&j) {
+            let b = fmat_ivec(&c, col).map(|z| -z);
+            let jk = crate::arith::linalg::solve_near_identity(&em, en, &b)?;
+            let de = e[k] - Interval::point(centre[k]);
+            for i in 0..N {
+                rem[i] = rem[i] + (jk[i] - Interval::point(jf[i])) * de;
+            }
+        }
+        Some(Piece {
+            e,
+            centre,
+            xc,
+            j,
+            rem,
+        })
+    }
+}
+
+fn mid(e: &[Interval]) -> Vec<f64> {
+    e.iter().map(|v| v.mid()).collect()
+}
+
+/// The linear image's data for one measure on one piece: columns (rows of the measure) of
+/// the box coordinates and of the balls, with the outer radii.
+struct Linear {
+    dim: usize,
+    boxes: Vec<(usize, [f64; 2], f64)>,
+    balls: Vec<(Vec<(usize, [f64; 2])>, f64)>,
+}
+
+impl Linear {
+    fn of<const N: usize>(
+        meas: &Measure,
+        p: &Piece<N>,
+        active: &[usize],
+        sources: &Sources,
+        only: Option<&[usize]>,
+    ) -> Linear {
+        let dim = if meas.kind == MeasureKind::Position {
+            meas.dim
+        } else {
+            1
+        };
+        let row = |i: usize| meas.offset + if meas.kind == MeasureKind::Torsion { 2 } else { i };
+        let mut boxes = Vec::new();
+        let mut balls: Vec<(Vec<(usize, [f64; 2])>, f64)> = vec![(Vec::new(), 0.0); sources.balls.len()];
+        for (jcol, &k) in active.iter().enumerate() {
+            if only.is_some_and(|o| !o.contains(&k)) {
+                continue;
+            }
+            let col = [
+                p.j[jcol][row(0)],
+                if dim > 1 { p.j[jcol][row(1)] } else { 0.0 },
+            ];
+            let r = (p.e[k] - Interval::point(p.centre[k])).mag();
+            match sources.ball_of(k) {
+                Some(b) => {
+                    balls[b].0.push((k, col));
+                    balls[b].1 = sources.radius[k].iv.sup();
+                }
+                None => boxes.push((k, col, r)),
+            }
+        }
+        balls.retain(|b| !b.0.is_empty());
+        Linear { dim, boxes, balls }
+    }
+
+    /// `h(w) = w·a + Σ r_k |w·M_k| + Σ r_B ‖M_Bᵀ w‖` over an interval `w`.
+    fn h(&self, w: [Interval; 2], a: [Interval; 2]) -> Interval {
+        let dot = |m: [f64; 2]| w[0] * Interval::point(m[0]) + w[1] * Interval::point(m[1]);
+        let mut s = w[0] * a[0] + w[1] * a[1];
+        for &(_, m, r) in &self.boxes {
+            s = s + Interval::point(r) * dot(m).abs();
+        }
+        for (cols, r) in &self.balls {
+            let mut q = Interval::ZERO;
+            for &(_, m) in cols {
+                q = q + dot(m).sqr();
+            }
+            s = s + Interval::point(*r) * q.sqrt();
+        }
+        s
+    }
+
+    /// Upper bound of `max_{‖u‖=1} h(u)` and the best direction found (`dim` 1: `u = ±1`).
+    fn max(&self, a: [Interval; 2], tol: f64) -> (f64, [f64; 2]) {
+        if self.dim == 1 {
+            let hp = self.h([Interval::ONE, Interval::ZERO], a);
+            let hm = self.h([-Interval::ONE, Interval::ZERO], a);
+            return if hp.sup() >= hm.sup() {
+                (hp.sup(), [1.0, 0.0])
+            } else {
+                (hm.sup(), [-1.0, 0.0])
+            };
+        }
+        let side = |k: usize, s: Interval| -> [Interval; 2] {
+            match k {
+                0 => [Interval::ONE, s],
+                1 => [-Interval::ONE, s],
+                2 => [s, Interval::ONE],
+                _ => [s, -Interval::ONE],
+            }
+        };
+        let f = |k: usize, s: Interval| -> Interval {
+            self.h(side(k, s), a) / (Interval::ONE + s.sqr()).sqrt()
+        };
+        let mut best = f64::NEG_INFINITY;
+        let mut best_w = [1.0, 0.0];
+        let mut live: Vec<(f64, usize, Interval)> = Vec::new();
+        let n0 = 8;
+        for k in 0..4 {
+            for j in 0..n0 {
+                let lo = -1.0 + 2.0 * j as f64 / n0 as f64;
+                let hi = -1.0 + 2.0 * (j + 1) as f64 / n0 as f64;
+                let s = Interval::new(lo, hi).expect("ordered");
+                live.push((f(k, s).sup(), k, s));
+            }
+        }
+        for _ in 0..4000 {
+            // The live piece with the largest upper bound.
+            let (ix, &(up, k, s)) = live
+                .iter()
+                .enumerate()
+                .max_by(|x, y| x.1 .0.total_cmp(&y.1 .0))
+                .expect("non-empty");
+            let m = s.mid();
+            let v = f(k, Interval::point(m)).inf();
+            if v > best {
+                best = v;
+                let w = side(k, Interval::point(m)).map(|z| z.mid());
+                let n = (w[0] * w[0] + w[1] * w[1]).sqrt();
+                best_w = [w[0] / n, w[1] / n];
+            }
+            if up - best <= tol * best.abs().max(1e-300) || !(up.is_finite()) {
+                break;
+            }
+            live.swap_remove(ix);
+            for part in [
+                Interval::new(s.inf(), m).unwrap_or(s),
+                Interval::new(m, s.sup()).unwrap_or(s),
+            ] {
+                let u = f(k, part).sup();
+                if u > best {
+                    live.push((u, k, part));
+                }
+            }
+            if live.is_empty() {
+                live.push((best, k, s));
+                break;
+            }
+        }
+        let up = live.iter().map(|l| l.0).fold(best, f64::max);
+        (up, best_w)
+    }
+
+    /// The point of the piece's sources where the first-order term is largest along `u`
+    /// (inside the exact set: inner radii; `base` holds the other coordinates).
+    fn argmax(&self, u: [f64; 2], base: &mut [f64], r_in: &[f64], centre: &[f64], rad: &[f64]) {
+        for &(k, m, _) in &self.boxes {
+            let dir = u[0] * m[0] + u[1] * m[1];
+            // Inner half-width of the piece along k: within the exact box.
+            let h = rad[k].min(r_in[k] - centre[k].abs()).max(0.0);
+            base[k] = centre[k] + if dir >= 0.0 { h } else { -h };
+        }
+        for (cols, _) in &self.balls {
+            let v: Vec<f64> = cols.iter().map(|&(_, m)| u[0] * m[0] + u[1] * m[1]).collect();
+            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let k0 = cols[0].0;
+            let r = r_in[k0];
+            for (&(k, _), vi) in cols.iter().zip(&v) {
+                base[k] = if n > 0.0 { vi / n * r } else { 0.0 };
+            }
+            // Rounding: shrink until the norm is certainly within the inner radius.
+            let mut f = 1.0 - 1e-12;
+            loop {
+                let q = cols
+                    .iter()
+                    .map(|&(k, _)| Interval::point(base[k]).sqr())
+                    .fold(Interval::ZERO, |a, b| a + b)
+                    .sqrt();
+                if q.sup() <= r || f < 0.5 {
+                    break;
+                }
+                for &(k, _) in cols {
+                    base[k] *= f;
+                }
+                f *= f;
+            }
+        }
+    }
+}
+
+/// Certified bounds of each measure of the model over the sources at one nominal pose.
+pub fn certify_sources<M: Model<N>, const N: usize>(
+    model: &M,
+    pose: &[Real; N],
+    sources: &Sources,
+    opts: &SourceOptions,
+) -> Result<SourceReport<N>, SourcesError> {
+    let n_geo: usize = model
+        .geometric_parameters()
+        .iter()
+        .map(|p| p.components.len())
+        .sum::<usize>()
+        + model
+            .clearance_joints()
+            .iter()
+            .map(|j| j.dim)
+            .sum::<usize>();
+    if sources.radius.len() != N + n_geo || sources.joints != N {
+        return Err(SourcesError::Invalid(format!(
+            "the sources have {} coordinates; robot {} has {N} joints and {n_geo} geometric \
+             coordinates",
+            sources.radius.len(),
+            model.name()
+        )));
+    }
+    for (k, r) in sources.radius.iter().enumerate() {
+        if !(r.iv.inf() >= 0.0 && r.iv.sup().is_finite() && r.f.is_finite()) {
+            return Err(SourcesError::Invalid(format!(
+                "source {} has radius {}: expected a finite number >= 0",
+                k + 1,
+                r.f
+            )));
+        }
+    }
+    let nom_f = model.nominal::<f64>(pose).map_err(SetupError::from)?;
+    let nom_i = model.nominal::<Interval>(pose).map_err(SetupError::from)?;
+    let r_out: Vec<f64> = sources.radius.iter().map(|r| r.iv.sup()).collect();
+    let r_in: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let active: Vec<usize> = (0..r_out.len()).filter(|&k| r_out[k] > 0.0).collect();
+    let zero_e = vec![0.0; r_out.len()];
+    let measures = model.measures();
+    let refuse = |why: String| SourceReport {
+        branch: Err(why.clone()),
+        bounds: measures
+            .iter()
+            .map(|m| SourceBound {
+                measure: *m,
+                lower: None,
+                upper: None,
+                status: Status::NotCertified,
+                reason: Some(why.clone()),
+                witness: None,
+                first_order: f64::NAN,
+                remainder: f64::NAN,
+                shares: Vec::new(),
+                pieces: 0,
+            })
+            .collect(),
+    };
+    let Some(c) = inverse(&jac_d(model, &nom_f, &[0.0; N], &zero_e)) else {
+        return Ok(refuse(
+            "the nominal pose is a Type 2 (parallel) singularity".to_string(),
+        ));
+    };
+    let prep = Prepared {
+        model,
+        nom_f,
+        nom_i,
+        r_out,
+        r_in,
+        active,
+        c,
+        sources: sources.clone(),
+    };
+    let e_all = prep.outer_box();
+    // The first box of the branch proof: 1.5× the linearised image.
+    let bf = jac_e(model, &prep.nom_f, &[0.0; N], &zero_e, &prep.active);
+    let x0: IBox<N> = std::array::from_fn(|i| {
+        let r: f64 = bf
+            .iter()
+            .zip(&prep.active)
+            .map(|(col, &k)| mat_vec(&prep.c, col)[i].abs() * prep.r_out[k])
+            .sum();
+        Interval::ZERO.inflate(1.5 * r + 1e-300)
+    });
+    let x_all = match prep.krawczyk(&e_all, &zero_e, &[0.0; N], x0, &prep.c) {
+        Ok(x) => x,
+        Err(why) => return Ok(refuse(why)),
+    };
+    let t_all: IBox<N> = std::array::from_fn(|k| e_all[k]);
+    let conds = model.conditions_src(&prep.nom_i, &x_all, &t_all, &e_all[N..]);
+    for (k, v) in conds.iter().enumerate() {
+        if !v.certainly_positive() {
+            return Ok(refuse(format!(
+                "validity condition may fail over the error set: {}",
+                model.condition_name(k)
+            )));
+        }
+    }
+    let Some(root) = prep.piece(e_all.clone(), &x_all, true) else {
+        return Ok(refuse("the Jacobian over the error set could not be enclosed".into()));
+    };
+    let bounds = measures
+        .iter()
+        .map(|m| bound_measure(&prep, m, &root, &x_all, opts))
+        .collect();
+    Ok(SourceReport {
+        branch: Ok(x_all),
+        bounds,
+    })
+}
+
+/// Upper bound of the measure's norm over a piece: `(first order, remainder, direction)`.
+fn piece_upper<const N: usize>(
+    meas: &Measure,
+    p: &Piece<N>,
+    lin: &Linear,
+    tol: f64,
+) -> (f64, f64, [f64; 2]) {
+    let off = |i: usize| meas.offset + if meas.kind == MeasureKind::Torsion { 2 } else { i };
+    let a = [p.xc[off(0)], if lin.dim > 1 { p.xc[off(1)] } else { Interval::ZERO }];
+    let (h, u) = lin.max(a, tol);
+    let r = if lin.dim > 1 {
+        (Interval::point(p.rem[off(0)].mag()).sqr() + Interval::point(p.rem[off(1)].mag()).sqr())
+            .sqrt()
+            .sup()
+    } else {
+        p.rem[off(0)].mag()
+    };
+    (h, r, u)
+}
+
+fn norm_value(meas: &Measure, norm_up: f64) -> f64 {
+    meas.value(Interval::point(norm_up).sqr()).sup()
+}
+
+fn bound_measure<M: Model<N>, const N: usize>(
+    prep: &Prepared<'_, M, N>,
+    meas: &Measure,
+    root: &Piece<N>,
+    x_all: &IBox<N>,
+    opts: &SourceOptions,
+) -> SourceBound {
+    let supported = match meas.kind {
+        MeasureKind::Position => meas.dim == 2,
+        MeasureKind::Orientation => true,
+        _ => false,
+    };
+    let mut out = SourceBound {
+        measure: *meas,
+        lower: None,
+        upper: None,
+        status: Status::NotCertified,
+        reason: None,
+        witness: None,
+        first_order: f64::NAN,
+        remainder: f64::NAN,
+        shares: Vec::new(),
+        pieces: 1,
+    };
+    if !supported {
+        out.reason = Some(format!(
+            "bounds over geometric tolerances and clearances are not implemented for the {} \
+             measure of this family",
+            meas.key()
+        ));
+        return out;
+    }
+    let tol = (opts.rel_tol * 0.05).max(1e-9);
+    let lin = Linear::of(meas, root, &prep.active, &prep.sources, None);
+    let (h, r, _) = piece_upper(meas, root, &lin, tol);
+    out.first_order = h;
+    out.remainder = r;
+    out.shares = prep
+        .sources
+        .groups
+        .iter()
+        .map(|g| {
+            let l = Linear::of(meas, root, &prep.active, &prep.sources, Some(&g.coords));
+            l.max([Interval::ZERO; 2], tol).0
+        })
+        .collect();
+    // Branch and bound over the box coordinates.
+    let mut best_lower = f64::NEG_INFINITY;
+    let mut best_w: Option<Vec<f64>> = None;
+    let mut consider = |found: Option<(f64, Vec<f64>)>| {
+        if let Some((lo, pt)) = found {
+            if lo > best_lower {
+                best_lower = lo;
+                best_w = Some(pt);
+            }
+        }
+        best_lower
+    };
+    let upper_of = |p: &Piece<N>| -> (f64, [f64; 2]) {
+        let l = Linear::of(meas, p, &prep.active, &prep.sources, None);
+        let (h, r, u) = piece_upper(meas, p, &l, tol);
+        (norm_value(meas, (Interval::point(h) + Interval::point(r)).sup()), u)
+    };
+    let mut live: Vec<(f64, Piece<N>)> = Vec::new();
+    let (v0, u0) = upper_of(root);
+    let mut lower_now = consider(verified_at(prep, meas, root, &lin, u0, x_all));
+    live.push((v0, root.clone()));
+    let met = |up: f64, lo: f64| up - lo <= opts.rel_tol * up || up - lo <= opts.abs_tol;
+    let mut pieces = 1;
+    loop {
+        let up = live.iter().map(|l| l.0).fold(f64::NEG_INFINITY, f64::max);
+        if met(up, lower_now) || pieces >= opts.max_pieces {
+            break;
+        }
+        let ix = live
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+            .map(|(i, _)| i)
+            .expect("non-empty");
+        let (v, p) = live.swap_remove(ix);
+        // Split the box coordinate that contributes most to the first-order term: its width
+        // times the largest entry of its column (the remainder is quadratic in the widths).
+        let mut kbest = None;
+        let mut wbest = 0.0;
+        for (jcol, &k) in prep.active.iter().enumerate() {
+            if prep.sources.ball_of(k).is_some() {
+                continue;
+            }
+            let w = p.e[k].wid() * p.j[jcol].iter().map(|v| v.abs()).fold(0.0, f64::max);
+            if w > wbest {
+                wbest = w;
+                kbest = Some(k);
+            }
+        }
+        let Some(k) = kbest else {
+            live.push((v, p));
+            break;
+        };
+        let m = p.e[k].mid();
+        let mut children = Vec::with_capacity(2);
+        for half in [Interval::new(p.e[k].inf(), m), Interval::new(m, p.e[k].sup())] {
+            let mut e = p.e.clone();
+            e[k] = half.unwrap_or(p.e[k]);
+            match prep.piece(e, x_all, false) {
+                Some(q) => children.push(q),
+                None => break,
+            }
+        }
+        if children.len() < 2 {
+            // Keep the parent's sound bound and stop refining.
+            live.push((v, p));
+            break;
+        }
+        for q in children {
+            let (vq, u) = upper_of(&q);
+            let l = Linear::of(meas, &q, &prep.active, &prep.sources, None);
+            lower_now = consider(verified_at(prep, meas, &q, &l, u, x_all));
+            // A piece whose upper bound cannot reach the maximum is no longer needed... but
+            // its bound must stay in the maximum: keep it (cheap), it never gets split.
+            live.push((vq.min(v), q));
+        }
+        pieces += 2;
+    }
+    let up = live.iter().map(|l| l.0).fold(f64::NEG_INFINITY, f64::max);
+    out.pieces = pieces;
+    out.upper = up.is_finite().then_some(up);
+    if best_lower.is_finite() {
+        out.lower = Some(best_lower.max(0.0).min(up));
+        out.witness = best_w;
+    }
+    out.status = if out.upper.is_some() && out.lower.is_some() && met(up, best_lower) {
+        Status::Certified
+    } else if out.upper.is_some() {
+        out.reason = Some(format!(
+            "the gap between the bounds was not brought below the tolerance within {} pieces",
+            opts.max_pieces
+        ));
+        Status::BudgetExhausted
+    } else {
+        out.reason = Some("no upper bound could be proved".into());
+        Status::NotCertified
+    };
+    out
+}
+
+/// The verified value of the measure at the first-order maximiser of a piece along `u`:
+/// the point (inside the exact set) and the measure's lower end there, from the enclosure of
+/// the branch's solution contracted from the whole set's proved enclosure `x_all`.
+fn verified_at<M: Model<N>, const N: usize>(
+    prep: &Prepared<'_, M, N>,
+    meas: &Measure,
+    p: &Piece<N>,
+    lin: &Linear,
+    u: [f64; 2],
+    x_all: &IBox<N>,
+) -> Option<(f64, Vec<f64>)> {
+    let rad: Vec<f64> = p
+        .e
+        .iter()
+        .zip(&p.centre)
+        .map(|(v, &c)| (v.sup() - c).min(c - v.inf()).max(0.0))
+        .collect();
+    let mut pt = p.centre.clone();
+    lin.argmax(u, &mut pt, &prep.r_in, &p.centre, &rad);
+    // Inside the exact set: every box coordinate within its inner radius.
+    for (k, v) in pt.iter_mut().enumerate() {
+        if prep.sources.ball_of(k).is_none() {
+            *v = v.clamp(-prep.r_in[k], prep.r_in[k]);
+        }
+    }
+    let guess: [f64; N] =
+        std::array::from_fn(|i| p.xc[i].mid() + lin_pred(&p.j, &prep.active, &pt, &p.centre, i));
+    let xf = prep.solve_f(&pt, guess)?;
+    let ei: Vec<Interval> = pt.iter().map(|&v| Interval::point(v)).collect();
+    let x = prep.contract(&ei, &xf, x_all)?;
+    let lo = meas.value(meas.merit(&x)).inf();
+    lo.is_finite().then_some((lo, pt))
+}
+
+fn lin_pred<const N: usize>(
+    j: &[[f64; N]],
+    active: &[usize],
+    pt: &[f64],
+    centre: &[f64],
+    i: usize,
+) -> f64 {
+    j.iter()
+        .zip(active)
+        .map(|(col, &k)| col[i] * (pt[k] - centre[k]))
+        .sum()
+}
