@@ -2,6 +2,7 @@
 //! cross-check between them. Returns a [`PoseReport`] (serialisable; the binary prints it).
 
 pub mod robots;
+pub mod sources;
 pub mod summary;
 
 use std::sync::Arc;

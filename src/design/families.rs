@@ -18,9 +18,18 @@ use crate::model::srrr3_params::{Srrr3Leg, Srrr3Params};
 
 /// The top-level keys accepted before the family is known (the family's own list is checked
 /// next); a `gough-stewart` file is checked against its own list from the start.
-pub(super) const TOP_KEYS: &[&str] = &["family", "name", "eps", "leg", "frame", "requirement"];
-/// A requirements-only file: a built-in robot and its requirements.
-pub(super) const BUILTIN_TOP_KEYS: &[&str] = &["robot", "requirement"];
+pub(super) const TOP_KEYS: &[&str] = &[
+    "family",
+    "name",
+    "eps",
+    "leg",
+    "frame",
+    "requirement",
+    "tolerance",
+    "clearance",
+];
+/// A requirements-only file: a built-in robot, its requirements, tolerances and clearances.
+pub(super) const BUILTIN_TOP_KEYS: &[&str] = &["robot", "requirement", "tolerance", "clearance"];
 
 /// Where a file was read from: its directory (requirement paths are relative to it) and
 /// its text (for the line of each requirement).
@@ -72,6 +81,16 @@ pub(super) fn build(root: &Node, src: &Source<'_>) -> R<Design> {
         d.requirements = reqs;
         d.reqs = mirrors;
         d.builtin = Some(name.trim().to_string());
+        if let Some((t, tm, cm)) = super::tolerance::parse(
+            get(top, "tolerance"),
+            get(top, "clearance"),
+            d.family,
+            &d.geometry,
+        )? {
+            d.tolerances = Some(t);
+            d.tols = tm;
+            d.clears = cm;
+        }
         return Ok(d);
     }
     let named = entries
@@ -239,10 +258,24 @@ pub(super) fn build(root: &Node, src: &Source<'_>) -> R<Design> {
     };
     let (requirements, reqs) =
         requirement::parse_all(get(top, "requirement"), family, src.dir, &line_of)?;
+    let (tolerances, tols, clears) = match super::tolerance::parse(
+        get(top, "tolerance"),
+        get(top, "clearance"),
+        family,
+        &geometry,
+    )? {
+        Some((t, tm, cm)) => (Some(t), tm, cm),
+        None => (None, Vec::new(), Vec::new()),
+    };
     let mut top_m: Vec<(String, Mv)> = vec![("family".into(), mirror(fam_node))];
     top_m.extend(
         top.iter()
-            .filter(|e| !matches!(e.key.as_str(), "family" | "leg" | "requirement"))
+            .filter(|e| {
+                !matches!(
+                    e.key.as_str(),
+                    "family" | "leg" | "requirement" | "tolerance" | "clearance"
+                )
+            })
             .map(|e| (e.key.clone(), mirror(&e.node))),
     );
     let legs_m = entries
@@ -259,10 +292,13 @@ pub(super) fn build(root: &Node, src: &Source<'_>) -> R<Design> {
         eps,
         geometry,
         requirements,
+        tolerances,
         builtin: None,
         top: top_m,
         legs: legs_m,
         reqs,
+        tols,
+        clears,
     })
 }
 

@@ -36,6 +36,7 @@ mod families;
 mod fields;
 mod node;
 pub mod requirement;
+pub mod tolerance;
 mod written;
 
 use std::path::Path;
@@ -43,6 +44,7 @@ use std::path::Path;
 pub use error::{DesignError, DesignErrorKind};
 pub(crate) use fields::nearest;
 pub use requirement::{Requirement, Target};
+pub use tolerance::Tolerances;
 
 use families::*;
 use fields::*;
@@ -114,7 +116,16 @@ impl Family {
     /// The top-level keys of a file of this family.
     fn top_keys(self) -> &'static [&'static str] {
         match self {
-            Family::Spherical3rrr => &["family", "name", "eps", "leg", "frame", "requirement"],
+            Family::Spherical3rrr => &[
+                "family",
+                "name",
+                "eps",
+                "leg",
+                "frame",
+                "requirement",
+                "tolerance",
+                "clearance",
+            ],
             Family::GoughStewart => &[
                 "family",
                 "name",
@@ -123,8 +134,18 @@ impl Family {
                 "tool",
                 "tool_axis",
                 "requirement",
+                "tolerance",
+                "clearance",
             ],
-            _ => &["family", "name", "eps", "leg", "requirement"],
+            _ => &[
+                "family",
+                "name",
+                "eps",
+                "leg",
+                "requirement",
+                "tolerance",
+                "clearance",
+            ],
         }
     }
 
@@ -213,6 +234,9 @@ pub struct Design {
     /// The accuracy requirements (`[[requirement]]` tables), in file order; empty when the
     /// file has none.
     pub requirements: Vec<Requirement>,
+    /// The geometric tolerances and joint clearances (`[[tolerance]]`, `[[clearance]]`
+    /// tables), when the file has any.
+    pub tolerances: Option<Tolerances>,
     /// The built-in robot a requirements-only file names (`robot = "3rpr"`).
     builtin: Option<String>,
     /// Top-level entries other than `leg` and `requirement`, as written (`family` first).
@@ -221,6 +245,9 @@ pub struct Design {
     legs: Vec<Vec<(String, Mv)>>,
     /// The requirements' entries, as written.
     reqs: Vec<Vec<(String, Mv)>>,
+    /// The tolerances' and clearances' entries, as written.
+    tols: Vec<Vec<(String, Mv)>>,
+    clears: Vec<Vec<(String, Mv)>>,
 }
 
 impl PartialEq for Design {
@@ -232,6 +259,7 @@ impl PartialEq for Design {
             && self.eps == other.eps
             && self.geometry == other.geometry
             && self.requirements == other.requirements
+            && self.tolerances == other.tolerances
     }
 }
 
@@ -388,13 +416,19 @@ impl Design {
                 out.push('\n');
             }
         }
-        for req in &self.reqs {
-            out.push_str("\n[[requirement]]\n");
-            for (k, v) in req {
-                out.push_str(k);
-                out.push_str(" = ");
-                write_value(v, &mut out);
-                out.push('\n');
+        for (name, tables) in [
+            ("tolerance", &self.tols),
+            ("clearance", &self.clears),
+            ("requirement", &self.reqs),
+        ] {
+            for t in tables {
+                out.push_str(&format!("\n[[{name}]]\n"));
+                for (k, v) in t {
+                    out.push_str(k);
+                    out.push_str(" = ");
+                    write_value(v, &mut out);
+                    out.push('\n');
+                }
             }
         }
         out

@@ -306,6 +306,8 @@ struct Piece<const N: usize> {
     xc: IBox<N>,
     j: Vec<[f64; N]>,
     rem: IBox<N>,
+    /// Per active coordinate: the magnitudes of its terms of `rem`.
+    rem_of: Vec<[f64; N]>,
 }
 
 impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
@@ -464,13 +466,18 @@ impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
         let en = inf_norm_upper(&em);
         let bi = jac_e(self.model, &self.nom_i, &x, &e, &self.active);
         let mut rem = [Interval::ZERO; N];
+        let mut rem_of = Vec::with_capacity(self.active.len());
         for ((col, &k), jf) in bi.iter().zip(&self.active).zip(&j) {
             let b = fmat_ivec(&c, col).map(|z| -z);
             let jk = crate::arith::linalg::solve_near_identity(&em, en, &b)?;
             let de = e[k] - Interval::point(centre[k]);
+            let mut of = [0.0; N];
             for i in 0..N {
-                rem[i] = rem[i] + (jk[i] - Interval::point(jf[i])) * de;
+                let term = (jk[i] - Interval::point(jf[i])) * de;
+                of[i] = term.mag();
+                rem[i] = rem[i] + term;
             }
+            rem_of.push(of);
         }
         Some(Piece {
             e,
@@ -478,6 +485,7 @@ impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
             xc,
             j,
             rem,
+            rem_of,
         })
     }
 }
@@ -559,64 +567,105 @@ impl Linear {
                 (hm.sup(), [-1.0, 0.0])
             };
         }
-        let side = |k: usize, s: Interval| -> [Interval; 2] {
-            match k {
-                0 => [Interval::ONE, s],
-                1 => [-Interval::ONE, s],
-                2 => [s, Interval::ONE],
-                _ => [s, -Interval::ONE],
+        // `h` is convex and positively homogeneous. On the chord `w(λ)` between the float
+        // points `u0`, `u1` of an arc of directions, `h(w(λ)) ≤ max(h(u0), h(u1))`
+        // (convexity) and `‖w(λ)‖` is at least the distance from the origin to the chord's
+        // line, `|u0 × u1| / ‖u1 − u0‖`: `max(h(u0), h(u1)) / dist` bounds `h` over every
+        // direction of the arc. The chords of consecutive points around the circle meet every
+        // ray from the origin, so the largest arc bound bounds the maximum; the arcs near the
+        // maximum are halved (the bound's excess is second order in the arc's angle).
+        let pt = |th: f64| [th.cos(), th.sin()];
+        let hu = |u: [f64; 2]| self.h([Interval::point(u[0]), Interval::point(u[1])], a);
+        let bound = |u0: [f64; 2], u1: [f64; 2], h0: f64, h1: f64| -> f64 {
+            let (a0, a1, b0, b1) = (
+                Interval::point(u0[0]),
+                Interval::point(u0[1]),
+                Interval::point(u1[0]),
+                Interval::point(u1[1]),
+            );
+            let cross = (a0 * b1 - a1 * b0).abs();
+            let chord = ((b0 - a0).sqr() + (b1 - a1).sqr()).sqrt();
+            let dist = (cross / chord).inf();
+            if !(dist > 0.0) {
+                return f64::INFINITY;
             }
+            let top = h0.max(h1);
+            if top <= 0.0 {
+                // h ≤ 0 on the chord: the bound `top / dist` would be wrong-way; h ≤ 0 ≤ any.
+                return 0.0;
+            }
+            (Interval::point(top) / Interval::point(dist)).sup()
         };
-        let f = |k: usize, s: Interval| -> Interval {
-            self.h(side(k, s), a) / (Interval::ONE + s.sqr()).sqrt()
-        };
+        let m0 = 32usize;
+        let tau = std::f64::consts::TAU;
         let mut best = f64::NEG_INFINITY;
-        let mut best_w = [1.0, 0.0];
-        let mut live: Vec<(f64, usize, Interval)> = Vec::new();
-        let n0 = 8;
-        for k in 0..4 {
-            for j in 0..n0 {
-                let lo = -1.0 + 2.0 * j as f64 / n0 as f64;
-                let hi = -1.0 + 2.0 * (j + 1) as f64 / n0 as f64;
-                let s = Interval::new(lo, hi).expect("ordered");
-                live.push((f(k, s).sup(), k, s));
+        let mut best_u = [1.0, 0.0];
+        let mut hs: Vec<(f64, [f64; 2], f64)> = Vec::with_capacity(m0);
+        for j in 0..m0 {
+            let th = tau * j as f64 / m0 as f64;
+            let u = pt(th);
+            let v = hu(u);
+            // A lower value of the maximum: h(u)/‖u‖ at a point.
+            let n = (Interval::point(u[0]).sqr() + Interval::point(u[1]).sqr()).sqrt();
+            let lo = (v / n).inf();
+            if lo > best {
+                best = lo;
+                best_u = u;
             }
+            hs.push((th, u, v.sup()));
         }
-        for _ in 0..4000 {
-            // The live piece with the largest upper bound.
-            let (ix, &(up, k, s)) = live
+        // Live arcs: (bound, θ0, θ1, u0, u1, h0, h1).
+        type Arc = (f64, f64, f64, [f64; 2], [f64; 2], f64, f64);
+        let mut live: Vec<Arc> = (0..m0)
+            .map(|j| {
+                let (t0, u0, h0) = hs[j];
+                let (t1, u1, h1) = if j + 1 < m0 {
+                    hs[j + 1]
+                } else {
+                    (tau, hs[0].1, hs[0].2)
+                };
+                (bound(u0, u1, h0, h1), t0, t1, u0, u1, h0, h1)
+            })
+            .collect();
+        for _ in 0..2000 {
+            let (ix, arc) = live
                 .iter()
                 .enumerate()
                 .max_by(|x, y| x.1 .0.total_cmp(&y.1 .0))
+                .map(|(i, a)| (i, *a))
                 .expect("non-empty");
-            let m = s.mid();
-            let v = f(k, Interval::point(m)).inf();
-            if v > best {
-                best = v;
-                let w = side(k, Interval::point(m)).map(|z| z.mid());
-                let n = (w[0] * w[0] + w[1] * w[1]).sqrt();
-                best_w = [w[0] / n, w[1] / n];
-            }
-            if up - best <= tol * best.abs().max(1e-300) || !(up.is_finite()) {
+            if arc.0 - best <= tol * best.abs().max(1e-300) || !arc.0.is_finite() {
                 break;
             }
+            let (_, t0, t1, u0, u1, h0, h1) = arc;
+            let tm = 0.5 * (t0 + t1);
+            if !(tm > t0 && tm < t1) {
+                break;
+            }
+            let um = pt(tm);
+            let v = hu(um);
+            let n = (Interval::point(um[0]).sqr() + Interval::point(um[1]).sqr()).sqrt();
+            let lo = (v / n).inf();
+            if lo > best {
+                best = lo;
+                best_u = um;
+            }
+            let hm = v.sup();
             live.swap_remove(ix);
-            for part in [
-                Interval::new(s.inf(), m).unwrap_or(s),
-                Interval::new(m, s.sup()).unwrap_or(s),
+            for child in [
+                (bound(u0, um, h0, hm), t0, tm, u0, um, h0, hm),
+                (bound(um, u1, hm, h1), tm, t1, um, u1, hm, h1),
             ] {
-                let u = f(k, part).sup();
-                if u > best {
-                    live.push((u, k, part));
+                if child.0 > best {
+                    live.push(child);
                 }
             }
             if live.is_empty() {
-                live.push((best, k, s));
                 break;
             }
         }
         let up = live.iter().map(|l| l.0).fold(best, f64::max);
-        (up, best_w)
+        (up, best_u)
     }
 
     /// The point of the piece's sources where the first-order term is largest along `u`
@@ -873,15 +922,20 @@ fn bound_measure<M: Model<N>, const N: usize>(
             .map(|(i, _)| i)
             .expect("non-empty");
         let (v, p) = live.swap_remove(ix);
-        // Split the box coordinate that contributes most to the first-order term: its width
-        // times the largest entry of its column (the remainder is quadratic in the widths).
+        // Split the box coordinate whose terms of the remainder are largest in the
+        // measure's rows.
         let mut kbest = None;
         let mut wbest = 0.0;
+        let rows = if meas.kind == MeasureKind::Position {
+            meas.offset..meas.offset + meas.dim
+        } else {
+            meas.offset..meas.offset + 1
+        };
         for (jcol, &k) in prep.active.iter().enumerate() {
             if prep.sources.ball_of(k).is_some() {
                 continue;
             }
-            let w = p.e[k].wid() * p.j[jcol].iter().map(|v| v.abs()).fold(0.0, f64::max);
+            let w: f64 = rows.clone().map(|i| p.rem_of[jcol][i]).sum();
             if w > wbest {
                 wbest = w;
                 kbest = Some(k);

@@ -1,0 +1,325 @@
+//! Accuracy at one pose over every error source: the actuator box, the design's geometric
+//! tolerances and its joint clearances ([`Robot::certify_sources`]), with the breakdown of
+//! each bound per source.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::arith::interval::Interval;
+use crate::arith::scalar::Real;
+use crate::certify::robots::{Kinematics, Robot};
+use crate::design::Tolerances;
+use crate::model::measure::{Measure, SiUnit};
+use crate::model::Model;
+use crate::solve::bnb::Status;
+use crate::solve::sources::{
+    certify_sources, SourceOptions, SourceReport, Sources, SourcesError,
+};
+
+/// The JSON schema name of [`SourcesReport`].
+pub const SOURCES_SCHEMA: &str = "robacc-verify/pose-sources/1";
+
+/// One group's part of a bound.
+#[derive(Clone, Debug, Serialize)]
+pub struct Share {
+    /// The group (`joints`, `leg.2.base`, `clearances`).
+    pub source: String,
+    /// Upper bound of the maximum of its first-order term alone, over its own set (the
+    /// measure's unit).
+    pub first_order: f64,
+}
+
+/// The breakdown of a bound.
+#[derive(Clone, Debug, Serialize)]
+pub struct Breakdown {
+    /// Upper bound of the maximum of the first-order term of all sources together.
+    pub first_order: f64,
+    /// `upper − first_order`: what the second-order remainder (and the rounding) adds.
+    pub remainder: f64,
+    /// Per group of sources.
+    pub shares: Vec<Share>,
+}
+
+/// The point of all sources where a lower bound is attained.
+#[derive(Clone, Debug, Serialize)]
+pub struct SourcesWitness {
+    /// Joint offsets `q − q0` (rad or m).
+    pub joints: Vec<f64>,
+    /// The perturbation of each geometric parameter that has a tolerance (m or rad, in the
+    /// frame the parameter is written in).
+    pub parameters: Vec<(String, Vec<f64>)>,
+    /// The displacement of each joint centre that has a clearance (m, base frame).
+    pub clearances: Vec<(String, Vec<f64>)>,
+}
+
+/// One measure's certified bound over all sources.
+#[derive(Clone, Debug, Serialize)]
+pub struct SourcesMeasure {
+    /// The measure key (`position`, `orientation`).
+    pub key: &'static str,
+    /// Its SI unit (`m` or `rad`).
+    pub unit: &'static str,
+    /// Verified lower bound of the maximum, attained at `witness`.
+    pub lower: Option<f64>,
+    /// Certified upper bound of the maximum.
+    pub upper: Option<f64>,
+    /// Certified, budget exhausted (bounds proved, gap not met) or not certified.
+    pub status: &'static str,
+    /// The status as a value.
+    #[serde(skip)]
+    pub status_value: Status,
+    /// Why not certified.
+    pub reason: Option<String>,
+    /// Where `lower` is attained.
+    pub witness: Option<SourcesWitness>,
+    /// Which source matters.
+    pub breakdown: Option<Breakdown>,
+    /// Pieces of the branch and bound.
+    pub pieces: usize,
+}
+
+/// The certificate of one pose over all sources.
+#[derive(Clone, Debug, Serialize)]
+pub struct SourcesReport {
+    /// [`SOURCES_SCHEMA`].
+    pub schema: &'static str,
+    /// The robot's name.
+    pub robot: String,
+    /// The nominal pose (SI).
+    pub pose: Vec<f64>,
+    /// ε per joint.
+    pub eps: Vec<f64>,
+    /// The tolerance of each toleranced parameter component (`name`, value, SI).
+    pub tolerances: Vec<(String, f64)>,
+    /// The clearance radius of each joint that has one (m).
+    pub clearances: Vec<(String, f64)>,
+    /// Relative gap requested.
+    pub rel_tol: f64,
+    /// Whether the branch was proved over the whole set.
+    pub branch_proved: bool,
+    /// Why not.
+    pub branch_reason: Option<String>,
+    /// One per measure.
+    pub measures: Vec<SourcesMeasure>,
+    /// Certified when every measure is.
+    pub status: &'static str,
+    /// The status as a value.
+    #[serde(skip)]
+    pub status_value: Status,
+    /// Wall time (s).
+    pub elapsed_s: f64,
+}
+
+impl SourcesReport {
+    /// The measure of a key.
+    pub fn measure(&self, key: &str) -> Option<&SourcesMeasure> {
+        self.measures.iter().find(|m| m.key == key)
+    }
+}
+
+/// The set of sources of a model: ε, the tolerances, the clearances.
+pub fn sources_of<M: Model<N>, const N: usize>(
+    model: &M,
+    eps: &[Real],
+    tol: Option<&Tolerances>,
+) -> Sources {
+    let params = model.geometric_parameters();
+    let joints = model.clearance_joints();
+    match tol {
+        Some(t) => Sources::new(eps, &params, &t.within, &joints, &t.clearance),
+        None => Sources::new(eps, &params, &[], &joints, &[]),
+    }
+}
+
+fn unit_of(m: &Measure) -> &'static str {
+    match m.unit() {
+        SiUnit::Length => "m",
+        SiUnit::Angle => "rad",
+    }
+}
+
+fn report_of<M: Model<N>, const N: usize>(
+    model: &M,
+    robot: &str,
+    pose: &[Real; N],
+    sources: &Sources,
+    rep: SourceReport<N>,
+    opts: &SourceOptions,
+    start: Instant,
+) -> SourcesReport {
+    let params = model.geometric_parameters();
+    let joints = model.clearance_joints();
+    // Names of the coordinates of e.
+    let mut comp_names = Vec::new();
+    for p in &params {
+        for c in p.components {
+            comp_names.push(if c.is_empty() {
+                p.name.clone()
+            } else {
+                format!("{}.{c}", p.name)
+            });
+        }
+    }
+    let tolerances: Vec<(String, f64)> = comp_names
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| sources.radius[N + k].f > 0.0)
+        .map(|(k, n)| (n.clone(), sources.radius[N + k].f))
+        .collect();
+    let n_comp = comp_names.len();
+    let mut clearances = Vec::new();
+    let mut at = N + n_comp;
+    for j in &joints {
+        if sources.radius[at].f > 0.0 {
+            clearances.push((j.name.clone(), sources.radius[at].f));
+        }
+        at += j.dim;
+    }
+    let to_measure = |m: &Measure, x: f64| -> f64 {
+        if x.is_finite() {
+            m.value(Interval::point(x).sqr()).sup()
+        } else {
+            x
+        }
+    };
+    let measures: Vec<SourcesMeasure> = rep
+        .bounds
+        .iter()
+        .map(|b| {
+            let witness = b.witness.as_ref().map(|w| {
+                let mut parameters = Vec::new();
+                let mut k = N;
+                for p in &params {
+                    let v: Vec<f64> = w[k..k + p.components.len()].to_vec();
+                    if (k..k + p.components.len()).any(|i| sources.radius[i].f > 0.0) {
+                        parameters.push((p.name.clone(), v));
+                    }
+                    k += p.components.len();
+                }
+                let mut cl = Vec::new();
+                for j in &joints {
+                    if sources.radius[k].f > 0.0 {
+                        cl.push((j.name.clone(), w[k..k + j.dim].to_vec()));
+                    }
+                    k += j.dim;
+                }
+                SourcesWitness {
+                    joints: w[..N].to_vec(),
+                    parameters,
+                    clearances: cl,
+                }
+            });
+            let breakdown = b.first_order.is_finite().then(|| {
+                let fo = to_measure(&b.measure, b.first_order);
+                Breakdown {
+                    first_order: fo,
+                    remainder: b.upper.map_or(f64::NAN, |u| u - fo),
+                    shares: sources
+                        .groups
+                        .iter()
+                        .zip(&b.shares)
+                        .map(|(g, &s)| Share {
+                            source: g.label.clone(),
+                            first_order: to_measure(&b.measure, s),
+                        })
+                        .collect(),
+                }
+            });
+            SourcesMeasure {
+                key: b.measure.key(),
+                unit: unit_of(&b.measure),
+                lower: b.lower,
+                upper: b.upper,
+                status: b.status.as_str(),
+                status_value: b.status,
+                reason: b.reason.clone(),
+                witness,
+                breakdown,
+                pieces: b.pieces,
+            }
+        })
+        .collect();
+    let status = if measures.iter().all(|m| m.status_value == Status::Certified) {
+        Status::Certified
+    } else if measures.iter().any(|m| m.status_value == Status::NotCertified) {
+        Status::NotCertified
+    } else {
+        Status::BudgetExhausted
+    };
+    SourcesReport {
+        schema: SOURCES_SCHEMA,
+        robot: robot.to_string(),
+        pose: pose.iter().map(|p| p.f).collect(),
+        eps: sources.radius[..N].iter().map(|r| r.f).collect(),
+        tolerances,
+        clearances,
+        rel_tol: opts.rel_tol,
+        branch_proved: rep.branch.is_ok(),
+        branch_reason: rep.branch.err(),
+        measures,
+        status: status.as_str(),
+        status_value: status,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    }
+}
+
+impl Robot {
+    /// The robot's model's set of sources for ε and a design's tolerances (`None`: the
+    /// design's own, if any).
+    pub fn sources(&self, eps: &[Real], tol: Option<&Tolerances>) -> Option<Sources> {
+        let tol = tol.or_else(|| self.design().and_then(|d| d.tolerances.as_ref()));
+        Some(match self.kinematics() {
+            Kinematics::Rpr3(m) => sources_of(m, eps, tol),
+            Kinematics::Rpr3Prismatic(m) => sources_of(m, eps, tol),
+            Kinematics::Prr3(m) => sources_of(m, eps, tol),
+            Kinematics::Rrr3(m) => sources_of(m, eps, tol),
+            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => return None,
+        })
+    }
+
+    /// Certified bounds of each measure at `pose` over the set of sources `sources`
+    /// ([`Robot::sources`], possibly scaled): the actuator box × the tolerance box × the
+    /// clearance disks, with the breakdown per source.
+    ///
+    /// ```
+    /// use robacc_verify::{Design, Real, Robot};
+    /// use robacc_verify::solve::sources::SourceOptions;
+    ///
+    /// let text = include_str!("../../examples/designs/3rpr-tolerances.toml");
+    /// let robot = Robot::from_design(Design::from_toml_str(text).unwrap()).unwrap();
+    /// let d = |s: &str| Real::decimal(s).unwrap();
+    /// let pose = [d("0.05"), d("-0.03"), d("10").scaled(Real::deg())];
+    /// let sources = robot.sources(&robot.default_eps(), None).unwrap();
+    /// let rep = robot.certify_sources(&pose, &sources, &SourceOptions::default()).unwrap();
+    /// let pos = rep.measure("position").unwrap();
+    /// assert_eq!(pos.status, "certified");
+    /// assert!(pos.lower.unwrap() <= pos.upper.unwrap());
+    /// ```
+    pub fn certify_sources(
+        &self,
+        pose: &[Real; 3],
+        sources: &Sources,
+        opts: &SourceOptions,
+    ) -> Result<SourcesReport, SourcesError> {
+        let start = Instant::now();
+        macro_rules! run {
+            ($m:expr) => {{
+                let rep = certify_sources($m, pose, sources, opts)?;
+                Ok(report_of($m, self.name(), pose, sources, rep, opts, start))
+            }};
+        }
+        match self.kinematics() {
+            Kinematics::Rpr3(m) => run!(m),
+            Kinematics::Rpr3Prismatic(m) => run!(m),
+            Kinematics::Prr3(m) => run!(m),
+            Kinematics::Rrr3(m) => run!(m),
+            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => Err(SourcesError::Invalid(
+                format!(
+                    "tolerances and clearances are not supported for the {} family yet",
+                    self.family()
+                ),
+            )),
+        }
+    }
+}
