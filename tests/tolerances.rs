@@ -40,7 +40,34 @@ fn perturbed(p: &Planar, g: &[f64]) -> (Planar, [[[f64; 2]; 2]; 3]) {
                 clear[i][1] = [g[12 + 2 * i], g[13 + 2 * i]];
             }
         }
-        _ => unimplemented!("family not covered yet"),
+        Planar::RprPrismatic { a, b } => {
+            for i in 0..3 {
+                add(&mut a[i], 4 * i);
+                add(&mut b[i], 4 * i + 2);
+                clear[i] = [[g[12 + 4 * i], g[13 + 4 * i]], [g[14 + 4 * i], g[15 + 4 * i]]];
+            }
+        }
+        Planar::Prr { g: go, t, l, c, .. } => {
+            for i in 0..3 {
+                let k = 6 * i;
+                add(&mut go[i], k);
+                let (s, co) = g[k + 2].sin_cos();
+                t[i] = [co * t[i][0] - s * t[i][1], s * t[i][0] + co * t[i][1]];
+                l[i] += g[k + 3];
+                add(&mut c[i], k + 4);
+                clear[i] = [[g[18 + 4 * i], g[19 + 4 * i]], [g[20 + 4 * i], g[21 + 4 * i]]];
+            }
+        }
+        Planar::Rrr { a, l1, l2, b, .. } => {
+            for i in 0..3 {
+                let k = 6 * i;
+                add(&mut a[i], k);
+                l1[i] += g[k + 2];
+                l2[i] += g[k + 3];
+                add(&mut b[i], k + 4);
+                clear[i] = [[g[18 + 4 * i], g[19 + 4 * i]], [g[20 + 4 * i], g[21 + 4 * i]]];
+            }
+        }
     }
     (p, clear)
 }
@@ -141,6 +168,41 @@ fn rpr3_sources(model: &robacc_verify::model::rpr3::Rpr3, tol: &str, clear: &str
     let within = vec![d(tol); 12];
     let joints = model.clearance_joints();
     Sources::new(&model.eps, &params, &within, &joints, &[d(clear); 3])
+}
+
+/// Every planar family's example design with every parameter toleranced (20 µm on lengths,
+/// 1e-4 rad on the 3-PRR's guide directions) and every passive joint with 5 µm of clearance.
+#[test]
+fn every_planar_family_all_sources_against_samples() {
+    use robacc_verify::design::tolerance::source_lists;
+    let deg = |x: &str| d(x).scaled(Real::deg());
+    let cases = [
+        ("3rpr.toml", [d("0.05"), d("-0.03"), deg("10")]),
+        ("3rpr-prismatic.toml", [d("0.05"), d("-0.03"), deg("10")]),
+        ("3prr.toml", [d("0.02"), d("0.01"), deg("5")]),
+        ("3rrr.toml", [d("0.02"), d("-0.01"), deg("5")]),
+    ];
+    for (k, (file, pose)) in cases.into_iter().enumerate() {
+        let path = format!("{}/examples/designs/{file}", env!("CARGO_MANIFEST_DIR"));
+        let design = Design::load(&path).unwrap();
+        let (params, joints) = source_lists(&design.geometry);
+        let mut within = Vec::new();
+        for p in &params {
+            for _ in p.components {
+                within.push(if p.angle { d("1e-4") } else { d("20e-6") });
+            }
+        }
+        let eps = design.default_eps();
+        let s = Sources::new(&eps, &params, &within, &joints, &vec![d("5e-6"); joints.len()]);
+        let b = match &design.geometry {
+            Geometry::Rpr3(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            Geometry::Rpr3Prismatic(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            Geometry::Prr3(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            Geometry::Rrr3(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            _ => unreachable!(),
+        };
+        eprintln!("{file}: {b:?}");
+    }
 }
 
 #[test]

@@ -119,6 +119,47 @@ pub struct ClearanceJoint {
 /// The planar components of a point.
 pub(crate) const XY: &[&str] = &["x", "y"];
 
+/// A parameter with a single component.
+pub(crate) const ONE: &[&str] = &[""];
+
+/// The parameters of three legs, leg by leg: for each leg, one parameter per
+/// `(kind, components, angle)` of `spec`, in order.
+pub(crate) fn leg_params(spec: &[(&'static str, &'static [&'static str], bool)]) -> Vec<GeoParam> {
+    let mut out = Vec::with_capacity(3 * spec.len());
+    for i in 1..=3 {
+        for &(kind, components, angle) in spec {
+            out.push(GeoParam {
+                name: format!("leg.{i}.{kind}"),
+                kind,
+                components,
+                angle,
+            });
+        }
+    }
+    out
+}
+
+/// Planar points (two length components) of three legs, leg by leg.
+pub(crate) fn planar_points(kinds: &[&'static str]) -> Vec<GeoParam> {
+    let spec: Vec<_> = kinds.iter().map(|&k| (k, XY, false)).collect();
+    leg_params(&spec)
+}
+
+/// Planar passive joints of three legs, leg by leg (disks).
+pub(crate) fn planar_joints(kinds: &[&'static str]) -> Vec<ClearanceJoint> {
+    let mut out = Vec::with_capacity(3 * kinds.len());
+    for i in 1..=3 {
+        for &kind in kinds {
+            out.push(ClearanceJoint {
+                name: format!("leg.{i}.{kind}"),
+                kind,
+                dim: 2,
+            });
+        }
+    }
+    out
+}
+
 /// A robot model with `N` active joints and `N` pose coordinates.
 pub trait Model<const N: usize>: Send + Sync {
     /// Data computed once per nominal pose (inverse kinematics and derived constants).
@@ -378,6 +419,31 @@ pub(crate) fn platform_increment<S: Scalar>(d: &[S; 3], cm1: S, sn: S, rb: [S; 2
         d[0] + cm1 * rb[0] - sn * rb[1],
         d[1] + sn * rb[0] + cm1 * rb[1],
     ]
+}
+
+/// The increment of a platform point `b` whose platform-frame coordinates are perturbed by
+/// `db`, with `(sr, cr) = (sin φ0, cos φ0)` and `rb = Rot(φ0)·b`:
+/// `(dx, dy) + (Rot(Δφ) − I)·(rb + w) + w`, `w = Rot(φ0)·db`.
+#[inline]
+pub(crate) fn platform_increment_src<S: Scalar>(
+    d: &[S; 3],
+    cm1: S,
+    sn: S,
+    rot: [S::Base; 2],
+    rb: [S::Base; 2],
+    db: [S; 2],
+) -> [S; 2] {
+    let (sr, cr) = (S::lift(rot[0]), S::lift(rot[1]));
+    let w = [cr * db[0] - sr * db[1], sr * db[0] + cr * db[1]];
+    let rb: [S; 2] = lift2(rb);
+    let dl = platform_increment(d, cm1, sn, [rb[0] + w[0], rb[1] + w[1]]);
+    [dl[0] + w[0], dl[1] + w[1]]
+}
+
+/// Two consecutive components of `g` from index `k`.
+#[inline]
+pub(crate) fn pair<S: Scalar>(g: &[S], k: usize) -> [S; 2] {
+    [g[k], g[k + 1]]
 }
 
 /// `u(q0 + t) − u(q0)` for the unit vector `u0 = u(q0) = (cos q0, sin q0)`:

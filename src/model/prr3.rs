@@ -17,7 +17,10 @@
 
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
-use crate::model::{half_angle_rotation, lift2, polar_point, Model, PlanarFrame, PoseError};
+use crate::model::{
+    half_angle_rotation, leg_params, lift2, pair, planar_joints, platform_increment_src,
+    polar_point, ClearanceJoint, GeoParam, Model, PlanarFrame, PoseError, ONE, XY,
+};
 
 /// The words of the sliders' strokes.
 const STROKE: Words = Words {
@@ -112,6 +115,10 @@ pub struct Prr3Nominal<B> {
     /// Strokes of the sliders that have one.
     stroke: [Option<[B; 2]>; 3],
     pose: [f64; 3],
+    /// Link lengths `L_i`.
+    link: [B; 3],
+    /// `(sin φ0, cos φ0)`.
+    rot: [B; 2],
 }
 
 impl Model<3> for Prr3 {
@@ -137,6 +144,8 @@ impl Model<3> for Prr3 {
             mode: [zero; 3],
             stroke: [None; 3],
             pose: frame.pose,
+            link: [zero; 3],
+            rot: [frame.s, frame.c],
         };
         for (i, leg) in self.legs.iter().enumerate() {
             let raw = leg.guide_direction.map(B::real);
@@ -157,6 +166,7 @@ impl Model<3> for Prr3 {
             };
             let n = [-tg[1], tg[0]];
             let link = B::real(leg.length);
+            nom.link[i] = link;
             let link2 = link.sqr();
             // d = C_i0 − G_i
             let (rc, d) = frame.leg(leg.guide_origin, leg.platform);
@@ -229,6 +239,67 @@ impl Model<3> for Prr3 {
         out
     }
 
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        leg_params(&[
+            ("guide_origin", XY, false),
+            ("guide_direction", ONE, true),
+            ("length", ONE, false),
+            ("platform", XY, false),
+        ])
+    }
+
+    fn clearance_joints(&self) -> Vec<ClearanceJoint> {
+        planar_joints(&["slider", "platform"])
+    }
+
+    /// `g` per leg: `ΔG_i` (2), the guide's rotation `Δθ_i` (rad), `ΔL_i`, `Δc_i` (2); then
+    /// the clearance displacements of the slider joint `P_i` and the platform joint `C_i`
+    /// of each leg.
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &Prr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> [S; 3] {
+        if g.is_empty() {
+            return self.residual(nom, d, t);
+        }
+        let (cm1, sn) = half_angle_rotation(d[2]);
+        std::array::from_fn(|i| {
+            let (dd, _) = leg_increment_src(nom, d, t, g, i, cm1, sn);
+            let d0: [S; 2] = lift2(nom.d0[i]);
+            let (l, dl) = (S::lift(nom.link[i]), g[6 * i + 3]);
+            dd[0] * (d0[0] + d0[0] + dd[0]) + dd[1] * (d0[1] + d0[1] + dd[1]) - dl * (l + l + dl)
+        })
+    }
+
+    fn conditions_src<S: Scalar>(
+        &self,
+        nom: &Prr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> Vec<S> {
+        if g.is_empty() {
+            return self.conditions(nom, d, t);
+        }
+        let (cm1, sn) = half_angle_rotation(d[2]);
+        let mut out = Vec::with_capacity(9);
+        for i in 0..3 {
+            let (dd, tg) = leg_increment_src(nom, d, t, g, i, cm1, sn);
+            let dl = [S::lift(nom.d0[i][0]) + dd[0], S::lift(nom.d0[i][1]) + dd[1]];
+            let along = -(tg[0] * dl[0] + tg[1] * dl[1]);
+            out.push(if self.legs[i].mode >= 0 {
+                along
+            } else {
+                -along
+            });
+        }
+        stroke::push_conditions(&mut out, &nom.stroke, |i| S::lift(nom.q0[i]) + t[i]);
+        out
+    }
+
     fn condition_name(&self, k: usize) -> String {
         if k < 3 {
             let sign = if self.legs[k].mode >= 0 { '+' } else { '-' };
@@ -257,4 +328,35 @@ fn leg_increment<S: Scalar>(
         d[0] + cm1 * rc[0] - sn * rc[1] - tg[0] * t[i],
         d[1] + sn * rc[0] + cm1 * rc[1] - tg[1] * t[i],
     ]
+}
+
+/// `Δ_i` with the geometry perturbed, and the perturbed guide direction `t̂_i(Δθ_i)`:
+/// `D_i = C_i − P_i` with `C_i = P + Rot(φ)(c_i + Δc_i) + c_C`,
+/// `P_i = G_i + ΔG_i + (q_i0 + t_i)·Rot(Δθ_i) t̂_i + c_P`.
+#[inline]
+fn leg_increment_src<S: Scalar>(
+    nom: &Prr3Nominal<S::Base>,
+    d: &[S; 3],
+    t: &[S; 3],
+    g: &[S],
+    i: usize,
+    cm1: S,
+    sn: S,
+) -> ([S; 2], [S; 2]) {
+    let k = 6 * i;
+    let dc = platform_increment_src(d, cm1, sn, nom.rot, nom.rc[i], pair(g, k + 4));
+    let (dg, th) = (pair(g, k), g[k + 2]);
+    let (cp, cc) = (pair(g, 18 + 4 * i), pair(g, 20 + 4 * i));
+    let tg: [S; 2] = lift2(nom.tg[i]);
+    let (st, vt) = th.sin_vers_small();
+    // (Rot(Δθ) − I) t̂
+    let dt = [vt * tg[0] - st * tg[1], st * tg[0] + vt * tg[1]];
+    let q = S::lift(nom.q0[i]) + t[i];
+    (
+        [
+            dc[0] - dg[0] - tg[0] * t[i] - q * dt[0] + cc[0] - cp[0],
+            dc[1] - dg[1] - tg[1] * t[i] - q * dt[1] + cc[1] - cp[1],
+        ],
+        [tg[0] + dt[0], tg[1] + dt[1]],
+    )
 }

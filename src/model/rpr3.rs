@@ -15,7 +15,7 @@ use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
 use crate::model::{
     half_angle_rotation, lift2, platform_increment, polar_point, rotated_unit, unit_increment,
-    ClearanceJoint, GeoParam, Model, PlanarFrame, PoseError, XY,
+    planar_joints, planar_points, ClearanceJoint, GeoParam, Model, PlanarFrame, PoseError,
 };
 
 /// The words of the passive leg lengths' strokes.
@@ -161,28 +161,11 @@ impl Model<3> for Rpr3 {
     }
 
     fn geometric_parameters(&self) -> Vec<GeoParam> {
-        let mut out = Vec::with_capacity(6);
-        for i in 1..=3 {
-            for kind in ["base", "platform"] {
-                out.push(GeoParam {
-                    name: format!("leg.{i}.{kind}"),
-                    kind,
-                    components: XY,
-                    angle: false,
-                });
-            }
-        }
-        out
+        planar_points(&["base", "platform"])
     }
 
     fn clearance_joints(&self) -> Vec<ClearanceJoint> {
-        (1..=3)
-            .map(|i| ClearanceJoint {
-                name: format!("leg.{i}.platform"),
-                kind: "platform",
-                dim: 2,
-            })
-            .collect()
+        planar_joints(&["platform"])
     }
 
     fn residual_src<S: Scalar>(

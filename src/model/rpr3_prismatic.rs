@@ -11,7 +11,10 @@
 
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, LEG_LENGTH};
-use crate::model::{half_angle_rotation, lift2, platform_increment, Model, PlanarFrame, PoseError};
+use crate::model::{
+    half_angle_rotation, lift2, pair, planar_joints, planar_points, platform_increment,
+    platform_increment_src, ClearanceJoint, GeoParam, Model, PlanarFrame, PoseError,
+};
 
 /// A 3-RPR robot with actuated leg lengths.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +40,8 @@ pub struct Rpr3PrismaticNominal<B> {
     q0: [B; 3],
     stroke: [Option<[B; 2]>; 3],
     pose: [f64; 3],
+    /// `(sin φ0, cos φ0)`.
+    rot: [B; 2],
 }
 
 impl Model<3> for Rpr3Prismatic {
@@ -60,6 +65,7 @@ impl Model<3> for Rpr3Prismatic {
             q0: [zero; 3],
             stroke: [None; 3],
             pose: frame.pose,
+            rot: [frame.s, frame.c],
         };
         for i in 0..3 {
             let (rb, l0) = frame.leg(self.base[i], self.platform[i]);
@@ -97,6 +103,41 @@ impl Model<3> for Rpr3Prismatic {
             let l0: [S; 2] = lift2(nom.l0[i]);
             let q0 = S::lift(nom.q0[i]);
             // `x + x` is `2·x` exactly (a sum instead of a product).
+            dl[0] * (l0[0] + l0[0] + dl[0]) + dl[1] * (l0[1] + l0[1] + dl[1])
+                - t[i] * (q0 + q0 + t[i])
+        })
+    }
+
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        planar_points(&["base", "platform"])
+    }
+
+    fn clearance_joints(&self) -> Vec<ClearanceJoint> {
+        planar_joints(&["base", "platform"])
+    }
+
+    /// `g = (ΔA_1, Δb_1, …, ΔA_3, Δb_3)` then the clearance displacements of the revolutes
+    /// at `A_1, B_1, …, A_3, B_3` (the conditions do not depend on `g`: the default).
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &Rpr3PrismaticNominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> [S; 3] {
+        if g.is_empty() {
+            return self.residual(nom, d, t);
+        }
+        let (cm1, sn) = half_angle_rotation(d[2]);
+        std::array::from_fn(|i| {
+            let db = platform_increment_src(d, cm1, sn, nom.rot, nom.rb[i], pair(g, 4 * i + 2));
+            let (da, ca, cb) = (pair(g, 4 * i), pair(g, 12 + 4 * i), pair(g, 14 + 4 * i));
+            let dl = [
+                db[0] - da[0] + cb[0] - ca[0],
+                db[1] - da[1] + cb[1] - ca[1],
+            ];
+            let l0: [S; 2] = lift2(nom.l0[i]);
+            let q0 = S::lift(nom.q0[i]);
             dl[0] * (l0[0] + l0[0] + dl[0]) + dl[1] * (l0[1] + l0[1] + dl[1])
                 - t[i] * (q0 + q0 + t[i])
         })

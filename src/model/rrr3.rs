@@ -20,8 +20,9 @@ use crate::arith::interval::Interval;
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
 use crate::model::{
-    half_angle_rotation, lift2, platform_increment, rotated_unit, unit_increment, Model,
-    PlanarFrame, PoseError,
+    half_angle_rotation, leg_params, lift2, pair, planar_joints, platform_increment,
+    platform_increment_src, rotated_unit, unit_increment, ClearanceJoint, GeoParam, Model,
+    PlanarFrame, PoseError, ONE, XY,
 };
 
 /// The words of the base joints' strokes.
@@ -75,6 +76,10 @@ pub struct Rrr3Nominal<B> {
     q0: [B; 3],
     stroke: [Option<[B; 2]>; 3],
     pose: [f64; 3],
+    /// Distal lengths `l2_i`.
+    l2: [B; 3],
+    /// `(sin φ0, cos φ0)`.
+    rot: [B; 2],
 }
 
 impl Model<3> for Rrr3 {
@@ -101,9 +106,12 @@ impl Model<3> for Rrr3 {
             q0: [zero; 3],
             stroke: [None; 3],
             pose: frame.pose,
+            l2: [zero; 3],
+            rot: [frame.s, frame.c],
         };
         for (i, leg) in self.legs.iter().enumerate() {
             let (l1, l2) = (B::real(leg.proximal), B::real(leg.distal));
+            nom.l2[i] = l2;
             let (rb, d) = frame.leg(leg.base, leg.platform);
             let dn = (d[0].sqr() + d[1].sqr()).sqrt();
             if dn.maybe_zero(1e-12) {
@@ -203,6 +211,68 @@ impl Model<3> for Rrr3 {
         out
     }
 
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        leg_params(&[
+            ("base", XY, false),
+            ("proximal", ONE, false),
+            ("distal", ONE, false),
+            ("platform", XY, false),
+        ])
+    }
+
+    fn clearance_joints(&self) -> Vec<ClearanceJoint> {
+        planar_joints(&["elbow", "platform"])
+    }
+
+    /// `g` per leg: `ΔA_i` (2), `Δl1_i`, `Δl2_i`, `Δb_i` (2); then the clearance
+    /// displacements of the elbow `M_i` and the platform joint `B_i` of each leg.
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &Rrr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> [S; 3] {
+        if g.is_empty() {
+            return self.residual(nom, d, t);
+        }
+        let (cm1, sn) = half_angle_rotation(d[2]);
+        std::array::from_fn(|i| {
+            let de = distal_increment_src(nom, d, t, g, i, cm1, sn);
+            let e0: [S; 2] = lift2(nom.e0[i]);
+            let (l2, dl2) = (S::lift(nom.l2[i]), g[6 * i + 3]);
+            de[0] * (e0[0] + e0[0] + de[0]) + de[1] * (e0[1] + e0[1] + de[1])
+                - dl2 * (l2 + l2 + dl2)
+        })
+    }
+
+    fn conditions_src<S: Scalar>(
+        &self,
+        nom: &Rrr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> Vec<S> {
+        if g.is_empty() {
+            return self.conditions(nom, d, t);
+        }
+        let (cm1, sn) = half_angle_rotation(d[2]);
+        let mut out = Vec::with_capacity(9);
+        for i in 0..3 {
+            let de = distal_increment_src(nom, d, t, g, i, cm1, sn);
+            let e = [S::lift(nom.e0[i][0]) + de[0], S::lift(nom.e0[i][1]) + de[1]];
+            let u = rotated_unit(lift2(nom.u0[i]), t[i]);
+            let cross = u[0] * e[1] - u[1] * e[0];
+            out.push(if self.legs[i].mode >= 0 {
+                -cross
+            } else {
+                cross
+            });
+        }
+        stroke::push_conditions(&mut out, &nom.stroke, |i| S::lift(nom.q0[i]) + t[i]);
+        out
+    }
+
     fn condition_name(&self, k: usize) -> String {
         if k < 3 {
             let sign = if self.legs[k].mode >= 0 { '+' } else { '-' };
@@ -230,4 +300,29 @@ fn distal_increment<S: Scalar>(
     let l1 = S::lift(nom.l1[i]);
     let du = unit_increment(u0, t[i]);
     [db[0] - l1 * du[0], db[1] - l1 * du[1]]
+}
+
+/// The distal increment with the geometry perturbed: `ΔB_i − ΔA_i − (l1 + Δl1)·Δu − Δl1·u0
+/// + c_B − c_M`.
+#[inline]
+fn distal_increment_src<S: Scalar>(
+    nom: &Rrr3Nominal<S::Base>,
+    d: &[S; 3],
+    t: &[S; 3],
+    g: &[S],
+    i: usize,
+    cm1: S,
+    sn: S,
+) -> [S; 2] {
+    let k = 6 * i;
+    let db = platform_increment_src(d, cm1, sn, nom.rot, nom.rb[i], pair(g, k + 4));
+    let (da, dl1) = (pair(g, k), g[k + 2]);
+    let (cm, cb) = (pair(g, 18 + 4 * i), pair(g, 20 + 4 * i));
+    let u0: [S; 2] = lift2(nom.u0[i]);
+    let l1 = S::lift(nom.l1[i]) + dl1;
+    let du = unit_increment(u0, t[i]);
+    [
+        db[0] - da[0] - l1 * du[0] - dl1 * u0[0] + cb[0] - cm[0],
+        db[1] - da[1] - l1 * du[1] - dl1 * u0[1] + cb[1] - cm[1],
+    ]
 }

@@ -281,6 +281,40 @@ fn jac_e<M: Model<N>, B: Base, const N: usize>(
     out
 }
 
+/// For each active coordinate `k` (with float column `j[k]`): the enclosure over `x × e` of
+/// the derivative of `G(δ + j_k·h, e + u_k·h)` in `h` at 0, i.e. `∂G/∂δ·j_k + ∂G/∂e_k`.
+fn directional<M: Model<N>, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<Interval>,
+    x: &IBox<N>,
+    e: &[Interval],
+    active: &[usize],
+    j: &[[f64; N]],
+) -> Vec<[Interval; N]> {
+    const K: usize = 8;
+    let mut out = Vec::with_capacity(active.len());
+    let cols: Vec<usize> = (0..active.len()).collect();
+    for chunk in cols.chunks(K) {
+        let mut d: [Dual<Interval, K>; N] = x.map(Dual::constant);
+        let mut ee: Vec<Dual<Interval, K>> = e.iter().map(|&v| Dual::constant(v)).collect();
+        for (slot, &jc) in chunk.iter().enumerate() {
+            let h = Dual::<Interval, K>::var(Interval::ZERO, slot);
+            for i in 0..N {
+                if j[jc][i] != 0.0 {
+                    d[i] = d[i] + h * Dual::constant(Interval::point(j[jc][i]));
+                }
+            }
+            let k = active[jc];
+            ee[k] = ee[k] + h;
+        }
+        let r = residual_e(m, nom, &d, &ee);
+        for slot in 0..chunk.len() {
+            out.push(std::array::from_fn(|i| r[i].d[slot]));
+        }
+    }
+    out
+}
+
 /// A prepared problem over all sources.
 struct Prepared<'m, M: Model<N>, const N: usize> {
     model: &'m M,
@@ -308,6 +342,8 @@ struct Piece<const N: usize> {
     rem: IBox<N>,
     /// Per active coordinate: the magnitudes of its terms of `rem`.
     rem_of: Vec<[f64; N]>,
+    /// Per active coordinate: the enclosure of `∂δ/∂e_k` over the piece.
+    jhull: Vec<IBox<N>>,
 }
 
 impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
@@ -464,16 +500,22 @@ impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
         let a = jac_d(self.model, &self.nom_i, &x, &e);
         let em = identity_minus(&c, &a);
         let en = inf_norm_upper(&em);
-        let bi = jac_e(self.model, &self.nom_i, &x, &e, &self.active);
+        // `J(ξ) − J_f = −A(ξ)⁻¹ (B(ξ) + A(ξ)·J_f)` exactly for any float `J_f`: the
+        // right-hand side is the derivative of `G` along `(J_f,k, e_k)`, enclosed in one pass
+        // (small: it vanishes at the centre up to the float error of `J_f`), so the solve's
+        // overestimation is relative to it, not to `J`.
+        let dirs = directional(self.model, &self.nom_i, &x, &e, &self.active, &j);
         let mut rem = [Interval::ZERO; N];
         let mut rem_of = Vec::with_capacity(self.active.len());
-        for ((col, &k), jf) in bi.iter().zip(&self.active).zip(&j) {
+        let mut jhull = Vec::with_capacity(self.active.len());
+        for ((col, &k), jf) in dirs.iter().zip(&self.active).zip(&j) {
             let b = fmat_ivec(&c, col).map(|z| -z);
-            let jk = crate::arith::linalg::solve_near_identity(&em, en, &b)?;
+            let djk = crate::arith::linalg::solve_near_identity(&em, en, &b)?;
+            jhull.push(std::array::from_fn(|i| Interval::point(jf[i]) + djk[i]));
             let de = e[k] - Interval::point(centre[k]);
             let mut of = [0.0; N];
             for i in 0..N {
-                let term = (jk[i] - Interval::point(jf[i])) * de;
+                let term = djk[i] * de;
                 of[i] = term.mag();
                 rem[i] = rem[i] + term;
             }
@@ -486,8 +528,32 @@ impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
             j,
             rem,
             rem_of,
+            jhull,
         })
     }
+}
+
+/// Upper bound of `h(u)` over the directions of the arc whose chord joins the float points
+/// `u0`, `u1`, from upper bounds `h0`, `h1` of `h` there (convexity; see [`Linear::max`]).
+fn arc_bound(u0: [f64; 2], u1: [f64; 2], h0: f64, h1: f64) -> f64 {
+    let (a0, a1, b0, b1) = (
+        Interval::point(u0[0]),
+        Interval::point(u0[1]),
+        Interval::point(u1[0]),
+        Interval::point(u1[1]),
+    );
+    let cross = (a0 * b1 - a1 * b0).abs();
+    let chord = ((b0 - a0).sqr() + (b1 - a1).sqr()).sqrt();
+    let dist = (cross / chord).inf();
+    if !(dist > 0.0) {
+        return f64::INFINITY;
+    }
+    let top = h0.max(h1);
+    if top <= 0.0 {
+        // h ≤ 0 on the chord: h(u) = h(w)/‖w‖ ≤ 0 for its directions.
+        return 0.0;
+    }
+    (Interval::point(top) / Interval::point(dist)).sup()
 }
 
 fn mid(e: &[Interval]) -> Vec<f64> {
@@ -576,26 +642,7 @@ impl Linear {
         // maximum are halved (the bound's excess is second order in the arc's angle).
         let pt = |th: f64| [th.cos(), th.sin()];
         let hu = |u: [f64; 2]| self.h([Interval::point(u[0]), Interval::point(u[1])], a);
-        let bound = |u0: [f64; 2], u1: [f64; 2], h0: f64, h1: f64| -> f64 {
-            let (a0, a1, b0, b1) = (
-                Interval::point(u0[0]),
-                Interval::point(u0[1]),
-                Interval::point(u1[0]),
-                Interval::point(u1[1]),
-            );
-            let cross = (a0 * b1 - a1 * b0).abs();
-            let chord = ((b0 - a0).sqr() + (b1 - a1).sqr()).sqrt();
-            let dist = (cross / chord).inf();
-            if !(dist > 0.0) {
-                return f64::INFINITY;
-            }
-            let top = h0.max(h1);
-            if top <= 0.0 {
-                // h ≤ 0 on the chord: the bound `top / dist` would be wrong-way; h ≤ 0 ≤ any.
-                return 0.0;
-            }
-            (Interval::point(top) / Interval::point(dist)).sup()
-        };
+        let bound = arc_bound;
         let m0 = 32usize;
         let tau = std::f64::consts::TAU;
         let mut best = f64::NEG_INFINITY;
@@ -666,6 +713,55 @@ impl Linear {
         }
         let up = live.iter().map(|l| l.0).fold(best, f64::max);
         (up, best_u)
+    }
+
+    /// A superset of the unit directions `u` with `h(u) ≥ tau`, as chords `(u0, u1)` of arcs
+    /// (every such direction is a positive multiple of a point of a chord); `dim` 1: the
+    /// points `±1` as degenerate chords. `None` when too many arcs would be needed.
+    fn directions_above(&self, a: [Interval; 2], tau: f64) -> Option<Vec<([f64; 2], [f64; 2])>> {
+        if self.dim == 1 {
+            let mut out = Vec::new();
+            for u in [[1.0, 0.0], [-1.0, 0.0]] {
+                let v = self.h([Interval::point(u[0]), Interval::point(u[1])], a);
+                if v.sup() >= tau {
+                    out.push((u, u));
+                }
+            }
+            return Some(out);
+        }
+        let pt = |th: f64| [th.cos(), th.sin()];
+        let hu = |u: [f64; 2]| self.h([Interval::point(u[0]), Interval::point(u[1])], a).sup();
+        let tau_c = std::f64::consts::TAU;
+        let m0 = 64usize;
+        let mut todo: Vec<(f64, f64, [f64; 2], [f64; 2], f64, f64)> = (0..m0)
+            .map(|j| {
+                let (t0, t1) = (tau_c * j as f64 / m0 as f64, tau_c * (j + 1) as f64 / m0 as f64);
+                let (u0, u1) = (pt(t0), if j + 1 == m0 { pt(0.0) } else { pt(t1) });
+                (t0, t1, u0, u1, hu(u0), hu(u1))
+            })
+            .collect();
+        let mut out = Vec::new();
+        let mut evals = 0;
+        while let Some((t0, t1, u0, u1, h0, h1)) = todo.pop() {
+            let b = arc_bound(u0, u1, h0, h1);
+            if b < tau {
+                continue;
+            }
+            if t1 - t0 <= 0.004 || evals > 400 {
+                out.push((u0, u1));
+                if out.len() > 256 {
+                    return None;
+                }
+                continue;
+            }
+            let tm = 0.5 * (t0 + t1);
+            let um = pt(tm);
+            let hm = hu(um);
+            evals += 1;
+            todo.push((t0, tm, u0, um, h0, hm));
+            todo.push((tm, t1, um, u1, hm, h1));
+        }
+        Some(out)
     }
 
     /// The point of the piece's sources where the first-order term is largest along `u`
@@ -837,6 +933,29 @@ fn piece_upper<const N: usize>(
     (h, r, u)
 }
 
+/// A lower bound of the norm whose measure is `m` (the inverse of [`norm_value`], rounded
+/// down): `m` itself for positions, `tan(m/2)` for angles.
+fn norm_of_measure(meas: &Measure, m: f64) -> f64 {
+    if !(m > 0.0) {
+        return 0.0;
+    }
+    match meas.kind {
+        MeasureKind::Position => m,
+        _ => {
+            // tan is increasing: bisect for the largest float `x` with `2·atan(x) ≤ m`
+            // (certainly), from the estimate.
+            let mut x = (0.5 * m).tan() * (1.0 - 1e-12);
+            for _ in 0..4 {
+                if (Interval::point(2.0) * Interval::point(x).atan()).sup() <= m {
+                    return x;
+                }
+                x *= 1.0 - 1e-10;
+            }
+            0.0
+        }
+    }
+}
+
 fn norm_value(meas: &Measure, norm_up: f64) -> f64 {
     meas.value(Interval::point(norm_up).sqr()).sup()
 }
@@ -907,12 +1026,21 @@ fn bound_measure<M: Model<N>, const N: usize>(
     let mut live: Vec<(f64, Piece<N>)> = Vec::new();
     let (v0, u0) = upper_of(root);
     let mut lower_now = consider(verified_at(prep, meas, root, &lin, u0, x_all));
-    live.push((v0, root.clone()));
+    let rows: Vec<usize> = if meas.kind == MeasureKind::Position {
+        (meas.offset..meas.offset + meas.dim).collect()
+    } else {
+        vec![meas.offset]
+    };
+    let (kept, found) = reduce(prep, meas, root.clone(), v0, lower_now, x_all, tol, &rows);
+    lower_now = consider(found);
+    if let Some(k) = kept {
+        live.push(k);
+    }
     let met = |up: f64, lo: f64| up - lo <= opts.rel_tol * up || up - lo <= opts.abs_tol;
     let mut pieces = 1;
     loop {
-        let up = live.iter().map(|l| l.0).fold(f64::NEG_INFINITY, f64::max);
-        if met(up, lower_now) || pieces >= opts.max_pieces {
+        let up = live.iter().map(|l| l.0).fold(lower_now, f64::max);
+        if live.is_empty() || met(up, lower_now) || pieces >= opts.max_pieces {
             break;
         }
         let ix = live
@@ -922,20 +1050,19 @@ fn bound_measure<M: Model<N>, const N: usize>(
             .map(|(i, _)| i)
             .expect("non-empty");
         let (v, p) = live.swap_remove(ix);
-        // Split the box coordinate whose terms of the remainder are largest in the
-        // measure's rows.
+        // Split the box coordinate whose terms of the first-order term and of the remainder
+        // are largest in the measure's rows (the first split breaks the symmetry that keeps
+        // the monotonicity test from fixing coordinates).
         let mut kbest = None;
         let mut wbest = 0.0;
-        let rows = if meas.kind == MeasureKind::Position {
-            meas.offset..meas.offset + meas.dim
-        } else {
-            meas.offset..meas.offset + 1
-        };
         for (jcol, &k) in prep.active.iter().enumerate() {
             if prep.sources.ball_of(k).is_some() {
                 continue;
             }
-            let w: f64 = rows.clone().map(|i| p.rem_of[jcol][i]).sum();
+            let w: f64 = rows
+                .iter()
+                .map(|&i| p.rem_of[jcol][i] + p.j[jcol][i].abs() * p.e[k].rad())
+                .sum();
             if w > wbest {
                 wbest = w;
                 kbest = Some(k);
@@ -964,13 +1091,17 @@ fn bound_measure<M: Model<N>, const N: usize>(
             let (vq, u) = upper_of(&q);
             let l = Linear::of(meas, &q, &prep.active, &prep.sources, None);
             lower_now = consider(verified_at(prep, meas, &q, &l, u, x_all));
-            // A piece whose upper bound cannot reach the maximum is no longer needed... but
-            // its bound must stay in the maximum: keep it (cheap), it never gets split.
-            live.push((vq.min(v), q));
+            let (kept, found) = reduce(prep, meas, q, vq.min(v), lower_now, x_all, tol, &rows);
+            lower_now = consider(found);
+            // A piece none of whose points reaches the lower bound is dropped (the maximum
+            // is elsewhere, and the upper bound stays at least the lower bound).
+            if let Some(k) = kept {
+                live.push(k);
+            }
         }
         pieces += 2;
     }
-    let up = live.iter().map(|l| l.0).fold(f64::NEG_INFINITY, f64::max);
+    let up = live.iter().map(|l| l.0).fold(lower_now, f64::max);
     out.pieces = pieces;
     out.upper = up.is_finite().then_some(up);
     if best_lower.is_finite() {
@@ -990,6 +1121,108 @@ fn bound_measure<M: Model<N>, const N: usize>(
         Status::NotCertified
     };
     out
+}
+
+/// The monotonicity reduction of a piece (value `v`): with `lower` a verified lower bound
+/// `L` of the maximum, the maximum over the piece (if it reaches `L`) is over its points
+/// where the norm is at least `L`; the directions `u = Pδ/‖Pδ‖` there satisfy
+/// `h(u) + ‖rem‖ ≥ L`. Where `u·∂(Pδ)/∂e_k` has one sign for all those directions and all
+/// Jacobians of the piece, the norm increases towards one end of `e_k`'s interval at each
+/// such point (and the path stays among them): the maximum is on that face. Fixing those
+/// coordinates removes their part of the remainder. `None`: no point of the piece reaches
+/// `L` (the piece can be dropped). Also returns the best verified point found.
+#[allow(clippy::too_many_arguments)]
+fn reduce<M: Model<N>, const N: usize>(
+    prep: &Prepared<'_, M, N>,
+    meas: &Measure,
+    mut cur: Piece<N>,
+    mut v: f64,
+    mut lower: f64,
+    x_all: &IBox<N>,
+    tol: f64,
+    rows: &[usize],
+) -> (Option<(f64, Piece<N>)>, Option<(f64, Vec<f64>)>) {
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for _round in 0..4 {
+        let l = Linear::of(meas, &cur, &prep.active, &prep.sources, None);
+        let (_, r, _) = piece_upper(meas, &cur, &l, tol);
+        let a = [
+            cur.xc[rows[0]],
+            if rows.len() > 1 {
+                cur.xc[rows[1]]
+            } else {
+                Interval::ZERO
+            },
+        ];
+        let l_norm = norm_of_measure(meas, lower);
+        let tau = (Interval::point(l_norm) - Interval::point(r)).inf();
+        let Some(arcs) = l.directions_above(a, tau) else {
+            break;
+        };
+        if arcs.is_empty() && lower.is_finite() {
+            return (None, best);
+        }
+        let mut e = cur.e.clone();
+        let mut fixed = 0;
+        for (jcol, &k) in prep.active.iter().enumerate() {
+            if prep.sources.ball_of(k).is_some() || cur.e[k].inf() == cur.e[k].sup() {
+                continue;
+            }
+            if (cur.e[k].inf() == prep.r_in[k] || cur.e[k].sup() == -prep.r_in[k])
+                && cur.e[k].wid() <= 1e-12 * prep.r_out[k]
+            {
+                continue; // already on a face
+            }
+            let jk = cur.jhull[jcol];
+            let dot = |u: [f64; 2]| {
+                let mut s = Interval::point(u[0]) * jk[rows[0]];
+                if rows.len() > 1 {
+                    s = s + Interval::point(u[1]) * jk[rows[1]];
+                }
+                s
+            };
+            let pos = arcs
+                .iter()
+                .all(|&(u0, u1)| dot(u0).certainly_positive() && dot(u1).certainly_positive());
+            let neg = arcs
+                .iter()
+                .all(|&(u0, u1)| dot(u0).certainly_negative() && dot(u1).certainly_negative());
+            if !(pos || neg) {
+                continue;
+            }
+            let iv = cur.e[k];
+            let end = |x: f64| -> Interval {
+                // The set's own face: the exact radius lies in [r_in, r_out].
+                if x == prep.r_out[k] {
+                    Interval::new(prep.r_in[k], prep.r_out[k]).unwrap_or(Interval::point(x))
+                } else if x == -prep.r_out[k] {
+                    Interval::new(-prep.r_out[k], -prep.r_in[k]).unwrap_or(Interval::point(x))
+                } else {
+                    Interval::point(x)
+                }
+            };
+            e[k] = if pos { end(iv.sup()) } else { end(iv.inf()) };
+            fixed += 1;
+        }
+        if fixed == 0 {
+            break;
+        }
+        let Some(q) = prep.piece(e, x_all, false) else {
+            break;
+        };
+        let lq = Linear::of(meas, &q, &prep.active, &prep.sources, None);
+        let (h, r, u) = piece_upper(meas, &q, &lq, tol);
+        let vq = norm_value(meas, (Interval::point(h) + Interval::point(r)).sup());
+        if let Some((lo, pt)) = verified_at(prep, meas, &q, &lq, u, x_all) {
+            if best.as_ref().is_none_or(|b| lo > b.0) {
+                best = Some((lo, pt));
+            }
+            lower = lower.max(lo);
+        }
+        v = v.min(vq);
+        cur = q;
+    }
+    (Some((v, cur)), best)
 }
 
 /// The verified value of the measure at the first-order maximiser of a piece along `u`:
