@@ -17,6 +17,7 @@ mod check;
 mod map;
 mod pose;
 mod robots;
+mod tolerance;
 mod worst;
 
 use args::InputError;
@@ -69,6 +70,9 @@ enum Command {
     /// The accuracy gate: certify and decide the [[requirement]]s of a design file.
     #[command(long_about = check::CHECK_ABOUT, after_help = check::CHECK_EXIT_CODES)]
     Check(check::CheckArgs),
+    /// The largest scale of the error sources that meets the requirements (certified bracket).
+    #[command(long_about = tolerance::TOLERANCE_ABOUT, after_help = tolerance::TOLERANCE_EXIT_CODES)]
+    Tolerance(tolerance::ToleranceArgs),
 }
 
 /// The width `--help` is laid out for (clap is built without its `wrap_help` feature).
@@ -197,6 +201,7 @@ fn run(cli: Cli) -> Result<Outcome, Failure> {
         Command::Region(args) => worst::run_region(&args),
         Command::Path(args) => worst::run_path(&args),
         Command::Check(args) => check::run_check(&args),
+        Command::Tolerance(args) => tolerance::run_tolerance(&args),
     }
 }
 

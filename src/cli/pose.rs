@@ -9,6 +9,7 @@ use robacc_verify::certify::{PoseReport, Request};
 use robacc_verify::output::table;
 use robacc_verify::solve::bnb::{Options, Status};
 use robacc_verify::solve::problem::SetupError;
+use robacc_verify::solve::sources::{SourceOptions, SourcesError};
 use robacc_verify::Real;
 use robacc_verify::SiUnit;
 
@@ -58,13 +59,13 @@ pub struct PoseArgs {
     eps: Option<String>,
 
     /// Relative tolerance: certified when upper - lower <= tol * upper (0 < tol < 1).
-    #[arg(
-        long,
-        value_name = "REL",
-        default_value = "1e-6",
-        allow_hyphen_values = true
-    )]
-    tol: String,
+    /// [default: 1e-6; 1e-3 over a design's tolerances and clearances]
+    #[arg(long, value_name = "REL", allow_hyphen_values = true)]
+    tol: Option<String>,
+
+    /// Ignore the design's [[tolerance]] and [[clearance]] tables: the actuator errors only.
+    #[arg(long = "no-tolerances")]
+    no_tolerances: bool,
 
     /// Absolute tolerance on upper - lower, >= 0: a length (e.g. 1um) applies to the position
     /// error, an angle (e.g. 1arcsec) to the angular errors, a bare number (SI: m or rad) to
@@ -117,6 +118,8 @@ pub struct PoseArgs {
 /// Validated `pose` arguments.
 struct PoseConfig {
     robot: Robot,
+    /// Whether the design's tolerances and clearances are used.
+    sources: bool,
     /// The request, with `robot.dof()` pose coordinates and ε values.
     request: Request<3>,
     /// The pose and ε when the robot has 6 joints (`request` then holds their first three).
@@ -140,7 +143,16 @@ impl PoseConfig {
             None => robot.default_eps(),
         };
         let defaults = Options::default();
-        let rel_tol = parse_number(&a.tol, "--tol", "a finite number in (0, 1)", |x| {
+        let sources = !a.no_tolerances
+            && robot
+                .design()
+                .and_then(|d| d.tolerances.as_ref())
+                .is_some_and(|t| t.any());
+        let tol_text = a
+            .tol
+            .clone()
+            .unwrap_or_else(|| if sources { "1e-3" } else { "1e-6" }.to_string());
+        let rel_tol = parse_number(&tol_text, "--tol", "a finite number in (0, 1)", |x| {
             x > 0.0 && x < 1.0
         })?;
         let (abs_tol, abs_tol_unit) = parse_abs_tol(&a.abs_tol)?;
@@ -172,6 +184,7 @@ impl PoseConfig {
         };
         Ok(PoseConfig {
             robot,
+            sources,
             six,
             request: Request {
                 pose: arr3(&pose),
@@ -216,6 +229,9 @@ const MAX_EDGES: usize = 100_000;
 
 pub fn run_pose(args: &PoseArgs) -> Result<Outcome, Failure> {
     let cfg = PoseConfig::from_args(args)?;
+    if cfg.sources {
+        return run_sources(&cfg);
+    }
     // A pose on a singularity, or a branch that cannot be proved, is a report (not
     // certified), not an error: only invalid input is.
     let result = match cfg.six {
@@ -246,6 +262,57 @@ pub fn run_pose(args: &PoseArgs) -> Result<Outcome, Failure> {
     };
     write_stdout(&text)?;
     Ok(outcome_of(&report))
+}
+
+/// `pose` over the design's tolerances and clearances too.
+fn run_sources(cfg: &PoseConfig) -> Result<Outcome, Failure> {
+    let r = &cfg.request;
+    let Some(sources) = cfg.robot.sources(&r.eps, None) else {
+        return Err(InputError::new(
+            "--robot",
+            "tolerances and clearances are not supported for this family yet",
+        )
+        .into());
+    };
+    let opts = SourceOptions {
+        rel_tol: r.options.rel_tol,
+        abs_tol: r.options.abs_tol,
+        ..SourceOptions::default()
+    };
+    let report = cfg
+        .robot
+        .certify_sources(&r.pose, &sources, &opts)
+        .map_err(|e| match e {
+            SourcesError::Setup(s @ SetupError::Pose(_)) => InputError::new("--pose", s),
+            other => InputError::new("--eps", other),
+        })?;
+    let text = match cfg.format {
+        Format::Table => table::sources_table(&report),
+        Format::Json => {
+            let mut s = serde_json::to_string_pretty(&report)
+                .map_err(|e| Failure::Internal(format!("cannot serialise the report: {e}")))?;
+            s.push('\n');
+            s
+        }
+    };
+    write_stdout(&text)?;
+    if report.status_value == Status::Certified {
+        return Ok(Outcome::Certified);
+    }
+    let why: Vec<String> = report
+        .measures
+        .iter()
+        .filter(|m| m.status_value != Status::Certified)
+        .map(|m| {
+            format!(
+                "{} {}: {}",
+                m.key,
+                m.status,
+                m.reason.as_deref().unwrap_or("no reason given")
+            )
+        })
+        .collect();
+    Ok(Outcome::NotCertified(why.join("; ")))
 }
 
 /// Certified, or a one-line explanation of what is not.

@@ -617,6 +617,239 @@ pub fn table_with(report: &PoseReport, digits: Option<usize>) -> String {
     out
 }
 
+/// A value of a measure in its display unit (µm, or degrees), rounded as `round` says.
+fn measure_value(key: &str, si: f64, digits: usize, round: Round) -> String {
+    if key == "position" {
+        format!("{} µm", micrometres().show(si, digits, round))
+    } else {
+        format!("{}°", degrees().show(si, digits, round))
+    }
+}
+
+/// `head` then the items separated by commas, broken into lines of at most [`WIDTH`]
+/// characters (continuation lines indented by 4).
+fn lines_of(head: &str, items: &[String]) -> String {
+    let mut out = String::new();
+    let mut line = head.to_string();
+    for (k, it) in items.iter().enumerate() {
+        let piece = if k + 1 < items.len() {
+            format!("{it},")
+        } else {
+            it.clone()
+        };
+        if line.chars().count() + 1 + piece.chars().count() > WIDTH && line.trim().len() > 0 {
+            out.push_str(line.trim_end());
+            out.push('\n');
+            line = "    ".to_string();
+        } else if !line.ends_with(' ') {
+            line.push(' ');
+        }
+        line.push_str(&piece);
+    }
+    out.push_str(line.trim_end());
+    out.push('\n');
+    out
+}
+
+/// The table of a certificate over all error sources: the sources, the bounds, the
+/// breakdown per source and the worst-case point.
+pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
+    let mut out = String::new();
+    let pose: Vec<String> = r.pose.iter().map(|p| format_sig(*p, 10, Round::Nearest)).collect();
+    out.push_str(&format!(
+        "robot: {}   pose (SI): ({})   all error sources\n",
+        r.robot,
+        pose.join(", ")
+    ));
+    let eps: Vec<String> = r.eps.iter().map(|e| format_sig(*e, 6, Round::Nearest)).collect();
+    out.push_str(&format!("  actuators: eps = ({}) (SI)\n", eps.join(", ")));
+    let mut tols: Vec<(String, f64)> = Vec::new();
+    for (name, v) in &r.tolerances {
+        // Group the components of a parameter: `leg.1.base.x`, `.y` → `leg.1.base`.
+        let base = name
+            .strip_suffix(".x")
+            .or_else(|| name.strip_suffix(".y"))
+            .unwrap_or(name)
+            .to_string();
+        match tols.last_mut() {
+            Some((n, w)) if *n == base => *w = w.max(*v),
+            _ => tols.push((base, *v)),
+        }
+    }
+    if !tols.is_empty() {
+        let t: Vec<String> = tols
+            .iter()
+            .map(|(n, v)| format!("{n} ±{}", format_sig(*v, 6, Round::Nearest)))
+            .collect();
+        out.push_str(&lines_of("  tolerances (SI): ", &t));
+    }
+    if !r.clearances.is_empty() {
+        let c: Vec<String> = r
+            .clearances
+            .iter()
+            .map(|(n, v)| format!("{n} {} µm", micrometres().show(*v, 6, Round::Nearest)))
+            .collect();
+        out.push_str(&lines_of("  clearances (radius): ", &c));
+    }
+    if let Some(why) = &r.branch_reason {
+        out.push_str(&wrap(&format!("branch NOT proved: {why}"), 2));
+        out.push('\n');
+    }
+    out.push('\n');
+    let mut rows = vec![vec![
+        "measure".to_string(),
+        "lower".to_string(),
+        "upper".to_string(),
+        "status".to_string(),
+        "pieces".to_string(),
+    ]];
+    for m in &r.measures {
+        let digits = match (m.lower, m.upper) {
+            (Some(l), Some(u)) if u > 0.0 && u > l => {
+                ((-((u - l) / u).log10()).ceil() as usize + 1).clamp(3, 12)
+            }
+            _ => 6,
+        };
+        rows.push(vec![
+            m.key.to_string(),
+            m.lower
+                .map_or("-".into(), |v| measure_value(m.key, v, digits, Round::Down)),
+            m.upper
+                .map_or("-".into(), |v| measure_value(m.key, v, digits, Round::Up)),
+            status_text(m.status_value).to_string(),
+            m.pieces.to_string(),
+        ]);
+    }
+    out.push_str(&grid(&rows));
+    for m in &r.measures {
+        if let Some(why) = &m.reason {
+            out.push_str(&wrap(&format!("{}: {why}", m.key), 2));
+            out.push('\n');
+        }
+    }
+    // Breakdown.
+    if r.measures.iter().any(|m| m.breakdown.is_some()) {
+        out.push_str(
+            "\nwhich source matters (first-order share of each source alone, exact over its own\n\
+             set; remainder = upper - first order of all together):\n",
+        );
+        let mut rows = vec![std::iter::once("source".to_string())
+            .chain(r.measures.iter().map(|m| m.key.to_string()))
+            .collect::<Vec<_>>()];
+        let n = r
+            .measures
+            .iter()
+            .filter_map(|m| m.breakdown.as_ref())
+            .map(|b| b.shares.len())
+            .max()
+            .unwrap_or(0);
+        let cell = |m: &crate::certify::sources::SourcesMeasure, v: f64| {
+            if v.is_finite() {
+                measure_value(m.key, v, 4, Round::Up)
+            } else {
+                "-".into()
+            }
+        };
+        for i in 0..n {
+            let mut row = vec![r
+                .measures
+                .iter()
+                .find_map(|m| m.breakdown.as_ref().and_then(|b| b.shares.get(i)))
+                .map_or(String::new(), |s| s.source.clone())];
+            for m in &r.measures {
+                row.push(m.breakdown.as_ref().and_then(|b| b.shares.get(i)).map_or(
+                    "-".into(),
+                    |s| cell(m, s.first_order),
+                ));
+            }
+            rows.push(row);
+        }
+        let mut all = vec!["all, first order".to_string()];
+        let mut rem = vec!["remainder".to_string()];
+        for m in &r.measures {
+            all.push(m.breakdown.as_ref().map_or("-".into(), |b| cell(m, b.first_order)));
+            rem.push(m.breakdown.as_ref().map_or("-".into(), |b| {
+                if b.remainder.is_finite() {
+                    let s = if b.remainder < 0.0 { "-" } else { "+" };
+                    format!("{s}{}", measure_value(m.key, b.remainder.abs(), 2, Round::Up))
+                } else {
+                    "-".into()
+                }
+            }));
+        }
+        rows.push(all);
+        rows.push(rem);
+        out.push_str(&grid(&rows));
+    }
+    for m in &r.measures {
+        if let Some(w) = &m.witness {
+            let j: Vec<String> = w
+                .joints
+                .iter()
+                .zip(&r.eps)
+                .map(|(t, e)| format_sig(t / e, 3, Round::Nearest))
+                .collect();
+            out.push_str(&format!(
+                "worst {} (the lower bound) at joints ({}) x eps; perturbations in the JSON\n",
+                m.key,
+                j.join(", ")
+            ));
+        }
+    }
+    out.push_str(&format!("time: {}\n", duration_text(Duration::from_secs_f64(r.elapsed_s))));
+    out
+}
+
+/// The table of a tolerance bracket.
+pub fn bracket_table(b: &crate::study::tolerance::ScaleBracket) -> String {
+    let mut out = String::new();
+    let s = |v: Option<f64>| v.map_or("-".to_string(), |x| format_sig(x, 6, Round::Nearest));
+    out.push_str(&format!(
+        "largest scale of {} meeting every requirement: s in [{}, {}]{}\n",
+        b.scale,
+        s(b.s_ok),
+        s(b.s_fail),
+        if b.converged { "" } else { " (not converged)" }
+    ));
+    out.push_str("  s_ok: every requirement proved to hold (certified upper <= max)\n");
+    out.push_str("  s_fail: one proved violated (verified lower > max, at a reported point)\n");
+    if let Some(e) = &b.eps_at_ok {
+        let v: Vec<String> = e.iter().map(|x| format_sig(*x, 6, Round::Down)).collect();
+        out.push_str(&format!("  eps per joint at s_ok (SI): ({})\n", v.join(", ")));
+    }
+    let mut rows = vec![vec![
+        "at".to_string(),
+        "requirement".to_string(),
+        "max".to_string(),
+        "lower".to_string(),
+        "upper".to_string(),
+    ]];
+    let row = |at: &str, d: &crate::study::tolerance::Decided| {
+        vec![
+            at.to_string(),
+            d.requirement.clone(),
+            measure_value(d.measure, d.max, 6, Round::Nearest),
+            d.lower
+                .map_or("-".into(), |v| measure_value(d.measure, v, 6, Round::Down)),
+            d.upper
+                .map_or("-".into(), |v| measure_value(d.measure, v, 6, Round::Up)),
+        ]
+    };
+    for d in &b.at_ok {
+        rows.push(row("s_ok", d));
+    }
+    if let Some(d) = &b.at_fail {
+        rows.push(row("s_fail", d));
+    }
+    out.push_str(&grid(&rows));
+    if let Some(why) = &b.reason {
+        out.push_str(&wrap(&format!("note: {why}"), 2));
+        out.push('\n');
+    }
+    out.push_str(&format!("certificates: {}\n", b.certificates));
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
