@@ -150,6 +150,15 @@ impl Robot {
         }
     }
 
+    /// The same robot with the tolerances and clearances `tol` in its design (a built-in
+    /// robot checked with a requirements file `robot = "3rpr"` takes the file's).
+    pub fn with_tolerances(mut self, tol: Option<crate::design::Tolerances>) -> Robot {
+        if let Some(d) = self.design.as_mut() {
+            d.tolerances = tol;
+        }
+        self
+    }
+
     /// The robot of a design.
     pub fn from_design(design: Design) -> Result<Robot, RobotError> {
         let kinematics = match &design.geometry {

@@ -5,7 +5,6 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use robacc_verify::certify::robots::Robot;
 use robacc_verify::design::Design;
 use robacc_verify::output::table;
 use robacc_verify::solve::sources::ScaleWhat;
@@ -81,7 +80,7 @@ pub fn run_tolerance(a: &ToleranceArgs) -> Result<Outcome, Failure> {
         x > 0.0 && x < 1.0
     })?;
     let requirements = design.requirements.clone();
-    let robot = Robot::from_design(design).map_err(|e| in_file(&e))?;
+    let robot = robacc_verify::study::gate::robot_of(&design).map_err(|e| in_file(&e))?;
     let mut what = match a.scale {
         ScaleArg::Eps => ScaleWhat::Eps,
         ScaleArg::Tolerances => ScaleWhat::Tolerances,

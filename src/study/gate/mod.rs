@@ -50,6 +50,7 @@ use crate::design::{Design, Family, Requirement, Target};
 use crate::sets::PoseSet;
 use crate::solve::bnb::{Options, Status};
 use crate::solve::problem::SetupError;
+use crate::solve::sources::{SourceOptions, SourcesError};
 use crate::study::worst::{certify_worst, FailedPart, WorstSpec};
 
 /// The JSON schema identifier of [`crate::output::gate::json`]; bumped on any incompatible change.
@@ -295,7 +296,9 @@ impl GateReport {
 /// built-in's name), or the design's own robot.
 pub fn robot_of(design: &Design) -> Result<Robot, RobotError> {
     match design.builtin() {
-        Some(name) => Robot::by_name(name, None),
+        Some(name) => {
+            Ok(Robot::by_name(name, None)?.with_tolerances(design.tolerances.clone()))
+        }
         None => Robot::from_design(design.clone()),
     }
 }
@@ -377,6 +380,18 @@ pub(crate) fn check_one(
             check_poses(robot, req, poses, eps_of::<6>(robot, req)?, &options)?
         }
         (3, target) => {
+            if robot
+                .design()
+                .and_then(|d| d.tolerances.as_ref())
+                .is_some_and(|t| t.any())
+            {
+                return Err(err(format!(
+                    "the design's tolerances and clearances are taken into account for `poses` \
+                     targets only (found `{}`); a bound without them would not be the \
+                     design's: remove the target or the tolerances",
+                    target.key()
+                )));
+            }
             let eps = eps_of::<3>(robot, req)?;
             let set = match target {
                 Target::Region { region, phi } => {
@@ -487,10 +502,55 @@ fn check_poses<const N: usize>(
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    // With the design's tolerances and clearances (planar families): the certificate over
+    // all sources at each pose.
+    let tolerances = robot
+        .design()
+        .and_then(|d| d.tolerances.as_ref())
+        .is_some_and(|t| t.any());
+    let pose_err = |k: usize, pose: &[Real; N], e: SetupError| GateError::Pose {
+        name: req.name.clone(),
+        index: k,
+        pose: pose.iter().map(|c| c.f).collect(),
+        is_angle: robot.pose_is_angle(),
+        source: e,
+    };
     let reports = poses
         .par_iter()
         .enumerate()
         .map(|(k, pose)| {
+            if tolerances {
+                let p3 = [pose[0], pose[1], pose[2]];
+                let sources = robot.sources(&eps, None).ok_or_else(|| GateError::Requirement {
+                    name: req.name.clone(),
+                    message: "tolerances are not supported for this family".into(),
+                })?;
+                let opts = SourceOptions {
+                    rel_tol: options.rel_tol,
+                    ..SourceOptions::default()
+                };
+                let rep = robot
+                    .certify_sources(&p3, &sources, &opts)
+                    .map_err(|e| match e {
+                        SourcesError::Setup(s) => pose_err(k, pose, s),
+                        other => GateError::Requirement {
+                            name: req.name.clone(),
+                            message: other.to_string(),
+                        },
+                    })?;
+                return Ok(rep
+                    .measures
+                    .iter()
+                    .map(|m| Bound {
+                        key: m.key,
+                        status: m.status_value,
+                        lower: m.lower,
+                        upper: m.upper,
+                        reason: m.reason.clone(),
+                        offset: m.witness.as_ref().map(|w| w.joints.clone()),
+                    })
+                    .collect::<Vec<_>>());
+            }
             let request = Request {
                 pose: *pose,
                 eps,
@@ -498,15 +558,21 @@ fn check_poses<const N: usize>(
                 method: Method::Both,
                 edges: None,
             };
-            robot.certify(&request).map_err(|e| GateError::Pose {
-                name: req.name.clone(),
-                index: k,
-                pose: pose.iter().map(|c| c.f).collect(),
-                is_angle: robot.pose_is_angle(),
-                source: e,
-            })
+            let rep = robot.certify(&request).map_err(|e| pose_err(k, pose, e))?;
+            Ok(rep
+                .measures
+                .iter()
+                .map(|m| Bound {
+                    key: m.key,
+                    status: m.status,
+                    lower: m.lower,
+                    upper: m.upper,
+                    reason: m.reason.clone(),
+                    offset: m.witness.as_ref().map(|w| w.offset.clone()),
+                })
+                .collect::<Vec<_>>())
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, GateError>>()?;
     let mut r = result_of(req);
     r.evaluated = poses.len();
     let mut upper = Some(f64::NEG_INFINITY);
@@ -516,7 +582,8 @@ fn check_poses<const N: usize>(
     let mut budget: Option<(usize, String)> = None;
     for (k, rep) in reports.iter().enumerate() {
         let m = rep
-            .measure(req.measure)
+            .iter()
+            .find(|m| m.key == req.measure)
             .ok_or_else(|| GateError::Requirement {
                 name: req.name.clone(),
                 message: format!("robot {} has no measure {:?}", robot.name(), req.measure),
@@ -544,13 +611,13 @@ fn check_poses<const N: usize>(
                 }
             }
         }
-        if let (Some(l), Some(w)) = (m.lower, &m.witness) {
+        if let (Some(l), Some(w)) = (m.lower, &m.offset) {
             if r.lower.is_none_or(|b| l > b) {
                 r.lower = Some(l);
                 let p = &poses[k];
                 r.witness = Some(GateWitness {
                     pose: p.iter().map(|c| c.f).collect(),
-                    offset: w.offset.clone(),
+                    offset: w.clone(),
                     value: l,
                     along: None,
                     pose_index: Some(k),
@@ -582,6 +649,17 @@ fn check_poses<const N: usize>(
         }),
     };
     Ok(r)
+}
+
+/// One measure's bounds at one pose, from either certificate.
+struct Bound {
+    key: &'static str,
+    status: Status,
+    lower: Option<f64>,
+    upper: Option<f64>,
+    reason: Option<String>,
+    /// The joint offsets of the lower bound's point.
+    offset: Option<Vec<f64>>,
 }
 
 fn check_set(
