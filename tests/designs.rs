@@ -719,7 +719,7 @@ fn error_messages_verbatim() {
         ),
         (
             good.replacen("eps = \"2e-4\"", "esp = \"2e-4\"", 1),
-            "line 6, column 1: esp: unknown key \"esp\"; expected one of family, name, eps, leg, frame, requirement (did you mean \"eps\"?)",
+            "line 6, column 1: esp: unknown key \"esp\"; expected one of family, name, eps, leg, frame, requirement, tolerance, clearance (did you mean \"eps\"?)",
         ),
         (
             good.replacen("distal = \"0.25\"\n", "", 1),

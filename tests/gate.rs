@@ -431,7 +431,7 @@ fn each_bad_field_has_its_one_line_error() {
         (
             "robot = \"3rpr\"",
             "robot = \"3rpr\"\nfamily = \"3rpr\"",
-            "line 2, column 1: family: unknown key \"family\"; expected one of robot, requirement",
+            "line 2, column 1: family: unknown key \"family\"; expected one of robot, requirement, tolerance, clearance",
         ),
     ];
     for (from, to, want) in cases {

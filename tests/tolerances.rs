@@ -233,3 +233,269 @@ fn print_rpr3_details() {
         eprintln!("{:?} {:?} pieces {} fo {} rem {} shares {:?}", b.lower, b.upper, b.pieces, b.first_order, b.remainder, b.shares);
     }
 }
+
+fn example(file: &str) -> String {
+    format!("{}/examples/designs/{file}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The sources `e` of a witness in the JSON form of the report (joints, then every
+/// parameter's components, then every clearance's), when every parameter is toleranced.
+fn witness_vector(w: &serde_json::Value) -> Vec<f64> {
+    let num = |v: &serde_json::Value| v.as_f64().unwrap();
+    let mut e: Vec<f64> = w["joints"].as_array().unwrap().iter().map(num).collect();
+    for key in ["parameters", "clearances"] {
+        for p in w[key].as_array().unwrap() {
+            e.extend(p[1].as_array().unwrap().iter().map(num));
+        }
+    }
+    e
+}
+
+/// The `tolerance` bracket of the example: at `s_ok` the certificates meet every requirement
+/// (and dense independent samples of the scaled set stay below the maxima), at `s_fail` the
+/// reported point, evaluated independently, violates one; the bracket is 1 % wide.
+#[test]
+fn bracket_is_certified_at_both_ends() {
+    use robacc_verify::solve::sources::ScaleWhat;
+    use robacc_verify::study::gate::robot_of;
+    use robacc_verify::study::tolerance::tolerance_bracket;
+    let design = Design::load(example("3rpr-tolerances.toml")).unwrap();
+    let robot = robot_of(&design).unwrap();
+    let base = robot.sources(&robot.default_eps(), None).unwrap();
+    let b = tolerance_bracket(&robot, &base, &design.requirements, ScaleWhat::All, 0.01).unwrap();
+    let (ok, fail) = (b.s_ok.unwrap(), b.s_fail.unwrap());
+    assert!(b.converged && ok < fail && fail - ok <= 0.01 * ok, "{b:?}");
+    // At s_ok: every requirement's certified upper bound is within its max, and samples agree.
+    let planar = planar_of(&design);
+    let sources = base.scaled(ScaleWhat::All, Real::from_f64(ok));
+    let inner: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let mut rng = Rng(99);
+    for req in &design.requirements {
+        let robacc_verify::design::Target::Poses(poses) = &req.target else {
+            panic!()
+        };
+        for p in poses {
+            let pose = [p[0], p[1], p[2]];
+            let rep = robot
+                .certify_sources(&pose, &sources, &SourceOptions::default())
+                .unwrap();
+            let m = rep.measure(req.measure).unwrap();
+            assert!(m.upper.unwrap() <= req.max.iv.inf(), "{} at s_ok", req.name);
+            let p0 = pose.map(|r| r.f);
+            let q0 = planar.ik(&p0).unwrap();
+            let idx = usize::from(req.measure == "orientation");
+            for _ in 0..400 {
+                let e = sample(&mut rng, &sources, &inner);
+                let v = errors(&planar, &p0, &q0, &e).unwrap()[idx];
+                assert!(v <= m.upper.unwrap() * (1.0 + 1e-9));
+            }
+        }
+    }
+    // At s_fail: the violating point, independently.
+    let d = b.at_fail.as_ref().unwrap();
+    let e = witness_vector(b.fail_witness.as_ref().unwrap());
+    let scaled = base.scaled(ScaleWhat::All, Real::from_f64(fail));
+    for (k, v) in e.iter().enumerate() {
+        assert!(v.abs() <= scaled.radius[k].iv.inf() * (1.0 + 1e-12), "outside the set");
+    }
+    let p0 = [d.pose[0], d.pose[1], d.pose[2]];
+    let q0 = planar.ik(&p0).unwrap();
+    let idx = usize::from(d.measure == "orientation");
+    let v = errors(&planar, &p0, &q0, &e).unwrap()[idx];
+    assert!(v > d.max, "the point at s_fail gives {v}, max {}", d.max);
+    assert!((v - d.lower.unwrap()).abs() <= 1e-9 * v);
+}
+
+/// Random 3-RPR designs and poses, random tolerance and clearance sizes: the certificate
+/// contains dense independent samples and its lower bound is attained (sound or refused).
+#[test]
+fn random_rpr3_designs_are_sound() {
+    let mut rng = Rng(0x7013_2026);
+    let mut certified = 0;
+    for case in 0..10 {
+        let pt = |rng: &mut Rng, r: f64, a: f64| {
+            let a = a + rng.range(-0.2, 0.2);
+            let r = r * rng.range(0.8, 1.2);
+            format!("[\"{:.6}\", \"{:.6}\"]", r * a.cos(), r * a.sin())
+        };
+        let mut text = String::from("family = \"3rpr\"\neps = \"2e-4\"\n");
+        for a in [90.0f64, 210.0, 330.0] {
+            let a = a.to_radians();
+            text.push_str(&format!(
+                "[[leg]]\nbase = {}\nplatform = {}\n",
+                pt(&mut rng, 0.35, a),
+                pt(&mut rng, 0.1, a)
+            ));
+        }
+        let tol = rng.range(1e-6, 5e-5);
+        let clear = rng.range(0.0, 2e-5);
+        text.push_str(&format!(
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"{tol:.3e}\"\n\
+             [[tolerance]]\nparameter = \"platform\"\nwithin = \"{tol:.3e}\"\n\
+             [[clearance]]\njoint = \"platform\"\nradius = \"{clear:.3e}\"\n"
+        ));
+        let design = Design::from_toml_str(&text).unwrap();
+        let Geometry::Rpr3(model) = &design.geometry else {
+            panic!()
+        };
+        let pose = [
+            Real::from_f64(rng.range(-0.1, 0.1)),
+            Real::from_f64(rng.range(-0.1, 0.1)),
+            Real::from_f64(rng.range(-0.2, 0.2)),
+        ];
+        let t = design.tolerances.as_ref().unwrap();
+        let s = Sources::new(
+            &design.default_eps(),
+            &t.params,
+            &t.within,
+            &t.joints,
+            &t.clearance,
+        );
+        let Ok(rep) = certify_sources(model, &pose, &s, &SourceOptions::default()) else {
+            continue;
+        };
+        if rep.branch.is_err() || rep.bounds.iter().any(|b| b.upper.is_none()) {
+            continue;
+        }
+        let planar = planar_of(&design);
+        let p0 = pose.map(|r| r.f);
+        let q0 = planar.ik(&p0).unwrap();
+        let inner: Vec<f64> = s.radius.iter().map(|r| r.iv.inf()).collect();
+        for _ in 0..300 {
+            let e = sample(&mut rng, &s, &inner);
+            let v = errors(&planar, &p0, &q0, &e).unwrap();
+            for (m, b) in rep.bounds.iter().enumerate() {
+                assert!(v[m] <= b.upper.unwrap() * (1.0 + 1e-9), "case {case}: {v:?} {b:?}");
+            }
+        }
+        for (m, b) in rep.bounds.iter().enumerate() {
+            let w = b.witness.as_ref().unwrap();
+            let at = errors(&planar, &p0, &q0, w).unwrap()[m];
+            assert!((at - b.lower.unwrap()).abs() <= 1e-9 * at + 1e-15, "case {case}");
+        }
+        certified += 1;
+    }
+    assert!(certified >= 8, "{certified} of 10 certified");
+}
+
+/// With no tolerances or clearances the sources' bounds agree with the actuator-only
+/// certificate of the existing solver (an independent computation: corner fast path and
+/// branch and bound).
+#[test]
+fn zero_tolerances_agree_with_the_actuator_certificate() {
+    let design = Design::from_toml_str(robacc_verify::design::builtin("3rpr").unwrap()).unwrap();
+    let Geometry::Rpr3(model) = &design.geometry else {
+        panic!()
+    };
+    let s = rpr3_sources(model, "0", "0");
+    let deg = |x: &str| d(x).scaled(Real::deg());
+    let pose = [d("0.05"), d("-0.03"), deg("10")];
+    let rep = certify_sources(model, &pose, &s, &SourceOptions::default()).unwrap();
+    let robot = robacc_verify::Robot::by_name("3rpr", None).unwrap();
+    let old = robot
+        .certify(&robacc_verify::Request::new(pose, [d("2e-4"); 3]))
+        .unwrap();
+    for b in &rep.bounds {
+        let m = old.measure(b.measure.key()).unwrap();
+        let (lo, up) = (m.lower.unwrap(), m.upper.unwrap());
+        assert!(b.lower.unwrap() <= up && lo <= b.upper.unwrap());
+        assert!((b.upper.unwrap() - up).abs() <= 1e-3 * up);
+    }
+}
+
+fn err_of(text: &str) -> String {
+    Design::from_toml_str(text).unwrap_err().to_string()
+}
+
+const HEAD: &str = "robot = \"3rpr\"\n";
+
+/// Bad tolerance and clearance tables: one message naming the line, column, field and
+/// problem (and the nearest name).
+#[test]
+fn bad_tolerances_are_clear_errors() {
+    let cases = [
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"-5um\"\n",
+            "line 4, column 10: tolerance[1].within: expected a length (m, cm, mm, um) >= 0, found \"-5um\"",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"leg.2.bsae\"\nwithin = \"5um\"\n",
+            "line 3, column 13: tolerance[1].parameter: unknown parameter \"leg.2.bsae\"",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"nan\"\n",
+            "line 4, column 10: tolerance[1].within: expected a length",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"5deg\"\n",
+            "line 4, column 10: tolerance[1].within: expected a length",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"6um\"\n",
+            "line 6, column 13: tolerance[2].parameter: duplicate tolerance of \"base\" (also tolerance[1])",
+        ),
+        (
+            "[[clearance]]\njoint = \"leg.4.platform\"\nradius = \"5um\"\n",
+            "line 3, column 9: clearance[1].joint: unknown joint \"leg.4.platform\"",
+        ),
+        (
+            "[[clearance]]\njoint = \"platform\"\n",
+            "line 2, column 1: clearance[1]: missing key \"radius\"",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\nwidth = 1\n",
+            "line 5, column 1: tolerance[1].width: unknown key \"width\"; expected one of parameter, within",
+        ),
+    ];
+    for (body, want) in cases {
+        let e = err_of(&format!("{HEAD}{body}"));
+        assert!(e.starts_with(want), "{e}\n  wanted: {want}");
+    }
+    let e = err_of(&format!(
+        "{HEAD}[[tolerance]]\nparameter = \"leg.2.bsae\"\nwithin = \"5um\"\n"
+    ));
+    assert!(e.ends_with("(did you mean \"leg.2.base\"?)"), "{e}");
+    let e = err_of(
+        "robot = \"agile-eye\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n",
+    );
+    assert!(e.contains("not supported for the spherical-3rrr family"), "{e}");
+}
+
+/// Kind defaults, parameter and component overrides; JSON gives the same design; the
+/// design written back parses to the same tolerances.
+#[test]
+fn tolerance_precedence_json_and_round_trip() {
+    let text = format!(
+        "{HEAD}[[tolerance]]\nparameter = \"leg.2.base.x\"\nwithin = \"1um\"\n\
+         [[tolerance]]\nparameter = \"base\"\nwithin = \"10um\"\n\
+         [[tolerance]]\nparameter = \"leg.2.base\"\nwithin = \"20um\"\n\
+         [[clearance]]\njoint = \"leg.3.platform\"\nradius = \"3um\"\n"
+    );
+    let d1 = Design::from_toml_str(&text).unwrap();
+    let t = d1.tolerances.as_ref().unwrap();
+    let w: Vec<f64> = t.within.iter().map(|r| r.f).collect();
+    // Components: A1 (x, y), b1 (x, y), A2, b2, A3, b3.
+    assert_eq!(
+        w,
+        [10e-6, 10e-6, 0.0, 0.0, 1e-6, 20e-6, 0.0, 0.0, 10e-6, 10e-6, 0.0, 0.0]
+    );
+    let c: Vec<f64> = t.clearance.iter().map(|r| r.f).collect();
+    assert_eq!(c, [0.0, 0.0, 3e-6]);
+    let back = Design::from_toml_str(&d1.to_toml_string()).unwrap();
+    assert_eq!(back.tolerances, d1.tolerances);
+    let json = r#"{"family": "3rpr", "leg": [
+        {"base": ["0", "0.35"], "platform": ["0", "0.1"]},
+        {"base": ["-0.3", "-0.175"], "platform": ["-0.0866", "-0.05"]},
+        {"base": ["0.3", "-0.175"], "platform": ["0.0866", "-0.05"]}],
+        "tolerance": [{"parameter": "platform", "within": "5um"}],
+        "clearance": [{"joint": "platform", "radius": "2um"}]}"#;
+    let toml = "family = \"3rpr\"\n[[leg]]\nbase = [\"0\", \"0.35\"]\nplatform = [\"0\", \"0.1\"]\n\
+        [[leg]]\nbase = [\"-0.3\", \"-0.175\"]\nplatform = [\"-0.0866\", \"-0.05\"]\n\
+        [[leg]]\nbase = [\"0.3\", \"-0.175\"]\nplatform = [\"0.0866\", \"-0.05\"]\n\
+        [[tolerance]]\nparameter = \"platform\"\nwithin = \"5um\"\n\
+        [[clearance]]\njoint = \"platform\"\nradius = \"2um\"\n";
+    assert_eq!(
+        Design::from_json_str(json).unwrap(),
+        Design::from_toml_str(toml).unwrap()
+    );
+}
