@@ -146,6 +146,15 @@ fn check_design<M: Model<3>>(
             max[m]
         );
         assert!(lo <= up && (up - lo) <= 1e-3 * up, "{lo} {up}");
+        // The first level alone (first-order maximum + remainder over the whole set, before
+        // any branch and bound) is already an upper bound.
+        let root = b.first_order + b.remainder;
+        let root = if m == 0 { root } else { 2.0 * root.atan() };
+        assert!(
+            max[m] <= root * (1.0 + 1e-9) && lo <= root * (1.0 + 1e-9),
+            "measure {m}: the root bound {root} is below the sampled max {} or the lower {lo}",
+            max[m]
+        );
         // The lower bound is attained at the reported point (independent evaluation).
         let w = b.witness.as_ref().unwrap();
         for (k, v) in w.iter().enumerate() {
