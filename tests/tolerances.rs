@@ -44,7 +44,10 @@ fn perturbed(p: &Planar, g: &[f64]) -> (Planar, [[[f64; 2]; 2]; 3]) {
             for i in 0..3 {
                 add(&mut a[i], 4 * i);
                 add(&mut b[i], 4 * i + 2);
-                clear[i] = [[g[12 + 4 * i], g[13 + 4 * i]], [g[14 + 4 * i], g[15 + 4 * i]]];
+                clear[i] = [
+                    [g[12 + 4 * i], g[13 + 4 * i]],
+                    [g[14 + 4 * i], g[15 + 4 * i]],
+                ];
             }
         }
         Planar::Prr { g: go, t, l, c, .. } => {
@@ -55,7 +58,10 @@ fn perturbed(p: &Planar, g: &[f64]) -> (Planar, [[[f64; 2]; 2]; 3]) {
                 t[i] = [co * t[i][0] - s * t[i][1], s * t[i][0] + co * t[i][1]];
                 l[i] += g[k + 3];
                 add(&mut c[i], k + 4);
-                clear[i] = [[g[18 + 4 * i], g[19 + 4 * i]], [g[20 + 4 * i], g[21 + 4 * i]]];
+                clear[i] = [
+                    [g[18 + 4 * i], g[19 + 4 * i]],
+                    [g[20 + 4 * i], g[21 + 4 * i]],
+                ];
             }
         }
         Planar::Rrr { a, l1, l2, b, .. } => {
@@ -65,7 +71,10 @@ fn perturbed(p: &Planar, g: &[f64]) -> (Planar, [[[f64; 2]; 2]; 3]) {
                 l1[i] += g[k + 2];
                 l2[i] += g[k + 3];
                 add(&mut b[i], k + 4);
-                clear[i] = [[g[18 + 4 * i], g[19 + 4 * i]], [g[20 + 4 * i], g[21 + 4 * i]]];
+                clear[i] = [
+                    [g[18 + 4 * i], g[19 + 4 * i]],
+                    [g[20 + 4 * i], g[21 + 4 * i]],
+                ];
             }
         }
     }
@@ -81,7 +90,11 @@ fn sample(rng: &mut Rng, s: &Sources, inner: &[f64]) -> Vec<f64> {
     while k < n {
         if let Some(&(b, dim)) = s.balls.iter().find(|&&(b, _)| b == k) {
             let ang = rng.range(0.0, std::f64::consts::TAU);
-            let rad = if rng.unit() < 0.8 { 1.0 } else { rng.unit().sqrt() };
+            let rad = if rng.unit() < 0.8 {
+                1.0
+            } else {
+                rng.unit().sqrt()
+            };
             let r = inner[b] * rad;
             assert_eq!(dim, 2);
             e[b] = r * ang.cos() * (1.0 - 1e-15);
@@ -158,7 +171,10 @@ fn check_design<M: Model<3>>(
         // The lower bound is attained at the reported point (independent evaluation).
         let w = b.witness.as_ref().unwrap();
         for (k, v) in w.iter().enumerate() {
-            assert!(v.abs() <= inner[k] * (1.0 + 1e-12), "witness outside the set");
+            assert!(
+                v.abs() <= inner[k] * (1.0 + 1e-12),
+                "witness outside the set"
+            );
         }
         let at = errors(&planar, &p0, &q0, w).unwrap()[m];
         assert!(
@@ -166,7 +182,11 @@ fn check_design<M: Model<3>>(
             "measure {m}: lower {lo} is not the independent value {at} at the witness"
         );
         // And it is near the sampled maximum (the witness is the worst case, not any point).
-        assert!(lo >= max[m] * (1.0 - 2e-3), "lower {lo} far below the sampled max {}", max[m]);
+        assert!(
+            lo >= max[m] * (1.0 - 2e-3),
+            "lower {lo} far below the sampled max {}",
+            max[m]
+        );
         out[m] = (lo, up);
     }
     out
@@ -202,7 +222,13 @@ fn every_planar_family_all_sources_against_samples() {
             }
         }
         let eps = design.default_eps();
-        let s = Sources::new(&eps, &params, &within, &joints, &vec![d("5e-6"); joints.len()]);
+        let s = Sources::new(
+            &eps,
+            &params,
+            &within,
+            &joints,
+            &vec![d("5e-6"); joints.len()],
+        );
         let b = match &design.geometry {
             Geometry::Rpr3(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
             Geometry::Rpr3Prismatic(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
@@ -222,7 +248,14 @@ fn rpr3_reference_all_sources_against_samples() {
     };
     let s = rpr3_sources(model, "20e-6", "10e-6");
     let deg = |x: &str| d(x).scaled(Real::deg());
-    let b = check_design(&design, model, [d("0.05"), d("-0.03"), deg("10")], &s, 3000, 7);
+    let b = check_design(
+        &design,
+        model,
+        [d("0.05"), d("-0.03"), deg("10")],
+        &s,
+        3000,
+        7,
+    );
     eprintln!("{b:?}");
 }
 
@@ -236,10 +269,19 @@ fn print_rpr3_details() {
     let s = rpr3_sources(model, "20e-6", "10e-6");
     let deg = |x: &str| d(x).scaled(Real::deg());
     let t = std::time::Instant::now();
-    let rep = certify_sources(model, &[d("0.05"), d("-0.03"), deg("10")], &s, &SourceOptions::default()).unwrap();
+    let rep = certify_sources(
+        model,
+        &[d("0.05"), d("-0.03"), deg("10")],
+        &s,
+        &SourceOptions::default(),
+    )
+    .unwrap();
     eprintln!("{:?}", t.elapsed());
     for b in &rep.bounds {
-        eprintln!("{:?} {:?} pieces {} fo {} rem {} shares {:?}", b.lower, b.upper, b.pieces, b.first_order, b.remainder, b.shares);
+        eprintln!(
+            "{:?} {:?} pieces {} fo {} rem {} shares {:?}",
+            b.lower, b.upper, b.pieces, b.first_order, b.remainder, b.shares
+        );
     }
 }
 
@@ -305,7 +347,10 @@ fn bracket_is_certified_at_both_ends() {
     let e = witness_vector(b.fail_witness.as_ref().unwrap());
     let scaled = base.scaled(ScaleWhat::All, Real::from_f64(fail));
     for (k, v) in e.iter().enumerate() {
-        assert!(v.abs() <= scaled.radius[k].iv.inf() * (1.0 + 1e-12), "outside the set");
+        assert!(
+            v.abs() <= scaled.radius[k].iv.inf() * (1.0 + 1e-12),
+            "outside the set"
+        );
     }
     let p0 = [d.pose[0], d.pose[1], d.pose[2]];
     let q0 = planar.ik(&p0).unwrap();
@@ -374,13 +419,19 @@ fn random_rpr3_designs_are_sound() {
             let e = sample(&mut rng, &s, &inner);
             let v = errors(&planar, &p0, &q0, &e).unwrap();
             for (m, b) in rep.bounds.iter().enumerate() {
-                assert!(v[m] <= b.upper.unwrap() * (1.0 + 1e-9), "case {case}: {v:?} {b:?}");
+                assert!(
+                    v[m] <= b.upper.unwrap() * (1.0 + 1e-9),
+                    "case {case}: {v:?} {b:?}"
+                );
             }
         }
         for (m, b) in rep.bounds.iter().enumerate() {
             let w = b.witness.as_ref().unwrap();
             let at = errors(&planar, &p0, &q0, w).unwrap()[m];
-            assert!((at - b.lower.unwrap()).abs() <= 1e-9 * at + 1e-15, "case {case}");
+            assert!(
+                (at - b.lower.unwrap()).abs() <= 1e-9 * at + 1e-15,
+                "case {case}"
+            );
         }
         certified += 1;
     }
@@ -464,10 +515,12 @@ fn bad_tolerances_are_clear_errors() {
         "{HEAD}[[tolerance]]\nparameter = \"leg.2.bsae\"\nwithin = \"5um\"\n"
     ));
     assert!(e.ends_with("(did you mean \"leg.2.base\"?)"), "{e}");
-    let e = err_of(
-        "robot = \"agile-eye\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n",
+    let e =
+        err_of("robot = \"agile-eye\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n");
+    assert!(
+        e.contains("not supported for the spherical-3rrr family"),
+        "{e}"
     );
-    assert!(e.contains("not supported for the spherical-3rrr family"), "{e}");
 }
 
 /// Kind defaults, parameter and component overrides; JSON gives the same design; the
@@ -498,7 +551,8 @@ fn tolerance_precedence_json_and_round_trip() {
         {"base": ["0.3", "-0.175"], "platform": ["0.0866", "-0.05"]}],
         "tolerance": [{"parameter": "platform", "within": "5um"}],
         "clearance": [{"joint": "platform", "radius": "2um"}]}"#;
-    let toml = "family = \"3rpr\"\n[[leg]]\nbase = [\"0\", \"0.35\"]\nplatform = [\"0\", \"0.1\"]\n\
+    let toml =
+        "family = \"3rpr\"\n[[leg]]\nbase = [\"0\", \"0.35\"]\nplatform = [\"0\", \"0.1\"]\n\
         [[leg]]\nbase = [\"-0.3\", \"-0.175\"]\nplatform = [\"-0.0866\", \"-0.05\"]\n\
         [[leg]]\nbase = [\"0.3\", \"-0.175\"]\nplatform = [\"0.0866\", \"-0.05\"]\n\
         [[tolerance]]\nparameter = \"platform\"\nwithin = \"5um\"\n\

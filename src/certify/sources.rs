@@ -13,9 +13,7 @@ use crate::design::Tolerances;
 use crate::model::measure::{Measure, SiUnit};
 use crate::model::Model;
 use crate::solve::bnb::Status;
-use crate::solve::sources::{
-    certify_sources, SourceOptions, SourceReport, Sources, SourcesError,
-};
+use crate::solve::sources::{certify_sources, SourceOptions, SourceReport, Sources, SourcesError};
 
 /// The JSON schema name of [`SourcesReport`].
 pub const SOURCES_SCHEMA: &str = "robacc-verify/pose-sources/1";
@@ -242,7 +240,10 @@ fn report_of<M: Model<N>, const N: usize>(
         .collect();
     let status = if measures.iter().all(|m| m.status_value == Status::Certified) {
         Status::Certified
-    } else if measures.iter().any(|m| m.status_value == Status::NotCertified) {
+    } else if measures
+        .iter()
+        .any(|m| m.status_value == Status::NotCertified)
+    {
         Status::NotCertified
     } else {
         Status::BudgetExhausted
@@ -314,12 +315,12 @@ impl Robot {
             Kinematics::Rpr3Prismatic(m) => run!(m),
             Kinematics::Prr3(m) => run!(m),
             Kinematics::Rrr3(m) => run!(m),
-            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => Err(SourcesError::Invalid(
-                format!(
+            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => {
+                Err(SourcesError::Invalid(format!(
                     "tolerances and clearances are not supported for the {} family yet",
                     self.family()
-                ),
-            )),
+                )))
+            }
         }
     }
 }

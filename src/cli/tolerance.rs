@@ -60,7 +60,12 @@ pub struct ToleranceArgs {
     scale: ScaleArg,
 
     /// Relative width of the bracket: stop when s_fail - s_ok <= REL * s_ok (0 < REL < 1).
-    #[arg(long, value_name = "REL", default_value = "0.01", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "REL",
+        default_value = "0.01",
+        allow_hyphen_values = true
+    )]
     rel: String,
 
     /// Per-joint eps allocation: positive ratios r1,r2,r3 (eps_i = r_i * eps_1); implies
@@ -93,7 +98,10 @@ pub fn run_tolerance(a: &ToleranceArgs) -> Result<Outcome, Failure> {
     if let Some(text) = &a.ratio {
         let r: Result<Vec<f64>, _> = text.split(',').map(|t| t.trim().parse::<f64>()).collect();
         let r = r.map_err(|_| {
-            InputError::new("--ratio", format!("expected r1,r2,r3 (numbers), got {text:?}"))
+            InputError::new(
+                "--ratio",
+                format!("expected r1,r2,r3 (numbers), got {text:?}"),
+            )
         })?;
         base = with_eps_ratio(&base, &r).map_err(|e| InputError::new("--ratio", e))?;
         what = ScaleWhat::Eps;

@@ -278,7 +278,13 @@ pub(super) fn parse(
                 );
             }
             seen.push((target.clone(), i));
-            let rn = require(entries, t, &path, "radius", "the clearance radius, e.g. \"5um\"")?;
+            let rn = require(
+                entries,
+                t,
+                &path,
+                "radius",
+                "the clearance radius, e.g. \"5um\"",
+            )?;
             let r = nonneg(rn, &join(&path, "radius"), Kind::Length)?;
             parsed.push((target, r));
             clear_m.push(

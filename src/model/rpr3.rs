@@ -14,8 +14,8 @@
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::stroke::{self, Words};
 use crate::model::{
-    half_angle_rotation, lift2, platform_increment, polar_point, rotated_unit, unit_increment,
-    planar_joints, planar_points, ClearanceJoint, GeoParam, Model, PlanarFrame, PoseError,
+    half_angle_rotation, lift2, planar_joints, planar_points, platform_increment, polar_point,
+    rotated_unit, unit_increment, ClearanceJoint, GeoParam, Model, PlanarFrame, PoseError,
 };
 
 /// The words of the passive leg lengths' strokes.

@@ -132,10 +132,7 @@ impl Model<3> for Rpr3Prismatic {
         std::array::from_fn(|i| {
             let db = platform_increment_src(d, cm1, sn, nom.rot, nom.rb[i], pair(g, 4 * i + 2));
             let (da, ca, cb) = (pair(g, 4 * i), pair(g, 12 + 4 * i), pair(g, 14 + 4 * i));
-            let dl = [
-                db[0] - da[0] + cb[0] - ca[0],
-                db[1] - da[1] + cb[1] - ca[1],
-            ];
+            let dl = [db[0] - da[0] + cb[0] - ca[0], db[1] - da[1] + cb[1] - ca[1]];
             let l0: [S; 2] = lift2(nom.l0[i]);
             let q0 = S::lift(nom.q0[i]);
             dl[0] * (l0[0] + l0[0] + dl[0]) + dl[1] * (l0[1] + l0[1] + dl[1])

@@ -655,13 +655,21 @@ fn lines_of(head: &str, items: &[String]) -> String {
 /// breakdown per source and the worst-case point.
 pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
     let mut out = String::new();
-    let pose: Vec<String> = r.pose.iter().map(|p| format_sig(*p, 10, Round::Nearest)).collect();
+    let pose: Vec<String> = r
+        .pose
+        .iter()
+        .map(|p| format_sig(*p, 10, Round::Nearest))
+        .collect();
     out.push_str(&format!(
         "robot: {}   pose (SI): ({})   all error sources\n",
         r.robot,
         pose.join(", ")
     ));
-    let eps: Vec<String> = r.eps.iter().map(|e| format_sig(*e, 6, Round::Nearest)).collect();
+    let eps: Vec<String> = r
+        .eps
+        .iter()
+        .map(|e| format_sig(*e, 6, Round::Nearest))
+        .collect();
     out.push_str(&format!("  actuators: eps = ({}) (SI)\n", eps.join(", ")));
     let mut tols: Vec<(String, f64)> = Vec::new();
     for (name, v) in &r.tolerances {
@@ -757,21 +765,30 @@ pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
                 .find_map(|m| m.breakdown.as_ref().and_then(|b| b.shares.get(i)))
                 .map_or(String::new(), |s| s.source.clone())];
             for m in &r.measures {
-                row.push(m.breakdown.as_ref().and_then(|b| b.shares.get(i)).map_or(
-                    "-".into(),
-                    |s| cell(m, s.first_order),
-                ));
+                row.push(
+                    m.breakdown
+                        .as_ref()
+                        .and_then(|b| b.shares.get(i))
+                        .map_or("-".into(), |s| cell(m, s.first_order)),
+                );
             }
             rows.push(row);
         }
         let mut all = vec!["all, first order".to_string()];
         let mut rem = vec!["remainder".to_string()];
         for m in &r.measures {
-            all.push(m.breakdown.as_ref().map_or("-".into(), |b| cell(m, b.first_order)));
+            all.push(
+                m.breakdown
+                    .as_ref()
+                    .map_or("-".into(), |b| cell(m, b.first_order)),
+            );
             rem.push(m.breakdown.as_ref().map_or("-".into(), |b| {
                 if b.remainder.is_finite() {
                     let s = if b.remainder < 0.0 { "-" } else { "+" };
-                    format!("{s}{}", measure_value(m.key, b.remainder.abs(), 2, Round::Up))
+                    format!(
+                        "{s}{}",
+                        measure_value(m.key, b.remainder.abs(), 2, Round::Up)
+                    )
                 } else {
                     "-".into()
                 }
@@ -796,7 +813,10 @@ pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
             ));
         }
     }
-    out.push_str(&format!("time: {}\n", duration_text(Duration::from_secs_f64(r.elapsed_s))));
+    out.push_str(&format!(
+        "time: {}\n",
+        duration_text(Duration::from_secs_f64(r.elapsed_s))
+    ));
     out
 }
 
@@ -815,7 +835,10 @@ pub fn bracket_table(b: &crate::study::tolerance::ScaleBracket) -> String {
     out.push_str("  s_fail: one proved violated (verified lower > max, at a reported point)\n");
     if let Some(e) = &b.eps_at_ok {
         let v: Vec<String> = e.iter().map(|x| format_sig(*x, 6, Round::Down)).collect();
-        out.push_str(&format!("  eps per joint at s_ok (SI): ({})\n", v.join(", ")));
+        out.push_str(&format!(
+            "  eps per joint at s_ok (SI): ({})\n",
+            v.join(", ")
+        ));
     }
     let mut rows = vec![vec![
         "at".to_string(),

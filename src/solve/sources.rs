@@ -164,7 +164,9 @@ impl Sources {
     }
 
     fn ball_of(&self, k: usize) -> Option<usize> {
-        self.balls.iter().position(|&(b, d)| (b..b + d).contains(&k))
+        self.balls
+            .iter()
+            .position(|&(b, d)| (b..b + d).contains(&k))
     }
 }
 
@@ -403,9 +405,11 @@ impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
                 break;
             }
         }
-        Err("Krawczyk's test failed over the whole error set (the sources may be too large, or \
+        Err(
+            "Krawczyk's test failed over the whole error set (the sources may be too large, or \
              the pose near a singularity)"
-            .into())
+                .into(),
+        )
     }
 
     /// Float solution at the point `e` by chord iterations from `x`.
@@ -469,11 +473,7 @@ impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
                 }
             })
             .collect();
-        let centre = if whole {
-            vec![0.0; e.len()]
-        } else {
-            centre
-        };
+        let centre = if whole { vec![0.0; e.len()] } else { centre };
         let (xf, xc) = if whole {
             ([0.0; N], [Interval::ZERO; N])
         } else {
@@ -581,9 +581,17 @@ impl Linear {
         } else {
             1
         };
-        let row = |i: usize| meas.offset + if meas.kind == MeasureKind::Torsion { 2 } else { i };
+        let row = |i: usize| {
+            meas.offset
+                + if meas.kind == MeasureKind::Torsion {
+                    2
+                } else {
+                    i
+                }
+        };
         let mut boxes = Vec::new();
-        let mut balls: Vec<(Vec<(usize, [f64; 2])>, f64)> = vec![(Vec::new(), 0.0); sources.balls.len()];
+        let mut balls: Vec<(Vec<(usize, [f64; 2])>, f64)> =
+            vec![(Vec::new(), 0.0); sources.balls.len()];
         for (jcol, &k) in active.iter().enumerate() {
             if only.is_some_and(|o| !o.contains(&k)) {
                 continue;
@@ -730,12 +738,18 @@ impl Linear {
             return Some(out);
         }
         let pt = |th: f64| [th.cos(), th.sin()];
-        let hu = |u: [f64; 2]| self.h([Interval::point(u[0]), Interval::point(u[1])], a).sup();
+        let hu = |u: [f64; 2]| {
+            self.h([Interval::point(u[0]), Interval::point(u[1])], a)
+                .sup()
+        };
         let tau_c = std::f64::consts::TAU;
         let m0 = 64usize;
         let mut todo: Vec<(f64, f64, [f64; 2], [f64; 2], f64, f64)> = (0..m0)
             .map(|j| {
-                let (t0, t1) = (tau_c * j as f64 / m0 as f64, tau_c * (j + 1) as f64 / m0 as f64);
+                let (t0, t1) = (
+                    tau_c * j as f64 / m0 as f64,
+                    tau_c * (j + 1) as f64 / m0 as f64,
+                );
                 let (u0, u1) = (pt(t0), if j + 1 == m0 { pt(0.0) } else { pt(t1) });
                 (t0, t1, u0, u1, hu(u0), hu(u1))
             })
@@ -774,7 +788,10 @@ impl Linear {
             base[k] = centre[k] + if dir >= 0.0 { h } else { -h };
         }
         for (cols, _) in &self.balls {
-            let v: Vec<f64> = cols.iter().map(|&(_, m)| u[0] * m[0] + u[1] * m[1]).collect();
+            let v: Vec<f64> = cols
+                .iter()
+                .map(|&(_, m)| u[0] * m[0] + u[1] * m[1])
+                .collect();
             let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
             let k0 = cols[0].0;
             let r = r_in[k0];
@@ -901,7 +918,9 @@ pub fn certify_sources<M: Model<N>, const N: usize>(
         }
     }
     let Some(root) = prep.piece(e_all.clone(), &x_all, true) else {
-        return Ok(refuse("the Jacobian over the error set could not be enclosed".into()));
+        return Ok(refuse(
+            "the Jacobian over the error set could not be enclosed".into(),
+        ));
     };
     let bounds = measures
         .iter()
@@ -920,8 +939,22 @@ fn piece_upper<const N: usize>(
     lin: &Linear,
     tol: f64,
 ) -> (f64, f64, [f64; 2]) {
-    let off = |i: usize| meas.offset + if meas.kind == MeasureKind::Torsion { 2 } else { i };
-    let a = [p.xc[off(0)], if lin.dim > 1 { p.xc[off(1)] } else { Interval::ZERO }];
+    let off = |i: usize| {
+        meas.offset
+            + if meas.kind == MeasureKind::Torsion {
+                2
+            } else {
+                i
+            }
+    };
+    let a = [
+        p.xc[off(0)],
+        if lin.dim > 1 {
+            p.xc[off(1)]
+        } else {
+            Interval::ZERO
+        },
+    ];
     let (h, u) = lin.max(a, tol);
     let r = if lin.dim > 1 {
         (Interval::point(p.rem[off(0)].mag()).sqr() + Interval::point(p.rem[off(1)].mag()).sqr())
@@ -1021,7 +1054,10 @@ fn bound_measure<M: Model<N>, const N: usize>(
     let upper_of = |p: &Piece<N>| -> (f64, [f64; 2]) {
         let l = Linear::of(meas, p, &prep.active, &prep.sources, None);
         let (h, r, u) = piece_upper(meas, p, &l, tol);
-        (norm_value(meas, (Interval::point(h) + Interval::point(r)).sup()), u)
+        (
+            norm_value(meas, (Interval::point(h) + Interval::point(r)).sup()),
+            u,
+        )
     };
     let mut live: Vec<(f64, Piece<N>)> = Vec::new();
     let (v0, u0) = upper_of(root);
@@ -1074,7 +1110,10 @@ fn bound_measure<M: Model<N>, const N: usize>(
         };
         let m = p.e[k].mid();
         let mut children = Vec::with_capacity(2);
-        for half in [Interval::new(p.e[k].inf(), m), Interval::new(m, p.e[k].sup())] {
+        for half in [
+            Interval::new(p.e[k].inf(), m),
+            Interval::new(m, p.e[k].sup()),
+        ] {
             let mut e = p.e.clone();
             e[k] = half.unwrap_or(p.e[k]);
             match prep.piece(e, x_all, false) {
@@ -1236,12 +1275,11 @@ fn verified_at<M: Model<N>, const N: usize>(
     u: [f64; 2],
     x_all: &IBox<N>,
 ) -> Option<(f64, Vec<f64>)> {
-    let rad: Vec<f64> = p
-        .e
-        .iter()
-        .zip(&p.centre)
-        .map(|(v, &c)| (v.sup() - c).min(c - v.inf()).max(0.0))
-        .collect();
+    let rad: Vec<f64> =
+        p.e.iter()
+            .zip(&p.centre)
+            .map(|(v, &c)| (v.sup() - c).min(c - v.inf()).max(0.0))
+            .collect();
     let mut pt = p.centre.clone();
     lin.argmax(u, &mut pt, &prep.r_in, &p.centre, &rad);
     // Inside the exact set: every box coordinate within its inner radius.

@@ -131,7 +131,12 @@ impl Planar {
     /// The constraints with the centres of the passive joints displaced (base frame) by
     /// `clear[i] = [base-side joint, platform joint]` (the base-side one: `3rpr-prismatic`'s
     /// `A_i`, `3prr`'s slider joint, `3rrr`'s elbow; `3rpr` has only the platform one).
-    pub fn constraints_c(&self, p: &[f64; 3], q: &[f64; 3], clear: &[[[f64; 2]; 2]; 3]) -> [f64; 3] {
+    pub fn constraints_c(
+        &self,
+        p: &[f64; 3],
+        q: &[f64; 3],
+        clear: &[[[f64; 2]; 2]; 3],
+    ) -> [f64; 3] {
         let add = |u: [f64; 2], v: [f64; 2]| [u[0] + v[0], u[1] + v[1]];
         std::array::from_fn(|i| match self {
             Planar::Rpr { a, b } => {

@@ -296,9 +296,7 @@ impl GateReport {
 /// built-in's name), or the design's own robot.
 pub fn robot_of(design: &Design) -> Result<Robot, RobotError> {
     match design.builtin() {
-        Some(name) => {
-            Ok(Robot::by_name(name, None)?.with_tolerances(design.tolerances.clone()))
-        }
+        Some(name) => Ok(Robot::by_name(name, None)?.with_tolerances(design.tolerances.clone())),
         None => Robot::from_design(design.clone()),
     }
 }
@@ -521,10 +519,12 @@ fn check_poses<const N: usize>(
         .map(|(k, pose)| {
             if tolerances {
                 let p3 = [pose[0], pose[1], pose[2]];
-                let sources = robot.sources(&eps, None).ok_or_else(|| GateError::Requirement {
-                    name: req.name.clone(),
-                    message: "tolerances are not supported for this family".into(),
-                })?;
+                let sources = robot
+                    .sources(&eps, None)
+                    .ok_or_else(|| GateError::Requirement {
+                        name: req.name.clone(),
+                        message: "tolerances are not supported for this family".into(),
+                    })?;
                 let opts = SourceOptions {
                     rel_tol: options.rel_tol,
                     ..SourceOptions::default()
@@ -581,13 +581,13 @@ fn check_poses<const N: usize>(
     let mut failures = 0usize;
     let mut budget: Option<(usize, String)> = None;
     for (k, rep) in reports.iter().enumerate() {
-        let m = rep
-            .iter()
-            .find(|m| m.key == req.measure)
-            .ok_or_else(|| GateError::Requirement {
-                name: req.name.clone(),
-                message: format!("robot {} has no measure {:?}", robot.name(), req.measure),
-            })?;
+        let m =
+            rep.iter()
+                .find(|m| m.key == req.measure)
+                .ok_or_else(|| GateError::Requirement {
+                    name: req.name.clone(),
+                    message: format!("robot {} has no measure {:?}", robot.name(), req.measure),
+                })?;
         match (m.status, m.upper) {
             (Status::NotCertified, _) | (_, None) => {
                 upper = None;
