@@ -25,7 +25,8 @@ use robacc_verify::study::gate::robot_of;
 use robacc_verify::study::tolerance::tolerance_bracket;
 use robacc_verify::{Design, Real};
 
-fn run<M: Measurement + 'static>(mut c: Criterion<M>) {
+fn run<M: Measurement + 'static>(c: Criterion<M>) {
+    let mut c = c.configure_from_args();
     let d = |s: &str| Real::decimal(s).expect("literal");
     let pose = [d("0.05"), d("-0.03"), d("10").scaled(Real::deg())];
     let text = include_str!("../examples/designs/3rpr-tolerances.toml");
@@ -75,6 +76,7 @@ fn run<M: Measurement + 'static>(mut c: Criterion<M>) {
         })
     });
     g.finish();
+    c.final_summary();
 }
 
 /// Per-thread CPU time as a criterion measurement (64-bit Linux).
@@ -136,12 +138,6 @@ mod thread_cpu {
             WallTime.formatter()
         }
     }
-}
-
-fn run<T: Measurement + 'static>(c: Criterion<T>) {
-    let mut c = c.configure_from_args();
-    benches(&mut c);
-    c.final_summary();
 }
 
 fn main() {

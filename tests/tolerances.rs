@@ -562,3 +562,120 @@ fn tolerance_precedence_json_and_round_trip() {
         Design::from_toml_str(toml).unwrap()
     );
 }
+
+fn run_cli(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_robacc-verify"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// `pose` and `tolerance` on the example: JSON fields and exit codes; bad input exits 2
+/// with one line naming the field and nothing on stdout.
+#[test]
+fn command_line_pose_tolerance_and_errors() {
+    let file = "examples/designs/3rpr-tolerances.toml";
+    let (code, out, _) = run_cli(&[
+        "pose",
+        "--robot",
+        file,
+        "--pose",
+        "0.05,-0.03,10deg",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["schema"], "robacc-verify/pose-sources/1");
+    let m = &v["measures"][0];
+    assert_eq!(
+        (m["key"].as_str(), m["status"].as_str()),
+        (Some("position"), Some("certified"))
+    );
+    let shares = m["breakdown"]["shares"].as_array().unwrap();
+    let names: Vec<&str> = shares
+        .iter()
+        .map(|s| s["source"].as_str().unwrap())
+        .collect();
+    assert_eq!(names[0], "joints");
+    assert_eq!(names[names.len() - 1], "clearances");
+    assert_eq!(names.len(), 8);
+    // Each share is at most the first order of all together; the upper bound is the first
+    // order plus the remainder.
+    let fo = m["breakdown"]["first_order"].as_f64().unwrap();
+    let rem = m["breakdown"]["remainder"].as_f64().unwrap();
+    assert!(shares
+        .iter()
+        .all(|s| s["first_order"].as_f64().unwrap() <= fo));
+    assert!((fo + rem - m["upper"].as_f64().unwrap()).abs() <= 1e-12 * fo);
+    // The same file without its tolerances: the actuator-only report.
+    let (code, out, _) = run_cli(&[
+        "pose",
+        "--robot",
+        file,
+        "--pose",
+        "0.05,-0.03,10deg",
+        "--no-tolerances",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["measures"]["position"]["upper"].as_f64().unwrap() < fo);
+    // tolerance: a converged bracket.
+    let (code, out, _) = run_cli(&["tolerance", file, "--format", "json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (ok, fail) = (v["s_ok"].as_f64().unwrap(), v["s_fail"].as_f64().unwrap());
+    assert!(ok < fail && fail - ok <= 0.01 * ok && v["converged"] == true);
+    // Bad input.
+    let dir = std::env::temp_dir().join(format!("robacc-tol-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "robot = \"3rpr\"\n[[clearance]]\njoint = \"platform\"\nradius = \"-1um\"\n",
+    )
+    .unwrap();
+    let bad = bad.to_str().unwrap();
+    for args in [
+        vec!["pose", "--robot", bad, "--pose", "0,0,0"],
+        vec!["tolerance", bad],
+        vec!["check", bad],
+    ] {
+        let (code, out, err) = run_cli(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty());
+        assert!(
+            err.contains("bad.toml:4:10: clearance[1].radius: expected a length (m, cm, mm, um) >= 0, found \"-1um\""),
+            "{err}"
+        );
+    }
+    let (code, _, err) = run_cli(&["tolerance", file, "--rel", "NaN"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--rel"), "{err}");
+    let (code, _, err) = run_cli(&["tolerance", file, "--ratio", "1,0,1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--ratio"), "{err}");
+    // A region requirement with tolerances is refused, not decided without them.
+    let region = dir.join("region.toml");
+    std::fs::write(
+        &region,
+        "robot = \"3rpr\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n\
+         [[requirement]]\nname = \"r\"\nmeasure = \"position\"\nmax = \"1mm\"\n\
+         region = \"disk:10mm\"\nphi = \"0deg\"\n",
+    )
+    .unwrap();
+    let (code, _, err) = run_cli(&["check", region.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("`poses` targets only"), "{err}");
+    let (code, _, err) = run_cli(&["tolerance", region.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
