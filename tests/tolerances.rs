@@ -259,31 +259,6 @@ fn rpr3_reference_all_sources_against_samples() {
     eprintln!("{b:?}");
 }
 
-#[test]
-#[ignore]
-fn print_rpr3_details() {
-    let design = Design::from_toml_str(robacc_verify::design::builtin("3rpr").unwrap()).unwrap();
-    let Geometry::Rpr3(model) = &design.geometry else {
-        panic!()
-    };
-    let s = rpr3_sources(model, "20e-6", "10e-6");
-    let deg = |x: &str| d(x).scaled(Real::deg());
-    let t = std::time::Instant::now();
-    let rep = certify_sources(
-        model,
-        &[d("0.05"), d("-0.03"), deg("10")],
-        &s,
-        &SourceOptions::default(),
-    )
-    .unwrap();
-    eprintln!("{:?}", t.elapsed());
-    for b in &rep.bounds {
-        eprintln!(
-            "{:?} {:?} pieces {} fo {} rem {} shares {:?}",
-            b.lower, b.upper, b.pieces, b.first_order, b.remainder, b.shares
-        );
-    }
-}
 
 fn example(file: &str) -> String {
     format!("{}/examples/designs/{file}", env!("CARGO_MANIFEST_DIR"))

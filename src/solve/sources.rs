@@ -613,13 +613,27 @@ impl Linear {
         Linear { dim, boxes, balls }
     }
 
-    /// `h(w) = w·a + Σ r_k |w·M_k| + Σ r_B ‖M_Bᵀ w‖` over an interval `w`.
-    fn h(&self, w: [Interval; 2], a: [Interval; 2]) -> Interval {
-        let dot = |m: [f64; 2]| w[0] * Interval::point(m[0]) + w[1] * Interval::point(m[1]);
-        let mut s = w[0] * a[0] + w[1] * a[1];
+    /// An enclosure of `h(u) = u·a + Σ r_k |u·M_k| + Σ r_B ‖M_Bᵀ u‖` at the float point `u`
+    /// (`a` an interval vector: the supremum over it). The box terms are summed in floats
+    /// with an a-priori bound of the rounding error (standard bounds: each `u·M_k` is within
+    /// `γ₂ (|u₀m₀| + |u₁m₁|)` of the computed one, each product and the sum of the `n`
+    /// non-negative terms within `γ_{n+1}` relative; bounded here by `4u` and `(n + 2)u`
+    /// with margin, `u = 2⁻⁵³`); the offset and the balls in interval arithmetic.
+    fn h(&self, u: [f64; 2], a: [Interval; 2]) -> Interval {
+        const UNIT: f64 = f64::EPSILON * 0.5;
+        let (mut sum, mut abs) = (0.0f64, 0.0f64);
         for &(_, m, r) in &self.boxes {
-            s = s + Interval::point(r) * dot(m).abs();
+            let (p0, p1) = (u[0] * m[0], u[1] * m[1]);
+            sum += r * (p0 + p1).abs();
+            abs += r * (p0.abs() + p1.abs());
         }
+        let n = self.boxes.len() as f64;
+        let err = (4.0 * UNIT * abs + (n + 2.0) * UNIT * sum) * (1.0 + 1e-9) + f64::MIN_POSITIVE;
+        let boxes = Interval::new((sum - err).next_down().max(0.0), (sum + err).next_up())
+            .unwrap_or(Interval::ENTIRE);
+        let w = [Interval::point(u[0]), Interval::point(u[1])];
+        let dot = |m: [f64; 2]| w[0] * Interval::point(m[0]) + w[1] * Interval::point(m[1]);
+        let mut s = w[0] * a[0] + w[1] * a[1] + boxes;
         for (cols, r) in &self.balls {
             let mut q = Interval::ZERO;
             for &(_, m) in cols {
@@ -633,8 +647,8 @@ impl Linear {
     /// Upper bound of `max_{‖u‖=1} h(u)` and the best direction found (`dim` 1: `u = ±1`).
     fn max(&self, a: [Interval; 2], tol: f64) -> (f64, [f64; 2]) {
         if self.dim == 1 {
-            let hp = self.h([Interval::ONE, Interval::ZERO], a);
-            let hm = self.h([-Interval::ONE, Interval::ZERO], a);
+            let hp = self.h([1.0, 0.0], a);
+            let hm = self.h([-1.0, 0.0], a);
             return if hp.sup() >= hm.sup() {
                 (hp.sup(), [1.0, 0.0])
             } else {
@@ -649,7 +663,7 @@ impl Linear {
         // ray from the origin, so the largest arc bound bounds the maximum; the arcs near the
         // maximum are halved (the bound's excess is second order in the arc's angle).
         let pt = |th: f64| [th.cos(), th.sin()];
-        let hu = |u: [f64; 2]| self.h([Interval::point(u[0]), Interval::point(u[1])], a);
+        let hu = |u: [f64; 2]| self.h(u, a);
         let bound = arc_bound;
         let m0 = 32usize;
         let tau = std::f64::consts::TAU;
@@ -730,7 +744,7 @@ impl Linear {
         if self.dim == 1 {
             let mut out = Vec::new();
             for u in [[1.0, 0.0], [-1.0, 0.0]] {
-                let v = self.h([Interval::point(u[0]), Interval::point(u[1])], a);
+                let v = self.h(u, a);
                 if v.sup() >= tau {
                     out.push((u, u));
                 }
@@ -739,7 +753,7 @@ impl Linear {
         }
         let pt = |th: f64| [th.cos(), th.sin()];
         let hu = |u: [f64; 2]| {
-            self.h([Interval::point(u[0]), Interval::point(u[1])], a)
+            self.h(u, a)
                 .sup()
         };
         let tau_c = std::f64::consts::TAU;
@@ -761,7 +775,7 @@ impl Linear {
             if b < tau {
                 continue;
             }
-            if t1 - t0 <= 0.004 || evals > 400 {
+            if t1 - t0 <= 0.008 || evals > 200 {
                 out.push((u0, u1));
                 if out.len() > 256 {
                     return None;
@@ -1035,8 +1049,9 @@ fn bound_measure<M: Model<N>, const N: usize>(
         .groups
         .iter()
         .map(|g| {
+            // An upper bound whatever the tolerance; 1e-3 is finer than the table shows.
             let l = Linear::of(meas, root, &prep.active, &prep.sources, Some(&g.coords));
-            l.max([Interval::ZERO; 2], tol).0
+            l.max([Interval::ZERO; 2], 1e-3).0
         })
         .collect();
     // Branch and bound over the box coordinates.
