@@ -259,7 +259,6 @@ fn rpr3_reference_all_sources_against_samples() {
     eprintln!("{b:?}");
 }
 
-
 fn example(file: &str) -> String {
     format!("{}/examples/designs/{file}", env!("CARGO_MANIFEST_DIR"))
 }

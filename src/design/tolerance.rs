@@ -78,13 +78,16 @@ type Target = (u8, Vec<usize>);
 
 type Entries = Vec<(String, Mv)>;
 
+/// The tolerances and the tables as written (tolerances, clearances).
+type Parsed = (Tolerances, Vec<Entries>, Vec<Entries>);
+
 /// Parses the `[[tolerance]]` and `[[clearance]]` arrays; `None` when the file has neither.
 pub(super) fn parse(
     tol: Option<&Node>,
     clear: Option<&Node>,
     family: Family,
     geometry: &Geometry,
-) -> R<Option<(Tolerances, Vec<Entries>, Vec<Entries>)>> {
+) -> R<Option<Parsed>> {
     if tol.is_none() && clear.is_none() {
         return Ok(None);
     }

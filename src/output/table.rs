@@ -637,7 +637,7 @@ fn lines_of(head: &str, items: &[String]) -> String {
         } else {
             it.clone()
         };
-        if line.chars().count() + 1 + piece.chars().count() > WIDTH && line.trim().len() > 0 {
+        if line.chars().count() + 1 + piece.chars().count() > WIDTH && !line.trim().is_empty() {
             out.push_str(line.trim_end());
             out.push('\n');
             line = "    ".to_string();

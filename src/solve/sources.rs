@@ -560,12 +560,21 @@ fn mid(e: &[Interval]) -> Vec<f64> {
     e.iter().map(|v| v.mid()).collect()
 }
 
+/// A ball's columns `(coordinate, column)` and its radius.
+type Ball = (Vec<(usize, [f64; 2])>, f64);
+
+/// An arc of directions to refine: angles, end points, upper bounds of `h` there.
+type ArcTodo = (f64, f64, [f64; 2], [f64; 2], f64, f64);
+
+/// A reduced piece with its value, and the best verified point found.
+type Reduced<const N: usize> = (Option<(f64, Piece<N>)>, Option<(f64, Vec<f64>)>);
+
 /// The linear image's data for one measure on one piece: columns (rows of the measure) of
 /// the box coordinates and of the balls, with the outer radii.
 struct Linear {
     dim: usize,
     boxes: Vec<(usize, [f64; 2], f64)>,
-    balls: Vec<(Vec<(usize, [f64; 2])>, f64)>,
+    balls: Vec<Ball>,
 }
 
 impl Linear {
@@ -590,8 +599,7 @@ impl Linear {
                 }
         };
         let mut boxes = Vec::new();
-        let mut balls: Vec<(Vec<(usize, [f64; 2])>, f64)> =
-            vec![(Vec::new(), 0.0); sources.balls.len()];
+        let mut balls: Vec<Ball> = vec![(Vec::new(), 0.0); sources.balls.len()];
         for (jcol, &k) in active.iter().enumerate() {
             if only.is_some_and(|o| !o.contains(&k)) {
                 continue;
@@ -752,13 +760,10 @@ impl Linear {
             return Some(out);
         }
         let pt = |th: f64| [th.cos(), th.sin()];
-        let hu = |u: [f64; 2]| {
-            self.h(u, a)
-                .sup()
-        };
+        let hu = |u: [f64; 2]| self.h(u, a).sup();
         let tau_c = std::f64::consts::TAU;
         let m0 = 64usize;
-        let mut todo: Vec<(f64, f64, [f64; 2], [f64; 2], f64, f64)> = (0..m0)
+        let mut todo: Vec<ArcTodo> = (0..m0)
             .map(|j| {
                 let (t0, t1) = (
                     tau_c * j as f64 / m0 as f64,
@@ -1195,7 +1200,7 @@ fn reduce<M: Model<N>, const N: usize>(
     x_all: &IBox<N>,
     tol: f64,
     rows: &[usize],
-) -> (Option<(f64, Piece<N>)>, Option<(f64, Vec<f64>)>) {
+) -> Reduced<N> {
     let mut best: Option<(f64, Vec<f64>)> = None;
     for _round in 0..4 {
         let l = Linear::of(meas, &cur, &prep.active, &prep.sources, None);
