@@ -1054,9 +1054,9 @@ fn bound_measure<M: Model<N>, const N: usize>(
         .groups
         .iter()
         .map(|g| {
-            // An upper bound whatever the tolerance; 1e-3 is finer than the table shows.
+            // An upper bound whatever the tolerance; 1e-4: the table shows 4 digits.
             let l = Linear::of(meas, root, &prep.active, &prep.sources, Some(&g.coords));
-            l.max([Interval::ZERO; 2], 1e-3).0
+            l.max([Interval::ZERO; 2], 1e-4).0
         })
         .collect();
     // Branch and bound over the box coordinates.
