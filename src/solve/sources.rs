@@ -745,6 +745,24 @@ impl Linear {
         (up, best_u)
     }
 
+    /// Upper bound of `max ‖Σ e_k M_k‖` over the box `|e_k| ≤ r_k` (no balls, no offset):
+    /// the norm is convex, so the maximum is at a vertex; every vertex (up to the sign of
+    /// the whole) is evaluated in interval arithmetic.
+    fn vertex_max(&self) -> f64 {
+        let n = self.boxes.len();
+        let mut best = 0.0f64;
+        for mask in 0..(1usize << n.saturating_sub(1)) {
+            let mut v = [Interval::ZERO; 2];
+            for (j, &(_, m, r)) in self.boxes.iter().enumerate() {
+                let s = if mask >> j & 1 == 1 { -r } else { r };
+                v[0] = v[0] + Interval::point(s) * Interval::point(m[0]);
+                v[1] = v[1] + Interval::point(s) * Interval::point(m[1]);
+            }
+            best = best.max((v[0].sqr() + v[1].sqr()).sqrt().sup());
+        }
+        best
+    }
+
     /// A superset of the unit directions `u` with `h(u) ≥ tau`, as chords `(u0, u1)` of arcs
     /// (every such direction is a positive multiple of a point of a chord); `dim` 1: the
     /// points `±1` as degenerate chords. `None` when too many arcs would be needed.
@@ -1054,9 +1072,14 @@ fn bound_measure<M: Model<N>, const N: usize>(
         .groups
         .iter()
         .map(|g| {
-            // An upper bound whatever the tolerance; 1e-4: the table shows 4 digits.
+            // An upper bound whatever the tolerance; 1e-4: the table shows 4 digits. A few box
+            // coordinates alone: the maximum of the convex norm is at a vertex (exact).
             let l = Linear::of(meas, root, &prep.active, &prep.sources, Some(&g.coords));
-            l.max([Interval::ZERO; 2], 1e-4).0
+            if l.balls.is_empty() && l.boxes.len() <= 8 {
+                l.vertex_max()
+            } else {
+                l.max([Interval::ZERO; 2], 1e-4).0
+            }
         })
         .collect();
     // Branch and bound over the box coordinates.
