@@ -89,6 +89,77 @@ pub enum PoseError {
     Singular(String),
 }
 
+/// A geometric parameter of a design that a tolerance may bound (a point, a direction or a
+/// length of one leg): its name (`leg.2.base`), its kind (`base`: the leg key, the name of
+/// the default of all legs), the names of its components, and its unit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GeoParam {
+    /// The parameter's name, `leg.<i>.<key>` (legs counted from 1).
+    pub name: String,
+    /// Its kind: the leg key (`base`, `platform`, `guide_origin`, …).
+    pub kind: &'static str,
+    /// The names of its components (`x`, `y`; a single component: `""`).
+    pub components: &'static [&'static str],
+    /// Whether its components are angles (rad); else lengths (m).
+    pub angle: bool,
+}
+
+/// A passive joint whose centre may lie anywhere in a disk (planar) or a ball (spatial) of
+/// a clearance radius about its nominal place.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ClearanceJoint {
+    /// The joint's name, `leg.<i>.<key>`.
+    pub name: String,
+    /// Its kind (the name of the default of all legs).
+    pub kind: &'static str,
+    /// The dimension of the disk (2) or ball (3).
+    pub dim: usize,
+}
+
+/// The planar components of a point.
+pub(crate) const XY: &[&str] = &["x", "y"];
+
+/// A parameter with a single component.
+pub(crate) const ONE: &[&str] = &[""];
+
+/// The parameters of three legs, leg by leg: for each leg, one parameter per
+/// `(kind, components, angle)` of `spec`, in order.
+pub(crate) fn leg_params(spec: &[(&'static str, &'static [&'static str], bool)]) -> Vec<GeoParam> {
+    let mut out = Vec::with_capacity(3 * spec.len());
+    for i in 1..=3 {
+        for &(kind, components, angle) in spec {
+            out.push(GeoParam {
+                name: format!("leg.{i}.{kind}"),
+                kind,
+                components,
+                angle,
+            });
+        }
+    }
+    out
+}
+
+/// Planar points (two length components) of three legs, leg by leg.
+pub(crate) fn planar_points(kinds: &[&'static str]) -> Vec<GeoParam> {
+    let spec: Vec<_> = kinds.iter().map(|&k| (k, XY, false)).collect();
+    leg_params(&spec)
+}
+
+/// Planar passive joints of three legs, leg by leg (disks).
+pub(crate) fn planar_joints(kinds: &[&'static str]) -> Vec<ClearanceJoint> {
+    let mut out = Vec::with_capacity(3 * kinds.len());
+    for i in 1..=3 {
+        for &kind in kinds {
+            out.push(ClearanceJoint {
+                name: format!("leg.{i}.{kind}"),
+                kind,
+                dim: 2,
+            });
+        }
+    }
+    out
+}
+
 /// A robot model with `N` active joints and `N` pose coordinates.
 pub trait Model<const N: usize>: Send + Sync {
     /// Data computed once per nominal pose (inverse kinematics and derived constants).
@@ -128,6 +199,45 @@ pub trait Model<const N: usize>: Send + Sync {
     /// then not used for it.
     fn pose_offset<S: Scalar>(&self, _nom: &Self::Nominal<S::Base>, _s: &[S; N]) -> Option<[S; N]> {
         None
+    }
+
+    /// The geometric parameters that tolerances may bound, in the order of their components
+    /// in the perturbation vector `g` of [`Model::residual_src`] (default: none).
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        Vec::new()
+    }
+
+    /// The passive joints that may have a clearance; their displacements follow the
+    /// geometric parameters' components in `g` (default: none).
+    fn clearance_joints(&self) -> Vec<ClearanceJoint> {
+        Vec::new()
+    }
+
+    /// The residual with the geometry perturbed: `g` holds the perturbations of the
+    /// components of [`Model::geometric_parameters`] (SI units, in the frame each parameter
+    /// is written in), then the displacements of the centres of [`Model::clearance_joints`]
+    /// (base frame). `G(0, 0, 0) = 0` exactly. The default (no sources) is
+    /// [`Model::residual`]; a model with sources must override it and
+    /// [`Model::conditions_src`].
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &Self::Nominal<S::Base>,
+        d: &[S; N],
+        t: &[S; N],
+        _g: &[S],
+    ) -> [S; N] {
+        self.residual(nom, d, t)
+    }
+
+    /// The validity conditions with the geometry perturbed (as [`Model::residual_src`]).
+    fn conditions_src<S: Scalar>(
+        &self,
+        nom: &Self::Nominal<S::Base>,
+        d: &[S; N],
+        t: &[S; N],
+        _g: &[S],
+    ) -> Vec<S> {
+        self.conditions(nom, d, t)
     }
 
     /// For increments relative to the nominal pose `p_c` of `nom`: the increment, relative to
@@ -312,6 +422,31 @@ pub(crate) fn platform_increment<S: Scalar>(d: &[S; 3], cm1: S, sn: S, rb: [S; 2
         d[0] + cm1 * rb[0] - sn * rb[1],
         d[1] + sn * rb[0] + cm1 * rb[1],
     ]
+}
+
+/// The increment of a platform point `b` whose platform-frame coordinates are perturbed by
+/// `db`, with `(sr, cr) = (sin φ0, cos φ0)` and `rb = Rot(φ0)·b`:
+/// `(dx, dy) + (Rot(Δφ) − I)·(rb + w) + w`, `w = Rot(φ0)·db`.
+#[inline]
+pub(crate) fn platform_increment_src<S: Scalar>(
+    d: &[S; 3],
+    cm1: S,
+    sn: S,
+    rot: [S::Base; 2],
+    rb: [S::Base; 2],
+    db: [S; 2],
+) -> [S; 2] {
+    let (sr, cr) = (S::lift(rot[0]), S::lift(rot[1]));
+    let w = [cr * db[0] - sr * db[1], sr * db[0] + cr * db[1]];
+    let rb: [S; 2] = lift2(rb);
+    let dl = platform_increment(d, cm1, sn, [rb[0] + w[0], rb[1] + w[1]]);
+    [dl[0] + w[0], dl[1] + w[1]]
+}
+
+/// Two consecutive components of `g` from index `k`.
+#[inline]
+pub(crate) fn pair<S: Scalar>(g: &[S], k: usize) -> [S; 2] {
+    [g[k], g[k + 1]]
 }
 
 /// `u(q0 + t) − u(q0)` for the unit vector `u0 = u(q0) = (cos q0, sin q0)`:

@@ -8,3 +8,4 @@ pub mod fastpath;
 pub mod pose_cell;
 pub mod pose_slope;
 pub mod problem;
+pub mod sources;

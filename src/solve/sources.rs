@@ -1,0 +1,1354 @@
+//! Certified bounds over every error source: the actuator box × the geometric tolerance box ×
+//! the clearance disks (balls), independent of any robot, measure layout or output format.
+//!
+//! The error sources are one vector `e = (t, g)`: the joint offsets `t` (`N`), then the
+//! perturbations `g` of the model's geometric parameters and the displacements of its
+//! passive joints' centres ([`crate::model::Model::residual_src`]). Each coordinate lies in
+//! `[−r_k, r_k]`, except the coordinates of a *ball* (a clearance), which lie together in
+//! the ball `‖e_B‖ ≤ r_B`. The increment `δ(e)` solves `G(δ, e) = 0`.
+//!
+//! 1. **Branch**: the parametric Krawczyk test over the whole set `E` (balls enclosed by
+//!    their boxes) proves that for every `e ∈ E` the constraints have exactly one solution
+//!    in a box `X` (the branch through the nominal pose), and the validity conditions are
+//!    proved positive over `X × E`.
+//! 2. **First order**: `J0` (float estimate of `dδ/de` at `e = 0`). By the mean-value
+//!    theorem applied to each component, `δ_i(e) − J0_i·e = (∇δ_i(ξ) − J0_i)·e` for some
+//!    `ξ ∈ E`, and `∇δ_i(ξ)` lies in the enclosure `J(X, E)` of
+//!    `−(∂G/∂δ)⁻¹ ∂G/∂e` over `X × E`: the *remainder* `r_i(e) ∈ Σ_k (J_ik − J0_ik)·E_k`,
+//!    second order in the size of `E` (it also absorbs the float error of `J0`).
+//! 3. **Maximum of the first-order term**: for a norm measure `‖P δ‖`,
+//!    `max_{e∈E} ‖P J0 e‖ = max_{‖u‖=1} h(u)` with the support function
+//!    `h(u) = Σ_k r_k |u·M_k| + Σ_B r_B ‖M_Bᵀ u‖` (`M = P J0`). In one dimension this is a
+//!    sum; in two, `h(w)/‖w‖` is bounded by interval branch and bound over the boundary of
+//!    the square (`w = (±1, s)`, `(s, ±1)`), all in outward-rounded arithmetic.
+//!    `upper = g(h_max + ‖r‖)`, the measure's increasing function `g` of the norm.
+//! 4. **Lower bound**: the maximising direction's point `e*` (signs of `u·M_k`, the balls'
+//!    unit vectors `M_Bᵀu/‖M_Bᵀu‖`), taken inside the exact set, is solved and its solution
+//!    enclosed (Krawczyk contraction from `X`, which holds the branch's unique solution):
+//!    the measure there, rounded down, is a verified lower bound attained at `e*`.
+//! 5. **Branch and bound** when the gap is not met: the box coordinates are bisected (the
+//!    widest contribution to the remainder first), each piece bounded as above around the
+//!    solution at its centre; balls are never split.
+//!
+//! The breakdown reports, per group of sources, the maximum of its first-order term alone
+//! over its own set (`h` with only its columns), the first-order maximum of all sources
+//! together, and the remainder bound.
+
+use crate::arith::ad::Dual;
+use crate::arith::interval::Interval;
+use crate::arith::linalg::{fmat_ivec, identity_minus, inf_norm_upper, inverse, mat_vec, Mat};
+use crate::arith::scalar::{Base, Real};
+use crate::model::measure::{Measure, MeasureKind};
+use crate::model::Model;
+use crate::solve::bnb::Status;
+use crate::solve::problem::{IBox, SetupError};
+
+/// A group of coordinates of `e` for the breakdown (the joints, one tolerance, the
+/// clearances).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SourceGroup {
+    /// Its label (`joints`, `leg.2.base`, `clearances`).
+    pub label: String,
+    /// Its coordinates in `e`.
+    pub coords: Vec<usize>,
+}
+
+/// Which sources a scale factor multiplies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScaleWhat {
+    /// The actuator errors ε.
+    Eps,
+    /// The geometric tolerances.
+    Tolerances,
+    /// The clearances.
+    Clearances,
+    /// All of them.
+    All,
+}
+
+/// The set of error sources `E`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sources {
+    /// The radius of each coordinate of `e = (t, g)` (for a ball's coordinates: the ball's
+    /// radius); `≥ 0`, SI units.
+    pub radius: Vec<Real>,
+    /// The balls: first coordinate and dimension.
+    pub balls: Vec<(usize, usize)>,
+    /// The groups of the breakdown.
+    pub groups: Vec<SourceGroup>,
+    /// The number of joints `N` (the first coordinates).
+    pub joints: usize,
+}
+
+impl Sources {
+    /// The same sources with the radii of `what` multiplied by `s` (enclosed exactly:
+    /// [`Real::scaled`]).
+    pub fn scaled(&self, what: ScaleWhat, s: Real) -> Sources {
+        let mut out = self.clone();
+        for (k, r) in out.radius.iter_mut().enumerate() {
+            let in_ball = self.balls.iter().any(|&(b, d)| (b..b + d).contains(&k));
+            let class = if k < self.joints {
+                ScaleWhat::Eps
+            } else if in_ball {
+                ScaleWhat::Clearances
+            } else {
+                ScaleWhat::Tolerances
+            };
+            if what == ScaleWhat::All || what == class {
+                *r = r.scaled(s);
+            }
+        }
+        out
+    }
+
+    /// The sources of a model: ε per joint, the tolerance of each component of its
+    /// geometric parameters (`within`, in the order of
+    /// [`crate::model::Model::geometric_parameters`]; zero: exact), the clearance radius of
+    /// each of its clearance joints (zero: none). Groups: `joints`, each toleranced
+    /// parameter, `clearances`.
+    pub fn new(
+        eps: &[Real],
+        params: &[crate::model::GeoParam],
+        within: &[Real],
+        joints: &[crate::model::ClearanceJoint],
+        clearance: &[Real],
+    ) -> Sources {
+        let n = eps.len();
+        let mut radius = eps.to_vec();
+        let mut groups = vec![SourceGroup {
+            label: "joints".into(),
+            coords: (0..n).collect(),
+        }];
+        let mut k = 0;
+        for p in params {
+            let coords: Vec<usize> = (0..p.components.len()).map(|j| n + k + j).collect();
+            let mut any = false;
+            for j in 0..p.components.len() {
+                let w = within.get(k + j).copied().unwrap_or(Real::from_f64(0.0));
+                any |= w.iv.sup() > 0.0;
+                radius.push(w);
+            }
+            k += p.components.len();
+            if any {
+                groups.push(SourceGroup {
+                    label: p.name.clone(),
+                    coords,
+                });
+            }
+        }
+        let mut balls = Vec::new();
+        let mut cl = Vec::new();
+        for (j, jt) in joints.iter().enumerate() {
+            let r = clearance.get(j).copied().unwrap_or(Real::from_f64(0.0));
+            let first = radius.len();
+            for _ in 0..jt.dim {
+                radius.push(r);
+            }
+            balls.push((first, jt.dim));
+            if r.iv.sup() > 0.0 {
+                cl.extend(first..first + jt.dim);
+            }
+        }
+        if !cl.is_empty() {
+            groups.push(SourceGroup {
+                label: "clearances".into(),
+                coords: cl,
+            });
+        }
+        Sources {
+            radius,
+            balls,
+            groups,
+            joints: n,
+        }
+    }
+
+    fn ball_of(&self, k: usize) -> Option<usize> {
+        self.balls
+            .iter()
+            .position(|&(b, d)| (b..b + d).contains(&k))
+    }
+}
+
+/// Why a set of sources is not usable.
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum SourcesError {
+    /// The problem cannot be set up (pose, ε).
+    #[error("{0}")]
+    Setup(#[from] SetupError),
+    /// A radius is negative or not finite, or the layout does not fit the model.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The certified bound of one measure over all sources.
+#[derive(Clone, Debug)]
+pub struct SourceBound {
+    /// The measure.
+    pub measure: Measure,
+    /// Verified lower bound of the maximum (attained at `witness`), SI.
+    pub lower: Option<f64>,
+    /// Certified upper bound of the maximum, SI.
+    pub upper: Option<f64>,
+    /// Certified (gap met), budget exhausted (bounds proved, gap not met) or not certified.
+    pub status: Status,
+    /// Why not certified.
+    pub reason: Option<String>,
+    /// The point `e*` of all sources where `lower` is attained (SI units).
+    pub witness: Option<Vec<f64>>,
+    /// Upper bound of the maximum of the first-order term of all sources together (in the
+    /// measure's norm: m, or `tan(Δφ/2)` for angles).
+    pub first_order: f64,
+    /// Upper bound of the remainder's contribution (same unit).
+    pub remainder: f64,
+    /// Per group: upper bound of the maximum of its first-order term alone over its set.
+    pub shares: Vec<f64>,
+    /// Pieces of the branch and bound.
+    pub pieces: usize,
+}
+
+/// The result over all sources at one pose.
+#[derive(Clone, Debug)]
+pub struct SourceReport<const N: usize> {
+    /// The proved branch enclosure over the whole set, or why it could not be proved.
+    pub branch: Result<IBox<N>, String>,
+    /// One bound per measure.
+    pub bounds: Vec<SourceBound>,
+}
+
+/// Options of [`certify_sources`].
+#[derive(Clone, Copy, Debug)]
+pub struct SourceOptions {
+    /// Certified when `upper − lower ≤ rel_tol·upper`.
+    pub rel_tol: f64,
+    /// Or when `upper − lower ≤ abs_tol`.
+    pub abs_tol: f64,
+    /// Most pieces of the branch and bound per measure.
+    pub max_pieces: usize,
+}
+
+impl Default for SourceOptions {
+    fn default() -> Self {
+        SourceOptions {
+            rel_tol: 1e-3,
+            abs_tol: 0.0,
+            max_pieces: 64,
+        }
+    }
+}
+
+fn residual_e<M: Model<N>, S: crate::arith::scalar::Scalar, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<S::Base>,
+    d: &[S; N],
+    e: &[S],
+) -> [S; N] {
+    let t: [S; N] = std::array::from_fn(|k| e[k]);
+    m.residual_src(nom, d, &t, &e[N..])
+}
+
+fn jac_d<M: Model<N>, B: Base, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<B>,
+    x: &[B; N],
+    e: &[B],
+) -> Mat<B, N> {
+    let d: [Dual<B, N>; N] = std::array::from_fn(|i| Dual::var(x[i], i));
+    let ee: Vec<Dual<B, N>> = e.iter().map(|&v| Dual::constant(v)).collect();
+    let r = residual_e(m, nom, &d, &ee);
+    std::array::from_fn(|i| r[i].d)
+}
+
+/// Columns `∂G/∂e_k` for the coordinates `active`.
+fn jac_e<M: Model<N>, B: Base, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<B>,
+    x: &[B; N],
+    e: &[B],
+    active: &[usize],
+) -> Vec<[B; N]> {
+    const K: usize = 8;
+    let mut out = Vec::with_capacity(active.len());
+    let d: [Dual<B, K>; N] = x.map(Dual::constant);
+    for chunk in active.chunks(K) {
+        let mut ee: Vec<Dual<B, K>> = e.iter().map(|&v| Dual::constant(v)).collect();
+        for (j, &k) in chunk.iter().enumerate() {
+            ee[k] = Dual::var(e[k], j);
+        }
+        let r = residual_e(m, nom, &d, &ee);
+        for j in 0..chunk.len() {
+            out.push(std::array::from_fn(|i| r[i].d[j]));
+        }
+    }
+    out
+}
+
+/// For each active coordinate `k` (with float column `j[k]`): the enclosure over `x × e` of
+/// the derivative of `G(δ + j_k·h, e + u_k·h)` in `h` at 0, i.e. `∂G/∂δ·j_k + ∂G/∂e_k`.
+fn directional<M: Model<N>, const N: usize>(
+    m: &M,
+    nom: &M::Nominal<Interval>,
+    x: &IBox<N>,
+    e: &[Interval],
+    active: &[usize],
+    j: &[[f64; N]],
+) -> Vec<[Interval; N]> {
+    const K: usize = 8;
+    let mut out = Vec::with_capacity(active.len());
+    let cols: Vec<usize> = (0..active.len()).collect();
+    for chunk in cols.chunks(K) {
+        let mut d: [Dual<Interval, K>; N] = x.map(Dual::constant);
+        let mut ee: Vec<Dual<Interval, K>> = e.iter().map(|&v| Dual::constant(v)).collect();
+        for (slot, &jc) in chunk.iter().enumerate() {
+            let h = Dual::<Interval, K>::var(Interval::ZERO, slot);
+            for i in 0..N {
+                if j[jc][i] != 0.0 {
+                    d[i] = d[i] + h * Dual::constant(Interval::point(j[jc][i]));
+                }
+            }
+            let k = active[jc];
+            ee[k] = ee[k] + h;
+        }
+        let r = residual_e(m, nom, &d, &ee);
+        for slot in 0..chunk.len() {
+            out.push(std::array::from_fn(|i| r[i].d[slot]));
+        }
+    }
+    out
+}
+
+/// A prepared problem over all sources.
+struct Prepared<'m, M: Model<N>, const N: usize> {
+    model: &'m M,
+    nom_f: M::Nominal<f64>,
+    nom_i: M::Nominal<Interval>,
+    /// Outer radii and inner radii.
+    r_out: Vec<f64>,
+    r_in: Vec<f64>,
+    /// Coordinates with a non-zero radius.
+    active: Vec<usize>,
+    /// Preconditioner at the nominal pose.
+    c: Mat<f64, N>,
+    sources: Sources,
+}
+
+/// One piece of `E`: the box coordinates' intervals (the balls' coordinates keep their
+/// bounding boxes), the solution enclosure at its centre,
+/// the float Jacobian there and the remainder enclosure.
+#[derive(Clone)]
+struct Piece<const N: usize> {
+    e: Vec<Interval>,
+    centre: Vec<f64>,
+    xc: IBox<N>,
+    j: Vec<[f64; N]>,
+    rem: IBox<N>,
+    /// Per active coordinate: the magnitudes of its terms of `rem`.
+    rem_of: Vec<[f64; N]>,
+    /// Per active coordinate: the enclosure of `∂δ/∂e_k` over the piece.
+    jhull: Vec<IBox<N>>,
+}
+
+impl<'m, M: Model<N>, const N: usize> Prepared<'m, M, N> {
+    fn outer_box(&self) -> Vec<Interval> {
+        self.r_out
+            .iter()
+            .map(|&r| Interval::new(-r, r).unwrap_or(Interval::ZERO))
+            .collect()
+    }
+
+    /// Krawczyk with ε-inflation over `E` (interval box), centred at `xc` (float solution
+    /// at the centre `ec` of `E`): the proved enclosure and `I − C·∂G/∂δ(X, E)` with its
+    /// norm bound.
+    fn krawczyk(
+        &self,
+        e: &[Interval],
+        ec: &[f64],
+        xc: &[f64; N],
+        x0: IBox<N>,
+        c: &Mat<f64, N>,
+    ) -> Result<IBox<N>, String> {
+        let ci: IBox<N> = xc.map(Interval::point);
+        let eci: Vec<Interval> = ec.iter().map(|&v| Interval::point(v)).collect();
+        // C·G(xc, E): the natural form ∩ the mean-value form in e.
+        let g_nat = residual_e(self.model, &self.nom_i, &ci, e);
+        let g0 = residual_e(self.model, &self.nom_i, &ci, &eci);
+        let ge = jac_e(self.model, &self.nom_i, &ci, e, &self.active);
+        let g: IBox<N> = std::array::from_fn(|i| {
+            let mut s = g0[i];
+            for (col, &k) in ge.iter().zip(&self.active) {
+                s = s + col[i] * (e[k] - eci[k]);
+            }
+            s.intersect(g_nat[i])
+        });
+        let cg = fmat_ivec(c, &g);
+        let mut x = x0;
+        for _ in 0..30 {
+            let a = jac_d(self.model, &self.nom_i, &x, e);
+            let em = identity_minus(c, &a);
+            let dx: IBox<N> = std::array::from_fn(|i| x[i] - ci[i]);
+            let ed = mat_vec(&em, &dx);
+            let k: IBox<N> = std::array::from_fn(|i| ci[i] - cg[i] + ed[i]);
+            if !k.iter().all(|v| v.is_bounded_nonempty()) {
+                return Err("the pose Jacobian is unbounded over the error set".into());
+            }
+            if (0..N).all(|i| k[i].interior(x[i])) {
+                if !(inf_norm_upper(&em) < 1.0) {
+                    return Err("the preconditioned pose Jacobian is not near the identity".into());
+                }
+                return Ok(k);
+            }
+            x = std::array::from_fn(|i| {
+                let h = k[i].hull(x[i]);
+                h.inflate(0.1 * h.wid() + 1e-300)
+            });
+            if !x.iter().all(|v| v.wid() < 1.0) {
+                break;
+            }
+        }
+        Err(
+            "Krawczyk's test failed over the whole error set (the sources may be too large, or \
+             the pose near a singularity)"
+                .into(),
+        )
+    }
+
+    /// Float solution at the point `e` by chord iterations from `x`.
+    fn solve_f(&self, e: &[f64], mut x: [f64; N]) -> Option<[f64; N]> {
+        for _ in 0..40 {
+            let g = residual_e(self.model, &self.nom_f, &x, e);
+            let a = jac_d(self.model, &self.nom_f, &x, e);
+            let ai = inverse(&a)?;
+            let dx = mat_vec(&ai, &g);
+            let mut small = true;
+            for i in 0..N {
+                x[i] -= dx[i];
+                small &= dx[i].abs() <= 1e-17 + 1e-15 * x[i].abs();
+            }
+            if !x.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+            if small {
+                break;
+            }
+        }
+        Some(x)
+    }
+
+    /// Enclosure of the branch's solution at the point (or small box) `e`, contracted from
+    /// `x` (which contains it: the branch's unique solution over a set holding `e`).
+    fn contract(&self, e: &[Interval], guess: &[f64; N], x: &IBox<N>) -> Option<IBox<N>> {
+        let c = inverse(&jac_d(self.model, &self.nom_f, guess, &mid(e)))?;
+        let ci: IBox<N> = guess.map(Interval::point);
+        let g = residual_e(self.model, &self.nom_i, &ci, e);
+        let cg = fmat_ivec(&c, &g);
+        let mut x = *x;
+        for _ in 0..8 {
+            let a = jac_d(self.model, &self.nom_i, &x, e);
+            let em = identity_minus(&c, &a);
+            let dx: IBox<N> = std::array::from_fn(|i| x[i] - ci[i]);
+            let ed = mat_vec(&em, &dx);
+            let k: IBox<N> = std::array::from_fn(|i| (ci[i] - cg[i] + ed[i]).intersect(x[i]));
+            if k.iter().any(|v| v.is_empty()) {
+                return None;
+            }
+            let done = (0..N).all(|i| k[i].wid() >= 0.9 * x[i].wid());
+            x = k;
+            if done {
+                break;
+            }
+        }
+        Some(x)
+    }
+
+    /// The piece over the box `e` (a sub-box of the outer box), inside the proved `x_all`.
+    fn piece(&self, e: Vec<Interval>, x_all: &IBox<N>, whole: bool) -> Option<Piece<N>> {
+        let centre: Vec<f64> = e
+            .iter()
+            .enumerate()
+            .map(|(k, v)| {
+                if self.sources.ball_of(k).is_some() || whole {
+                    0.0
+                } else {
+                    v.mid()
+                }
+            })
+            .collect();
+        let centre = if whole { vec![0.0; e.len()] } else { centre };
+        let (xf, xc) = if whole {
+            ([0.0; N], [Interval::ZERO; N])
+        } else {
+            let xf = self.solve_f(&centre, [0.0; N])?;
+            let ci: Vec<Interval> = centre.iter().map(|&v| Interval::point(v)).collect();
+            (xf, self.contract(&ci, &xf, x_all)?)
+        };
+        // The enclosure over the piece: contracted from the whole set's.
+        let x = if whole {
+            *x_all
+        } else {
+            self.contract(&e, &xf, x_all)?
+        };
+        let c = inverse(&jac_d(self.model, &self.nom_f, &xf, &centre))?;
+        let bf = jac_e(self.model, &self.nom_f, &xf, &centre, &self.active);
+        let j: Vec<[f64; N]> = bf
+            .iter()
+            .map(|col| {
+                let v = mat_vec(&c, col);
+                v.map(|z| -z)
+            })
+            .collect();
+        // J(X, E) column by column.
+        let a = jac_d(self.model, &self.nom_i, &x, &e);
+        let em = identity_minus(&c, &a);
+        let en = inf_norm_upper(&em);
+        // `J(ξ) − J_f = −A(ξ)⁻¹ (B(ξ) + A(ξ)·J_f)` exactly for any float `J_f`: the
+        // right-hand side is the derivative of `G` along `(J_f,k, e_k)`, enclosed in one pass
+        // (small: it vanishes at the centre up to the float error of `J_f`), so the solve's
+        // overestimation is relative to it, not to `J`.
+        let dirs = directional(self.model, &self.nom_i, &x, &e, &self.active, &j);
+        let mut rem = [Interval::ZERO; N];
+        let mut rem_of = Vec::with_capacity(self.active.len());
+        let mut jhull = Vec::with_capacity(self.active.len());
+        for ((col, &k), jf) in dirs.iter().zip(&self.active).zip(&j) {
+            let b = fmat_ivec(&c, col).map(|z| -z);
+            let djk = crate::arith::linalg::solve_near_identity(&em, en, &b)?;
+            jhull.push(std::array::from_fn(|i| Interval::point(jf[i]) + djk[i]));
+            let de = e[k] - Interval::point(centre[k]);
+            let mut of = [0.0; N];
+            for i in 0..N {
+                let term = djk[i] * de;
+                of[i] = term.mag();
+                rem[i] = rem[i] + term;
+            }
+            rem_of.push(of);
+        }
+        Some(Piece {
+            e,
+            centre,
+            xc,
+            j,
+            rem,
+            rem_of,
+            jhull,
+        })
+    }
+}
+
+/// Upper bound of `h(u)` over the directions of the arc whose chord joins the float points
+/// `u0`, `u1`, from upper bounds `h0`, `h1` of `h` there (convexity; see [`Linear::max`]).
+fn arc_bound(u0: [f64; 2], u1: [f64; 2], h0: f64, h1: f64) -> f64 {
+    let (a0, a1, b0, b1) = (
+        Interval::point(u0[0]),
+        Interval::point(u0[1]),
+        Interval::point(u1[0]),
+        Interval::point(u1[1]),
+    );
+    let cross = (a0 * b1 - a1 * b0).abs();
+    let chord = ((b0 - a0).sqr() + (b1 - a1).sqr()).sqrt();
+    let dist = (cross / chord).inf();
+    if !(dist > 0.0) {
+        return f64::INFINITY;
+    }
+    let top = h0.max(h1);
+    if top <= 0.0 {
+        // h ≤ 0 on the chord: h(u) = h(w)/‖w‖ ≤ 0 for its directions.
+        return 0.0;
+    }
+    (Interval::point(top) / Interval::point(dist)).sup()
+}
+
+fn mid(e: &[Interval]) -> Vec<f64> {
+    e.iter().map(|v| v.mid()).collect()
+}
+
+/// A ball's columns `(coordinate, column)` and its radius.
+type Ball = (Vec<(usize, [f64; 2])>, f64);
+
+/// An arc of directions to refine: angles, end points, upper bounds of `h` there.
+type ArcTodo = (f64, f64, [f64; 2], [f64; 2], f64, f64);
+
+/// A reduced piece with its value, and the best verified point found.
+type Reduced<const N: usize> = (Option<(f64, Piece<N>)>, Option<(f64, Vec<f64>)>);
+
+/// The linear image's data for one measure on one piece: columns (rows of the measure) of
+/// the box coordinates and of the balls, with the outer radii.
+struct Linear {
+    dim: usize,
+    boxes: Vec<(usize, [f64; 2], f64)>,
+    balls: Vec<Ball>,
+}
+
+impl Linear {
+    fn of<const N: usize>(
+        meas: &Measure,
+        p: &Piece<N>,
+        active: &[usize],
+        sources: &Sources,
+        only: Option<&[usize]>,
+    ) -> Linear {
+        let dim = if meas.kind == MeasureKind::Position {
+            meas.dim
+        } else {
+            1
+        };
+        let row = |i: usize| {
+            meas.offset
+                + if meas.kind == MeasureKind::Torsion {
+                    2
+                } else {
+                    i
+                }
+        };
+        let mut boxes = Vec::new();
+        let mut balls: Vec<Ball> = vec![(Vec::new(), 0.0); sources.balls.len()];
+        for (jcol, &k) in active.iter().enumerate() {
+            if only.is_some_and(|o| !o.contains(&k)) {
+                continue;
+            }
+            let col = [
+                p.j[jcol][row(0)],
+                if dim > 1 { p.j[jcol][row(1)] } else { 0.0 },
+            ];
+            let r = (p.e[k] - Interval::point(p.centre[k])).mag();
+            match sources.ball_of(k) {
+                Some(b) => {
+                    balls[b].0.push((k, col));
+                    balls[b].1 = sources.radius[k].iv.sup();
+                }
+                None => boxes.push((k, col, r)),
+            }
+        }
+        balls.retain(|b| !b.0.is_empty());
+        Linear { dim, boxes, balls }
+    }
+
+    /// An enclosure of `h(u) = u·a + Σ r_k |u·M_k| + Σ r_B ‖M_Bᵀ u‖` at the float point `u`
+    /// (`a` an interval vector: the supremum over it). The box terms are summed in floats
+    /// with an a-priori bound of the rounding error (standard bounds: each `u·M_k` is within
+    /// `γ₂ (|u₀m₀| + |u₁m₁|)` of the computed one, each product and the sum of the `n`
+    /// non-negative terms within `γ_{n+1}` relative; bounded here by `4u` and `(n + 2)u`
+    /// with margin, `u = 2⁻⁵³`); the offset and the balls in interval arithmetic.
+    fn h(&self, u: [f64; 2], a: [Interval; 2]) -> Interval {
+        const UNIT: f64 = f64::EPSILON * 0.5;
+        let (mut sum, mut abs) = (0.0f64, 0.0f64);
+        for &(_, m, r) in &self.boxes {
+            let (p0, p1) = (u[0] * m[0], u[1] * m[1]);
+            sum += r * (p0 + p1).abs();
+            abs += r * (p0.abs() + p1.abs());
+        }
+        let n = self.boxes.len() as f64;
+        let err = (4.0 * UNIT * abs + (n + 2.0) * UNIT * sum) * (1.0 + 1e-9) + f64::MIN_POSITIVE;
+        let boxes = Interval::new((sum - err).next_down().max(0.0), (sum + err).next_up())
+            .unwrap_or(Interval::ENTIRE);
+        let w = [Interval::point(u[0]), Interval::point(u[1])];
+        let dot = |m: [f64; 2]| w[0] * Interval::point(m[0]) + w[1] * Interval::point(m[1]);
+        let mut s = w[0] * a[0] + w[1] * a[1] + boxes;
+        for (cols, r) in &self.balls {
+            let mut q = Interval::ZERO;
+            for &(_, m) in cols {
+                q = q + dot(m).sqr();
+            }
+            s = s + Interval::point(*r) * q.sqrt();
+        }
+        s
+    }
+
+    /// Upper bound of `max_{‖u‖=1} h(u)` and the best direction found (`dim` 1: `u = ±1`).
+    fn max(&self, a: [Interval; 2], tol: f64) -> (f64, [f64; 2]) {
+        if self.dim == 1 {
+            let hp = self.h([1.0, 0.0], a);
+            let hm = self.h([-1.0, 0.0], a);
+            return if hp.sup() >= hm.sup() {
+                (hp.sup(), [1.0, 0.0])
+            } else {
+                (hm.sup(), [-1.0, 0.0])
+            };
+        }
+        // `h` is convex and positively homogeneous. On the chord `w(λ)` between the float
+        // points `u0`, `u1` of an arc of directions, `h(w(λ)) ≤ max(h(u0), h(u1))`
+        // (convexity) and `‖w(λ)‖` is at least the distance from the origin to the chord's
+        // line, `|u0 × u1| / ‖u1 − u0‖`: `max(h(u0), h(u1)) / dist` bounds `h` over every
+        // direction of the arc. The chords of consecutive points around the circle meet every
+        // ray from the origin, so the largest arc bound bounds the maximum; the arcs near the
+        // maximum are halved (the bound's excess is second order in the arc's angle).
+        let pt = |th: f64| [th.cos(), th.sin()];
+        let hu = |u: [f64; 2]| self.h(u, a);
+        let bound = arc_bound;
+        let m0 = 32usize;
+        let tau = std::f64::consts::TAU;
+        let mut best = f64::NEG_INFINITY;
+        let mut best_u = [1.0, 0.0];
+        let mut hs: Vec<(f64, [f64; 2], f64)> = Vec::with_capacity(m0);
+        for j in 0..m0 {
+            let th = tau * j as f64 / m0 as f64;
+            let u = pt(th);
+            let v = hu(u);
+            // A lower value of the maximum: h(u)/‖u‖ at a point.
+            let n = (Interval::point(u[0]).sqr() + Interval::point(u[1]).sqr()).sqrt();
+            let lo = (v / n).inf();
+            if lo > best {
+                best = lo;
+                best_u = u;
+            }
+            hs.push((th, u, v.sup()));
+        }
+        // Live arcs: (bound, θ0, θ1, u0, u1, h0, h1).
+        type Arc = (f64, f64, f64, [f64; 2], [f64; 2], f64, f64);
+        let mut live: Vec<Arc> = (0..m0)
+            .map(|j| {
+                let (t0, u0, h0) = hs[j];
+                let (t1, u1, h1) = if j + 1 < m0 {
+                    hs[j + 1]
+                } else {
+                    (tau, hs[0].1, hs[0].2)
+                };
+                (bound(u0, u1, h0, h1), t0, t1, u0, u1, h0, h1)
+            })
+            .collect();
+        for _ in 0..2000 {
+            let (ix, arc) = live
+                .iter()
+                .enumerate()
+                .max_by(|x, y| x.1 .0.total_cmp(&y.1 .0))
+                .map(|(i, a)| (i, *a))
+                .expect("non-empty");
+            if arc.0 - best <= tol * best.abs().max(1e-300) || !arc.0.is_finite() {
+                break;
+            }
+            let (_, t0, t1, u0, u1, h0, h1) = arc;
+            let tm = 0.5 * (t0 + t1);
+            if !(tm > t0 && tm < t1) {
+                break;
+            }
+            let um = pt(tm);
+            let v = hu(um);
+            let n = (Interval::point(um[0]).sqr() + Interval::point(um[1]).sqr()).sqrt();
+            let lo = (v / n).inf();
+            if lo > best {
+                best = lo;
+                best_u = um;
+            }
+            let hm = v.sup();
+            live.swap_remove(ix);
+            for child in [
+                (bound(u0, um, h0, hm), t0, tm, u0, um, h0, hm),
+                (bound(um, u1, hm, h1), tm, t1, um, u1, hm, h1),
+            ] {
+                if child.0 > best {
+                    live.push(child);
+                }
+            }
+            if live.is_empty() {
+                break;
+            }
+        }
+        let up = live.iter().map(|l| l.0).fold(best, f64::max);
+        (up, best_u)
+    }
+
+    /// Upper bound of `max ‖Σ e_k M_k‖` over the box `|e_k| ≤ r_k` (no balls, no offset):
+    /// the norm is convex, so the maximum is at a vertex; every vertex (up to the sign of
+    /// the whole) is evaluated in interval arithmetic.
+    fn vertex_max(&self) -> f64 {
+        let n = self.boxes.len();
+        let mut best = 0.0f64;
+        for mask in 0..(1usize << n.saturating_sub(1)) {
+            let mut v = [Interval::ZERO; 2];
+            for (j, &(_, m, r)) in self.boxes.iter().enumerate() {
+                let s = if mask >> j & 1 == 1 { -r } else { r };
+                v[0] = v[0] + Interval::point(s) * Interval::point(m[0]);
+                v[1] = v[1] + Interval::point(s) * Interval::point(m[1]);
+            }
+            best = best.max((v[0].sqr() + v[1].sqr()).sqrt().sup());
+        }
+        best
+    }
+
+    /// A superset of the unit directions `u` with `h(u) ≥ tau`, as chords `(u0, u1)` of arcs
+    /// (every such direction is a positive multiple of a point of a chord); `dim` 1: the
+    /// points `±1` as degenerate chords. `None` when too many arcs would be needed.
+    fn directions_above(&self, a: [Interval; 2], tau: f64) -> Option<Vec<([f64; 2], [f64; 2])>> {
+        if self.dim == 1 {
+            let mut out = Vec::new();
+            for u in [[1.0, 0.0], [-1.0, 0.0]] {
+                let v = self.h(u, a);
+                if v.sup() >= tau {
+                    out.push((u, u));
+                }
+            }
+            return Some(out);
+        }
+        let pt = |th: f64| [th.cos(), th.sin()];
+        let hu = |u: [f64; 2]| self.h(u, a).sup();
+        let tau_c = std::f64::consts::TAU;
+        let m0 = 64usize;
+        let mut todo: Vec<ArcTodo> = (0..m0)
+            .map(|j| {
+                let (t0, t1) = (
+                    tau_c * j as f64 / m0 as f64,
+                    tau_c * (j + 1) as f64 / m0 as f64,
+                );
+                let (u0, u1) = (pt(t0), if j + 1 == m0 { pt(0.0) } else { pt(t1) });
+                (t0, t1, u0, u1, hu(u0), hu(u1))
+            })
+            .collect();
+        let mut out = Vec::new();
+        let mut evals = 0;
+        while let Some((t0, t1, u0, u1, h0, h1)) = todo.pop() {
+            let b = arc_bound(u0, u1, h0, h1);
+            if b < tau {
+                continue;
+            }
+            if t1 - t0 <= 0.008 || evals > 200 {
+                out.push((u0, u1));
+                if out.len() > 256 {
+                    return None;
+                }
+                continue;
+            }
+            let tm = 0.5 * (t0 + t1);
+            let um = pt(tm);
+            let hm = hu(um);
+            evals += 1;
+            todo.push((t0, tm, u0, um, h0, hm));
+            todo.push((tm, t1, um, u1, hm, h1));
+        }
+        Some(out)
+    }
+
+    /// The point of the piece's sources where the first-order term is largest along `u`
+    /// (inside the exact set: inner radii; `base` holds the other coordinates).
+    fn argmax(&self, u: [f64; 2], base: &mut [f64], r_in: &[f64], centre: &[f64], rad: &[f64]) {
+        for &(k, m, _) in &self.boxes {
+            let dir = u[0] * m[0] + u[1] * m[1];
+            // Inner half-width of the piece along k: within the exact box.
+            let h = rad[k].min(r_in[k] - centre[k].abs()).max(0.0);
+            base[k] = centre[k] + if dir >= 0.0 { h } else { -h };
+        }
+        for (cols, _) in &self.balls {
+            let v: Vec<f64> = cols
+                .iter()
+                .map(|&(_, m)| u[0] * m[0] + u[1] * m[1])
+                .collect();
+            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let k0 = cols[0].0;
+            let r = r_in[k0];
+            for (&(k, _), vi) in cols.iter().zip(&v) {
+                base[k] = if n > 0.0 { vi / n * r } else { 0.0 };
+            }
+            // Rounding: shrink until the norm is certainly within the inner radius.
+            let mut f = 1.0 - 1e-12;
+            loop {
+                let q = cols
+                    .iter()
+                    .map(|&(k, _)| Interval::point(base[k]).sqr())
+                    .fold(Interval::ZERO, |a, b| a + b)
+                    .sqrt();
+                if q.sup() <= r || f < 0.5 {
+                    break;
+                }
+                for &(k, _) in cols {
+                    base[k] *= f;
+                }
+                f *= f;
+            }
+        }
+    }
+}
+
+/// Certified bounds of each measure of the model over the sources at one nominal pose.
+pub fn certify_sources<M: Model<N>, const N: usize>(
+    model: &M,
+    pose: &[Real; N],
+    sources: &Sources,
+    opts: &SourceOptions,
+) -> Result<SourceReport<N>, SourcesError> {
+    let n_geo: usize = model
+        .geometric_parameters()
+        .iter()
+        .map(|p| p.components.len())
+        .sum::<usize>()
+        + model
+            .clearance_joints()
+            .iter()
+            .map(|j| j.dim)
+            .sum::<usize>();
+    if sources.radius.len() != N + n_geo || sources.joints != N {
+        return Err(SourcesError::Invalid(format!(
+            "the sources have {} coordinates; robot {} has {N} joints and {n_geo} geometric \
+             coordinates",
+            sources.radius.len(),
+            model.name()
+        )));
+    }
+    for (k, r) in sources.radius.iter().enumerate() {
+        if !(r.iv.inf() >= 0.0 && r.iv.sup().is_finite() && r.f.is_finite()) {
+            return Err(SourcesError::Invalid(format!(
+                "source {} has radius {}: expected a finite number >= 0",
+                k + 1,
+                r.f
+            )));
+        }
+    }
+    let nom_f = model.nominal::<f64>(pose).map_err(SetupError::from)?;
+    let nom_i = model.nominal::<Interval>(pose).map_err(SetupError::from)?;
+    let r_out: Vec<f64> = sources.radius.iter().map(|r| r.iv.sup()).collect();
+    let r_in: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let active: Vec<usize> = (0..r_out.len()).filter(|&k| r_out[k] > 0.0).collect();
+    let zero_e = vec![0.0; r_out.len()];
+    let measures = model.measures();
+    let refuse = |why: String| SourceReport {
+        branch: Err(why.clone()),
+        bounds: measures
+            .iter()
+            .map(|m| SourceBound {
+                measure: *m,
+                lower: None,
+                upper: None,
+                status: Status::NotCertified,
+                reason: Some(why.clone()),
+                witness: None,
+                first_order: f64::NAN,
+                remainder: f64::NAN,
+                shares: Vec::new(),
+                pieces: 0,
+            })
+            .collect(),
+    };
+    let Some(c) = inverse(&jac_d(model, &nom_f, &[0.0; N], &zero_e)) else {
+        return Ok(refuse(
+            "the nominal pose is a Type 2 (parallel) singularity".to_string(),
+        ));
+    };
+    let prep = Prepared {
+        model,
+        nom_f,
+        nom_i,
+        r_out,
+        r_in,
+        active,
+        c,
+        sources: sources.clone(),
+    };
+    let e_all = prep.outer_box();
+    // The first box of the branch proof: 1.5× the linearised image.
+    let bf = jac_e(model, &prep.nom_f, &[0.0; N], &zero_e, &prep.active);
+    let x0: IBox<N> = std::array::from_fn(|i| {
+        let r: f64 = bf
+            .iter()
+            .zip(&prep.active)
+            .map(|(col, &k)| mat_vec(&prep.c, col)[i].abs() * prep.r_out[k])
+            .sum();
+        Interval::ZERO.inflate(1.5 * r + 1e-300)
+    });
+    let x_all = match prep.krawczyk(&e_all, &zero_e, &[0.0; N], x0, &prep.c) {
+        Ok(x) => x,
+        Err(why) => return Ok(refuse(why)),
+    };
+    let t_all: IBox<N> = std::array::from_fn(|k| e_all[k]);
+    let conds = model.conditions_src(&prep.nom_i, &x_all, &t_all, &e_all[N..]);
+    for (k, v) in conds.iter().enumerate() {
+        if !v.certainly_positive() {
+            return Ok(refuse(format!(
+                "validity condition may fail over the error set: {}",
+                model.condition_name(k)
+            )));
+        }
+    }
+    let Some(root) = prep.piece(e_all.clone(), &x_all, true) else {
+        return Ok(refuse(
+            "the Jacobian over the error set could not be enclosed".into(),
+        ));
+    };
+    let bounds = measures
+        .iter()
+        .map(|m| bound_measure(&prep, m, &root, &x_all, opts))
+        .collect();
+    Ok(SourceReport {
+        branch: Ok(x_all),
+        bounds,
+    })
+}
+
+/// Upper bound of the measure's norm over a piece: `(first order, remainder, direction)`.
+fn piece_upper<const N: usize>(
+    meas: &Measure,
+    p: &Piece<N>,
+    lin: &Linear,
+    tol: f64,
+) -> (f64, f64, [f64; 2]) {
+    let off = |i: usize| {
+        meas.offset
+            + if meas.kind == MeasureKind::Torsion {
+                2
+            } else {
+                i
+            }
+    };
+    let a = [
+        p.xc[off(0)],
+        if lin.dim > 1 {
+            p.xc[off(1)]
+        } else {
+            Interval::ZERO
+        },
+    ];
+    let (h, u) = lin.max(a, tol);
+    let r = if lin.dim > 1 {
+        (Interval::point(p.rem[off(0)].mag()).sqr() + Interval::point(p.rem[off(1)].mag()).sqr())
+            .sqrt()
+            .sup()
+    } else {
+        p.rem[off(0)].mag()
+    };
+    (h, r, u)
+}
+
+/// A lower bound of the norm whose measure is `m` (the inverse of [`norm_value`], rounded
+/// down): `m` itself for positions, `tan(m/2)` for angles.
+fn norm_of_measure(meas: &Measure, m: f64) -> f64 {
+    if !(m > 0.0) {
+        return 0.0;
+    }
+    match meas.kind {
+        MeasureKind::Position => m,
+        _ => {
+            // tan is increasing: bisect for the largest float `x` with `2·atan(x) ≤ m`
+            // (certainly), from the estimate.
+            let mut x = (0.5 * m).tan() * (1.0 - 1e-12);
+            for _ in 0..4 {
+                if (Interval::point(2.0) * Interval::point(x).atan()).sup() <= m {
+                    return x;
+                }
+                x *= 1.0 - 1e-10;
+            }
+            0.0
+        }
+    }
+}
+
+fn norm_value(meas: &Measure, norm_up: f64) -> f64 {
+    meas.value(Interval::point(norm_up).sqr()).sup()
+}
+
+fn bound_measure<M: Model<N>, const N: usize>(
+    prep: &Prepared<'_, M, N>,
+    meas: &Measure,
+    root: &Piece<N>,
+    x_all: &IBox<N>,
+    opts: &SourceOptions,
+) -> SourceBound {
+    let supported = match meas.kind {
+        MeasureKind::Position => meas.dim == 2,
+        MeasureKind::Orientation => true,
+        _ => false,
+    };
+    let mut out = SourceBound {
+        measure: *meas,
+        lower: None,
+        upper: None,
+        status: Status::NotCertified,
+        reason: None,
+        witness: None,
+        first_order: f64::NAN,
+        remainder: f64::NAN,
+        shares: Vec::new(),
+        pieces: 1,
+    };
+    if !supported {
+        out.reason = Some(format!(
+            "bounds over geometric tolerances and clearances are not implemented for the {} \
+             measure of this family",
+            meas.key()
+        ));
+        return out;
+    }
+    let tol = (opts.rel_tol * 0.05).max(1e-9);
+    let lin = Linear::of(meas, root, &prep.active, &prep.sources, None);
+    let (h, r, _) = piece_upper(meas, root, &lin, tol);
+    out.first_order = h;
+    out.remainder = r;
+    out.shares = prep
+        .sources
+        .groups
+        .iter()
+        .map(|g| {
+            // An upper bound whatever the tolerance; 1e-4: the table shows 4 digits. A few box
+            // coordinates alone: the maximum of the convex norm is at a vertex (exact).
+            let l = Linear::of(meas, root, &prep.active, &prep.sources, Some(&g.coords));
+            if l.balls.is_empty() && l.boxes.len() <= 8 {
+                l.vertex_max()
+            } else {
+                l.max([Interval::ZERO; 2], 1e-4).0
+            }
+        })
+        .collect();
+    // Branch and bound over the box coordinates.
+    let mut best_lower = f64::NEG_INFINITY;
+    let mut best_w: Option<Vec<f64>> = None;
+    let mut consider = |found: Option<(f64, Vec<f64>)>| {
+        if let Some((lo, pt)) = found {
+            if lo > best_lower {
+                best_lower = lo;
+                best_w = Some(pt);
+            }
+        }
+        best_lower
+    };
+    let upper_of = |p: &Piece<N>| -> (f64, [f64; 2]) {
+        let l = Linear::of(meas, p, &prep.active, &prep.sources, None);
+        let (h, r, u) = piece_upper(meas, p, &l, tol);
+        (
+            norm_value(meas, (Interval::point(h) + Interval::point(r)).sup()),
+            u,
+        )
+    };
+    let mut live: Vec<(f64, Piece<N>)> = Vec::new();
+    let (v0, u0) = upper_of(root);
+    let mut lower_now = consider(verified_at(prep, meas, root, &lin, u0, x_all));
+    let rows: Vec<usize> = if meas.kind == MeasureKind::Position {
+        (meas.offset..meas.offset + meas.dim).collect()
+    } else {
+        vec![meas.offset]
+    };
+    let (kept, found) = reduce(prep, meas, root.clone(), v0, lower_now, x_all, tol, &rows);
+    lower_now = consider(found);
+    if let Some(k) = kept {
+        live.push(k);
+    }
+    let met = |up: f64, lo: f64| up - lo <= opts.rel_tol * up || up - lo <= opts.abs_tol;
+    let mut pieces = 1;
+    loop {
+        let up = live.iter().map(|l| l.0).fold(lower_now, f64::max);
+        if live.is_empty() || met(up, lower_now) || pieces >= opts.max_pieces {
+            break;
+        }
+        let ix = live
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+            .map(|(i, _)| i)
+            .expect("non-empty");
+        let (v, p) = live.swap_remove(ix);
+        // Split the box coordinate whose terms of the first-order term and of the remainder
+        // are largest in the measure's rows (the first split breaks the symmetry that keeps
+        // the monotonicity test from fixing coordinates).
+        let mut kbest = None;
+        let mut wbest = 0.0;
+        for (jcol, &k) in prep.active.iter().enumerate() {
+            if prep.sources.ball_of(k).is_some() {
+                continue;
+            }
+            let w: f64 = rows
+                .iter()
+                .map(|&i| p.rem_of[jcol][i] + p.j[jcol][i].abs() * p.e[k].rad())
+                .sum();
+            if w > wbest {
+                wbest = w;
+                kbest = Some(k);
+            }
+        }
+        let Some(k) = kbest else {
+            live.push((v, p));
+            break;
+        };
+        let m = p.e[k].mid();
+        let mut children = Vec::with_capacity(2);
+        for half in [
+            Interval::new(p.e[k].inf(), m),
+            Interval::new(m, p.e[k].sup()),
+        ] {
+            let mut e = p.e.clone();
+            e[k] = half.unwrap_or(p.e[k]);
+            match prep.piece(e, x_all, false) {
+                Some(q) => children.push(q),
+                None => break,
+            }
+        }
+        if children.len() < 2 {
+            // Keep the parent's sound bound and stop refining.
+            live.push((v, p));
+            break;
+        }
+        for q in children {
+            let (vq, u) = upper_of(&q);
+            let l = Linear::of(meas, &q, &prep.active, &prep.sources, None);
+            lower_now = consider(verified_at(prep, meas, &q, &l, u, x_all));
+            let (kept, found) = reduce(prep, meas, q, vq.min(v), lower_now, x_all, tol, &rows);
+            lower_now = consider(found);
+            // A piece none of whose points reaches the lower bound is dropped (the maximum
+            // is elsewhere, and the upper bound stays at least the lower bound).
+            if let Some(k) = kept {
+                live.push(k);
+            }
+        }
+        pieces += 2;
+    }
+    let up = live.iter().map(|l| l.0).fold(lower_now, f64::max);
+    out.pieces = pieces;
+    out.upper = up.is_finite().then_some(up);
+    if best_lower.is_finite() {
+        out.lower = Some(best_lower.max(0.0).min(up));
+        out.witness = best_w;
+    }
+    out.status = if out.upper.is_some() && out.lower.is_some() && met(up, best_lower) {
+        Status::Certified
+    } else if out.upper.is_some() {
+        out.reason = Some(format!(
+            "the gap between the bounds was not brought below the tolerance within {} pieces",
+            opts.max_pieces
+        ));
+        Status::BudgetExhausted
+    } else {
+        out.reason = Some("no upper bound could be proved".into());
+        Status::NotCertified
+    };
+    out
+}
+
+/// The monotonicity reduction of a piece (value `v`): with `lower` a verified lower bound
+/// `L` of the maximum, the maximum over the piece (if it reaches `L`) is over its points
+/// where the norm is at least `L`; the directions `u = Pδ/‖Pδ‖` there satisfy
+/// `h(u) + ‖rem‖ ≥ L`. Where `u·∂(Pδ)/∂e_k` has one sign for all those directions and all
+/// Jacobians of the piece, the norm increases towards one end of `e_k`'s interval at each
+/// such point (and the path stays among them): the maximum is on that face. Fixing those
+/// coordinates removes their part of the remainder. `None`: no point of the piece reaches
+/// `L` (the piece can be dropped). Also returns the best verified point found.
+#[allow(clippy::too_many_arguments)]
+fn reduce<M: Model<N>, const N: usize>(
+    prep: &Prepared<'_, M, N>,
+    meas: &Measure,
+    mut cur: Piece<N>,
+    mut v: f64,
+    mut lower: f64,
+    x_all: &IBox<N>,
+    tol: f64,
+    rows: &[usize],
+) -> Reduced<N> {
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for _round in 0..4 {
+        let l = Linear::of(meas, &cur, &prep.active, &prep.sources, None);
+        let (_, r, _) = piece_upper(meas, &cur, &l, tol);
+        let a = [
+            cur.xc[rows[0]],
+            if rows.len() > 1 {
+                cur.xc[rows[1]]
+            } else {
+                Interval::ZERO
+            },
+        ];
+        let l_norm = norm_of_measure(meas, lower);
+        let tau = (Interval::point(l_norm) - Interval::point(r)).inf();
+        let Some(arcs) = l.directions_above(a, tau) else {
+            break;
+        };
+        if arcs.is_empty() && lower.is_finite() {
+            return (None, best);
+        }
+        let mut e = cur.e.clone();
+        let mut fixed = 0;
+        for (jcol, &k) in prep.active.iter().enumerate() {
+            if prep.sources.ball_of(k).is_some() || cur.e[k].inf() == cur.e[k].sup() {
+                continue;
+            }
+            if (cur.e[k].inf() == prep.r_in[k] || cur.e[k].sup() == -prep.r_in[k])
+                && cur.e[k].wid() <= 1e-12 * prep.r_out[k]
+            {
+                continue; // already on a face
+            }
+            let jk = cur.jhull[jcol];
+            let dot = |u: [f64; 2]| {
+                let mut s = Interval::point(u[0]) * jk[rows[0]];
+                if rows.len() > 1 {
+                    s = s + Interval::point(u[1]) * jk[rows[1]];
+                }
+                s
+            };
+            let pos = arcs
+                .iter()
+                .all(|&(u0, u1)| dot(u0).certainly_positive() && dot(u1).certainly_positive());
+            let neg = arcs
+                .iter()
+                .all(|&(u0, u1)| dot(u0).certainly_negative() && dot(u1).certainly_negative());
+            if !(pos || neg) {
+                continue;
+            }
+            let iv = cur.e[k];
+            let end = |x: f64| -> Interval {
+                // The set's own face: the exact radius lies in [r_in, r_out].
+                if x == prep.r_out[k] {
+                    Interval::new(prep.r_in[k], prep.r_out[k]).unwrap_or(Interval::point(x))
+                } else if x == -prep.r_out[k] {
+                    Interval::new(-prep.r_out[k], -prep.r_in[k]).unwrap_or(Interval::point(x))
+                } else {
+                    Interval::point(x)
+                }
+            };
+            e[k] = if pos { end(iv.sup()) } else { end(iv.inf()) };
+            fixed += 1;
+        }
+        if fixed == 0 {
+            break;
+        }
+        let Some(q) = prep.piece(e, x_all, false) else {
+            break;
+        };
+        let lq = Linear::of(meas, &q, &prep.active, &prep.sources, None);
+        let (h, r, u) = piece_upper(meas, &q, &lq, tol);
+        let vq = norm_value(meas, (Interval::point(h) + Interval::point(r)).sup());
+        if let Some((lo, pt)) = verified_at(prep, meas, &q, &lq, u, x_all) {
+            if best.as_ref().is_none_or(|b| lo > b.0) {
+                best = Some((lo, pt));
+            }
+            lower = lower.max(lo);
+        }
+        v = v.min(vq);
+        cur = q;
+    }
+    (Some((v, cur)), best)
+}
+
+/// The verified value of the measure at the first-order maximiser of a piece along `u`:
+/// the point (inside the exact set) and the measure's lower end there, from the enclosure of
+/// the branch's solution contracted from the whole set's proved enclosure `x_all`.
+fn verified_at<M: Model<N>, const N: usize>(
+    prep: &Prepared<'_, M, N>,
+    meas: &Measure,
+    p: &Piece<N>,
+    lin: &Linear,
+    u: [f64; 2],
+    x_all: &IBox<N>,
+) -> Option<(f64, Vec<f64>)> {
+    let rad: Vec<f64> =
+        p.e.iter()
+            .zip(&p.centre)
+            .map(|(v, &c)| (v.sup() - c).min(c - v.inf()).max(0.0))
+            .collect();
+    let mut pt = p.centre.clone();
+    lin.argmax(u, &mut pt, &prep.r_in, &p.centre, &rad);
+    // Inside the exact set: every box coordinate within its inner radius.
+    for (k, v) in pt.iter_mut().enumerate() {
+        if prep.sources.ball_of(k).is_none() {
+            *v = v.clamp(-prep.r_in[k], prep.r_in[k]);
+        }
+    }
+    let guess: [f64; N] =
+        std::array::from_fn(|i| p.xc[i].mid() + lin_pred(&p.j, &prep.active, &pt, &p.centre, i));
+    let xf = prep.solve_f(&pt, guess)?;
+    let ei: Vec<Interval> = pt.iter().map(|&v| Interval::point(v)).collect();
+    let x = prep.contract(&ei, &xf, x_all)?;
+    let lo = meas.value(meas.merit(&x)).inf();
+    lo.is_finite().then_some((lo, pt))
+}
+
+fn lin_pred<const N: usize>(
+    j: &[[f64; N]],
+    active: &[usize],
+    pt: &[f64],
+    centre: &[f64],
+    i: usize,
+) -> f64 {
+    j.iter()
+        .zip(active)
+        .map(|(col, &k)| col[i] * (pt[k] - centre[k]))
+        .sum()
+}

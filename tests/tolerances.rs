@@ -1,0 +1,655 @@
+//! Issue 23: certified bounds over the actuator box × geometric tolerances × joint
+//! clearances, checked against dense independent samples of the whole set with the plain-f64
+//! kinematics of `tests/common/families.rs` (perturbed geometry, displaced joint centres),
+//! never the library's models or solver.
+
+// Negated comparisons are deliberate: a NaN must fail every check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod common;
+#[path = "common/families.rs"]
+mod families;
+
+use common::Rng;
+use families::{planar_of, Planar};
+use robacc_verify::design::{Design, Geometry};
+use robacc_verify::model::Model;
+use robacc_verify::solve::bnb::Status;
+use robacc_verify::solve::sources::{certify_sources, SourceOptions, Sources};
+use robacc_verify::Real;
+
+fn d(s: &str) -> Real {
+    Real::decimal(s).unwrap()
+}
+
+/// The independent geometry of a planar design perturbed by `g` in the README's layout
+/// (per leg, the components of the family's parameters in order), and the displacements of
+/// the passive joints' centres `[base-side, platform]` per leg from the clearance part.
+fn perturbed(p: &Planar, g: &[f64]) -> (Planar, [[[f64; 2]; 2]; 3]) {
+    let mut p = p.clone();
+    let mut clear = [[[0.0; 2]; 2]; 3];
+    let add = |v: &mut [f64; 2], k: usize| {
+        v[0] += g[k];
+        v[1] += g[k + 1];
+    };
+    match &mut p {
+        Planar::Rpr { a, b } => {
+            for i in 0..3 {
+                add(&mut a[i], 4 * i);
+                add(&mut b[i], 4 * i + 2);
+                clear[i][1] = [g[12 + 2 * i], g[13 + 2 * i]];
+            }
+        }
+        Planar::RprPrismatic { a, b } => {
+            for i in 0..3 {
+                add(&mut a[i], 4 * i);
+                add(&mut b[i], 4 * i + 2);
+                clear[i] = [
+                    [g[12 + 4 * i], g[13 + 4 * i]],
+                    [g[14 + 4 * i], g[15 + 4 * i]],
+                ];
+            }
+        }
+        Planar::Prr { g: go, t, l, c, .. } => {
+            for i in 0..3 {
+                let k = 6 * i;
+                add(&mut go[i], k);
+                let (s, co) = g[k + 2].sin_cos();
+                t[i] = [co * t[i][0] - s * t[i][1], s * t[i][0] + co * t[i][1]];
+                l[i] += g[k + 3];
+                add(&mut c[i], k + 4);
+                clear[i] = [
+                    [g[18 + 4 * i], g[19 + 4 * i]],
+                    [g[20 + 4 * i], g[21 + 4 * i]],
+                ];
+            }
+        }
+        Planar::Rrr { a, l1, l2, b, .. } => {
+            for i in 0..3 {
+                let k = 6 * i;
+                add(&mut a[i], k);
+                l1[i] += g[k + 2];
+                l2[i] += g[k + 3];
+                add(&mut b[i], k + 4);
+                clear[i] = [
+                    [g[18 + 4 * i], g[19 + 4 * i]],
+                    [g[20 + 4 * i], g[21 + 4 * i]],
+                ];
+            }
+        }
+    }
+    (p, clear)
+}
+
+/// A random point of the set: each box coordinate at a corner (probability 0.8) or inside,
+/// each ball's point on its sphere (0.8) or inside.
+fn sample(rng: &mut Rng, s: &Sources, inner: &[f64]) -> Vec<f64> {
+    let n = s.radius.len();
+    let mut e = vec![0.0; n];
+    let mut k = 0;
+    while k < n {
+        if let Some(&(b, dim)) = s.balls.iter().find(|&&(b, _)| b == k) {
+            let ang = rng.range(0.0, std::f64::consts::TAU);
+            let rad = if rng.unit() < 0.8 {
+                1.0
+            } else {
+                rng.unit().sqrt()
+            };
+            let r = inner[b] * rad;
+            assert_eq!(dim, 2);
+            e[b] = r * ang.cos() * (1.0 - 1e-15);
+            e[b + 1] = r * ang.sin() * (1.0 - 1e-15);
+            k += dim;
+            continue;
+        }
+        e[k] = if rng.unit() < 0.8 {
+            if rng.unit() < 0.5 {
+                inner[k]
+            } else {
+                -inner[k]
+            }
+        } else {
+            rng.range(-inner[k], inner[k])
+        };
+        k += 1;
+    }
+    e
+}
+
+/// `(position, orientation)` error of the perturbed robot at the sources `e`.
+fn errors(p: &Planar, p0: &[f64; 3], q0: &[f64; 3], e: &[f64]) -> Option<[f64; 2]> {
+    let (pp, clear) = perturbed(p, &e[3..]);
+    let t = [e[0], e[1], e[2]];
+    let x = pp.dk_c(p0, q0, &t, &clear)?;
+    Some([(x[0] - p0[0]).hypot(x[1] - p0[1]), (x[2] - p0[2]).abs()])
+}
+
+/// Checks a certificate over `sources` at `pose` against `samples` independent samples and
+/// the witness; returns the bounds `[(lower, upper); 2]`.
+fn check_design<M: Model<3>>(
+    design: &Design,
+    model: &M,
+    pose: [Real; 3],
+    sources: &Sources,
+    samples: usize,
+    seed: u64,
+) -> [(f64, f64); 2] {
+    let rep = certify_sources(model, &pose, sources, &SourceOptions::default()).unwrap();
+    assert!(rep.branch.is_ok(), "{:?}", rep.branch);
+    let planar = planar_of(design);
+    let p0 = pose.map(|r| r.f);
+    let q0 = planar.ik(&p0).unwrap();
+    let inner: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let mut rng = Rng(seed);
+    let mut max = [0.0f64; 2];
+    for _ in 0..samples {
+        let e = sample(&mut rng, sources, &inner);
+        let v = errors(&planar, &p0, &q0, &e).expect("independent DK converges");
+        for m in 0..2 {
+            max[m] = max[m].max(v[m]);
+        }
+    }
+    let mut out = [(0.0, 0.0); 2];
+    for (m, b) in rep.bounds.iter().enumerate() {
+        assert_eq!(b.status, Status::Certified, "{b:?}");
+        let (lo, up) = (b.lower.unwrap(), b.upper.unwrap());
+        assert!(
+            max[m] <= up * (1.0 + 1e-9),
+            "measure {m}: sampled max {} above the upper bound {up}",
+            max[m]
+        );
+        assert!(lo <= up && (up - lo) <= 1e-3 * up, "{lo} {up}");
+        // The first level alone (first-order maximum + remainder over the whole set, before
+        // any branch and bound) is already an upper bound.
+        let root = b.first_order + b.remainder;
+        let root = if m == 0 { root } else { 2.0 * root.atan() };
+        assert!(
+            max[m] <= root * (1.0 + 1e-9) && lo <= root * (1.0 + 1e-9),
+            "measure {m}: the root bound {root} is below the sampled max {} or the lower {lo}",
+            max[m]
+        );
+        // The lower bound is attained at the reported point (independent evaluation).
+        let w = b.witness.as_ref().unwrap();
+        for (k, v) in w.iter().enumerate() {
+            assert!(
+                v.abs() <= inner[k] * (1.0 + 1e-12),
+                "witness outside the set"
+            );
+        }
+        let at = errors(&planar, &p0, &q0, w).unwrap()[m];
+        assert!(
+            (at - lo).abs() <= 1e-9 * lo + 1e-15,
+            "measure {m}: lower {lo} is not the independent value {at} at the witness"
+        );
+        // And it is near the sampled maximum (the witness is the worst case, not any point).
+        assert!(
+            lo >= max[m] * (1.0 - 2e-3),
+            "lower {lo} far below the sampled max {}",
+            max[m]
+        );
+        out[m] = (lo, up);
+    }
+    out
+}
+
+fn rpr3_sources(model: &robacc_verify::model::rpr3::Rpr3, tol: &str, clear: &str) -> Sources {
+    let params = model.geometric_parameters();
+    let within = vec![d(tol); 12];
+    let joints = model.clearance_joints();
+    Sources::new(&model.eps, &params, &within, &joints, &[d(clear); 3])
+}
+
+/// Every planar family's example design with every parameter toleranced (20 µm on lengths,
+/// 1e-4 rad on the 3-PRR's guide directions) and every passive joint with 5 µm of clearance.
+#[test]
+fn every_planar_family_all_sources_against_samples() {
+    use robacc_verify::design::tolerance::source_lists;
+    let deg = |x: &str| d(x).scaled(Real::deg());
+    let cases = [
+        ("3rpr.toml", [d("0.05"), d("-0.03"), deg("10")]),
+        ("3rpr-prismatic.toml", [d("0.05"), d("-0.03"), deg("10")]),
+        ("3prr.toml", [d("0.02"), d("0.01"), deg("5")]),
+        ("3rrr.toml", [d("0.02"), d("-0.01"), deg("5")]),
+    ];
+    for (k, (file, pose)) in cases.into_iter().enumerate() {
+        let path = format!("{}/examples/designs/{file}", env!("CARGO_MANIFEST_DIR"));
+        let design = Design::load(&path).unwrap();
+        let (params, joints) = source_lists(&design.geometry);
+        let mut within = Vec::new();
+        for p in &params {
+            for _ in p.components {
+                within.push(if p.angle { d("1e-4") } else { d("20e-6") });
+            }
+        }
+        let eps = design.default_eps();
+        let s = Sources::new(
+            &eps,
+            &params,
+            &within,
+            &joints,
+            &vec![d("5e-6"); joints.len()],
+        );
+        let b = match &design.geometry {
+            Geometry::Rpr3(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            Geometry::Rpr3Prismatic(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            Geometry::Prr3(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            Geometry::Rrr3(m) => check_design(&design, m, pose, &s, 1500, 11 + k as u64),
+            _ => unreachable!(),
+        };
+        eprintln!("{file}: {b:?}");
+    }
+}
+
+#[test]
+fn rpr3_reference_all_sources_against_samples() {
+    let design = Design::from_toml_str(robacc_verify::design::builtin("3rpr").unwrap()).unwrap();
+    let Geometry::Rpr3(model) = &design.geometry else {
+        panic!()
+    };
+    let s = rpr3_sources(model, "20e-6", "10e-6");
+    let deg = |x: &str| d(x).scaled(Real::deg());
+    let b = check_design(
+        &design,
+        model,
+        [d("0.05"), d("-0.03"), deg("10")],
+        &s,
+        3000,
+        7,
+    );
+    eprintln!("{b:?}");
+}
+
+fn example(file: &str) -> String {
+    format!("{}/examples/designs/{file}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The sources `e` of a witness in the JSON form of the report (joints, then every
+/// parameter's components, then every clearance's), when every parameter is toleranced.
+fn witness_vector(w: &serde_json::Value) -> Vec<f64> {
+    let num = |v: &serde_json::Value| v.as_f64().unwrap();
+    let mut e: Vec<f64> = w["joints"].as_array().unwrap().iter().map(num).collect();
+    for key in ["parameters", "clearances"] {
+        for p in w[key].as_array().unwrap() {
+            e.extend(p[1].as_array().unwrap().iter().map(num));
+        }
+    }
+    e
+}
+
+/// The `tolerance` bracket of the example: at `s_ok` the certificates meet every requirement
+/// (and dense independent samples of the scaled set stay below the maxima), at `s_fail` the
+/// reported point, evaluated independently, violates one; the bracket is 1 % wide.
+#[test]
+fn bracket_is_certified_at_both_ends() {
+    use robacc_verify::solve::sources::ScaleWhat;
+    use robacc_verify::study::gate::robot_of;
+    use robacc_verify::study::tolerance::tolerance_bracket;
+    let design = Design::load(example("3rpr-tolerances.toml")).unwrap();
+    let robot = robot_of(&design).unwrap();
+    let base = robot.sources(&robot.default_eps(), None).unwrap();
+    let b = tolerance_bracket(&robot, &base, &design.requirements, ScaleWhat::All, 0.01).unwrap();
+    let (ok, fail) = (b.s_ok.unwrap(), b.s_fail.unwrap());
+    assert!(b.converged && ok < fail && fail - ok <= 0.01 * ok, "{b:?}");
+    // At s_ok: every requirement's certified upper bound is within its max, and samples agree.
+    let planar = planar_of(&design);
+    let sources = base.scaled(ScaleWhat::All, Real::from_f64(ok));
+    let inner: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let mut rng = Rng(99);
+    for req in &design.requirements {
+        let robacc_verify::design::Target::Poses(poses) = &req.target else {
+            panic!()
+        };
+        for p in poses {
+            let pose = [p[0], p[1], p[2]];
+            let rep = robot
+                .certify_sources(&pose, &sources, &SourceOptions::default())
+                .unwrap();
+            let m = rep.measure(req.measure).unwrap();
+            assert!(m.upper.unwrap() <= req.max.iv.inf(), "{} at s_ok", req.name);
+            let p0 = pose.map(|r| r.f);
+            let q0 = planar.ik(&p0).unwrap();
+            let idx = usize::from(req.measure == "orientation");
+            for _ in 0..400 {
+                let e = sample(&mut rng, &sources, &inner);
+                let v = errors(&planar, &p0, &q0, &e).unwrap()[idx];
+                assert!(v <= m.upper.unwrap() * (1.0 + 1e-9));
+            }
+        }
+    }
+    // At s_fail: the violating point, independently.
+    let d = b.at_fail.as_ref().unwrap();
+    let e = witness_vector(b.fail_witness.as_ref().unwrap());
+    let scaled = base.scaled(ScaleWhat::All, Real::from_f64(fail));
+    for (k, v) in e.iter().enumerate() {
+        assert!(
+            v.abs() <= scaled.radius[k].iv.inf() * (1.0 + 1e-12),
+            "outside the set"
+        );
+    }
+    let p0 = [d.pose[0], d.pose[1], d.pose[2]];
+    let q0 = planar.ik(&p0).unwrap();
+    let idx = usize::from(d.measure == "orientation");
+    let v = errors(&planar, &p0, &q0, &e).unwrap()[idx];
+    assert!(v > d.max, "the point at s_fail gives {v}, max {}", d.max);
+    assert!((v - d.lower.unwrap()).abs() <= 1e-9 * v);
+}
+
+/// Random 3-RPR designs and poses, random tolerance and clearance sizes: the certificate
+/// contains dense independent samples and its lower bound is attained (sound or refused).
+#[test]
+fn random_rpr3_designs_are_sound() {
+    let mut rng = Rng(0x7013_2026);
+    let mut certified = 0;
+    for case in 0..10 {
+        let pt = |rng: &mut Rng, r: f64, a: f64| {
+            let a = a + rng.range(-0.2, 0.2);
+            let r = r * rng.range(0.8, 1.2);
+            format!("[\"{:.6}\", \"{:.6}\"]", r * a.cos(), r * a.sin())
+        };
+        let mut text = String::from("family = \"3rpr\"\neps = \"2e-4\"\n");
+        for a in [90.0f64, 210.0, 330.0] {
+            let a = a.to_radians();
+            text.push_str(&format!(
+                "[[leg]]\nbase = {}\nplatform = {}\n",
+                pt(&mut rng, 0.35, a),
+                pt(&mut rng, 0.1, a)
+            ));
+        }
+        let tol = rng.range(1e-6, 5e-5);
+        let clear = rng.range(0.0, 2e-5);
+        text.push_str(&format!(
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"{tol:.3e}\"\n\
+             [[tolerance]]\nparameter = \"platform\"\nwithin = \"{tol:.3e}\"\n\
+             [[clearance]]\njoint = \"platform\"\nradius = \"{clear:.3e}\"\n"
+        ));
+        let design = Design::from_toml_str(&text).unwrap();
+        let Geometry::Rpr3(model) = &design.geometry else {
+            panic!()
+        };
+        let pose = [
+            Real::from_f64(rng.range(-0.1, 0.1)),
+            Real::from_f64(rng.range(-0.1, 0.1)),
+            Real::from_f64(rng.range(-0.2, 0.2)),
+        ];
+        let t = design.tolerances.as_ref().unwrap();
+        let s = Sources::new(
+            &design.default_eps(),
+            &t.params,
+            &t.within,
+            &t.joints,
+            &t.clearance,
+        );
+        let Ok(rep) = certify_sources(model, &pose, &s, &SourceOptions::default()) else {
+            continue;
+        };
+        if rep.branch.is_err() || rep.bounds.iter().any(|b| b.upper.is_none()) {
+            continue;
+        }
+        let planar = planar_of(&design);
+        let p0 = pose.map(|r| r.f);
+        let q0 = planar.ik(&p0).unwrap();
+        let inner: Vec<f64> = s.radius.iter().map(|r| r.iv.inf()).collect();
+        for _ in 0..300 {
+            let e = sample(&mut rng, &s, &inner);
+            let v = errors(&planar, &p0, &q0, &e).unwrap();
+            for (m, b) in rep.bounds.iter().enumerate() {
+                assert!(
+                    v[m] <= b.upper.unwrap() * (1.0 + 1e-9),
+                    "case {case}: {v:?} {b:?}"
+                );
+            }
+        }
+        for (m, b) in rep.bounds.iter().enumerate() {
+            let w = b.witness.as_ref().unwrap();
+            let at = errors(&planar, &p0, &q0, w).unwrap()[m];
+            assert!(
+                (at - b.lower.unwrap()).abs() <= 1e-9 * at + 1e-15,
+                "case {case}"
+            );
+        }
+        certified += 1;
+    }
+    assert!(certified >= 8, "{certified} of 10 certified");
+}
+
+/// With no tolerances or clearances the sources' bounds agree with the actuator-only
+/// certificate of the existing solver (an independent computation: corner fast path and
+/// branch and bound).
+#[test]
+fn zero_tolerances_agree_with_the_actuator_certificate() {
+    let design = Design::from_toml_str(robacc_verify::design::builtin("3rpr").unwrap()).unwrap();
+    let Geometry::Rpr3(model) = &design.geometry else {
+        panic!()
+    };
+    let s = rpr3_sources(model, "0", "0");
+    let deg = |x: &str| d(x).scaled(Real::deg());
+    let pose = [d("0.05"), d("-0.03"), deg("10")];
+    let rep = certify_sources(model, &pose, &s, &SourceOptions::default()).unwrap();
+    let robot = robacc_verify::Robot::by_name("3rpr", None).unwrap();
+    let old = robot
+        .certify(&robacc_verify::Request::new(pose, [d("2e-4"); 3]))
+        .unwrap();
+    for b in &rep.bounds {
+        let m = old.measure(b.measure.key()).unwrap();
+        let (lo, up) = (m.lower.unwrap(), m.upper.unwrap());
+        assert!(b.lower.unwrap() <= up && lo <= b.upper.unwrap());
+        assert!((b.upper.unwrap() - up).abs() <= 1e-3 * up);
+    }
+}
+
+fn err_of(text: &str) -> String {
+    Design::from_toml_str(text).unwrap_err().to_string()
+}
+
+const HEAD: &str = "robot = \"3rpr\"\n";
+
+/// Bad tolerance and clearance tables: one message naming the line, column, field and
+/// problem (and the nearest name).
+#[test]
+fn bad_tolerances_are_clear_errors() {
+    let cases = [
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"-5um\"\n",
+            "line 4, column 10: tolerance[1].within: expected a length (m, cm, mm, um) >= 0, found \"-5um\"",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"leg.2.bsae\"\nwithin = \"5um\"\n",
+            "line 3, column 13: tolerance[1].parameter: unknown parameter \"leg.2.bsae\"",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"nan\"\n",
+            "line 4, column 10: tolerance[1].within: expected a length",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"5deg\"\n",
+            "line 4, column 10: tolerance[1].within: expected a length",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"6um\"\n",
+            "line 6, column 13: tolerance[2].parameter: duplicate tolerance of \"base\" (also tolerance[1])",
+        ),
+        (
+            "[[clearance]]\njoint = \"leg.4.platform\"\nradius = \"5um\"\n",
+            "line 3, column 9: clearance[1].joint: unknown joint \"leg.4.platform\"",
+        ),
+        (
+            "[[clearance]]\njoint = \"platform\"\n",
+            "line 2, column 1: clearance[1]: missing key \"radius\"",
+        ),
+        (
+            "[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\nwidth = 1\n",
+            "line 5, column 1: tolerance[1].width: unknown key \"width\"; expected one of parameter, within",
+        ),
+    ];
+    for (body, want) in cases {
+        let e = err_of(&format!("{HEAD}{body}"));
+        assert!(e.starts_with(want), "{e}\n  wanted: {want}");
+    }
+    let e = err_of(&format!(
+        "{HEAD}[[tolerance]]\nparameter = \"leg.2.bsae\"\nwithin = \"5um\"\n"
+    ));
+    assert!(e.ends_with("(did you mean \"leg.2.base\"?)"), "{e}");
+    let e =
+        err_of("robot = \"agile-eye\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n");
+    assert!(
+        e.contains("not supported for the spherical-3rrr family"),
+        "{e}"
+    );
+}
+
+/// Kind defaults, parameter and component overrides; JSON gives the same design; the
+/// design written back parses to the same tolerances.
+#[test]
+fn tolerance_precedence_json_and_round_trip() {
+    let text = format!(
+        "{HEAD}[[tolerance]]\nparameter = \"leg.2.base.x\"\nwithin = \"1um\"\n\
+         [[tolerance]]\nparameter = \"base\"\nwithin = \"10um\"\n\
+         [[tolerance]]\nparameter = \"leg.2.base\"\nwithin = \"20um\"\n\
+         [[clearance]]\njoint = \"leg.3.platform\"\nradius = \"3um\"\n"
+    );
+    let d1 = Design::from_toml_str(&text).unwrap();
+    let t = d1.tolerances.as_ref().unwrap();
+    let w: Vec<f64> = t.within.iter().map(|r| r.f).collect();
+    // Components: A1 (x, y), b1 (x, y), A2, b2, A3, b3.
+    assert_eq!(
+        w,
+        [10e-6, 10e-6, 0.0, 0.0, 1e-6, 20e-6, 0.0, 0.0, 10e-6, 10e-6, 0.0, 0.0]
+    );
+    let c: Vec<f64> = t.clearance.iter().map(|r| r.f).collect();
+    assert_eq!(c, [0.0, 0.0, 3e-6]);
+    let back = Design::from_toml_str(&d1.to_toml_string()).unwrap();
+    assert_eq!(back.tolerances, d1.tolerances);
+    let json = r#"{"family": "3rpr", "leg": [
+        {"base": ["0", "0.35"], "platform": ["0", "0.1"]},
+        {"base": ["-0.3", "-0.175"], "platform": ["-0.0866", "-0.05"]},
+        {"base": ["0.3", "-0.175"], "platform": ["0.0866", "-0.05"]}],
+        "tolerance": [{"parameter": "platform", "within": "5um"}],
+        "clearance": [{"joint": "platform", "radius": "2um"}]}"#;
+    let toml =
+        "family = \"3rpr\"\n[[leg]]\nbase = [\"0\", \"0.35\"]\nplatform = [\"0\", \"0.1\"]\n\
+        [[leg]]\nbase = [\"-0.3\", \"-0.175\"]\nplatform = [\"-0.0866\", \"-0.05\"]\n\
+        [[leg]]\nbase = [\"0.3\", \"-0.175\"]\nplatform = [\"0.0866\", \"-0.05\"]\n\
+        [[tolerance]]\nparameter = \"platform\"\nwithin = \"5um\"\n\
+        [[clearance]]\njoint = \"platform\"\nradius = \"2um\"\n";
+    assert_eq!(
+        Design::from_json_str(json).unwrap(),
+        Design::from_toml_str(toml).unwrap()
+    );
+}
+
+fn run_cli(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_robacc-verify"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// `pose` and `tolerance` on the example: JSON fields and exit codes; bad input exits 2
+/// with one line naming the field and nothing on stdout.
+#[test]
+fn command_line_pose_tolerance_and_errors() {
+    let file = "examples/designs/3rpr-tolerances.toml";
+    let (code, out, _) = run_cli(&[
+        "pose",
+        "--robot",
+        file,
+        "--pose",
+        "0.05,-0.03,10deg",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["schema"], "robacc-verify/pose-sources/1");
+    let m = &v["measures"][0];
+    assert_eq!(
+        (m["key"].as_str(), m["status"].as_str()),
+        (Some("position"), Some("certified"))
+    );
+    let shares = m["breakdown"]["shares"].as_array().unwrap();
+    let names: Vec<&str> = shares
+        .iter()
+        .map(|s| s["source"].as_str().unwrap())
+        .collect();
+    assert_eq!(names[0], "joints");
+    assert_eq!(names[names.len() - 1], "clearances");
+    assert_eq!(names.len(), 8);
+    // Each share is at most the first order of all together; the upper bound is the first
+    // order plus the remainder.
+    let fo = m["breakdown"]["first_order"].as_f64().unwrap();
+    let rem = m["breakdown"]["remainder"].as_f64().unwrap();
+    assert!(shares
+        .iter()
+        .all(|s| s["first_order"].as_f64().unwrap() <= fo));
+    assert!((fo + rem - m["upper"].as_f64().unwrap()).abs() <= 1e-12 * fo);
+    // The same file without its tolerances: the actuator-only report.
+    let (code, out, _) = run_cli(&[
+        "pose",
+        "--robot",
+        file,
+        "--pose",
+        "0.05,-0.03,10deg",
+        "--no-tolerances",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["measures"]["position"]["upper"].as_f64().unwrap() < fo);
+    // tolerance: a converged bracket.
+    let (code, out, _) = run_cli(&["tolerance", file, "--format", "json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (ok, fail) = (v["s_ok"].as_f64().unwrap(), v["s_fail"].as_f64().unwrap());
+    assert!(ok < fail && fail - ok <= 0.01 * ok && v["converged"] == true);
+    // Bad input.
+    let dir = std::env::temp_dir().join(format!("robacc-tol-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "robot = \"3rpr\"\n[[clearance]]\njoint = \"platform\"\nradius = \"-1um\"\n",
+    )
+    .unwrap();
+    let bad = bad.to_str().unwrap();
+    for args in [
+        vec!["pose", "--robot", bad, "--pose", "0,0,0"],
+        vec!["tolerance", bad],
+        vec!["check", bad],
+    ] {
+        let (code, out, err) = run_cli(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty());
+        assert!(
+            err.contains("bad.toml:4:10: clearance[1].radius: expected a length (m, cm, mm, um) >= 0, found \"-1um\""),
+            "{err}"
+        );
+    }
+    let (code, _, err) = run_cli(&["tolerance", file, "--rel", "NaN"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--rel"), "{err}");
+    let (code, _, err) = run_cli(&["tolerance", file, "--ratio", "1,0,1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--ratio"), "{err}");
+    // A region requirement with tolerances is refused, not decided without them.
+    let region = dir.join("region.toml");
+    std::fs::write(
+        &region,
+        "robot = \"3rpr\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n\
+         [[requirement]]\nname = \"r\"\nmeasure = \"position\"\nmax = \"1mm\"\n\
+         region = \"disk:10mm\"\nphi = \"0deg\"\n",
+    )
+    .unwrap();
+    let (code, _, err) = run_cli(&["check", region.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("`poses` targets only"), "{err}");
+    let (code, _, err) = run_cli(&["tolerance", region.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
