@@ -651,5 +651,19 @@ fn command_line_pose_tolerance_and_errors() {
     assert!(err.contains("`poses` targets only"), "{err}");
     let (code, _, err) = run_cli(&["tolerance", region.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
+    // `region` and `path` refuse a design with tolerances (an actuator-only bound would not
+    // be its accuracy).
+    for args in [
+        vec!["region", "--robot", file, "--region", "disk:10mm"],
+        vec!["path", "--robot", file, "--line", "0,0,0..10mm,0,0"],
+    ] {
+        let (code, out, err) = run_cli(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty());
+        assert!(
+            err.contains("--robot") && err.contains("[[tolerance]]"),
+            "{err}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

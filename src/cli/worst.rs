@@ -147,6 +147,19 @@ fn robot_of(c: &Common) -> Result<Robot, InputError> {
         };
         InputError::new(arg, e)
     })?;
+    if robot
+        .design()
+        .and_then(|d| d.tolerances.as_ref())
+        .is_some_and(|t| t.any())
+    {
+        // A study without them would not be the design's accuracy: refuse rather than ignore.
+        return Err(InputError::new(
+            "--robot",
+            "the design's [[tolerance]] and [[clearance]] tables are not supported by `region` \
+             and `path` yet (use `pose` or `check` with a list of poses, or a copy of the file \
+             without them for the actuator errors alone)",
+        ));
+    }
     if robot.dof() != 3 {
         return Err(InputError::new(
             "--robot",
