@@ -778,28 +778,25 @@ fn region_bounds_the_map_and_dense_samples_and_its_witness_is_reproduced() {
     check_witnesses(&robot, &s, &r);
 }
 
-/// The monotonicity test in the pose: on a disk near the 3-RPR's Type 2 circle, where the
-/// error grows steeply toward it, cells are set aside as holding no maximiser, and the set's
-/// upper bound still holds every dense independent sample, those on the boundary arc (where
-/// the maximum is) and at both ends of the φ range included (the test of the sign itself is
-/// `monotonicity_proves_true_directions_only`).
-#[test]
-fn monotonicity_sets_aside_cells_without_the_maximum() {
+/// The 3-RPR study of the disk of 10 mm around (0, −0.2 m) with `phi` (rad) against dense
+/// independent samples: poses on its circle at the ends and middle of the φ range and at
+/// random inside, joint offsets at the box's corners and one inside. Every sample below the
+/// upper bound; the bounds near the sampled maximum (within 5 %: a loose bound would hide a
+/// cell wrongly left out). Returns the report.
+fn near_circle_disk_against_samples(phi: [f64; 2], gap: f64) -> WorstReport {
     let robot = Robot::by_name("3rpr", None).unwrap();
     let region = Region::parse("disk:0.01@0,-0.2").unwrap();
-    let phi1 = 2f64.to_radians();
     let s = spec(
         PoseSet::Planar {
             region: region.clone(),
-            phi: [Real::from_f64(0.0), Real::from_f64(phi1)],
+            phi: phi.map(Real::from_f64),
         },
         &robot,
-        1e-3,
+        gap,
         3000,
     );
     let r = certify_worst(&robot, &s).unwrap();
     assert!(r.failed.is_empty(), "{:?}", r.failed);
-    assert!(r.discarded > 0, "no cell set aside");
     let errors = independent(&robot);
     let eps = eps_f(&robot);
     let mut rng = Rng(0xd15c);
@@ -807,22 +804,19 @@ fn monotonicity_sets_aside_cells_without_the_maximum() {
     for j in 0..120 {
         let a = j as f64 * std::f64::consts::TAU / 120.0;
         let rr = 0.01 * (1.0 - 1e-9);
-        for phi in [0.0, 0.5 * phi1, phi1] {
-            poses.push([rr * a.cos(), -0.2 + rr * a.sin(), phi]);
+        for f in [phi[0], 0.5 * (phi[0] + phi[1]), phi[1]] {
+            poses.push([rr * a.cos(), -0.2 + rr * a.sin(), f]);
         }
     }
-    for _ in 0..40 {
-        let p = loop {
-            let p = [
-                rng.range(-0.01, 0.01),
-                rng.range(-0.21, -0.19),
-                rng.range(0.0, phi1),
-            ];
-            if region.contains(p[0], p[1]) {
-                break p;
-            }
-        };
-        poses.push(p);
+    while poses.len() < 400 {
+        let p = [
+            rng.range(-0.01, 0.01),
+            rng.range(-0.21, -0.19),
+            rng.range(phi[0], phi[1]),
+        ];
+        if region.contains(p[0], p[1]) {
+            poses.push(p);
+        }
     }
     let mut top = [0.0f64; 2];
     for p in &poses {
@@ -836,7 +830,6 @@ fn monotonicity_sets_aside_cells_without_the_maximum() {
         }
     }
     for (i, m) in r.measures.iter().enumerate() {
-        // The bound is near the sampled maximum (the test would not notice a loose bound).
         let (l, u) = (m.lower.unwrap(), m.upper.unwrap());
         assert!(
             l <= top[i] * (1.0 + SLACK) && u <= top[i] * 1.05,
@@ -844,6 +837,18 @@ fn monotonicity_sets_aside_cells_without_the_maximum() {
             top[i]
         );
     }
+    r
+}
+
+/// The monotonicity test in the pose: on a disk near the 3-RPR's Type 2 circle, where the
+/// error grows steeply toward it, cells are set aside as holding no maximiser, and the set's
+/// upper bound still holds every dense independent sample, those on the boundary arc (where
+/// the maximum is) and at both ends of the φ range included (the test of the sign itself is
+/// `monotonicity_proves_true_directions_only`).
+#[test]
+fn monotonicity_sets_aside_cells_without_the_maximum() {
+    let r = near_circle_disk_against_samples([0.0, 2f64.to_radians()], 1e-3);
+    assert!(r.discarded > 0, "no cell set aside");
 }
 
 /// Faces: on a disk near the 3-RPR's Type 2 circle with φ ∈ [2°, 4°] the maximum is on the
@@ -854,64 +859,8 @@ fn monotonicity_sets_aside_cells_without_the_maximum() {
 /// in `study/worst/cells.rs`).
 #[test]
 fn faces_of_the_set_keep_the_maximum() {
-    let robot = Robot::by_name("3rpr", None).unwrap();
-    let region = Region::parse("disk:0.01@0,-0.2").unwrap();
-    let (phi0, phi1) = (2f64.to_radians(), 4f64.to_radians());
-    let s = spec(
-        PoseSet::Planar {
-            region: region.clone(),
-            phi: [Real::from_f64(phi0), Real::from_f64(phi1)],
-        },
-        &robot,
-        1e-2,
-        3000,
-    );
-    let r = certify_worst(&robot, &s).unwrap();
-    assert!(r.failed.is_empty(), "{:?}", r.failed);
+    let r = near_circle_disk_against_samples([2f64.to_radians(), 4f64.to_radians()], 1e-2);
     assert!(r.faces > 0, "no cell reduced to a face");
-    let errors = independent(&robot);
-    let eps = eps_f(&robot);
-    let mut rng = Rng(0xface);
-    let mut poses = Vec::new();
-    for j in 0..120 {
-        let a = j as f64 * std::f64::consts::TAU / 120.0;
-        let rr = 0.01 * (1.0 - 1e-9);
-        for phi in [phi0, 0.5 * (phi0 + phi1), phi1] {
-            poses.push([rr * a.cos(), -0.2 + rr * a.sin(), phi]);
-        }
-    }
-    for _ in 0..30 {
-        let p = loop {
-            let p = [
-                rng.range(-0.01, 0.01),
-                rng.range(-0.21, -0.19),
-                rng.range(phi0, phi1),
-            ];
-            if region.contains(p[0], p[1]) {
-                break p;
-            }
-        };
-        poses.push(p);
-    }
-    let mut top = [0.0f64; 2];
-    for p in &poses {
-        for t in box_points(&eps, 0, 0, 1, &mut rng) {
-            let e = errors(p, &t).unwrap();
-            for i in 0..2 {
-                top[i] = top[i].max(e[i]);
-                let u = r.measures[i].upper.unwrap();
-                assert!(e[i] <= u * (1.0 + SLACK), "{p:?} {t:?}: {:e} > {u:e}", e[i]);
-            }
-        }
-    }
-    for (i, m) in r.measures.iter().enumerate() {
-        let (l, u) = (m.lower.unwrap(), m.upper.unwrap());
-        assert!(
-            l <= top[i] * (1.0 + SLACK) && u <= top[i] * 1.05,
-            "{m:?} vs {:e}",
-            top[i]
-        );
-    }
 }
 
 #[test]
