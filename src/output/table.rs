@@ -661,7 +661,7 @@ pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
         .map(|p| format_sig(*p, 10, Round::Nearest))
         .collect();
     out.push_str(&format!(
-        "robot: {}   pose (SI): ({})   all error sources\n",
+        "robot: {}   pose (SI): ({})\nall error sources:\n",
         r.robot,
         pose.join(", ")
     ));
