@@ -1410,26 +1410,15 @@ fn map_takes_a_design_file_and_agrees_with_pose() {
         "the hexapod is refused",
     );
     r.check(!dir.exists(), "nothing written");
-    for args in [
-        &["region", "--robot", "hexapod", "--region", "disk:1mm"][..],
-        &[
-            "path",
-            "--robot",
-            "hexapod",
-            "--line",
-            "0,0,0.5,0,0,0..0,0,0.5,0,0,1deg",
-        ][..],
-    ] {
-        let r = run(args);
-        r.expect_code(2);
-        r.check(
-            r.stderr().contains(
-                "error: --robot: robot hexapod (gough-stewart) has 6 joints: region and path \
-                 studies are for the planar and spherical (3-DOF) families for now",
-            ),
-            "the hexapod is refused naming --robot",
-        );
-    }
+    // Its region and path studies take six-coordinate sets (tests/hexapod_sets.rs); a planar
+    // region is refused naming --region.
+    let r = run(&["region", "--robot", "hexapod", "--region", "disk:1mm"]);
+    r.expect_code(2);
+    r.check(
+        r.stderr()
+            .contains("error: --region: region \"disk:1mm\": expected box:x0,x1,y0,y1,z0,z1"),
+        "a disk is refused for the hexapod, naming --region",
+    );
 }
 
 /// `Robot::by_name` does not offer design files, `Robot::resolve` does; both name the nearest
@@ -1505,14 +1494,15 @@ fn help_is_current_and_fits_100_columns() {
             "region",
             &[
                 "or a design file",
-                "The hexapod",
+                "box:x0,x1,y0,y1,z0,z1",
+                "--orientation phi,theta,sigma",
                 "one value for every joint or one per joint",
                 "one sign per leg",
             ],
         ),
         (
             "path",
-            &["or a design file", "The hexapod", "one sign per leg"],
+            &["or a design file", "x,y,z,phi,theta,sigma", "one sign per leg"],
         ),
         (
             "check",

@@ -115,7 +115,7 @@ fn independent(robot: &Robot, p: &[f64; 3], t: &[f64; 3]) -> [f64; 2] {
 fn study(robot: &Robot, set: PoseSet, gap: f64, cells: usize) -> WorstReport {
     let spec = WorstSpec {
         set,
-        eps: robot.default_eps_n::<3>().unwrap(),
+        eps: robot.default_eps(),
         gap,
         options: Options {
             max_boxes: cells,
@@ -150,7 +150,9 @@ fn check(
         if !(0..3).all(|k| w.offsets[k].abs() <= eps[k]) {
             return Err(format!("{}: offsets outside the box {w:?}", m.key));
         }
-        let e = independent(robot, &w.pose, &w.offsets)[i];
+        let pose: [f64; 3] = w.pose.as_slice().try_into().unwrap();
+        let offsets: [f64; 3] = w.offsets.as_slice().try_into().unwrap();
+        let e = independent(robot, &pose, &offsets)[i];
         if !(w.value <= e * (1.0 + SLACK)) {
             return Err(format!(
                 "{}: lower {:e} above the independent error {e:e} at the witness",
@@ -401,6 +403,7 @@ fn property_paths_between_decimal_vertices() {
                 .iter()
                 .map(|t| t.clone().map(|s| Real::decimal(&s).unwrap()))
                 .collect();
+            let vertices = vertices.iter().map(|v| v.to_vec()).collect();
             let rep = study(&robot, PoseSet::Path { vertices }, 1e-2, 30);
             check(&robot, &rep, &|w| {
                 let Some(PathPosition { segment, fraction }) = w.along.clone() else {

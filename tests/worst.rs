@@ -639,7 +639,7 @@ fn wide_pose_cells_bound_dense_samples_agile_eye() {
 fn spec(set: PoseSet, robot: &Robot, gap: f64, cells: usize) -> WorstSpec {
     WorstSpec {
         set,
-        eps: robot.default_eps_n::<3>().unwrap(),
+        eps: robot.default_eps(),
         gap,
         options: Options {
             max_boxes: cells,
@@ -675,14 +675,21 @@ fn check_witnesses(robot: &Robot, s: &WorstSpec, r: &WorstReport) {
             }
             PoseSet::Path { vertices } => {
                 let at = w.along.as_ref().expect("along");
-                assert_eq!(path_pose(vertices, at), Some(w.pose), "{w:?}");
-                assert_eq!(path_pose_exact(vertices, at), Some(w.exact), "{w:?}");
+                assert_eq!(path_pose(vertices, at), Some(w.pose.clone()), "{w:?}");
+                assert_eq!(path_pose_exact(vertices, at), Some(w.exact.clone()), "{w:?}");
             }
+            PoseSet::Spatial { .. } => unreachable!("three-coordinate robots only"),
         }
+        let exact: [Real; 3] = w.exact.as_slice().try_into().unwrap();
+        let eps3: [Real; 3] = s.eps.as_slice().try_into().unwrap();
+        let (pose, offsets): ([f64; 3], [f64; 3]) = (
+            w.pose.as_slice().try_into().unwrap(),
+            w.offsets.as_slice().try_into().unwrap(),
+        );
         let eps = eps_f(robot);
         assert!((0..3).all(|k| w.offsets[k].abs() <= eps[k]), "{w:?}");
         // Re-certified as a point pose: the witness value is reproduced...
-        let mut req = Request::new(w.exact, s.eps);
+        let mut req = Request::new(exact, eps3);
         req.options.rel_tol = s.gap / 8.0;
         req.options.max_boxes = 20_000;
         req.options.direction_diagnostic = false;
@@ -691,7 +698,7 @@ fn check_witnesses(robot: &Robot, s: &WorstSpec, r: &WorstReport) {
         let pm = &rep.measures[i];
         assert_eq!(pm.lower, Some(w.value), "{}", m.key);
         // ... and the independent error at the witness (pose, offsets) matches it.
-        let e = independent(robot)(&w.pose, &w.offsets).expect("independent DK")[i];
+        let e = independent(robot)(&pose, &offsets).expect("independent DK")[i];
         assert!(
             (e - w.value).abs() <= 1e-8 * w.value,
             "{}: independent {e:e} vs witness {:e}",

@@ -21,24 +21,24 @@ Certify the worst case over a whole region of nominal poses: guaranteed bounds
 [lower, upper] on each measure's maximum over every nominal pose of the region and every
 actuator error |q_i - q0_i| <= eps_i, with the worst pose and joint errors found (the
 witness of lower). Planar robots: --region (disk:R[@x,y], box:x0,x1,y0,y1, polygon:x,y;...)
-and --phi a..b; spherical robots: --theta-max and --sigma a..b (phi over [0, 360)). Parts of
-the region where the assembly branch or the absence of singularities cannot be proved are
-reported with their extent; no bound is claimed for them (status not certified). Not for
-the hexapod (six joints) yet: `check` takes lists of its poses.";
+and --phi a..b; spherical robots: --theta-max and --sigma a..b (phi over [0, 360)); robots of
+six pose coordinates (hexapod, gough-stewart): --region box:x0,x1,y0,y1,z0,z1 (x0 = x1 for
+one value) with --orientation phi,theta,sigma (default 0,0,0) or --theta-max and --sigma.
+Parts of the region where the assembly branch or the absence of singularities cannot be
+proved are reported with their extent; no bound is claimed for them (status not certified).";
 
 pub const PATH_ABOUT: &str = "\
 Certify the worst case along a continuous path of nominal poses: a polyline given as a CSV
 file (--path: a header naming the pose coordinates, e.g. x,y,phi, then one vertex per line,
 values with optional units) or one segment (--line POSE..POSE, poses written as for
-`pose --pose`). The witness says where along the path (segment and fraction). Not for the
-hexapod (six joints) yet: `check` takes lists of its poses.";
+`pose --pose`; six coordinates x,y,z,phi,theta,sigma for the hexapod). The witness says
+where along the path (segment and fraction).";
 
 /// Flags shared by `region` and `path`.
 #[derive(Args, Debug)]
 pub struct Common {
-    /// Robot: a built-in name (3rpr, 3prr, agile-eye; see `robots list`) or a design file (a
-    /// path ending in .toml or .json) of a planar or spherical family. The hexapod (six
-    /// joints) has no region or path study yet: use `check` with a list of poses.
+    /// Robot: a built-in name (3rpr, 3prr, agile-eye, hexapod; see `robots list`) or a design
+    /// file (a path ending in .toml or .json).
     #[arg(long, value_name = "NAME|FILE")]
     robot: String,
 
@@ -88,20 +88,27 @@ pub struct RegionArgs {
     #[command(flatten)]
     common: Common,
 
-    /// Planar robots: the positions (disk:R[@x,y], box:x0,x1,y0,y1, polygon:x,y;x,y;...).
+    /// The positions. Planar robots: disk:R[@x,y], box:x0,x1,y0,y1 or polygon:x,y;x,y;...;
+    /// six-coordinate robots: box:x0,x1,y0,y1,z0,z1 (x0 = x1 for one value).
     #[arg(long, value_name = "REGION", allow_hyphen_values = true)]
     region: Option<String>,
+
+    /// Six-coordinate robots: one orientation phi,theta,sigma (Tilt-and-Torsion angles, e.g.
+    /// 0,5deg,0). [default: 0,0,0; or a cap with --theta-max]
+    #[arg(long, value_name = "PHI,THETA,SIGMA", allow_hyphen_values = true)]
+    orientation: Option<String>,
 
     /// Planar robots: the orientation range a..b (or one angle), every value from a to b (a
     /// list of layers a,b is for `map`). [default: 0]
     #[arg(long, value_name = "A..B", allow_hyphen_values = true)]
     phi: Option<String>,
 
-    /// Spherical robots: the largest tilt theta (e.g. 60deg).
+    /// Spherical and six-coordinate robots: the largest tilt theta (e.g. 60deg).
     #[arg(long = "theta-max", value_name = "ANGLE")]
     theta_max: Option<String>,
 
-    /// Spherical robots: the torsion range a..b (or one angle). [default: 0]
+    /// Spherical and six-coordinate robots: the torsion range a..b (or one angle), with
+    /// --theta-max. [default: 0]
     #[arg(long, value_name = "A..B", allow_hyphen_values = true)]
     sigma: Option<String>,
 }
@@ -128,6 +135,8 @@ fn set_arg(e: &SetError) -> &'static str {
         ("phi", "--phi"),
         ("sigma", "--sigma"),
         ("theta_max", "--theta-max"),
+        ("orientation", "--orientation"),
+        ("give either an orientation", "--orientation"),
         ("robot ", "--robot"),
     ] {
         if t.starts_with(needle) {
@@ -137,8 +146,8 @@ fn set_arg(e: &SetError) -> &'static str {
     "--region"
 }
 
-/// The robot, a built-in name or a design file; the studies are for the 3-DOF families, so a
-/// robot with another number of joints is refused here, naming `--robot`.
+/// The robot, a built-in name or a design file (one with tolerances is refused, naming
+/// `--robot`).
 fn robot_of(c: &Common) -> Result<Robot, InputError> {
     let robot = Robot::resolve(c.robot.trim(), c.working_mode.as_deref()).map_err(|e| {
         let arg = match e {
@@ -160,41 +169,13 @@ fn robot_of(c: &Common) -> Result<Robot, InputError> {
              without them for the actuator errors alone)",
         ));
     }
-    if robot.dof() != 3 {
-        return Err(InputError::new(
-            "--robot",
-            format!(
-                "robot {} ({}) has {} joints: region and path studies are for the planar and \
-                 spherical (3-DOF) families for now; for it use `pose`, or `check` with a list \
-                 of poses",
-                robot.name(),
-                robot.family(),
-                robot.dof()
-            ),
-        ));
-    }
     Ok(robot)
-}
-
-/// The three values of a 3-joint robot (the worst-case studies are for those for now).
-fn three<T: Copy>(v: Vec<T>, arg: &'static str, robot: &Robot) -> Result<[T; 3], InputError> {
-    <[T; 3]>::try_from(v).map_err(|v| {
-        InputError::new(
-            arg,
-            format!(
-                "robot {} has {} joints; region and path studies are for robots of three \
-                 joints for now",
-                robot.name(),
-                v.len()
-            ),
-        )
-    })
 }
 
 fn spec_of(c: &Common, robot: &Robot, set: PoseSet) -> Result<WorstSpec, InputError> {
     let eps = match &c.eps {
-        Some(t) => three(parse_eps(robot, t)?, "--eps", robot)?,
-        None => three(robot.default_eps(), "--robot", robot)?,
+        Some(t) => parse_eps(robot, t)?,
+        None => robot.default_eps(),
     };
     let gap = parse_number(&c.gap, "--gap", "a finite number in (0, 1)", |x| {
         x > 0.0 && x < 1.0
@@ -267,12 +248,13 @@ fn outcome_of(r: &WorstReport) -> Outcome {
 /// `region`.
 pub fn run_region(a: &RegionArgs) -> Result<Outcome, Failure> {
     let robot = robot_of(&a.common)?;
-    let set = PoseSet::from_texts(
+    let set = PoseSet::from_texts_oriented(
         &robot,
         a.region.as_deref(),
         a.phi.as_deref(),
         a.theta_max.as_deref(),
         a.sigma.as_deref(),
+        a.orientation.as_deref(),
     )
     .map_err(|e| InputError::new(set_arg(&e), e))?;
     let spec = spec_of(&a.common, &robot, set)?;
@@ -294,8 +276,8 @@ pub fn run_path(a: &PathArgs) -> Result<Outcome, Failure> {
                 InputError::new("--line", format!("expected POSE..POSE, got {line:?}"))
             })?;
             let rename = |e: InputError| InputError::new("--line", e.message);
-            let p = three(parse_pose(&robot, p).map_err(rename)?, "--line", &robot)?;
-            let q = three(parse_pose(&robot, q).map_err(rename)?, "--line", &robot)?;
+            let p = parse_pose(&robot, p).map_err(rename)?;
+            let q = parse_pose(&robot, q).map_err(rename)?;
             vec![p, q]
         }
         _ => {

@@ -377,8 +377,8 @@ pub(crate) fn offsets_text(offset: &[f64], eps: &[f64]) -> String {
 }
 
 /// The extent of a failed part: `x ∈ [a, b] mm, y ∈ …`.
-fn extent_text(e: &[[f64; 2]; 3], labels: &[&str], is_angle: &[bool]) -> String {
-    let v: Vec<String> = (0..3)
+fn extent_text(e: &[[f64; 2]], labels: &[&str], is_angle: &[bool]) -> String {
+    let v: Vec<String> = (0..e.len().min(labels.len()))
         .map(|k| {
             let (s, u) = if is_angle[k] {
                 (180.0 / std::f64::consts::PI, "°")

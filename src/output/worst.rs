@@ -10,7 +10,7 @@ use crate::arith::interval::Interval;
 use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
 use crate::output::table::{format_sig, Round};
-use crate::sets::PoseSet;
+use crate::sets::{Orientation, PoseSet};
 use crate::solve::bnb::Status;
 use crate::study::worst::{WorstReport, WorstSpec};
 
@@ -57,29 +57,48 @@ fn set_json(robot: &Robot, set: &PoseSet) -> Value {
             "kind": "polar", "theta_max": theta_max.f, "phi": [0.0, std::f64::consts::TAU],
             "sigma": sigma.map(|r| r.f),
         }),
+        PoseSet::Spatial {
+            position,
+            orientation,
+        } => {
+            let mut pos = serde_json::Map::new();
+            for (k, l) in ["x", "y", "z"].iter().enumerate() {
+                pos.insert(l.to_string(), json!(position[k].map(|r| r.f)));
+            }
+            let o = match orientation {
+                Orientation::Fixed(a) => json!({
+                    "kind": "fixed", "phi": a[0].f, "theta": a[1].f, "sigma": a[2].f,
+                }),
+                Orientation::Cap { theta_max, sigma } => json!({
+                    "kind": "cap", "theta_max": theta_max.f,
+                    "phi": [0.0, std::f64::consts::TAU], "sigma": sigma.map(|r| r.f),
+                }),
+            };
+            json!({"kind": "spatial", "position": pos, "orientation": o})
+        }
         PoseSet::Path { vertices } => {
             let labels = robot.pose_labels();
             let v: Vec<Value> = vertices
                 .iter()
-                .map(|p| pose_json(&labels, &p.map(|r| r.f)))
+                .map(|p| pose_json(&labels, &p.iter().map(|r| r.f).collect::<Vec<f64>>()))
                 .collect();
             json!({"kind": "path", "vertices": v})
         }
     }
 }
 
-fn pose_json(labels: &[&str], p: &[f64; 3]) -> Value {
+fn pose_json(labels: &[&str], p: &[f64]) -> Value {
     let mut m = serde_json::Map::new();
-    for k in 0..3 {
+    for k in 0..labels.len().min(p.len()) {
         m.insert(labels[k].to_string(), json!(p[k]));
     }
     Value::Object(m)
 }
 
 /// The enclosure of the exact pose a certificate was made at, per coordinate `[lo, hi]`.
-fn enclosure_json(labels: &[&str], p: &[Real; 3]) -> Value {
+fn enclosure_json(labels: &[&str], p: &[Real]) -> Value {
     let mut m = serde_json::Map::new();
-    for k in 0..3 {
+    for k in 0..labels.len().min(p.len()) {
         m.insert(labels[k].to_string(), json!([p[k].iv.inf(), p[k].iv.sup()]));
     }
     Value::Object(m)
@@ -91,7 +110,9 @@ fn enclosure_json(labels: &[&str], p: &[Real; 3]) -> Value {
 /// { "schema": "robacc-verify/region/1", "version", "design", "robot", "working_mode",
 ///   "units": {"pose": {"x": "m", ..}, "joints": [..], "measures": {"position": "m", ..}},
 ///   "set": {"kind": "planar", "region", "phi"} | {"kind": "polar", "theta_max", "phi",
-///          "sigma"} | {"kind": "path", "vertices": [{"x": .., ..}, ..]},
+///          "sigma"} | {"kind": "spatial", "position": {"x": [a, b], "y", "z"},
+///          "orientation": {"kind": "fixed", "phi", "theta", "sigma"} | {"kind": "cap",
+///          "theta_max", "phi", "sigma"}} | {"kind": "path", "vertices": [{"x": .., ..}, ..]},
 ///   "eps": [..], "gap": 1e-4, "status": "certified" | "budget_exhausted" | "not_certified",
 ///   "measures": {"<key>": {"unit", "lower", "upper", "gap", "rel_gap", "status", "reason",
 ///       "witness": {"pose": {"x": ..}, "pose_enclosure": {"x": [lo, hi], ..},
@@ -157,8 +178,8 @@ pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
         .iter()
         .map(|f| {
             let mut e = serde_json::Map::new();
-            for k in 0..3 {
-                e.insert(labels[k].to_string(), json!(f.extent[k]));
+            for (l, x) in labels.iter().zip(&f.extent) {
+                e.insert(l.to_string(), json!(x));
             }
             json!({
                 "extent": e,
@@ -260,6 +281,39 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
             format_sig(sigma[0].f.to_degrees(), 6, Round::Nearest),
             format_sig(sigma[1].f.to_degrees(), 6, Round::Nearest)
         ),
+        PoseSet::Spatial {
+            position,
+            orientation,
+        } => {
+            let mm = |r: &Real| format_sig(r.f * 1e3, 6, Round::Nearest);
+            let deg = |r: &Real| format_sig(r.f.to_degrees(), 6, Round::Nearest);
+            let ranges: Vec<String> = ["x", "y", "z"]
+                .iter()
+                .zip(position)
+                .map(|(l, r)| {
+                    if r[0] == r[1] {
+                        format!("{l} {} mm", mm(&r[0]))
+                    } else {
+                        format!("{l} {}..{} mm", mm(&r[0]), mm(&r[1]))
+                    }
+                })
+                .collect();
+            let o = match orientation {
+                Orientation::Fixed(a) => format!(
+                    "orientation (phi, theta, sigma) = ({}, {}, {}) deg",
+                    deg(&a[0]),
+                    deg(&a[1]),
+                    deg(&a[2])
+                ),
+                Orientation::Cap { theta_max, sigma } => format!(
+                    "theta <= {} deg, phi 0..360 deg, sigma {}..{} deg",
+                    deg(theta_max),
+                    deg(&sigma[0]),
+                    deg(&sigma[1])
+                ),
+            };
+            format!("{}, {o}", ranges.join(", "))
+        }
         PoseSet::Path { vertices } => {
             let (n, s) = (vertices.len(), vertices.len().saturating_sub(1));
             format!(
@@ -317,7 +371,7 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
     out.push('\n');
     for m in &r.measures {
         if let Some(w) = &m.witness {
-            let p: Vec<String> = (0..3)
+            let p: Vec<String> = (0..labels.len().min(w.pose.len()))
                 .map(|k| format!("{} {}", labels[k], coord(w.pose[k], angles[k])))
                 .collect();
             let along = w.along.as_ref().map_or(String::new(), |a| {
@@ -367,7 +421,7 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
             2,
         ));
         for f in r.failed.iter().take(5) {
-            let e: Vec<String> = (0..3)
+            let e: Vec<String> = (0..labels.len().min(f.extent.len()))
                 .map(|k| {
                     format!(
                         "{} {}..{}",

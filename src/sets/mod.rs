@@ -53,11 +53,36 @@ pub enum PoseSet {
         /// The torsion range (rad); `sigma[0] == sigma[1]`: the single torsion `sigma[0]`.
         sigma: [Real; 2],
     },
+    /// Six-coordinate robots (the hexapod, `gough-stewart` designs): positions `(x, y, z)` in
+    /// a box (each range `[a, b]`, a single value when `a == b`) and an orientation (fixed,
+    /// or a Tilt-and-Torsion cap).
+    Spatial {
+        /// The ranges of `x`, `y`, `z` (m); `[a, a]` (the same [`Real`]) is the value `a`.
+        position: [[Real; 2]; 3],
+        /// The orientations.
+        orientation: Orientation,
+    },
     /// A polyline in pose space: straight segments between consecutive vertices (the robot's
-    /// user-facing pose coordinates), at least two vertices.
+    /// user-facing pose coordinates, one value per coordinate), at least two vertices.
     Path {
-        /// The vertices (exact values).
-        vertices: Vec<[Real; 3]>,
+        /// The vertices (exact values), each with as many coordinates as the robot's pose.
+        vertices: Vec<Vec<Real>>,
+    },
+}
+
+/// The orientations of a [`PoseSet::Spatial`] set, in the robot's Tilt-and-Torsion angles
+/// `(φ, θ, σ)` (azimuth, tilt, torsion).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Orientation {
+    /// One orientation `(φ, θ, σ)` (rad).
+    Fixed([Real; 3]),
+    /// Every orientation with tilt `θ ≤ theta_max`, any azimuth `φ` and torsion
+    /// `σ ∈ [sigma[0], sigma[1]]`.
+    Cap {
+        /// Largest tilt (rad), in `(0, π)`.
+        theta_max: Real,
+        /// The torsion range (rad); `sigma[0] == sigma[1]`: the single torsion `sigma[0]`.
+        sigma: [Real; 2],
     },
 }
 
@@ -66,7 +91,10 @@ impl PoseSet {
     /// write it: planar robots take `region` (`disk:R[@x,y]`, `box:x0,x1,y0,y1`,
     /// `polygon:x,y;...`) and `phi` (`a..b` or a single angle; default `0`); spherical
     /// robots take `theta_max` (an angle) and `sigma` (`a..b` or a single angle; default
-    /// `0`). Angles and lengths take the usual unit suffixes.
+    /// `0`). Six-coordinate robots take `region` as `box:x0,x1,y0,y1,z0,z1` (`a..a` ranges:
+    /// write `x0 = x1` for one value) and either `orientation` (`φ,θ,σ`, one orientation;
+    /// default `0,0,0`) or `theta_max` and `sigma` (a Tilt-and-Torsion cap). Angles and
+    /// lengths take the usual unit suffixes.
     pub fn from_texts(
         robot: &impl PoseCoordinates,
         region: Option<&str>,
@@ -74,8 +102,30 @@ impl PoseSet {
         theta_max: Option<&str>,
         sigma: Option<&str>,
     ) -> Result<PoseSet, SetError> {
+        PoseSet::from_texts_oriented(robot, region, phi, theta_max, sigma, None)
+    }
+
+    /// [`PoseSet::from_texts`] with the fixed orientation of a six-coordinate robot's set
+    /// (`φ,θ,σ`; refused for other robots).
+    pub fn from_texts_oriented(
+        robot: &impl PoseCoordinates,
+        region: Option<&str>,
+        phi: Option<&str>,
+        theta_max: Option<&str>,
+        sigma: Option<&str>,
+        orientation: Option<&str>,
+    ) -> Result<PoseSet, SetError> {
         let angles = robot.pose_is_angle();
         let spec = SetError::Spec;
+        if angles == [false, false, false, true, true, true] {
+            return spatial_from_texts(robot, region, phi, theta_max, sigma, orientation);
+        }
+        if orientation.is_some() {
+            return Err(SetError::Spec(format!(
+                "orientation (φ,θ,σ) is for six-coordinate robots, not for robot {}",
+                robot.name()
+            )));
+        }
         if angles == [false, false, true] {
             if theta_max.is_some() || sigma.is_some() {
                 return Err(SetError::Robot(format!(
@@ -120,11 +170,122 @@ impl PoseSet {
             })
         } else {
             Err(SetError::Robot(format!(
-                "robot {}: worst-case studies are for the planar and spherical families",
+                "robot {}: worst-case studies are for the planar, spherical and six-coordinate \
+                 robots",
                 robot.name()
             )))
         }
     }
+}
+
+/// The set of a six-coordinate robot (see [`PoseSet::from_texts`]).
+fn spatial_from_texts(
+    robot: &impl PoseCoordinates,
+    region: Option<&str>,
+    phi: Option<&str>,
+    theta_max: Option<&str>,
+    sigma: Option<&str>,
+    orientation: Option<&str>,
+) -> Result<PoseSet, SetError> {
+    let spec = SetError::Spec;
+    if phi.is_some() {
+        return Err(SetError::Spec(format!(
+            "phi does not apply to robot {} (six pose coordinates): give the orientation as \
+             φ,θ,σ (--orientation) or a Tilt-and-Torsion cap (theta_max, sigma)",
+            robot.name()
+        )));
+    }
+    let region = region.ok_or_else(|| {
+        spec("a region is required: box:x0,x1,y0,y1,z0,z1 (x0 = x1 for a single x)".into())
+    })?;
+    let t = region.trim();
+    let bad = |m: &str| spec(format!("region {t:?}: {m}"));
+    let rest = t
+        .strip_prefix("box:")
+        .ok_or_else(|| bad("expected box:x0,x1,y0,y1,z0,z1 for a six-coordinate robot"))?;
+    let texts: Vec<&str> = rest.split(',').map(str::trim).collect();
+    if texts.len() != 6 {
+        return Err(bad("expected box:x0,x1,y0,y1,z0,z1 (six lengths)"));
+    }
+    let v = texts
+        .iter()
+        .map(|s| parse_quantity(s, Kind::Length).map_err(|e| bad(&format!("{s:?}: {e}"))))
+        .collect::<Result<Vec<Real>, SetError>>()?;
+    let mut position = [[Real::from_f64(0.0); 2]; 3];
+    for (k, name) in ["x", "y", "z"].iter().enumerate() {
+        let (a, b) = (v[2 * k], v[2 * k + 1]);
+        if !(a.iv.is_bounded_nonempty() && b.iv.is_bounded_nonempty()) {
+            return Err(bad(&format!("{name} must be finite")));
+        }
+        // One value: the same text twice (or the same double); else certainly ordered.
+        position[k] = if texts[2 * k] == texts[2 * k + 1] || (a == b && a.iv.inf() == a.iv.sup())
+        {
+            [a, a]
+        } else if a.iv.sup() < b.iv.inf() {
+            [a, b]
+        } else {
+            return Err(bad(&format!("expected {name}0 < {name}1 (or equal for one value)")));
+        };
+    }
+    let orientation = match (theta_max, orientation) {
+        (Some(_), Some(_)) => {
+            return Err(spec(
+                "give either an orientation φ,θ,σ or a Tilt-and-Torsion cap (theta_max, sigma), \
+                 not both"
+                    .into(),
+            ))
+        }
+        (Some(tm), None) => {
+            let tm_v = parse_quantity(tm, Kind::Angle)
+                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?;
+            if !(tm_v.iv.inf() > 0.0 && tm_v.iv.sup() < std::f64::consts::PI) {
+                return Err(spec(format!(
+                    "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
+                )));
+            }
+            let sigma = match sigma {
+                Some(t) => parse_range(t, Kind::Angle, "sigma")?,
+                None => [Real::from_f64(0.0); 2],
+            };
+            Orientation::Cap {
+                theta_max: tm_v,
+                sigma,
+            }
+        }
+        (None, o) => {
+            if sigma.is_some() {
+                return Err(spec(
+                    "sigma (a torsion range) goes with theta_max (a Tilt-and-Torsion cap); for \
+                     one orientation give φ,θ,σ"
+                        .into(),
+                ));
+            }
+            match o {
+                None => Orientation::Fixed([Real::from_f64(0.0); 3]),
+                Some(o) => {
+                    let parts: Vec<&str> = o.split(',').map(str::trim).collect();
+                    if parts.len() != 3 {
+                        return Err(spec(format!(
+                            "orientation {o:?}: expected φ,θ,σ (three angles, e.g. 0,5deg,0)"
+                        )));
+                    }
+                    let mut a = [Real::from_f64(0.0); 3];
+                    for (k, p) in parts.iter().enumerate() {
+                        a[k] = parse_quantity(p, Kind::Angle)
+                            .map_err(|e| spec(format!("orientation {o:?}: {p:?}: {e}")))?;
+                        if !a[k].iv.is_bounded_nonempty() {
+                            return Err(spec(format!("orientation {o:?}: {p:?} is not finite")));
+                        }
+                    }
+                    Orientation::Fixed(a)
+                }
+            }
+        }
+    };
+    Ok(PoseSet::Spatial {
+        position,
+        orientation,
+    })
 }
 
 /// Parses a range `a..b` (or a single value `a`, the range `[a, a]` of two equal [`Real`]s)

@@ -46,8 +46,8 @@ impl From<SetError> for WorstError {
 pub struct WorstSpec {
     /// The nominal poses.
     pub set: PoseSet,
-    /// Input error bound per joint (exact values).
-    pub eps: [Real; 3],
+    /// Input error bound per joint (exact values), one per joint of the robot.
+    pub eps: Vec<Real>,
     /// Relative gap: certified when `upper − lower ≤ gap · upper` (default 1e-4).
     pub gap: f64,
     /// Budgets (`max_boxes` counts the cells of nominal poses processed, `max_time` the wall
@@ -80,16 +80,16 @@ pub struct PathPosition {
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorstWitness {
     /// The nominal pose (user-facing coordinates, SI): `exact`'s doubles, inside the set
-    /// whenever `exact` is a point.
-    pub pose: [f64; 3],
+    /// whenever `exact` is a point (one value per pose coordinate).
+    pub pose: Vec<f64>,
     /// The pose the certificate was made at: a pose of the set, either `pose` itself (point
     /// enclosures, proved inside the set) or enclosures of one exact pose of the set (a
     /// path vertex or a path point at `along`, a polygon vertex or box corner, a single
     /// orientation or torsion that is not a double); `value` is a lower bound of the error at
     /// every pose of these enclosures.
-    pub exact: [Real; 3],
-    /// The joint offsets `t = q − q0` (SI), inside their boxes.
-    pub offsets: [f64; 3],
+    pub exact: Vec<Real>,
+    /// The joint offsets `t = q − q0` (SI), inside their boxes, one per joint.
+    pub offsets: Vec<f64>,
     /// The certified lower end of the error at that point (the measure's `lower`).
     pub value: f64,
     /// Where along the path, for paths.
@@ -126,7 +126,7 @@ pub struct WorstMeasure {
 pub struct FailedPart {
     /// Its extent: a box `[lo, hi]` per pose coordinate (SI) containing the failed nominal
     /// poses (for paths: the sub-segment's box).
-    pub extent: [[f64; 2]; 3],
+    pub extent: Vec<[f64; 2]>,
     /// For paths: the segment and the fraction range `[f0, f1]` along it.
     pub along: Option<(usize, [f64; 2])>,
     /// Why (e.g. a singularity may lie within reach).
@@ -174,7 +174,7 @@ pub struct WorstReport {
 /// let set = PoseSet::from_texts(&robot, Some("disk:0.02"), Some("0deg"), None, None).unwrap();
 /// let spec = WorstSpec {
 ///     set,
-///     eps: robot.default_eps_n::<3>().unwrap(),
+///     eps: robot.default_eps(),
 ///     gap: 1e-3,
 ///     options: Options::default(),
 ///     measures: Some(vec!["position".into()]),
@@ -194,7 +194,7 @@ pub fn certify_worst(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, Wor
 /// `phi,theta,sigma`, in any order), one vertex per line, values with optional unit suffixes
 /// (bare numbers are SI). Blank lines and lines starting with `#` are skipped. Errors name the
 /// line and the column. At least two vertices are required.
-pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[Real; 3]>, WorstError> {
+pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<Vec<Real>>, WorstError> {
     let labels = robot.pose_labels();
     let angles = robot.pose_is_angle();
     let mut lines = text
@@ -206,7 +206,7 @@ pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[Real; 3]>, Worst
         .next()
         .ok_or_else(|| WorstError::Spec("the path file is empty".into()))?;
     let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
-    let mut order = [usize::MAX; 3];
+    let mut order = vec![usize::MAX; labels.len()];
     for (col, n) in names.iter().enumerate() {
         match labels.iter().position(|l| l.eq_ignore_ascii_case(n)) {
             Some(k) if order[k] == usize::MAX => order[k] = col,
@@ -242,8 +242,8 @@ pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[Real; 3]>, Worst
                 items.len()
             )));
         }
-        let mut v = [Real::from_f64(0.0); 3];
-        for k in 0..3 {
+        let mut v = vec![Real::from_f64(0.0); labels.len()];
+        for k in 0..labels.len() {
             let col = order[k];
             let q = parse_quantity(items[col].trim(), Kind::of(angles[k])).map_err(|e| {
                 WorstError::Spec(format!(
@@ -273,15 +273,15 @@ pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<[Real; 3]>, Worst
 
 /// The pose of a path at a position along it (doubles near the exact point; a vertex's own
 /// doubles at the vertices), e.g. to locate a witness: the doubles of [`path_pose_exact`].
-pub fn path_pose(vertices: &[[Real; 3]], at: &PathPosition) -> Option<[f64; 3]> {
-    path_pose_exact(vertices, at).map(|p| p.map(|r| r.f))
+pub fn path_pose(vertices: &[Vec<Real>], at: &PathPosition) -> Option<Vec<f64>> {
+    path_pose_exact(vertices, at).map(|p| p.iter().map(|r| r.f).collect())
 }
 
 /// The exact pose of a path at a position along it: `v_s + f·(v_s+1 − v_s)` for the exact
 /// vertices and the exact fraction `f`, as enclosures (a vertex itself at `f = 0` and `1`).
-pub fn path_pose_exact(vertices: &[[Real; 3]], at: &PathPosition) -> Option<[Real; 3]> {
+pub fn path_pose_exact(vertices: &[Vec<Real>], at: &PathPosition) -> Option<Vec<Real>> {
     (at.segment + 1 < vertices.len() && (0.0..=1.0).contains(&at.fraction))
-        .then(|| cells::path_point(vertices, at.segment, at.fraction))
+        .then(|| cells::path_point_dyn(vertices, at.segment, at.fraction))
 }
 
 #[cfg(test)]

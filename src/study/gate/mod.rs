@@ -173,7 +173,7 @@ pub enum Reason {
     /// No bound for a part of a region or path (the first of `1 + more`).
     PartFailed {
         /// The part's extent in pose coordinates (SI).
-        extent: [[f64; 2]; 3],
+        extent: Vec<[f64; 2]>,
         /// Why.
         why: String,
         /// How many more parts failed.
@@ -405,10 +405,12 @@ pub(crate) fn check_one(
                         .map_err(|e| err(format!("path {file:?}: cannot read the file: {e}")))?;
                     let vertices = parse_path(&text, family)
                         .map_err(|e| err(format!("path {}: {e}", resolved.display())))?;
-                    Ok(PoseSet::Path { vertices })
+                    Ok(PoseSet::Path {
+                        vertices: vertices.iter().map(|v| v.to_vec()).collect(),
+                    })
                 }
                 Target::Line { from, to } => Ok(PoseSet::Path {
-                    vertices: vec![*from, *to],
+                    vertices: vec![from.to_vec(), to.to_vec()],
                 }),
                 Target::Poses(_) => unreachable!("handled above"),
             }
@@ -671,7 +673,7 @@ fn check_set(
 ) -> Result<RequirementResult, GateError> {
     let spec = WorstSpec {
         set,
-        eps,
+        eps: eps.to_vec(),
         gap: req.gap(),
         options,
         measures: Some(vec![req.measure.to_string()]),
@@ -713,7 +715,7 @@ fn check_set(
         }),
         Verdict::Undecided => Some(if let Some(f) = rep.failed.first() {
             Reason::PartFailed {
-                extent: f.extent,
+                extent: f.extent.clone(),
                 why: f.reason.clone(),
                 more: rep.failed.len() - 1,
             }

@@ -1,20 +1,71 @@
 //! The cells of a worst-case study: boxes of nominal poses covering the exact set, their
 //! widths, splitting, the test that drops a cell outside the set, and the candidate pose of
 //! a cell proved to lie in the set (where a point certificate gives a lower bound).
+//!
+//! Everything here is generic in the number `N` of pose coordinates (3 for the planar and
+//! spherical families, 6 for the hexapod); the set is taken once into [`Set`], the engine's
+//! form of a [`PoseSet`] with its path vertices as arrays.
 
 use super::PathPosition;
 use crate::arith::interval::Interval;
 use crate::arith::scalar::Real;
-use crate::sets::{polygon_parity, segment_misses_box, PoseSet, Region};
+use crate::sets::{polygon_parity, segment_misses_box, Orientation, PoseSet, Region};
 
 use super::engine::LENGTH_SCALE;
 
+/// A [`PoseSet`] for a robot of `N` pose coordinates (its path vertices as arrays).
+#[derive(Clone, Debug)]
+pub(super) enum Set<const N: usize> {
+    /// [`PoseSet::Planar`].
+    Planar { region: Region, phi: [Real; 2] },
+    /// [`PoseSet::Polar`].
+    Polar { theta_max: Real, sigma: [Real; 2] },
+    /// [`PoseSet::Spatial`].
+    Spatial {
+        position: [[Real; 2]; 3],
+        orientation: Orientation,
+    },
+    /// [`PoseSet::Path`].
+    Path { vertices: Vec<[Real; N]> },
+}
+
+impl<const N: usize> Set<N> {
+    /// The set for `N` pose coordinates; `None` when a path vertex has another number of
+    /// coordinates, or the kind of set needs another `N` (planar and polar sets 3, spatial 6).
+    pub(super) fn of(set: &PoseSet) -> Option<Set<N>> {
+        Some(match set {
+            PoseSet::Planar { region, phi } if N == 3 => Set::Planar {
+                region: region.clone(),
+                phi: *phi,
+            },
+            PoseSet::Polar { theta_max, sigma } if N == 3 => Set::Polar {
+                theta_max: *theta_max,
+                sigma: *sigma,
+            },
+            PoseSet::Spatial {
+                position,
+                orientation,
+            } if N == 6 => Set::Spatial {
+                position: *position,
+                orientation: orientation.clone(),
+            },
+            PoseSet::Path { vertices } => Set::Path {
+                vertices: vertices
+                    .iter()
+                    .map(|v| <[Real; N]>::try_from(v.as_slice()).ok())
+                    .collect::<Option<Vec<_>>>()?,
+            },
+            _ => return None,
+        })
+    }
+}
+
 /// A cell of nominal poses.
 #[derive(Clone, Debug)]
-pub(super) struct Cell {
+pub(super) struct Cell<const N: usize> {
     /// The pose box (SI), containing every nominal pose of the cell.
-    pub(super) lo: [f64; 3],
-    pub(super) hi: [f64; 3],
+    pub(super) lo: [f64; N],
+    pub(super) hi: [f64; N],
     /// For paths: the segment and the fraction range.
     pub(super) seg: Option<(usize, [f64; 2])>,
     /// Upper bound per measure (`None`: not proved).
@@ -35,9 +86,9 @@ pub(super) struct Cell {
     pub(super) on_face: u8,
 }
 
-impl Cell {
+impl<const N: usize> Cell<N> {
     /// A cell without bounds yet.
-    pub(super) fn new(lo: [f64; 3], hi: [f64; 3], seg: Option<(usize, [f64; 2])>) -> Cell {
+    pub(super) fn new(lo: [f64; N], hi: [f64; N], seg: Option<(usize, [f64; 2])>) -> Cell<N> {
         Cell {
             lo,
             hi,
@@ -52,10 +103,20 @@ impl Cell {
     }
 
     /// A child of `parent` over `[lo, hi]`: the parent's upper bounds, no reason, untested.
-    fn child(parent: &Cell, lo: [f64; 3], hi: [f64; 3], seg: Option<(usize, [f64; 2])>) -> Cell {
-        // A split halves one coordinate of three (of one, for paths): the enclosures' radii
-        // shrink by about 2^(1/3) (2).
-        let grow = if seg.is_some() { 2.0 } else { 2f64.cbrt() };
+    fn child(
+        parent: &Cell<N>,
+        lo: [f64; N],
+        hi: [f64; N],
+        seg: Option<(usize, [f64; 2])>,
+    ) -> Cell<N> {
+        // A split halves one of the `d` coordinates the parent spans (one, for paths): the
+        // enclosures' radii shrink by about 2^(1/d) (2).
+        let d = (0..N).filter(|&k| parent.hi[k] > parent.lo[k]).count().max(1);
+        let grow = if seg.is_some() {
+            2.0
+        } else {
+            2f64.powf(1.0 / d as f64)
+        };
         Cell {
             upper: parent.upper.clone(),
             slope_hint: parent.slope_hint.iter().map(|h| h * grow).collect(),
@@ -72,11 +133,10 @@ impl Cell {
 }
 
 /// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width.
-pub(super) fn scaled_widths(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> [f64; 3] {
+pub(super) fn scaled_widths<const N: usize>(c: &Cell<N>, angles: [bool; N]) -> [f64; N] {
     if let Some((_, s)) = c.seg {
-        return [s[1] - s[0], 0.0, 0.0];
+        return std::array::from_fn(|k| if k == 0 { s[1] - s[0] } else { 0.0 });
     }
-    let _ = set;
     std::array::from_fn(|k| {
         let w = c.hi[k] - c.lo[k];
         if angles[k] {
@@ -89,11 +149,15 @@ pub(super) fn scaled_widths(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> [f64;
 
 /// The box of the sub-segment `[s0, s1]` of segment `seg` (outward: the exact points of the
 /// sub-segment between the exact vertices lie inside).
-pub(super) fn path_box(v: &[[Real; 3]], seg: usize, s: [f64; 2]) -> ([f64; 3], [f64; 3]) {
+pub(super) fn path_box<const N: usize>(
+    v: &[[Real; N]],
+    seg: usize,
+    s: [f64; 2],
+) -> ([f64; N], [f64; N]) {
     let (a, b) = (v[seg], v[seg + 1]);
-    let mut lo = [0.0; 3];
-    let mut hi = [0.0; 3];
-    for k in 0..3 {
+    let mut lo = [0.0; N];
+    let mut hi = [0.0; N];
+    for k in 0..N {
         let (ai, bi) = (a[k].iv, b[k].iv);
         let at = |t: f64| ai + Interval::point(t) * (bi - ai);
         let h = at(s[0]).hull(at(s[1]));
@@ -103,26 +167,44 @@ pub(super) fn path_box(v: &[[Real; 3]], seg: usize, s: [f64; 2]) -> ([f64; 3], [
     (lo, hi)
 }
 
+/// The exact point `a + s·(b − a)` (exact `a`, `b`, the double `s`) as enclosures with
+/// doubles near it.
+fn lerp(a: Real, b: Real, s: f64) -> Real {
+    let iv = a.iv + Interval::point(s) * (b.iv - a.iv);
+    let e = a.f + s * (b.f - a.f);
+    let f = if iv.is_bounded_nonempty() {
+        e.clamp(iv.inf(), iv.sup())
+    } else {
+        e
+    };
+    Real { iv, f }
+}
+
 /// The exact point `v_seg + s·(v_seg+1 − v_seg)` of the path (exact vertices, the double
 /// `s`), as enclosures (the vertices themselves at `s = 0` and `1`) with doubles near it.
-pub(super) fn path_point(v: &[[Real; 3]], seg: usize, s: f64) -> [Real; 3] {
+pub(super) fn path_point<const N: usize>(v: &[[Real; N]], seg: usize, s: f64) -> [Real; N] {
     if s == 0.0 {
         return v[seg];
     }
     if s == 1.0 {
         return v[seg + 1];
     }
-    std::array::from_fn(|k| {
-        let (a, b) = (v[seg][k], v[seg + 1][k]);
-        let iv = a.iv + Interval::point(s) * (b.iv - a.iv);
-        let e = a.f + s * (b.f - a.f);
-        let f = if iv.is_bounded_nonempty() {
-            e.clamp(iv.inf(), iv.sup())
-        } else {
-            e
-        };
-        Real { iv, f }
-    })
+    std::array::from_fn(|k| lerp(v[seg][k], v[seg + 1][k], s))
+}
+
+/// [`path_point`] for vertices of any length (the public API's).
+pub(super) fn path_point_dyn(v: &[Vec<Real>], seg: usize, s: f64) -> Vec<Real> {
+    if s == 0.0 {
+        return v[seg].clone();
+    }
+    if s == 1.0 {
+        return v[seg + 1].clone();
+    }
+    v[seg]
+        .iter()
+        .zip(&v[seg + 1])
+        .map(|(a, b)| lerp(*a, *b, s))
+        .collect()
 }
 
 /// Whether the box certainly misses the exact region (decided in interval arithmetic on the
@@ -154,55 +236,80 @@ pub(super) fn outside_region(region: &Region, lo: [f64; 2], hi: [f64; 2]) -> boo
     }
 }
 
+/// `x` (as a point) when it certainly lies in the exact range `r`; the range's value when it
+/// is a single value (`r[0] == r[1]`, whatever `x`); `None` otherwise.
+fn within(x: f64, r: &[Real; 2]) -> Option<Real> {
+    if r[0] == r[1] {
+        Some(r[0])
+    } else if r[0].iv.sup() <= x && x <= r[1].iv.inf() {
+        Some(Real::from_f64(x))
+    } else {
+        None
+    }
+}
+
+/// A Tilt-and-Torsion pose `(φ, θ, σ)` proved in the cap `θ ≤ θ_max`, `σ ∈ sigma`.
+fn in_cap(p: [f64; 3], theta_max: &Real, sigma: &[Real; 2]) -> Option<[Real; 3]> {
+    // The azimuth in [0, 2π) (the double τ is below 2π), the tilt in [0, θ_max].
+    let ok = (0.0..=std::f64::consts::TAU).contains(&p[0])
+        && (0.0..=theta_max.iv.inf()).contains(&p[1]);
+    if !ok {
+        return None;
+    }
+    Some([
+        Real::from_f64(p[0]),
+        Real::from_f64(p[1]),
+        within(p[2], sigma)?,
+    ])
+}
+
 /// The pose to certify for the double pose `p`, when `p` is proved to lie in the exact set
 /// (interval arithmetic on the limits' enclosures): `p` itself, except that a coordinate whose
-/// range is a single value (`phi[0] == phi[1]`, `sigma[0] == sigma[1]`) that `p` does not
-/// certainly equal is that value (its enclosure). `None` when not proved (and for paths: their
-/// points come from [`path_point`]).
-pub(super) fn in_set(set: &PoseSet, p: &[f64; 3]) -> Option<[Real; 3]> {
-    let within = |x: f64, r: &[Real; 2]| -> Option<Real> {
-        if r[0].iv.sup() <= x && x <= r[1].iv.inf() {
-            Some(Real::from_f64(x))
-        } else if r[0] == r[1] {
-            Some(r[0])
-        } else {
-            None
-        }
-    };
-    match set {
-        PoseSet::Planar { region, phi } => {
+/// range is a single value (`phi[0] == phi[1]`, `sigma[0] == sigma[1]`, a spatial set's fixed
+/// coordinate or orientation) is that value (its enclosure). `None` when not proved (and for
+/// paths: their points come from [`path_point`]).
+pub(super) fn in_set<const N: usize>(set: &Set<N>, p: &[f64; N]) -> Option<[Real; N]> {
+    let v: Vec<Real> = match set {
+        Set::Planar { region, phi } => {
             if !region.certainly_contains(p[0], p[1]) {
                 return None;
             }
-            Some([
+            vec![
                 Real::from_f64(p[0]),
                 Real::from_f64(p[1]),
                 within(p[2], phi)?,
-            ])
+            ]
         }
-        PoseSet::Polar { theta_max, sigma } => {
-            // The azimuth in [0, 2π) (the double τ is below 2π), the tilt in [0, θ_max].
-            let ok = (0.0..=std::f64::consts::TAU).contains(&p[0])
-                && (0.0..=theta_max.iv.inf()).contains(&p[1]);
-            if !ok {
-                return None;
+        Set::Polar { theta_max, sigma } => in_cap([p[0], p[1], p[2]], theta_max, sigma)?.to_vec(),
+        Set::Spatial {
+            position,
+            orientation,
+        } => {
+            let mut v = (0..3)
+                .map(|k| within(p[k], &position[k]))
+                .collect::<Option<Vec<Real>>>()?;
+            match orientation {
+                Orientation::Fixed(a) => v.extend(a),
+                Orientation::Cap { theta_max, sigma } => {
+                    v.extend(in_cap([p[3], p[4], p[5]], theta_max, sigma)?)
+                }
             }
-            Some([
-                Real::from_f64(p[0]),
-                Real::from_f64(p[1]),
-                within(p[2], sigma)?,
-            ])
+            v
         }
-        PoseSet::Path { .. } => None,
-    }
+        Set::Path { .. } => return None,
+    };
+    v.try_into().ok()
 }
 
 /// A pose of the set inside the cell (its centre, or for a disk cut by the boundary the
 /// nearest point of the disk, when proved inside the set: [`in_set`]; for paths the exact
 /// point at the middle fraction), as the pose to certify, with its path position; `None`
 /// when none is found.
-pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<PathPosition>)> {
-    if let (PoseSet::Path { vertices }, Some((seg, s))) = (set, c.seg) {
+pub(super) fn candidate<const N: usize>(
+    set: &Set<N>,
+    c: &Cell<N>,
+) -> Option<([Real; N], Option<PathPosition>)> {
+    if let (Set::Path { vertices }, Some((seg, s))) = (set, c.seg) {
         let f = 0.5 * (s[0] + s[1]);
         return Some((
             path_point(vertices, seg, f),
@@ -212,11 +319,11 @@ pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<Pa
             }),
         ));
     }
-    let mid: [f64; 3] = std::array::from_fn(|k| 0.5 * (c.lo[k] + c.hi[k]));
+    let mid: [f64; N] = std::array::from_fn(|k| 0.5 * (c.lo[k] + c.hi[k]));
     if let Some(p) = in_set(set, &mid) {
         return Some((p, None));
     }
-    if let PoseSet::Planar {
+    if let Set::Planar {
         region: Region::Disk { r, cx, cy },
         ..
     } = set
@@ -225,7 +332,9 @@ pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<Pa
         let n = dx.hypot(dy);
         if n > 0.0 {
             let k = r.f * (1.0 - 1e-9) / n;
-            let p = [cx.f + dx * k, cy.f + dy * k, mid[2]];
+            let mut p = mid;
+            p[0] = cx.f + dx * k;
+            p[1] = cy.f + dy * k;
             let in_cell = (0..2).all(|i| c.lo[i] <= p[i] && p[i] <= c.hi[i]);
             if in_cell {
                 if let Some(p) = in_set(set, &p) {
@@ -237,6 +346,58 @@ pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<Pa
     None
 }
 
+/// The unit vector `sign · e_k`.
+fn unit<const N: usize>(k: usize, sign: f64) -> [Interval; N] {
+    std::array::from_fn(|i| Interval::point(if i == k { sign } else { 0.0 }))
+}
+
+/// `x` one double further up is certainly below the range's upper limit.
+fn below(x: f64, r: &[Real; 2]) -> bool {
+    x.next_up() <= r[1].iv.inf()
+}
+
+/// `x` one double further down is certainly above the range's lower limit.
+fn above(x: f64, r: &[Real; 2]) -> bool {
+    x.next_down() >= r[0].iv.sup()
+}
+
+/// The directions of a range's coordinate `k` (see [`improving_directions`]).
+fn range_directions<const N: usize>(
+    c: &Cell<N>,
+    k: usize,
+    r: &[Real; 2],
+    out: &mut Vec<[Interval; N]>,
+) {
+    if r[0] == r[1] {
+        return;
+    }
+    if below(c.hi[k], r) {
+        out.push(unit(k, 1.0));
+    }
+    if above(c.lo[k], r) {
+        out.push(unit(k, -1.0));
+    }
+}
+
+/// The directions of a Tilt-and-Torsion cap in coordinates `k..k + 3` (`φ, θ, σ`).
+fn cap_directions<const N: usize>(
+    c: &Cell<N>,
+    k: usize,
+    theta_max: &Real,
+    sigma: &[Real; 2],
+    out: &mut Vec<[Interval; N]>,
+) {
+    out.push(unit(k, 1.0));
+    out.push(unit(k, -1.0));
+    if c.hi[k + 1].next_up() <= theta_max.iv.inf() {
+        out.push(unit(k + 1, 1.0));
+    }
+    if c.lo[k + 1] > 0.0 {
+        out.push(unit(k + 1, -1.0));
+    }
+    range_directions(c, k + 2, sigma, out);
+}
+
 /// The directions `v` (in pose coordinates, enclosed) along which every pose of the set in the
 /// cell can move a little and stay in the set (for the monotonicity test: see the engine's
 /// documentation), each proved in interval arithmetic on the limits' enclosures:
@@ -245,43 +406,31 @@ pub(super) fn candidate(set: &PoseSet, c: &Cell) -> Option<([Real; 3], Option<Pa
 ///   further, inside the box's); `±φ` when the cell's φ range ends so inside the set's;
 /// - the Tilt-and-Torsion set: `±φ` always (every azimuth is in the set), `+θ` below θ_max,
 ///   `−θ` above 0, `±σ` inside the σ range;
+/// - spatial sets: `±x`, `±y`, `±z` as a box region's (not for a single value), and a cap's
+///   as the Tilt-and-Torsion set's;
 /// - paths: along the segment (the exact direction lies in the enclosure of
 ///   `v_{s+1} − v_s`), forward when the cell ends before the segment's end, backward when it
 ///   starts after its start.
-pub(super) fn improving_directions(set: &PoseSet, c: &Cell) -> Vec<[Interval; 3]> {
-    let unit = |k: usize, sign: f64| -> [Interval; 3] {
-        std::array::from_fn(|i| Interval::point(if i == k { sign } else { 0.0 }))
-    };
-    // Inside `[a, b]` (exact limits): `x` certainly below `b`, certainly above `a`.
-    let below = |x: f64, r: &[Real; 2]| x.next_up() <= r[1].iv.inf();
-    let above = |x: f64, r: &[Real; 2]| x.next_down() >= r[0].iv.sup();
+pub(super) fn improving_directions<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Vec<[Interval; N]> {
     let mut out = Vec::new();
     match (set, c.seg) {
-        (PoseSet::Planar { region, phi }, None) => {
+        (Set::Planar { region, phi }, None) => {
             if let Region::Rect { x0, x1, y0, y1 } = region {
                 // One coordinate at a time: a pose of the set keeps the other in its range.
-                for (k, r) in [(0, [*x0, *x1]), (1, [*y0, *y1])] {
-                    if below(c.hi[k], &r) {
+                range_directions(c, 0, &[*x0, *x1], &mut out);
+                range_directions(c, 1, &[*y0, *y1], &mut out);
+            } else {
+                for k in 0..2 {
+                    let (lo, hi) = ([c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]);
+                    let (mut up, mut down) = ((lo, hi), (lo, hi));
+                    up.1[k] = hi[k].next_up();
+                    down.0[k] = lo[k].next_down();
+                    if region.certainly_contains_box(up.0, up.1) {
                         out.push(unit(k, 1.0));
                     }
-                    if above(c.lo[k], &r) {
+                    if region.certainly_contains_box(down.0, down.1) {
                         out.push(unit(k, -1.0));
                     }
-                }
-            }
-            for k in 0..2 {
-                if matches!(region, Region::Rect { .. }) {
-                    break;
-                }
-                let (lo, hi) = ([c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]);
-                let (mut up, mut down) = ((lo, hi), (lo, hi));
-                up.1[k] = hi[k].next_up();
-                down.0[k] = lo[k].next_down();
-                if region.certainly_contains_box(up.0, up.1) {
-                    out.push(unit(k, 1.0));
-                }
-                if region.certainly_contains_box(down.0, down.1) {
-                    out.push(unit(k, -1.0));
                 }
             }
             if below(c.hi[2], phi) {
@@ -291,24 +440,25 @@ pub(super) fn improving_directions(set: &PoseSet, c: &Cell) -> Vec<[Interval; 3]
                 out.push(unit(2, -1.0));
             }
         }
-        (PoseSet::Polar { theta_max, sigma }, None) => {
-            out.push(unit(0, 1.0));
-            out.push(unit(0, -1.0));
-            if c.hi[1].next_up() <= theta_max.iv.inf() {
-                out.push(unit(1, 1.0));
+        (Set::Polar { theta_max, sigma }, None) => {
+            cap_directions(c, 0, theta_max, sigma, &mut out);
+        }
+        (
+            Set::Spatial {
+                position,
+                orientation,
+            },
+            None,
+        ) => {
+            for (k, r) in position.iter().enumerate() {
+                range_directions(c, k, r, &mut out);
             }
-            if c.lo[1] > 0.0 {
-                out.push(unit(1, -1.0));
-            }
-            if below(c.hi[2], sigma) {
-                out.push(unit(2, 1.0));
-            }
-            if above(c.lo[2], sigma) {
-                out.push(unit(2, -1.0));
+            if let Orientation::Cap { theta_max, sigma } = orientation {
+                cap_directions(c, 3, theta_max, sigma, &mut out);
             }
         }
-        (PoseSet::Path { vertices }, Some((seg, f))) => {
-            let dir: [Interval; 3] =
+        (Set::Path { vertices }, Some((seg, f))) => {
+            let dir: [Interval; N] =
                 std::array::from_fn(|k| vertices[seg + 1][k].iv - vertices[seg][k].iv);
             if f[1] < 1.0 {
                 out.push(dir);
@@ -322,6 +472,9 @@ pub(super) fn improving_directions(set: &PoseSet, c: &Cell) -> Vec<[Interval; 3]
     out
 }
 
+/// A face of a cell on a limit of the set: the direction toward the limit and the face.
+pub(super) type Face<const N: usize> = ([Interval; N], Cell<N>);
+
 /// The faces of a cell on the set's limits: per face, the direction `v` toward the limit (in
 /// pose coordinates) and the face as a cell (the limit's enclosure in that coordinate). A cell
 /// has a face on a limit when the limit lies within the cell's range in that coordinate and
@@ -329,17 +482,15 @@ pub(super) fn improving_directions(set: &PoseSet, c: &Cell) -> Vec<[Interval; 3]
 /// - planar sets: the φ range's ends; a box region's edges (not a disk's or a polygon's, which
 ///   are not coordinate planes);
 /// - the Tilt-and-Torsion set: `θ = θ_max` and the σ range's ends;
+/// - spatial sets: the position box's faces, a cap's as the Tilt-and-Torsion set's;
 /// - paths: the segment's ends (the face is the vertex, `f = 0` or `1`).
 ///
 /// So if every pose of the cell whose error may reach the lower bound improves along `v`, a
 /// maximiser over the cell lies on the face (see the engine's documentation).
-pub(super) fn faces(set: &PoseSet, c: &Cell) -> Vec<([Interval; 3], Cell)> {
-    let unit = |k: usize, sign: f64| -> [Interval; 3] {
-        std::array::from_fn(|i| Interval::point(if i == k { sign } else { 0.0 }))
-    };
+pub(super) fn faces<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Vec<Face<N>> {
     let mut out = Vec::new();
     // The face of the box at the limit `r` of coordinate `k` (`up`: an upper limit).
-    let limit = |k: usize, r: Real, up: bool, out: &mut Vec<([Interval; 3], Cell)>| {
+    let limit = |k: usize, r: Real, up: bool, out: &mut Vec<Face<N>>| {
         if c.on_face >> k & 1 == 1 || c.lo[k] == c.hi[k] {
             return;
         }
@@ -362,28 +513,41 @@ pub(super) fn faces(set: &PoseSet, c: &Cell) -> Vec<([Interval; 3], Cell)> {
         face.on_face |= 1 << k;
         out.push((unit(k, if up { 1.0 } else { -1.0 }), face));
     };
+    let range = |k: usize, r: &[Real; 2], out: &mut Vec<Face<N>>| {
+        if r[0] != r[1] {
+            limit(k, r[1], true, out);
+            limit(k, r[0], false, out);
+        }
+    };
     match (set, c.seg) {
-        (PoseSet::Planar { region, phi }, None) => {
+        (Set::Planar { region, phi }, None) => {
             if let Region::Rect { x0, x1, y0, y1 } = region {
-                limit(0, *x1, true, &mut out);
-                limit(0, *x0, false, &mut out);
-                limit(1, *y1, true, &mut out);
-                limit(1, *y0, false, &mut out);
+                range(0, &[*x0, *x1], &mut out);
+                range(1, &[*y0, *y1], &mut out);
             }
-            if phi[0] != phi[1] {
-                limit(2, phi[1], true, &mut out);
-                limit(2, phi[0], false, &mut out);
-            }
+            range(2, phi, &mut out);
         }
-        (PoseSet::Polar { theta_max, sigma }, None) => {
+        (Set::Polar { theta_max, sigma }, None) => {
             limit(1, *theta_max, true, &mut out);
-            if sigma[0] != sigma[1] {
-                limit(2, sigma[1], true, &mut out);
-                limit(2, sigma[0], false, &mut out);
+            range(2, sigma, &mut out);
+        }
+        (
+            Set::Spatial {
+                position,
+                orientation,
+            },
+            None,
+        ) => {
+            for (k, r) in position.iter().enumerate() {
+                range(k, r, &mut out);
+            }
+            if let Orientation::Cap { theta_max, sigma } = orientation {
+                limit(4, *theta_max, true, &mut out);
+                range(5, sigma, &mut out);
             }
         }
-        (PoseSet::Path { vertices }, Some((seg, f))) if c.on_face & 1 == 0 && f[0] < f[1] => {
-            let dir: [Interval; 3] =
+        (Set::Path { vertices }, Some((seg, f))) if c.on_face & 1 == 0 && f[0] < f[1] => {
+            let dir: [Interval; N] =
                 std::array::from_fn(|k| vertices[seg + 1][k].iv - vertices[seg][k].iv);
             for (end, v) in [(1.0, dir), (0.0, dir.map(|x| -x))] {
                 if f[0] <= end && end <= f[1] {
@@ -400,58 +564,105 @@ pub(super) fn faces(set: &PoseSet, c: &Cell) -> Vec<([Interval; 3], Cell)> {
     out
 }
 
-/// The starting cells.
-pub(super) fn initial_cells(set: &PoseSet) -> Vec<Cell> {
-    let cell = |lo: [f64; 3], hi: [f64; 3]| Cell::new(lo, hi, None);
-    let grid = |lo: [f64; 3], hi: [f64; 3], n: [usize; 3]| -> Vec<Cell> {
-        let mut out = Vec::new();
-        let at = |k: usize, j: usize| {
-            if j == 0 {
-                lo[k]
-            } else if j == n[k] {
-                hi[k]
-            } else {
-                lo[k] + (hi[k] - lo[k]) * j as f64 / n[k] as f64
-            }
-        };
-        for i in 0..n[0] {
-            for j in 0..n[1] {
-                for l in 0..n[2] {
-                    out.push(cell(
-                        [at(0, i), at(1, j), at(2, l)],
-                        [at(0, i + 1), at(1, j + 1), at(2, l + 1)],
-                    ));
-                }
-            }
+/// The cells of a grid of `n[k]` parts per coordinate over `[lo, hi]` (the ends exact).
+fn grid<const N: usize>(lo: [f64; N], hi: [f64; N], n: [usize; N]) -> Vec<Cell<N>> {
+    let at = |k: usize, j: usize| {
+        if j == 0 {
+            lo[k]
+        } else if j == n[k] {
+            hi[k]
+        } else {
+            lo[k] + (hi[k] - lo[k]) * j as f64 / n[k] as f64
         }
-        out
     };
+    let total: usize = n.iter().product();
+    (0..total)
+        .map(|mut i| {
+            // The last coordinate varies fastest.
+            let mut idx = [0usize; N];
+            for k in (0..N).rev() {
+                idx[k] = i % n[k];
+                i /= n[k];
+            }
+            Cell::new(
+                std::array::from_fn(|k| at(k, idx[k])),
+                std::array::from_fn(|k| at(k, idx[k] + 1)),
+                None,
+            )
+        })
+        .collect()
+}
+
+/// The enclosure of a range (outward) and its number of starting parts (`parts`, 1 for a
+/// single value or a range within one double).
+fn range_grid(r: &[Real; 2], parts: usize) -> (f64, f64, usize) {
+    let (a, b) = (r[0].iv.inf(), r[1].iv.sup());
+    let n = if r[0] != r[1] && b > a { parts } else { 1 };
+    (a, b, n)
+}
+
+/// The Tilt-and-Torsion cap's starting grid: `φ` over `[0, 2π]` in 8, `θ` in 2, `σ` in 2.
+fn cap_grid(theta_max: &Real, sigma: &[Real; 2]) -> ([f64; 3], [f64; 3], [usize; 3]) {
+    let (s0, s1, ns) = range_grid(sigma, 2);
+    (
+        [0.0, 0.0, s0],
+        // φ over [0, 2π] (the double after τ: the double τ is below 2π); outward.
+        [std::f64::consts::TAU.next_up(), theta_max.iv.sup(), s1],
+        [8, 2, ns],
+    )
+}
+
+/// The starting cells.
+pub(super) fn initial_cells<const N: usize>(set: &Set<N>) -> Vec<Cell<N>> {
+    let arr = |v: &[f64]| -> [f64; N] { std::array::from_fn(|k| v[k]) };
+    let arr_n = |v: &[usize]| -> [usize; N] { std::array::from_fn(|k| v[k]) };
     match set {
-        PoseSet::Planar { region, phi } => {
+        Set::Planar { region, phi } => {
             // Outward: the cells cover the exact region and range.
             let (lo, hi) = region.enclosure();
-            let (p0, p1) = (phi[0].iv.inf(), phi[1].iv.sup());
-            let nphi = if phi[0] != phi[1] && p1 > p0 { 2 } else { 1 };
-            grid([lo[0], lo[1], p0], [hi[0], hi[1], p1], [4, 4, nphi])
-                .into_iter()
-                .filter(|c| !outside_region(region, [c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]))
-                .collect()
-        }
-        PoseSet::Polar { theta_max, sigma } => {
-            let (s0, s1) = (sigma[0].iv.inf(), sigma[1].iv.sup());
-            let ns = if sigma[0] != sigma[1] && s1 > s0 {
-                2
-            } else {
-                1
-            };
+            let (p0, p1, nphi) = range_grid(phi, 2);
             grid(
-                [0.0, 0.0, s0],
-                // φ over [0, 2π] (the double after τ: the double τ is below 2π); outward.
-                [std::f64::consts::TAU.next_up(), theta_max.iv.sup(), s1],
-                [8, 2, ns],
+                arr(&[lo[0], lo[1], p0]),
+                arr(&[hi[0], hi[1], p1]),
+                arr_n(&[4, 4, nphi]),
             )
+            .into_iter()
+            .filter(|c| !outside_region(region, [c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]))
+            .collect()
         }
-        PoseSet::Path { vertices } => (0..vertices.len() - 1)
+        Set::Polar { theta_max, sigma } => {
+            let (lo, hi, n) = cap_grid(theta_max, sigma);
+            grid(arr(&lo), arr(&hi), arr_n(&n))
+        }
+        Set::Spatial {
+            position,
+            orientation,
+        } => {
+            let (mut lo, mut hi, mut n) = (Vec::new(), Vec::new(), Vec::new());
+            for r in position {
+                let (a, b, parts) = range_grid(r, 2);
+                lo.push(a);
+                hi.push(b);
+                n.push(parts);
+            }
+            match orientation {
+                Orientation::Fixed(a) => {
+                    for r in a {
+                        lo.push(r.iv.inf());
+                        hi.push(r.iv.sup());
+                        n.push(1);
+                    }
+                }
+                Orientation::Cap { theta_max, sigma } => {
+                    let (l, h, parts) = cap_grid(theta_max, sigma);
+                    lo.extend(l);
+                    hi.extend(h);
+                    n.extend(parts);
+                }
+            }
+            grid(arr(&lo), arr(&hi), arr_n(&n))
+        }
+        Set::Path { vertices } => (0..vertices.len() - 1)
             .map(|seg| {
                 let s = [0.0, 1.0];
                 let (lo, hi) = path_box(vertices, seg, s);
@@ -463,9 +674,9 @@ pub(super) fn initial_cells(set: &PoseSet) -> Vec<Cell> {
 
 /// The two halves of a cell along its widest scaled coordinate (those certainly outside the
 /// set dropped).
-pub(super) fn split(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> Vec<Cell> {
+pub(super) fn split<const N: usize>(set: &Set<N>, c: &Cell<N>, angles: [bool; N]) -> Vec<Cell<N>> {
     let mut out = Vec::with_capacity(2);
-    if let (PoseSet::Path { vertices }, Some((seg, s))) = (set, c.seg) {
+    if let (Set::Path { vertices }, Some((seg, s))) = (set, c.seg) {
         let m = 0.5 * (s[0] + s[1]);
         for h in [[s[0], m], [m, s[1]]] {
             let (lo, hi) = path_box(vertices, seg, h);
@@ -473,8 +684,8 @@ pub(super) fn split(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> Vec<Cell> {
         }
         return out;
     }
-    let w = scaled_widths(set, c, angles);
-    let k = (0..3).fold(0, |b, k| if w[k] > w[b] { k } else { b });
+    let w = scaled_widths(c, angles);
+    let k = (0..N).fold(0, |b, k| if w[k] > w[b] { k } else { b });
     let m = 0.5 * (c.lo[k] + c.hi[k]);
     for half in 0..2 {
         let (mut lo, mut hi) = (c.lo, c.hi);
@@ -483,7 +694,7 @@ pub(super) fn split(set: &PoseSet, c: &Cell, angles: [bool; 3]) -> Vec<Cell> {
         } else {
             lo[k] = m;
         }
-        if let PoseSet::Planar { region, .. } = set {
+        if let Set::Planar { region, .. } = set {
             if outside_region(region, [lo[0], lo[1]], [hi[0], hi[1]]) {
                 continue;
             }
@@ -605,7 +816,7 @@ mod tests {
                     region: region.clone(),
                     phi: [Real::from_f64(0.0); 2],
                 };
-                if in_set(&set, &p).is_some() {
+                if in_set(&Set::<3>::of(&set).unwrap(), &p).is_some() {
                     proved += 1;
                     assert!(inside(&[q(p[0]), q(p[1])]), "{region:?} {p:?}");
                 }
@@ -649,7 +860,7 @@ mod tests {
                     );
                 }
                 let c = [lo[0], hi[1], 0.0];
-                if in_set(&set, &c).is_some() {
+                if in_set(&Set::<3>::of(&set).unwrap(), &c).is_some() {
                     proved += 1;
                     let (dx, dy) = (q(c[0]) - &ex, q(c[1]) - &ey);
                     assert!(&dx * &dx + &dy * &dy <= &er * &er, "{region:?} {c:?}");
@@ -672,7 +883,7 @@ mod tests {
         };
         let (x1, phi0, phi1) = (dec("0.1"), dec("0.1"), dec("0.3"));
         let c = Cell::new([0.05, -0.1, 0.0], [0.1f64.next_up(), -0.08, 0.15], None);
-        let f = faces(&set, &c);
+        let f = faces(&Set::<3>::of(&set).unwrap(), &c);
         // The x face (x1 = 0.1 lies in [0.05, 0.1⁺]) and the lower φ face (0.1 ∈ [0, 0.15]).
         assert_eq!(f.len(), 2, "{f:?}");
         for (v, face) in &f {
@@ -689,23 +900,23 @@ mod tests {
             for j in (0..3).filter(|&j| j != k) {
                 assert!(face.lo[j] == c.lo[j] && face.hi[j] == c.hi[j]);
             }
-            assert!(faces(&set, face)
+            assert!(faces(&Set::<3>::of(&set).unwrap(), face)
                 .iter()
                 .all(|(w, _)| w[k] == Interval::ZERO));
         }
         // A cell reaching the upper φ limit: the face is at φ = 0.3, pointing up.
         let c = Cell::new([-0.05, -0.1, 0.25], [0.0, -0.08, 0.35], None);
-        let f = faces(&set, &c);
+        let f = faces(&Set::<3>::of(&set).unwrap(), &c);
         assert_eq!(f.len(), 1);
         assert_eq!(f[0].0[2], Interval::ONE);
         assert!(f[0].1.lo[2] <= phi1.iv.inf() && phi1.iv.sup() <= f[0].1.hi[2]);
         assert!(f[0].1.lo[2] >= 0.25 && f[0].1.hi[2] <= 0.35 && f[0].1.lo[2] > 0.29);
         // Inside the set: no face, and the directions are the ones that stay inside.
         let c = Cell::new([-0.05, -0.1, 0.15], [0.0, -0.08, 0.2], None);
-        assert!(faces(&set, &c).is_empty());
-        assert_eq!(improving_directions(&set, &c).len(), 6);
+        assert!(faces(&Set::<3>::of(&set).unwrap(), &c).is_empty());
+        assert_eq!(improving_directions(&Set::<3>::of(&set).unwrap(), &c).len(), 6);
         let c = Cell::new([-0.05, -0.2, 0.15], [0.0, -0.18, 0.2], None);
-        let d = improving_directions(&set, &c);
+        let d = improving_directions(&Set::<3>::of(&set).unwrap(), &c);
         assert_eq!(d.len(), 5);
         assert!(d.iter().all(|v| v[1] != Interval::point(-1.0)), "{d:?}");
         // Paths: the end of the segment is the face (the vertex).
@@ -714,10 +925,10 @@ mod tests {
             [dec("0.05"), dec("0.02"), dec("0.1")],
         ];
         let set = PoseSet::Path {
-            vertices: v.clone(),
+            vertices: v.iter().map(|v| v.to_vec()).collect(),
         };
         let (lo, hi) = path_box(&v, 0, [0.5, 1.0]);
-        let f = faces(&set, &Cell::new(lo, hi, Some((0, [0.5, 1.0]))));
+        let f = faces(&Set::<3>::of(&set).unwrap(), &Cell::new(lo, hi, Some((0, [0.5, 1.0]))));
         assert_eq!(f.len(), 1);
         assert_eq!(f[0].1.seg, Some((0, [1.0, 1.0])));
         assert_eq!(f[0].0[0], v[1][0].iv - v[0][0].iv);

@@ -97,7 +97,7 @@ use rayon::prelude::*;
 
 use super::cells::{
     candidate, faces, improving_directions, in_set, initial_cells, path_point, scaled_widths,
-    split, Cell,
+    split, Cell, Set,
 };
 use super::{
     FailedPart, PathPosition, WorstError, WorstMeasure, WorstReport, WorstSpec, WorstWitness,
@@ -108,7 +108,7 @@ use crate::certify::robots::{Kinematics, Robot};
 use crate::certify::{certify_pose, Method, Request};
 use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
-use crate::sets::PoseSet;
+use crate::sets::{Orientation, PoseSet};
 use crate::solve::bnb::{maximise, Options, Status};
 use crate::solve::pose_cell::{corner_cell_bounds, PoseCell};
 use crate::solve::pose_slope::PoseSlope;
@@ -123,11 +123,18 @@ pub(crate) const BATCH: usize = 32;
 pub(crate) const FAIL_DEPTH: i32 = 10;
 /// Branch-and-bound nodes per measure for one cell certificate; its upper is sound whatever
 /// the budget. Measured (2026-12-21, 3-RPR disk 0.05 m and a path, gaps 0.1 to 1e-5): 20 to
-/// 400 nodes give the same cells and bounds; 50 keeps a margin, 8 is worse.
+/// 400 nodes give the same cells and bounds; 50 keeps a margin, 8 is worse. Robots of more
+/// joints get `2^(N − 3)` times as many ([`boxes_for`]): the hexapod's joint box has 64
+/// corners, and its point certificates need 65 nodes (50 leave a 30 % gap at every cell).
 const CELL_BOXES: usize = 50;
 /// Sub-boxes of the joint box per measure for the monotonicity test of a cell
 /// ([`PoseSlope::improvable`]).
 const SLOPE_BOXES: usize = 64;
+
+/// A per-measure node budget set for three joints, for a robot of `n` joints.
+fn boxes_for(base: usize, n: usize) -> usize {
+    base << n.saturating_sub(3).min(8)
+}
 /// The monotonicity test is tried on a cell when its hint ([`Cell::slope_hint`]) is at least
 /// this.
 const SLOPE_HINT: f64 = 0.7;
@@ -135,31 +142,31 @@ const SLOPE_HINT: f64 = 0.7;
 const POINT_BOXES: usize = 20_000;
 
 /// Lower bound, witness pose (the pose certified), offsets and path position of one measure.
-type Best = Option<(f64, [Real; 3], [f64; 3], Option<PathPosition>)>;
+type Best<const N: usize> = Option<(f64, [Real; N], [f64; N], Option<PathPosition>)>;
 
 /// Per measure, a point certificate's lower bound and its joint offsets.
-type PointLowers = Vec<Option<(f64, [f64; 3])>>;
+type PointLowers<const N: usize> = Vec<Option<(f64, [f64; N])>>;
 
 /// An evaluated cell: the cell (with its upper bounds), and the point lowers at its candidate
 /// poses with those poses (and their path positions).
-type Evaluated = (Cell, Vec<(PointLowers, [Real; 3], Option<PathPosition>)>);
+type Evaluated<const N: usize> = (Cell<N>, Vec<(PointLowers<N>, [Real; N], Option<PathPosition>)>);
 
 /// The result of a cell certificate.
-enum CellCert {
+enum CellCert<const N: usize> {
     /// Upper bounds per measure; with the second-order bound, the cell's parametrisation and
     /// per measure the parameter vertex where the bound's linear part is largest.
     /// Also, per measure, whether the cell was proved to hold no maximiser of the set, and
     /// the monotonicity test's hints ([`Cell::slope_hint`], [`Cell::face_hint`]).
     Upper(
         Vec<f64>,
-        Option<Box<(PoseCell<3>, Vec<Vec<f64>>)>>,
+        Option<Box<(PoseCell<N>, Vec<Vec<f64>>)>>,
         Vec<bool>,
         (Vec<f64>, f64),
     ),
     /// Every measure's maximiser over the cell (where the error reaches the lower bound) lies
     /// on this face of it on the set's limit: the cell is replaced by the face (its upper
     /// bounds, the cell's, still to be tightened by the face's own certificate).
-    Face(Box<Cell>),
+    Face(Box<Cell<N>>),
     Failed(String),
 }
 
@@ -171,11 +178,7 @@ pub(super) fn run(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstE
         Kinematics::Prr3(m) => run_model(m, robot, spec),
         Kinematics::Rrr3(m) => run_model(m, robot, spec),
         Kinematics::Srrr3(m) => run_model(m, robot, spec),
-        Kinematics::GoughStewart(_) => Err(WorstError::Robot(format!(
-            "robot {}: worst-case studies are for the planar and spherical families (three \
-             joints) for now",
-            robot.name()
-        ))),
+        Kinematics::GoughStewart(m) => run_model(m, robot, spec),
     }
 }
 
@@ -210,6 +213,13 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
         return Err(WorstError::Spec(format!(
             "gap must be in (0, 1), got {}",
             spec.gap
+        )));
+    }
+    if spec.eps.len() != robot.dof() {
+        return Err(WorstError::Spec(format!(
+            "expected {} eps values (one per joint), got {}",
+            robot.dof(),
+            spec.eps.len()
         )));
     }
     for (joint, e) in spec.eps.iter().enumerate() {
@@ -255,7 +265,49 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
                 ));
             }
         }
+        PoseSet::Spatial {
+            position,
+            orientation,
+        } => {
+            if angles != [false, false, false, true, true, true] {
+                return Err(WorstError::Robot(format!(
+                    "robot {} does not have six pose coordinates (x, y, z, φ, θ, σ): a \
+                     spatial set does not apply",
+                    robot.name()
+                )));
+            }
+            if !position.iter().all(range) {
+                return Err(WorstError::Spec(
+                    "the position ranges must be finite, a ≤ b".into(),
+                ));
+            }
+            match orientation {
+                Orientation::Fixed(a) => {
+                    if !fin_r(a) {
+                        return Err(WorstError::Spec("the orientation must be finite".into()));
+                    }
+                }
+                Orientation::Cap { theta_max, sigma } => {
+                    if !(theta_max.iv.inf() > 0.0
+                        && theta_max.iv.sup() < std::f64::consts::PI
+                        && range(sigma))
+                    {
+                        return Err(WorstError::Spec(
+                            "theta_max must be in (0, π) and sigma a finite range a ≤ b".into(),
+                        ));
+                    }
+                }
+            }
+        }
         PoseSet::Path { vertices } => {
+            if let Some(i) = vertices.iter().position(|v| v.len() != angles.len()) {
+                return Err(WorstError::Spec(format!(
+                    "path vertex {} has {} coordinates, the robot's poses {}",
+                    i + 1,
+                    vertices[i].len(),
+                    angles.len()
+                )));
+            }
             if vertices.len() < 2 {
                 return Err(WorstError::Spec(
                     "a path needs at least two vertices".into(),
@@ -280,15 +332,15 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
 /// `lower` (per measure, the current verified lower bound of the set's maximum, 0 when none):
 /// the first-order certificate then also runs the monotonicity test in the pose on every
 /// measure it leaves open.
-fn certify_cell<M: Model<3>>(
+fn certify_cell<M: Model<N>, const N: usize>(
     model: &M,
-    set: &PoseSet,
-    c: &Cell,
-    eps: &[Real; 3],
+    set: &Set<N>,
+    c: &Cell<N>,
+    eps: &[Real; N],
     measures: &[Measure],
     gap: f64,
     lower: &[f64],
-) -> CellCert {
+) -> CellCert<N> {
     if let Some(pc) = pose_cell_of(set, c) {
         let r = corner_cell_bounds(model, &pc, eps, measures);
         if let Ok(b) = r {
@@ -310,15 +362,15 @@ fn certify_cell<M: Model<3>>(
 /// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions as boxes around
 /// the cell's midpoint, path cells as the sub-segment around its middle fraction; `None`
 /// for other sets.
-fn pose_cell_of(set: &PoseSet, c: &Cell) -> Option<PoseCell<3>> {
-    let hull: [Interval; 3] =
+fn pose_cell_of<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Option<PoseCell<N>> {
+    let hull: [Interval; N] =
         std::array::from_fn(|k| Interval::new(c.lo[k], c.hi[k]).unwrap_or(Interval::EMPTY));
     if !hull.iter().all(|v| v.is_bounded_nonempty()) {
         return None;
     }
     match (set, c.seg) {
-        (PoseSet::Planar { .. }, None) => {
-            let centre: [f64; 3] = std::array::from_fn(|k| 0.5 * c.lo[k] + 0.5 * c.hi[k]);
+        (Set::Planar { .. }, None) => {
+            let centre: [f64; N] = std::array::from_fn(|k| 0.5 * c.lo[k] + 0.5 * c.hi[k]);
             let xi: Vec<Interval> = (0..3)
                 .map(|k| hull[k] - Interval::point(centre[k]))
                 .collect();
@@ -335,23 +387,23 @@ fn pose_cell_of(set: &PoseSet, c: &Cell) -> Option<PoseCell<3>> {
                 .collect();
             Some(PoseCell {
                 centre,
-                e: [Interval::ZERO; 3],
+                e: [Interval::ZERO; N],
                 w,
                 xi,
                 hull,
             })
         }
-        (PoseSet::Path { vertices }, Some((seg, f))) => {
+        (Set::Path { vertices }, Some((seg, f))) => {
             let fc = 0.5 * f[0] + 0.5 * f[1];
             let exact = path_point(vertices, seg, fc);
-            let centre: [f64; 3] = exact.map(|r| r.f);
-            let e: [Interval; 3] =
+            let centre: [f64; N] = exact.map(|r| r.f);
+            let e: [Interval; N] =
                 std::array::from_fn(|k| exact[k].iv - Interval::point(centre[k]));
-            let dir: [Interval; 3] =
+            let dir: [Interval; N] =
                 std::array::from_fn(|k| vertices[seg + 1][k].iv - vertices[seg][k].iv);
             let xi = Interval::new(f[0], f[1])? - Interval::point(fc);
             // The hull must hold the centre's enclosure too (it does: fc ∈ [f0, f1]).
-            let hull: [Interval; 3] = std::array::from_fn(|k| hull[k].hull(exact[k].iv));
+            let hull: [Interval; N] = std::array::from_fn(|k| hull[k].hull(exact[k].iv));
             Some(PoseCell {
                 centre,
                 e,
@@ -370,17 +422,17 @@ fn pose_cell_of(set: &PoseSet, c: &Cell) -> Option<PoseCell<3>> {
 /// along `directions` ([`improving_directions`]), and when no measure is set aside, the test
 /// of each face on the set's limits ([`faces`]) for every measure.
 #[allow(clippy::too_many_arguments)]
-fn first_order_cell<M: Model<3>>(
+fn first_order_cell<M: Model<N>, const N: usize>(
     model: &M,
-    c: &Cell,
-    eps: &[Real; 3],
+    c: &Cell<N>,
+    eps: &[Real; N],
     measures: &[Measure],
     gap: f64,
     lower: &[f64],
-    directions: &[[Interval; 3]],
-    faces: &[([Interval; 3], Cell)],
-) -> CellCert {
-    let pose: [Real; 3] = std::array::from_fn(|k| match Interval::new(c.lo[k], c.hi[k]) {
+    directions: &[[Interval; N]],
+    faces: &[([Interval; N], Cell<N>)],
+) -> CellCert<N> {
+    let pose: [Real; N] = std::array::from_fn(|k| match Interval::new(c.lo[k], c.hi[k]) {
         Some(iv) => Real { iv, f: iv.mid() },
         None => Real::from_f64(f64::NAN),
     });
@@ -400,7 +452,7 @@ fn first_order_cell<M: Model<3>>(
     }
     let opts = Options {
         rel_tol: gap / 4.0,
-        max_boxes: CELL_BOXES,
+        max_boxes: boxes_for(CELL_BOXES, N),
         direction_diagnostic: false,
         ..Options::default()
     };
@@ -435,7 +487,7 @@ fn first_order_cell<M: Model<3>>(
                 }
             }
             if let Some(s) = &slope {
-                match s.improvable(m, l, directions, SLOPE_BOXES) {
+                match s.improvable(m, l, directions, boxes_for(SLOPE_BOXES, N)) {
                     Ok(()) => dominated[i] = true,
                     // An unknown distance: try again after about one halving of the cell.
                     Err(r) => hints[i] = if r > 0.0 { r } else { 0.5 },
@@ -453,7 +505,8 @@ fn first_order_cell<M: Model<3>>(
                 // How near this face came: the least ratio over the measures.
                 let mut near = f64::INFINITY;
                 for (m, l) in measures.iter().zip(lower) {
-                    match slope.improvable(m, *l, std::slice::from_ref(v), SLOPE_BOXES) {
+                    let boxes = boxes_for(SLOPE_BOXES, N);
+                    match slope.improvable(m, *l, std::slice::from_ref(v), boxes) {
                         Ok(()) => {}
                         Err(r) => {
                             near = if r > 0.0 { r } else { 0.5 };
@@ -487,7 +540,7 @@ pub fn cell_upper(
     eps: &[Real; 3],
     gap: f64,
 ) -> Result<Vec<f64>, String> {
-    fn go<M: Model<3>>(m: &M, c: &Cell, eps: &[Real; 3], gap: f64) -> Result<Vec<f64>, String> {
+    fn go<M: Model<3>>(m: &M, c: &Cell<3>, eps: &[Real; 3], gap: f64) -> Result<Vec<f64>, String> {
         match first_order_cell(m, c, eps, m.measures(), gap, &[], &[], &[]) {
             CellCert::Upper(u, ..) => Ok(u),
             CellCert::Failed(why) => Err(why),
@@ -514,12 +567,12 @@ pub fn cell_upper(
 /// distinct parameter vertex of [`crate::solve::pose_cell::CellBound::ascent`]), proved inside the set: for paths the
 /// exact point at the vertex's fraction; for regions the vertex, else the first of the
 /// points `centre + λ·ξ*` (λ = 0.9, 0.75, 0.5, 0.25) proved inside.
-fn ascent_candidates(
-    set: &PoseSet,
-    c: &Cell,
-    pc: &PoseCell<3>,
+fn ascent_candidates<const N: usize>(
+    set: &Set<N>,
+    c: &Cell<N>,
+    pc: &PoseCell<N>,
     ascent: &[Vec<f64>],
-) -> Vec<([Real; 3], Option<PathPosition>)> {
+) -> Vec<([Real; N], Option<PathPosition>)> {
     let mut seen: Vec<&Vec<f64>> = Vec::new();
     let mut out = Vec::new();
     for xi in ascent {
@@ -528,7 +581,7 @@ fn ascent_candidates(
         }
         seen.push(xi);
         match (set, c.seg) {
-            (PoseSet::Path { vertices }, Some((seg, f))) => {
+            (Set::Path { vertices }, Some((seg, f))) => {
                 let fc = 0.5 * f[0] + 0.5 * f[1];
                 let fr = (fc + xi[0]).clamp(f[0], f[1]);
                 out.push((
@@ -541,7 +594,7 @@ fn ascent_candidates(
             }
             _ => {
                 for lambda in [1.0, 0.9, 0.75, 0.5, 0.25] {
-                    let p: [f64; 3] = std::array::from_fn(|k| {
+                    let p: [f64; N] = std::array::from_fn(|k| {
                         (pc.centre[k] + lambda * xi[k]).clamp(c.lo[k], c.hi[k])
                     });
                     if let Some(r) = in_set(set, &p) {
@@ -567,7 +620,7 @@ pub fn cell_upper_second_order(
         corner_cell_bounds(m, pc, eps, m.measures()).map(|b| b.iter().map(|b| b.upper).collect())
     }
     let c = Cell::new(lo, hi, None);
-    let set = PoseSet::Planar {
+    let set = Set::<3>::Planar {
         region: crate::sets::Region::Disk {
             r: Real::from_f64(1.0),
             cx: Real::from_f64(0.0),
@@ -586,13 +639,13 @@ pub fn cell_upper_second_order(
 }
 
 /// Point certificate at a pose of the set: per measure its verified lower bound and offsets.
-fn certify_point<M: Model<3>>(
+fn certify_point<M: Model<N>, const N: usize>(
     model: &M,
-    pose: [Real; 3],
-    eps: &[Real; 3],
+    pose: [Real; N],
+    eps: &[Real; N],
     measures: &[Measure],
     gap: f64,
-) -> Vec<Option<(f64, [f64; 3])>> {
+) -> PointLowers<N> {
     let req = Request {
         pose,
         eps: *eps,
@@ -617,7 +670,7 @@ fn certify_point<M: Model<3>>(
             }
             let w = r.witness.as_ref()?;
             let l = r.lower?;
-            Some((l, [w.offset[0], w.offset[1], w.offset[2]]))
+            Some((l, std::array::from_fn(|k| w.offset[k])))
         })
         .collect()
 }
@@ -630,7 +683,7 @@ fn measure_done(u: f64, lower: f64, gap: f64, threshold: Option<Interval>) -> bo
 }
 
 /// The relative excess of a cell over the current lower bounds (`> 0`: still open).
-fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64, threshold: Option<Interval>) -> f64 {
+fn excess<const N: usize>(c: &Cell<N>, lower: &[f64], top: &[f64], gap: f64, threshold: Option<Interval>) -> f64 {
     match &c.upper {
         None => f64::INFINITY,
         Some(u) => u
@@ -649,22 +702,22 @@ fn excess(c: &Cell, lower: &[f64], top: &[f64], gap: f64, threshold: Option<Inte
 }
 
 /// What one study holds fixed while its cells are refined.
-struct Study<'a, M: Model<3>> {
+struct Study<'a, M: Model<N>, const N: usize> {
     model: &'a M,
-    set: &'a PoseSet,
-    eps: [Real; 3],
+    set: &'a Set<N>,
+    eps: [Real; N],
     measures: Vec<Measure>,
     gap: f64,
     threshold: Option<Interval>,
-    angles: [bool; 3],
+    angles: [bool; N],
     /// The width below which a failing cell is reported as failed rather than split.
     min_width: f64,
 }
 
-impl<M: Model<3>> Study<'_, M> {
+impl<M: Model<N>, const N: usize> Study<'_, M, N> {
     /// The largest scaled width of a cell.
-    fn width(&self, c: &Cell) -> f64 {
-        scaled_widths(self.set, c, self.angles)
+    fn width(&self, c: &Cell<N>) -> f64 {
+        scaled_widths(c, self.angles)
             .into_iter()
             .fold(0.0, f64::max)
     }
@@ -673,7 +726,7 @@ impl<M: Model<3>> Study<'_, M> {
     /// that are still open against `lower` (in parallel, results in order). `first`: the
     /// starting cells, where a point is always certified so that the report has a lower bound
     /// and a witness even when a threshold settles everything at once.
-    fn evaluate(&self, batch: Vec<Cell>, lower: &[f64], first: bool) -> Vec<Evaluated> {
+    fn evaluate(&self, batch: Vec<Cell<N>>, lower: &[f64], first: bool) -> Vec<Evaluated<N>> {
         let (model, eps, measures, gap) = (self.model, &self.eps, &self.measures, self.gap);
         batch
             .into_par_iter()
@@ -737,9 +790,9 @@ impl<M: Model<3>> Study<'_, M> {
     /// is): a path's vertices; a region's vertices (polygon vertices, box corners) at the ends
     /// of the φ range, those only when both ends are certainly in order. Certified at their
     /// enclosures.
-    fn exact_points(&self) -> Vec<([Real; 3], Option<PathPosition>)> {
+    fn exact_points(&self) -> Vec<([Real; N], Option<PathPosition>)> {
         match self.set {
-            PoseSet::Path { vertices } => (0..vertices.len())
+            Set::Path { vertices } => (0..vertices.len())
                 .map(|i| {
                     let (seg, f) = if i + 1 < vertices.len() {
                         (i, 0.0)
@@ -753,7 +806,7 @@ impl<M: Model<3>> Study<'_, M> {
                     (path_point(vertices, seg, f), Some(along))
                 })
                 .collect(),
-            PoseSet::Planar { region, phi } => {
+            Set::Planar { region, phi } => {
                 let ends: Vec<Real> = if phi[0] == phi[1] {
                     vec![phi[0]]
                 } else if phi[0].iv.sup() <= phi[1].iv.inf() {
@@ -764,23 +817,51 @@ impl<M: Model<3>> Study<'_, M> {
                 region
                     .vertices()
                     .iter()
-                    .flat_map(|v| ends.iter().map(move |p| ([v[0], v[1], *p], None)))
+                    .flat_map(|v| {
+                        ends.iter().map(move |p| {
+                            let xyp = [v[0], v[1], *p];
+                            (std::array::from_fn(|k| xyp[k]), None)
+                        })
+                    })
                     .collect()
             }
-            PoseSet::Polar { .. } => Vec::new(),
+            // The box's corners at the fixed orientation (a single value once).
+            Set::Spatial {
+                position,
+                orientation: Orientation::Fixed(a),
+            } => {
+                let ends = |r: &[Real; 2]| -> Vec<Real> {
+                    if r[0] == r[1] {
+                        vec![r[0]]
+                    } else {
+                        vec![r[0], r[1]]
+                    }
+                };
+                let mut out = Vec::new();
+                for x in ends(&position[0]) {
+                    for y in ends(&position[1]) {
+                        for z in ends(&position[2]) {
+                            let p = [x, y, z, a[0], a[1], a[2]];
+                            out.push((std::array::from_fn(|k| p[k]), None));
+                        }
+                    }
+                }
+                out
+            }
+            Set::Polar { .. } | Set::Spatial { .. } => Vec::new(),
         }
     }
 
     /// The parts of the set without a bound, with why (a cell still open when a budget ran
     /// out was not split to the smallest size).
-    fn failed_parts(&self, unproved: &[&Cell], budget: &Option<String>) -> Vec<FailedPart> {
+    fn failed_parts(&self, unproved: &[&Cell<N>], budget: &Option<String>) -> Vec<FailedPart> {
         unproved
             .iter()
             .map(|c| {
                 let why = c.reason.clone().unwrap_or_else(|| "not proved".into());
                 let small = self.width(c) <= self.min_width;
                 FailedPart {
-                    extent: std::array::from_fn(|k| [c.lo[k], c.hi[k]]),
+                    extent: (0..N).map(|k| [c.lo[k], c.hi[k]]).collect(),
                     along: c.seg,
                     reason: match (budget, small) {
                         (Some(b), false) => {
@@ -795,7 +876,12 @@ impl<M: Model<3>> Study<'_, M> {
 }
 
 /// Keeps, per measure, the larger verified lower bound: `pts` at `pose`.
-fn offer(best: &mut [Best], pts: PointLowers, pose: [Real; 3], along: &Option<PathPosition>) {
+fn offer<const N: usize>(
+    best: &mut [Best<N>],
+    pts: PointLowers<N>,
+    pose: [Real; N],
+    along: &Option<PathPosition>,
+) {
     for (i, p) in pts.into_iter().enumerate() {
         if let Some((l, t)) = p {
             if best[i].as_ref().is_none_or(|b| l > b.0) {
@@ -806,7 +892,7 @@ fn offer(best: &mut [Best], pts: PointLowers, pose: [Real; 3], along: &Option<Pa
 }
 
 /// Takes the point certificates of evaluated cells into `best`; returns the cells.
-fn absorb(results: Vec<Evaluated>, best: &mut [Best]) -> Vec<Cell> {
+fn absorb<const N: usize>(results: Vec<Evaluated<N>>, best: &mut [Best<N>]) -> Vec<Cell<N>> {
     let mut out = Vec::with_capacity(results.len());
     for (c, pts) in results {
         for (pt, pose, along) in pts {
@@ -818,14 +904,14 @@ fn absorb(results: Vec<Evaluated>, best: &mut [Best]) -> Vec<Cell> {
 }
 
 /// The current lower bound of each measure (0 before any).
-fn lowers(best: &[Best]) -> Vec<f64> {
+fn lowers<const N: usize>(best: &[Best<N>]) -> Vec<f64> {
     best.iter()
         .map(|b| b.as_ref().map_or(0.0, |b| b.0))
         .collect()
 }
 
 /// The largest upper bound of each measure over the cells that have one.
-fn tops<'a>(cells: impl Iterator<Item = &'a Cell>, nm: usize) -> Vec<f64> {
+fn tops<'a, const N: usize>(cells: impl Iterator<Item = &'a Cell<N>>, nm: usize) -> Vec<f64> {
     let mut top = vec![0.0f64; nm];
     for c in cells {
         if let Some(u) = &c.upper {
@@ -837,7 +923,7 @@ fn tops<'a>(cells: impl Iterator<Item = &'a Cell>, nm: usize) -> Vec<f64> {
     top
 }
 
-fn run_model<M: Model<3>>(
+fn run_model<M: Model<N>, const N: usize>(
     model: &M,
     robot: &Robot,
     spec: &WorstSpec,
@@ -846,13 +932,24 @@ fn run_model<M: Model<3>>(
     check_spec(robot, spec)?;
     let measures = selected(model.measures(), &spec.measures)?;
     let nm = measures.len();
-    let set = &spec.set;
+    let set = &Set::<N>::of(&spec.set).ok_or_else(|| {
+        WorstError::Robot(format!(
+            "robot {}: the set does not fit its {N} pose coordinates",
+            robot.name()
+        ))
+    })?;
+    let eps: [Real; N] = spec.eps.as_slice().try_into().map_err(|_| {
+        WorstError::Spec(format!(
+            "expected {N} eps values (one per joint), got {}",
+            spec.eps.len()
+        ))
+    })?;
     let (gap, threshold) = (spec.gap, spec.threshold);
     let max_cells = spec.options.max_boxes.max(1);
     let mut study = Study {
         model,
         set,
-        eps: spec.eps,
+        eps,
         measures,
         gap,
         threshold,
@@ -860,13 +957,13 @@ fn run_model<M: Model<3>>(
         min_width: 0.0,
     };
 
-    let mut best: Vec<Best> = vec![None; nm];
-    let mut open: Vec<Cell> = initial_cells(set);
+    let mut best: Vec<Best<N>> = vec![None; nm];
+    let mut open: Vec<Cell<N>> = initial_cells(set);
     let start_width = open.iter().map(|c| study.width(c)).fold(0.0, f64::max);
     study.min_width = start_width * 0.5f64.powi(FAIL_DEPTH);
     let study = study;
-    let mut settled: Vec<Cell> = Vec::new();
-    let mut failed: Vec<Cell> = Vec::new();
+    let mut settled: Vec<Cell<N>> = Vec::new();
+    let mut failed: Vec<Cell<N>> = Vec::new();
     let mut cells = 0usize;
     let mut budget: Option<String> = None;
 
@@ -874,7 +971,7 @@ fn run_model<M: Model<3>>(
     let first = study.evaluate(std::mem::take(&mut open), &vec![0.0; nm], true);
     open = absorb(first, &mut best);
     let exact = study.exact_points();
-    let pts: Vec<PointLowers> = exact
+    let pts: Vec<PointLowers<N>> = exact
         .par_iter()
         .map(|(p, _)| certify_point(model, *p, &study.eps, &study.measures, gap))
         .collect();
@@ -885,14 +982,14 @@ fn run_model<M: Model<3>>(
     loop {
         let lower = lowers(&best);
         // Failed cells at the smallest size leave the search.
-        let (small_failed, rest): (Vec<Cell>, Vec<Cell>) = open
+        let (small_failed, rest): (Vec<Cell<N>>, Vec<Cell<N>>) = open
             .into_iter()
             .partition(|c| c.upper.is_none() && study.width(c) <= study.min_width);
         failed.extend(small_failed);
         open = rest;
         let top = tops(open.iter().chain(&settled), nm);
         // Settle the cells that meet the gap.
-        let (done, rest): (Vec<Cell>, Vec<Cell>) = open
+        let (done, rest): (Vec<Cell<N>>, Vec<Cell<N>>) = open
             .into_iter()
             .partition(|c| excess(c, &lower, &top, gap, threshold) == f64::NEG_INFINITY);
         settled.extend(done);
@@ -943,12 +1040,12 @@ fn run_model<M: Model<3>>(
         open = keep;
     }
 
-    let proved: Vec<&Cell> = open
+    let proved: Vec<&Cell<N>> = open
         .iter()
         .chain(&settled)
         .filter(|c| c.upper.is_some())
         .collect();
-    let unproved: Vec<&Cell> = open
+    let unproved: Vec<&Cell<N>> = open
         .iter()
         .chain(&failed)
         .filter(|c| c.upper.is_none())
@@ -990,11 +1087,11 @@ fn run_model<M: Model<3>>(
 /// least the lower bound), the best point certificate as lower bound and witness, and the
 /// status with its reason.
 #[allow(clippy::too_many_arguments)]
-fn measure_result(
+fn measure_result<const N: usize>(
     m: &Measure,
     i: usize,
-    proved: &[&Cell],
-    best: &Best,
+    proved: &[&Cell<N>],
+    best: &Best<N>,
     failed_parts: &[FailedPart],
     budget: &Option<String>,
     gap: f64,
@@ -1012,9 +1109,9 @@ fn measure_result(
         .fold(None, |a: Option<f64>, u| Some(a.map_or(u, |a| a.max(u))))
         .map(|u| u.max(lo.unwrap_or(0.0)));
     let witness = best.as_ref().map(|(l, pose, t, along)| WorstWitness {
-        pose: pose.map(|r| r.f),
-        exact: *pose,
-        offsets: *t,
+        pose: pose.iter().map(|r| r.f).collect(),
+        exact: pose.to_vec(),
+        offsets: t.to_vec(),
         value: *l,
         along: along.clone(),
     });
