@@ -128,7 +128,8 @@ pub(crate) const FAIL_DEPTH: i32 = 10;
 /// corners, and its point certificates need 65 nodes (50 leave a 30 % gap at every cell).
 const CELL_BOXES: usize = 50;
 /// Sub-boxes of the joint box per measure for the monotonicity test of a cell
-/// ([`PoseSlope::improvable`]).
+/// ([`PoseSlope::improvable`]), whatever the number of joints (measured on the hexapod: 64
+/// and 512 give the same cells and bounds, 512 is 25 % slower).
 const SLOPE_BOXES: usize = 64;
 
 /// A per-measure node budget set for three joints, for a robot of `n` joints.
@@ -487,7 +488,7 @@ fn first_order_cell<M: Model<N>, const N: usize>(
                 }
             }
             if let Some(s) = &slope {
-                match s.improvable(m, l, directions, boxes_for(SLOPE_BOXES, N)) {
+                match s.improvable(m, l, directions, SLOPE_BOXES) {
                     Ok(()) => dominated[i] = true,
                     // An unknown distance: try again after about one halving of the cell.
                     Err(r) => hints[i] = if r > 0.0 { r } else { 0.5 },
@@ -505,8 +506,7 @@ fn first_order_cell<M: Model<N>, const N: usize>(
                 // How near this face came: the least ratio over the measures.
                 let mut near = f64::INFINITY;
                 for (m, l) in measures.iter().zip(lower) {
-                    let boxes = boxes_for(SLOPE_BOXES, N);
-                    match slope.improvable(m, *l, std::slice::from_ref(v), boxes) {
+                    match slope.improvable(m, *l, std::slice::from_ref(v), SLOPE_BOXES) {
                         Ok(()) => {}
                         Err(r) => {
                             near = if r > 0.0 { r } else { 0.5 };
