@@ -1506,7 +1506,7 @@ fn help_is_current_and_fits_100_columns() {
         ),
         (
             "check",
-            &["The hexapod (six joints) takes lists of poses only"],
+            &["The hexapod (six joints) takes region = \"box:x0,x1,y0,y1,z0,z1\" with orientation"],
         ),
     ];
     for (cmd, wants) in cases {

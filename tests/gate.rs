@@ -225,7 +225,7 @@ fn requirements_parse_and_round_trip() {
     let Target::Line { from, to } = &r[3].target else {
         panic!("{:?}", r[3].target)
     };
-    assert_eq!(from.map(|c| c.f), [0.0; 3]);
+    assert_eq!(from.iter().map(|c| c.f).collect::<Vec<_>>(), [0.0; 3]);
     assert_eq!(to[0].f, 0.05);
     // Line numbers of the tables (the 3-RRR example has 28 lines).
     assert_eq!(r[0].line, Some(base.lines().count() + 2));
@@ -1488,17 +1488,87 @@ fn hexapod_design_files_take_requirements_and_round_trip() {
 }
 
 #[test]
-fn hexapod_refuses_region_and_path_targets_naming_the_requirement() {
-    let d = dir("hexapod-refused");
-    for (target, key) in [
-        ("region = \"disk:10mm\"", "region"),
-        ("theta_max = \"10deg\"", "theta_max"),
-        ("path = \"p.csv\"", "path"),
-        ("line = \"0,0,0..1mm,0,0\"", "line"),
+fn hexapod_region_line_and_cap_requirements_are_decided() {
+    // A square of positions at one height (orientation 0): its worst position error is at a
+    // corner, 24.5387 µm (independently: the sampled maximum over the joint box's corners at
+    // (5, −5, 500) mm); 30 µm passes, 20 µm is violated there. A line and a cap of tilts
+    // against generous limits pass.
+    let h = hx::reference();
+    let corner = hx::sampled_max(
+        &h,
+        &hx::pose([0.005, -0.005, 0.5, 0.0, 0.0, 0.0]),
+        &hx::box_points(1e-5, 0, 0, &mut hx::Rng(1)),
+    )
+    .unwrap()[0];
+    assert!((corner - 24.5387e-6).abs() < 1e-10, "{corner:e}");
+    let square = "region = \"box:-5mm,5mm,-5mm,5mm,500mm,500mm\"\ngap = 1e-2";
+    let d = dir("hexapod-sets");
+    let file = write(
+        &d,
+        "hexapod.toml",
+        &format!(
+            "robot = \"hexapod\"\n{}{}{}{}",
+            req("square", "position", "30um", square),
+            req("square-tight", "position", "20um", square),
+            req(
+                "line",
+                "tilt",
+                "1deg",
+                "line = \"0,0,0.5,0,0,0..1cm,0,0.5,0,1deg,0\"\ngap = 1e-2"
+            ),
+            req(
+                "cap",
+                "torsion",
+                "1deg",
+                "region = \"box:0,0,0,0,0.5,0.5\"\ntheta_max = \"1deg\"\ngap = 0.1"
+            ),
+        ),
+    );
+    let r = run(&["check", &file, "--format", "json"]);
+    r.expect_code(1);
+    let j = r.json();
+    let q = requirement(&j, "square");
+    assert_eq!(q["verdict"], "passed", "{q:#}");
+    assert_eq!(q["target"]["kind"], "spatial", "{q:#}");
+    let up = q["upper"].as_f64().unwrap();
+    assert!(corner <= up * (1.0 + 1e-9) && up <= 30e-6, "{q:#}");
+    let q = requirement(&j, "square-tight");
+    assert_eq!(q["verdict"], "violated", "{q:#}");
+    let lo = q["lower"].as_f64().unwrap();
+    assert!(lo > 20e-6 && lo <= corner * (1.0 + 1e-9), "{q:#}");
+    assert_eq!(q["witness"]["pose"].as_object().unwrap().len(), 6, "{q:#}");
+    assert_eq!(requirement(&j, "line")["verdict"], "passed");
+    assert_eq!(requirement(&j, "cap")["verdict"], "passed");
+    // Round trip of the new keys.
+    let design = Design::load(Path::new(&file)).unwrap();
+    let again = Design::from_toml_str(&design.to_toml_string()).unwrap();
+    assert_eq!(again.requirements, design.requirements);
+    // Mistakes name the entry.
+    for (target, entry, message) in [
+        (
+            "region = \"disk:10mm\"",
+            "requirement[1].region",
+            "expected box:x0,x1,y0,y1,z0,z1",
+        ),
+        (
+            "region = \"box:0,0,0,0,0.5,0.5\"\nphi = \"0\"",
+            "requirement[1].phi",
+            "phi does not apply to a robot of six pose coordinates",
+        ),
+        (
+            "region = \"box:0,0,0,0,0.5,0.5\"\norientation = \"0,0\"",
+            "requirement[1].orientation",
+            "expected φ,θ,σ",
+        ),
+        (
+            "orientation = \"0,0,0\"\nposes = [[0, 0, 0.5, 0, 0, 0]]",
+            "requirement[1].orientation",
+            "orientation goes with region",
+        ),
     ] {
         let file = write(
             &d,
-            &format!("{key}.toml"),
+            "bad.toml",
             &format!(
                 "robot = \"hexapod\"\n{}",
                 req("reach", "position", "20um", target)
@@ -1509,14 +1579,24 @@ fn hexapod_refuses_region_and_path_targets_naming_the_requirement() {
         assert!(r.stdout().is_empty(), "{}", r.context());
         let e = r.stderr();
         assert!(
-            e.contains(&format!("requirement[1].{key}: requirement \"reach\": "))
-                && e.contains("not available for a robot of six joints")
-                && e.contains("robots of three joints only")
-                && e.lines().count() == 1,
-            "{}",
+            e.contains(entry) && e.contains(message) && e.lines().count() == 1,
+            "{target}: {}",
             r.context()
         );
     }
+    let e = err(&format!(
+        "robot = \"3rpr\"\n{}",
+        req(
+            "o",
+            "position",
+            "20um",
+            "region = \"disk:1mm\"\norientation = \"0,0,0\""
+        )
+    ));
+    assert!(
+        e.contains("orientation (φ,θ,σ) is for robots of six pose coordinates"),
+        "{e}"
+    );
     // Other hexapod mistakes: a 3-RPR measure, three coordinates, three ε.
     let cases = [
         (
@@ -1539,8 +1619,8 @@ fn hexapod_refuses_region_and_path_targets_naming_the_requirement() {
         ));
         assert!(e.contains(message), "{e}");
     }
-    // The library refuses the same for a robot of six joints given a region requirement
-    // (parsed for a planar robot): no study is run.
+    // The library refuses a planar region given to a robot of six joints (parsed for a
+    // planar robot): no study is run.
     let planar = Design::from_toml_str(&format!(
         "robot = \"3rpr\"\n{}",
         req("disk", "position", "20um", "region = \"disk:10mm\"")
@@ -1550,10 +1630,5 @@ fn hexapod_refuses_region_and_path_targets_naming_the_requirement() {
     let e = gate::check(&hexapod, &planar.requirements, &GateOptions::default())
         .expect_err("refused")
         .to_string();
-    assert!(
-        e.starts_with(
-            "requirement \"disk\": a region target is not available for a robot of six joints"
-        ),
-        "{e}"
-    );
+    assert!(e.starts_with("requirement \"disk\": "), "{e}");
 }

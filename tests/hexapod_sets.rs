@@ -137,7 +137,10 @@ fn a_box_of_positions_bounds_dense_samples() {
     let best = check(&r, &poses, inside);
     // Tight: the certified maximum is the sampled one within the gap.
     for (k, m) in r.measures.iter().enumerate() {
-        assert!(m.upper.unwrap() <= best[k] / (1.0 - 2e-2) * (1.0 + 1e-6), "{m:?}");
+        assert!(
+            m.upper.unwrap() <= best[k] / (1.0 - 2e-2) * (1.0 + 1e-6),
+            "{m:?}"
+        );
     }
 }
 
@@ -236,7 +239,11 @@ fn a_cap_of_orientations_bounds_dense_samples() {
 
 #[test]
 fn a_path_of_six_coordinate_poses_bounds_dense_samples() {
-    let v = |x: [&str; 6]| x.iter().map(|t| robacc_verify::Real::decimal(t).unwrap()).collect();
+    let v = |x: [&str; 6]| {
+        x.iter()
+            .map(|t| robacc_verify::Real::decimal(t).unwrap())
+            .collect()
+    };
     // Metres and radians (bare numbers are SI).
     let vertices: Vec<Vec<_>> = vec![
         v(["-0.02", "0", "0.48", "0", "0", "0"]),
@@ -331,10 +338,7 @@ fn cli_region_and_path_of_the_hexapod() {
             "--phi",
         ),
         (vec!["--region", "box:-5mm,5mm,-5mm,5mm"], "--region"),
-        (
-            vec!["--region", "box:5mm,-5mm,0,0,0.5,0.5"],
-            "--region",
-        ),
+        (vec!["--region", "box:5mm,-5mm,0,0,0.5,0.5"], "--region"),
         (
             vec!["--region", "box:0,0,0,0,0.5,0.5", "--orientation", "0,0"],
             "--orientation",

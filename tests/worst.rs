@@ -676,7 +676,11 @@ fn check_witnesses(robot: &Robot, s: &WorstSpec, r: &WorstReport) {
             PoseSet::Path { vertices } => {
                 let at = w.along.as_ref().expect("along");
                 assert_eq!(path_pose(vertices, at), Some(w.pose.clone()), "{w:?}");
-                assert_eq!(path_pose_exact(vertices, at), Some(w.exact.clone()), "{w:?}");
+                assert_eq!(
+                    path_pose_exact(vertices, at),
+                    Some(w.exact.clone()),
+                    "{w:?}"
+                );
             }
             PoseSet::Spatial { .. } => unreachable!("three-coordinate robots only"),
         }

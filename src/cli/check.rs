@@ -21,7 +21,8 @@ poses, a path or a line) is at most max, violated when a verified lower bound ex
 (the violating nominal pose and joint errors are printed), undecided otherwise (the bounds
 straddle max, a singularity may be within reach, a budget ran out; the reason is printed).
 A built-in robot is checked with a file holding `robot = \"3rpr\"` and the requirements.
-The hexapod (six joints) takes lists of poses only, six coordinates each.";
+The hexapod (six joints) takes region = \"box:x0,x1,y0,y1,z0,z1\" with orientation =
+\"phi,theta,sigma\" or theta_max (and sigma), and poses, paths and lines of six coordinates.";
 
 /// The exit codes of `check` (keep in step with the README).
 pub const CHECK_EXIT_CODES: &str = "\

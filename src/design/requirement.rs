@@ -32,9 +32,10 @@
 //! the target and every joint error in its box is at most `max`.
 //!
 //! Robots of six joints (`gough-stewart`, the built-in `hexapod`: measures `position`, `tilt`,
-//! `torsion`) take `poses` targets only: the region and path studies are for robots of three
-//! joints, and the other targets are refused with a message naming the requirement
-//! (`unsupported_target`). `eps` is then one quantity or an array of six.
+//! `torsion`) take `region = "box:x0,x1,y0,y1,z0,z1"` (`x0 = x1` for one value) with either
+//! `orientation = "φ,θ,σ"` (one orientation, default `0,0,0`) or `theta_max` with optional
+//! `sigma` (every orientation of that Tilt-and-Torsion cap), and `poses`, `path`, `line` of
+//! six coordinates. `eps` is then one quantity or an array of six.
 
 use std::ops::Deref;
 use std::path::{Path, PathBuf};
@@ -61,6 +62,7 @@ const KEYS: &[&str] = &[
     "phi",
     "theta_max",
     "sigma",
+    "orientation",
     "poses",
     "path",
     "line",
@@ -87,6 +89,21 @@ pub enum Target {
         /// `a..b` or one angle; `None`: `0`.
         sigma: Option<String>,
     },
+    /// Robots of six pose coordinates (`gough-stewart`): every position of the box `region`
+    /// (`box:x0,x1,y0,y1,z0,z1`) at the orientation `orientation` (`φ,θ,σ`; `None` and no
+    /// cap: `0,0,0`) or at every orientation of the Tilt-and-Torsion cap `theta_max`,
+    /// `sigma` (texts as written, validated; [`crate::sets::PoseSet::from_texts_oriented`]
+    /// reads them).
+    Spatial {
+        /// `box:x0,x1,y0,y1,z0,z1`.
+        region: String,
+        /// One orientation `φ,θ,σ`.
+        orientation: Option<String>,
+        /// The cap's largest tilt.
+        theta_max: Option<String>,
+        /// The cap's torsion range.
+        sigma: Option<String>,
+    },
     /// These nominal poses (exact values, the robot's pose coordinates in SI units: three
     /// per pose, or six for `gough-stewart`).
     Poses(Vec<Vec<Real>>),
@@ -99,13 +116,13 @@ pub enum Target {
         /// was loaded from a file), else as written.
         resolved: PathBuf,
     },
-    /// The straight segment between two poses (exact values, SI; robots of three pose
-    /// coordinates only).
+    /// The straight segment between two poses (exact values, SI: three coordinates, or six
+    /// for `gough-stewart`).
     Line {
         /// Start.
-        from: [Real; 3],
+        from: Vec<Real>,
         /// End.
-        to: [Real; 3],
+        to: Vec<Real>,
     },
 }
 
@@ -113,7 +130,7 @@ impl Target {
     /// The key the target is written with: `region`, `theta_max`, `poses`, `path`, `line`.
     pub fn key(&self) -> &'static str {
         match self {
-            Target::Region { .. } => "region",
+            Target::Region { .. } | Target::Spatial { .. } => "region",
             Target::Tilt { .. } => "theta_max",
             Target::Poses(_) => "poses",
             Target::Path { .. } => "path",
@@ -122,24 +139,16 @@ impl Target {
     }
 }
 
-/// Why a target other than `poses` is refused for a robot of `dof` joints (six): the region
-/// and path studies ([`crate::study::worst`]) handle robots of three joints only. `labels`
-/// are the robot's pose coordinates (for the hint).
-pub(crate) fn unsupported_target(key: &str, dof: usize, labels: &[&str]) -> String {
-    let what = match key {
-        "theta_max" => "a theta_max target (every tilt of a cone)",
-        "region" => "a region target",
-        "path" => "a path target",
-        "line" => "a line target",
-        other => other,
-    };
-    format!(
-        "{what} is not available for a robot of {} joints yet: the region and path studies \
-         (regions, cones of tilts, paths, lines) handle robots of three joints only; give the \
-         poses to check instead (poses = [[{}], ...])",
-        count_word(dof),
-        labels.join(", ")
-    )
+/// The pose coordinates of a six-coordinate family, to validate its sets' texts.
+struct SixCoordinates(&'static str);
+
+impl crate::sets::PoseCoordinates for SixCoordinates {
+    fn name(&self) -> &str {
+        self.0
+    }
+    fn pose_is_angle(&self) -> Vec<bool> {
+        vec![false, false, false, true, true, true]
+    }
 }
 
 /// `three`, `six`, or the number.
@@ -307,7 +316,7 @@ fn pose_array(n: &Node, path: &str, labels: &[&str], kinds: &[Kind]) -> R<Vec<Re
 
 /// A pose of three coordinates written `x,y,phi` (one quantity per coordinate); the message
 /// names the coordinate.
-fn pose_text(text: &str, labels: &[&str], kinds: &[Kind]) -> Result<[Real; 3], String> {
+fn pose_text(text: &str, labels: &[&str], kinds: &[Kind]) -> Result<Vec<Real>, String> {
     let v = parse_list(text, kinds).map_err(|e| match e {
         ListError::Empty => format!("empty pose; expected {}", labels.join(",")),
         ListError::Count { expected, found } => format!(
@@ -318,18 +327,15 @@ fn pose_text(text: &str, labels: &[&str], kinds: &[Kind]) -> Result<[Real; 3], S
             format!("coordinate {position} ({}): {source}", labels[position - 1])
         }
     })?;
-    Ok([v[0], v[1], v[2]])
+    Ok(v)
 }
 
 /// Parses the poses of a path file: one pose per line as for `--pose` (`x,y,phi` or
 /// `phi,theta,sigma`, unit suffixes allowed, bare numbers SI); blank lines, lines starting
 /// with `#` and a first line naming the coordinates (`x,y,phi`) are skipped. At least two
 /// poses. Returns the poses (exact values, SI) or a message `line N: ...`.
-pub(crate) fn parse_path(text: &str, family: Family) -> Result<Vec<[Real; 3]>, String> {
+pub(crate) fn parse_path(text: &str, family: Family) -> Result<Vec<Vec<Real>>, String> {
     let (labels, kinds) = pose_coordinates(family);
-    if labels.len() != 3 {
-        return Err(unsupported_target("path", labels.len(), labels));
-    }
     let mut out = Vec::new();
     let mut first = true;
     for (k, line) in text.lines().enumerate() {
@@ -485,16 +491,17 @@ fn parse_one(
         .filter(|k| ["region", "theta_max", "poses", "path", "line"].contains(k))
         .collect();
     let (labels, kinds) = pose_coordinates(family);
-    // Robots of six joints: poses only (no region or path study for them yet).
-    if labels.len() != 3 {
-        if let Some(k) = targets.iter().find(|k| **k != "poses") {
-            let n = get(e, k).unwrap_or(t);
-            let why = unsupported_target(k, labels.len(), labels);
-            return invalid(n, &p(k), format!("requirement \"{name}\": {why}"));
-        }
-    }
-    let choices = if labels.len() != 3 {
-        "poses (the only target of a robot of six joints for now)"
+    // Robots of six pose coordinates: a region of positions with an orientation or a cap of
+    // orientations (theta_max goes with the region there).
+    let six = labels.len() == 6;
+    let targets: Vec<&str> = if six {
+        targets.into_iter().filter(|k| *k != "theta_max").collect()
+    } else {
+        targets
+    };
+    let choices = if six {
+        "region (box:x0,x1,y0,y1,z0,z1 with orientation, or theta_max and sigma), poses, path \
+         or line"
     } else if spherical {
         "theta_max (with sigma), poses, path or line"
     } else {
@@ -512,11 +519,32 @@ fn parse_one(
             );
         }
     }
-    for (extra, with) in [("phi", "region"), ("sigma", "theta_max")] {
+    let extras: &[(&str, &str)] = if six {
+        &[
+            ("orientation", "region"),
+            ("theta_max", "region"),
+            ("sigma", "theta_max"),
+        ]
+    } else {
+        &[("phi", "region"), ("sigma", "theta_max")]
+    };
+    for &(extra, with) in extras {
         if let Some(n) = get(e, extra) {
             if get(e, with).is_none() {
                 return invalid(n, &p(extra), format!("{extra} goes with {with}"));
             }
+        }
+    }
+    for k in ["phi", "orientation"] {
+        let applies = if k == "phi" { !six } else { six };
+        if let (Some(n), false) = (get(e, k), applies) {
+            let msg = if six {
+                "phi does not apply to a robot of six pose coordinates: give orientation \
+                 (φ,θ,σ) or theta_max (and sigma) with the region"
+            } else {
+                "orientation (φ,θ,σ) is for robots of six pose coordinates"
+            };
+            return invalid(n, &p(k), msg.into());
         }
     }
     let text_of = |k: &str| -> R<Option<(&Node, String)>> {
@@ -526,6 +554,39 @@ fn parse_one(
         }
     };
     let target = match targets[0] {
+        "region" if six => {
+            let (rn, region) = text_of("region")?.expect("present");
+            let orientation = text_of("orientation")?;
+            let theta_max = text_of("theta_max")?;
+            let sigma = text_of("sigma")?;
+            let coords = SixCoordinates(family.name());
+            if let Err(err) = crate::sets::PoseSet::from_texts_oriented(
+                &coords,
+                Some(&region),
+                None,
+                theta_max.as_ref().map(|x| x.1.as_str()),
+                sigma.as_ref().map(|x| x.1.as_str()),
+                orientation.as_ref().map(|x| x.1.as_str()),
+            ) {
+                // The entry the message is about.
+                let m = err.to_string();
+                let (n, k) = [
+                    ("orientation", &orientation),
+                    ("theta_max", &theta_max),
+                    ("sigma", &sigma),
+                ]
+                .into_iter()
+                .find_map(|(k, v)| v.as_ref().filter(|_| m.starts_with(k)).map(|v| (v.0, k)))
+                .unwrap_or((rn, "region"));
+                return invalid(n, &p(k), m);
+            }
+            Target::Spatial {
+                region,
+                orientation: orientation.map(|x| x.1),
+                theta_max: theta_max.map(|x| x.1),
+                sigma: sigma.map(|x| x.1),
+            }
+        }
         "region" | "theta_max" if (targets[0] == "region") == spherical => {
             let k = targets[0];
             let n = get(e, k).unwrap_or(t);

@@ -175,10 +175,19 @@ pub fn json(report: &GateReport) -> Value {
                     json!({"kind": "tilt", "theta_max": theta_max, "sigma": sigma})
                 }
                 Target::Path { file, .. } => json!({"kind": "path", "file": file}),
+                Target::Spatial {
+                    region,
+                    orientation,
+                    theta_max,
+                    sigma,
+                } => json!({
+                    "kind": "spatial", "region": region, "orientation": orientation,
+                    "theta_max": theta_max, "sigma": sigma,
+                }),
                 Target::Line { from, to } => json!({
                     "kind": "line",
-                    "from": from.map(|c| c.f),
-                    "to": to.map(|c| c.f),
+                    "from": from.iter().map(|c| c.f).collect::<Vec<_>>(),
+                    "to": to.iter().map(|c| c.f).collect::<Vec<_>>(),
                 }),
             };
             let witness = r.witness.as_ref().map(|w| {

@@ -218,13 +218,14 @@ fn spatial_from_texts(
             return Err(bad(&format!("{name} must be finite")));
         }
         // One value: the same text twice (or the same double); else certainly ordered.
-        position[k] = if texts[2 * k] == texts[2 * k + 1] || (a == b && a.iv.inf() == a.iv.sup())
-        {
+        position[k] = if texts[2 * k] == texts[2 * k + 1] || (a == b && a.iv.inf() == a.iv.sup()) {
             [a, a]
         } else if a.iv.sup() < b.iv.inf() {
             [a, b]
         } else {
-            return Err(bad(&format!("expected {name}0 < {name}1 (or equal for one value)")));
+            return Err(bad(&format!(
+                "expected {name}0 < {name}1 (or equal for one value)"
+            )));
         };
     }
     let orientation = match (theta_max, orientation) {

@@ -8,11 +8,10 @@
 //!   pose and joint offsets as the witness;
 //! - `region`, `theta_max`, `path`, `line`: [`certify_worst`] over the set.
 //!
-//! Robots of three joints take every target; robots of six (the Gough–Stewart `hexapod`,
-//! `Robot::certify::<6>`) take `poses` targets only, six coordinates per pose
-//! (`x, y, z, phi, theta, sigma`): the region and path studies handle three joints, so the
-//! other targets are refused ([`GateError::Requirement`], naming the requirement and the
-//! target; the design parser refuses them first).
+//! Robots of three joints take every target of their kind; robots of six (the Gough–Stewart
+//! `hexapod`, `Robot::certify::<6>`) take boxes of positions with an orientation or a cap of
+//! orientations (`region`, [`crate::sets::PoseSet::Spatial`]), and `poses`, `path`, `line`
+//! of six coordinates (`x, y, z, phi, theta, sigma`).
 //!
 //! Then, with `max` the enclosure `[m⁻, m⁺]` of the exact decimal written
 //! ([`decide`]):
@@ -45,7 +44,7 @@ use crate::arith::quantity::Kind;
 use crate::arith::scalar::Real;
 use crate::certify::robots::{Robot, RobotError};
 use crate::certify::{Method, Request};
-use crate::design::requirement::{count_word, parse_path, unsupported_target};
+use crate::design::requirement::{count_word, parse_path};
 use crate::design::{Design, Family, Requirement, Target};
 use crate::sets::PoseSet;
 use crate::solve::bnb::{Options, Status};
@@ -359,13 +358,6 @@ pub(crate) fn check_one(
         message,
     };
     let dof = robot.dof();
-    if dof != 3 && !matches!(req.target, Target::Poses(_)) {
-        return Err(err(unsupported_target(
-            req.target.key(),
-            dof,
-            &robot.pose_labels(),
-        )));
-    }
     let options = Options {
         rel_tol: req.gap(),
         ..opts.options.clone()
@@ -377,7 +369,7 @@ pub(crate) fn check_one(
         (6, Target::Poses(poses)) => {
             check_poses(robot, req, poses, eps_of::<6>(robot, req)?, &options)?
         }
-        (3, target) => {
+        (3 | 6, target) => {
             if robot
                 .design()
                 .and_then(|d| d.tolerances.as_ref())
@@ -390,11 +382,28 @@ pub(crate) fn check_one(
                     target.key()
                 )));
             }
-            let eps = eps_of::<3>(robot, req)?;
+            let eps = if dof == 3 {
+                eps_of::<3>(robot, req)?.to_vec()
+            } else {
+                eps_of::<6>(robot, req)?.to_vec()
+            };
             let set = match target {
                 Target::Region { region, phi } => {
                     PoseSet::from_texts(robot, Some(region), phi.as_deref(), None, None)
                 }
+                Target::Spatial {
+                    region,
+                    orientation,
+                    theta_max,
+                    sigma,
+                } => PoseSet::from_texts_oriented(
+                    robot,
+                    Some(region),
+                    None,
+                    theta_max.as_deref(),
+                    sigma.as_deref(),
+                    orientation.as_deref(),
+                ),
                 Target::Tilt { theta_max, sigma } => {
                     PoseSet::from_texts(robot, None, None, Some(theta_max), sigma.as_deref())
                 }
@@ -405,12 +414,10 @@ pub(crate) fn check_one(
                         .map_err(|e| err(format!("path {file:?}: cannot read the file: {e}")))?;
                     let vertices = parse_path(&text, family)
                         .map_err(|e| err(format!("path {}: {e}", resolved.display())))?;
-                    Ok(PoseSet::Path {
-                        vertices: vertices.iter().map(|v| v.to_vec()).collect(),
-                    })
+                    Ok(PoseSet::Path { vertices })
                 }
                 Target::Line { from, to } => Ok(PoseSet::Path {
-                    vertices: vec![from.to_vec(), to.to_vec()],
+                    vertices: vec![from.clone(), to.clone()],
                 }),
                 Target::Poses(_) => unreachable!("handled above"),
             }
@@ -668,12 +675,12 @@ fn check_set(
     robot: &Robot,
     req: &Requirement,
     set: PoseSet,
-    eps: [Real; 3],
+    eps: Vec<Real>,
     options: Options,
 ) -> Result<RequirementResult, GateError> {
     let spec = WorstSpec {
         set,
-        eps: eps.to_vec(),
+        eps: eps.clone(),
         gap: req.gap(),
         options,
         measures: Some(vec![req.measure.to_string()]),

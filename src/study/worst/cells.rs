@@ -111,7 +111,10 @@ impl<const N: usize> Cell<N> {
     ) -> Cell<N> {
         // A split halves one of the `d` coordinates the parent spans (one, for paths): the
         // enclosures' radii shrink by about 2^(1/d) (2).
-        let d = (0..N).filter(|&k| parent.hi[k] > parent.lo[k]).count().max(1);
+        let d = (0..N)
+            .filter(|&k| parent.hi[k] > parent.lo[k])
+            .count()
+            .max(1);
         let grow = if seg.is_some() {
             2.0
         } else {
@@ -251,8 +254,8 @@ fn within(x: f64, r: &[Real; 2]) -> Option<Real> {
 /// A Tilt-and-Torsion pose `(φ, θ, σ)` proved in the cap `θ ≤ θ_max`, `σ ∈ sigma`.
 fn in_cap(p: [f64; 3], theta_max: &Real, sigma: &[Real; 2]) -> Option<[Real; 3]> {
     // The azimuth in [0, 2π) (the double τ is below 2π), the tilt in [0, θ_max].
-    let ok = (0.0..=std::f64::consts::TAU).contains(&p[0])
-        && (0.0..=theta_max.iv.inf()).contains(&p[1]);
+    let ok =
+        (0.0..=std::f64::consts::TAU).contains(&p[0]) && (0.0..=theta_max.iv.inf()).contains(&p[1]);
     if !ok {
         return None;
     }
@@ -411,7 +414,10 @@ fn cap_directions<const N: usize>(
 /// - paths: along the segment (the exact direction lies in the enclosure of
 ///   `v_{s+1} − v_s`), forward when the cell ends before the segment's end, backward when it
 ///   starts after its start.
-pub(super) fn improving_directions<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Vec<[Interval; N]> {
+pub(super) fn improving_directions<const N: usize>(
+    set: &Set<N>,
+    c: &Cell<N>,
+) -> Vec<[Interval; N]> {
     let mut out = Vec::new();
     match (set, c.seg) {
         (Set::Planar { region, phi }, None) => {
@@ -914,7 +920,10 @@ mod tests {
         // Inside the set: no face, and the directions are the ones that stay inside.
         let c = Cell::new([-0.05, -0.1, 0.15], [0.0, -0.08, 0.2], None);
         assert!(faces(&Set::<3>::of(&set).unwrap(), &c).is_empty());
-        assert_eq!(improving_directions(&Set::<3>::of(&set).unwrap(), &c).len(), 6);
+        assert_eq!(
+            improving_directions(&Set::<3>::of(&set).unwrap(), &c).len(),
+            6
+        );
         let c = Cell::new([-0.05, -0.2, 0.15], [0.0, -0.18, 0.2], None);
         let d = improving_directions(&Set::<3>::of(&set).unwrap(), &c);
         assert_eq!(d.len(), 5);
@@ -928,7 +937,10 @@ mod tests {
             vertices: v.iter().map(|v| v.to_vec()).collect(),
         };
         let (lo, hi) = path_box(&v, 0, [0.5, 1.0]);
-        let f = faces(&Set::<3>::of(&set).unwrap(), &Cell::new(lo, hi, Some((0, [0.5, 1.0]))));
+        let f = faces(
+            &Set::<3>::of(&set).unwrap(),
+            &Cell::new(lo, hi, Some((0, [0.5, 1.0]))),
+        );
         assert_eq!(f.len(), 1);
         assert_eq!(f[0].1.seg, Some((0, [1.0, 1.0])));
         assert_eq!(f[0].0[0], v[1][0].iv - v[0][0].iv);

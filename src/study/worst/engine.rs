@@ -150,7 +150,10 @@ type PointLowers<const N: usize> = Vec<Option<(f64, [f64; N])>>;
 
 /// An evaluated cell: the cell (with its upper bounds), and the point lowers at its candidate
 /// poses with those poses (and their path positions).
-type Evaluated<const N: usize> = (Cell<N>, Vec<(PointLowers<N>, [Real; N], Option<PathPosition>)>);
+type Evaluated<const N: usize> = (
+    Cell<N>,
+    Vec<(PointLowers<N>, [Real; N], Option<PathPosition>)>,
+);
 
 /// The result of a cell certificate.
 enum CellCert<const N: usize> {
@@ -683,7 +686,13 @@ fn measure_done(u: f64, lower: f64, gap: f64, threshold: Option<Interval>) -> bo
 }
 
 /// The relative excess of a cell over the current lower bounds (`> 0`: still open).
-fn excess<const N: usize>(c: &Cell<N>, lower: &[f64], top: &[f64], gap: f64, threshold: Option<Interval>) -> f64 {
+fn excess<const N: usize>(
+    c: &Cell<N>,
+    lower: &[f64],
+    top: &[f64],
+    gap: f64,
+    threshold: Option<Interval>,
+) -> f64 {
     match &c.upper {
         None => f64::INFINITY,
         Some(u) => u
