@@ -419,8 +419,8 @@ fn each_bad_field_has_its_one_line_error() {
             "poses = [[\"0\", \"0\", \"0\"]]",
             "poses = [[\"0\", \"0\", \"0\"]]\ngaps = 0.1",
             "line 8, column 1: requirement[1].gaps: unknown key \"gaps\"; expected one of \
-             name, measure, max, region, phi, theta_max, sigma, poses, path, line, eps, gap \
-             (did you mean \"gap\"?)",
+             name, measure, max, region, phi, theta_max, sigma, orientation, poses, path, line, \
+             eps, gap (did you mean \"gap\"?)",
         ),
         (
             "robot = \"3rpr\"",

@@ -73,6 +73,11 @@ pub struct Common {
     #[arg(long = "max-time", value_name = "DURATION", default_value = "60s")]
     max_time: String,
 
+    /// The measures to certify, comma-separated (e.g. position or tilt,torsion): the study
+    /// then refines only for them. [default: every measure of the robot]
+    #[arg(long, value_name = "KEYS")]
+    measures: Option<String>,
+
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -191,7 +196,10 @@ fn spec_of(c: &Common, robot: &Robot, set: PoseSet) -> Result<WorstSpec, InputEr
             max_time,
             ..Options::default()
         },
-        measures: None,
+        measures: c
+            .measures
+            .as_ref()
+            .map(|t| t.split(',').map(|k| k.trim().to_string()).collect()),
         threshold: None,
     })
 }
@@ -210,6 +218,9 @@ fn run_spec(c: &Common, robot: &Robot, spec: &WorstSpec) -> Result<Outcome, Fail
         .install(|| certify_worst(robot, spec))
         .map_err(|e| match e {
             WorstError::Robot(_) => InputError::new("--robot", e),
+            WorstError::Spec(ref m) if m.starts_with("unknown measure") => {
+                InputError::new("--measures", e)
+            }
             WorstError::Spec(_) => InputError::new("--eps", e),
         })?;
     let text = match c.format {

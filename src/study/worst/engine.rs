@@ -128,9 +128,21 @@ pub(crate) const FAIL_DEPTH: i32 = 10;
 /// corners, and its point certificates need 65 nodes (50 leave a 30 % gap at every cell).
 const CELL_BOXES: usize = 50;
 /// Sub-boxes of the joint box per measure for the monotonicity test of a cell
-/// ([`PoseSlope::improvable`]), whatever the number of joints (measured on the hexapod: 64
-/// and 512 give the same cells and bounds, 512 is 25 % slower).
+/// ([`PoseSlope::improvable`]) for three joints; see [`slope_boxes`].
 const SLOPE_BOXES: usize = 64;
+
+/// The monotonicity test's budget for a robot of `n` joints: [`SLOPE_BOXES`] for three; 8 for
+/// more. Measured on the hexapod's box ±50 mm × ±50 mm × 0.45..0.55 m, gap 1e-3: the test
+/// sets aside no cell there at any budget from 1 to 1024 (the position's cells are the same),
+/// and at 64 it took half the time (a 6-D joint box needs more than 64 sub-boxes to separate
+/// its corners); 8 keeps the cheap cases (the corner pre-check) and costs little.
+fn slope_boxes(n: usize) -> usize {
+    if n <= 3 {
+        SLOPE_BOXES
+    } else {
+        8
+    }
+}
 
 /// A per-measure node budget set for three joints, for a robot of `n` joints.
 fn boxes_for(base: usize, n: usize) -> usize {
@@ -491,7 +503,7 @@ fn first_order_cell<M: Model<N>, const N: usize>(
                 }
             }
             if let Some(s) = &slope {
-                match s.improvable(m, l, directions, SLOPE_BOXES) {
+                match s.improvable(m, l, directions, slope_boxes(N)) {
                     Ok(()) => dominated[i] = true,
                     // An unknown distance: try again after about one halving of the cell.
                     Err(r) => hints[i] = if r > 0.0 { r } else { 0.5 },
@@ -509,7 +521,7 @@ fn first_order_cell<M: Model<N>, const N: usize>(
                 // How near this face came: the least ratio over the measures.
                 let mut near = f64::INFINITY;
                 for (m, l) in measures.iter().zip(lower) {
-                    match slope.improvable(m, *l, std::slice::from_ref(v), SLOPE_BOXES) {
+                    match slope.improvable(m, *l, std::slice::from_ref(v), slope_boxes(N)) {
                         Ok(()) => {}
                         Err(r) => {
                             near = if r > 0.0 { r } else { 0.5 };
