@@ -1,6 +1,7 @@
-//! The worst case over a region (issue 13's performance cases): cells, wall time and the
-//! relative gap reached within the budget, beside the time of a dense map (no guarantee
-//! between its nodes). Not a timed test: it prints a table. Budgets: `WORST_MAX_TIME` (s,
+//! The worst case over a region (issue 13's and issue 22's performance cases: the 3-RPR disk,
+//! the 3-PRR triangle, the Agile Eye's cap, the hexapod's box, the 3-RPR path): cells, wall
+//! time and the relative gap reached within the budget, beside the time of a dense map (no
+//! guarantee between its nodes; none for the hexapod's box and the path). Not a timed test: it prints a table. Budgets: `WORST_MAX_TIME` (s,
 //! default 60) and `WORST_MAX_CELLS` (default 200000) per case; `MAP_GRID` (default 41).
 //! Run: `cargo bench --bench worst`.
 
@@ -69,15 +70,36 @@ fn main() {
             Some("0deg..120deg"),
             1e-3,
         ),
+        (
+            "hexapod",
+            Some("box:-50mm,50mm,-50mm,50mm,0.45,0.55".into()),
+            None,
+            None,
+            None,
+            1e-3,
+        ),
     ];
+    let mut sets: Vec<(&str, PoseSet, f64)> = cases
+        .into_iter()
+        .map(|(name, region, phi, theta, sigma, gap)| {
+            let robot = Robot::by_name(name, None).expect("robot");
+            let set =
+                PoseSet::from_texts(&robot, region.as_deref(), phi, theta, sigma).expect("set");
+            (name, set, gap)
+        })
+        .collect();
+    // The issue's path: (−0.2, −0.1, 0°) → (0.2, −0.1, 5°) → (0.2, 0.1, 10°) → (−0.2, 0.1, 0°).
+    let rpr = Robot::by_name("3rpr", None).expect("robot");
+    let path = "x,y,phi\n-0.2,-0.1,0\n0.2,-0.1,5deg\n0.2,0.1,10deg\n-0.2,0.1,0\n";
+    let vertices = robacc_verify::study::worst::parse_path_csv(&rpr, path).expect("path");
+    sets.push(("3rpr", PoseSet::Path { vertices }, 1e-5));
     println!("| case | gap asked | cells | time (s) | gap reached | status | failed parts | map {grid}x{grid} nodes (s) |");
     println!("|---|--:|--:|--:|--:|---|--:|--:|");
-    for (name, region, phi, theta, sigma, gap) in cases {
+    for (name, set, gap) in sets {
         let robot = Robot::by_name(name, None).expect("robot");
-        let set = PoseSet::from_texts(&robot, region.as_deref(), phi, theta, sigma).expect("set");
         let spec = WorstSpec {
             set: set.clone(),
-            eps: robot.default_eps_n::<3>().unwrap(),
+            eps: robot.default_eps(),
             gap,
             options: Options {
                 max_boxes: max_cells,
@@ -103,37 +125,46 @@ fn main() {
         let status: Vec<&str> = rep.measures.iter().map(|m| m.status.as_str()).collect();
         // A map over the same set (two layers: the ends of the phi/sigma range).
         let domain = match &set {
-            PoseSet::Planar { region, phi } => Domain::Planar {
+            PoseSet::Planar { region, phi } => Some(Domain::Planar {
                 region: Region::parse(&region.text()).expect("region"),
                 phi: vec![phi[0].f, phi[1].f],
-            },
-            PoseSet::Polar { theta_max, sigma } => Domain::Polar {
+            }),
+            PoseSet::Polar { theta_max, sigma } => Some(Domain::Polar {
                 theta_max: theta_max.f,
                 sigma: vec![sigma[0].f, sigma[1].f],
-            },
-            PoseSet::Path { .. } => unreachable!(),
+            }),
+            PoseSet::Spatial { .. } | PoseSet::Path { .. } => None,
         };
-        let mspec = MapSpec {
-            domain,
-            grid,
-            eps: robot.default_eps_n::<3>().unwrap(),
-            options: Options {
-                direction_diagnostic: false,
-                ..Options::default()
-            },
-            method: Method::Both,
-            command: String::new(),
+        let map_text = match domain {
+            None => "-".to_string(),
+            Some(domain) => {
+                let mspec = MapSpec {
+                    domain,
+                    grid,
+                    eps: robot.default_eps_n::<3>().unwrap(),
+                    options: Options {
+                        direction_diagnostic: false,
+                        ..Options::default()
+                    },
+                    method: Method::Both,
+                    command: String::new(),
+                };
+                let t1 = Instant::now();
+                let m = map::run(&robot, &mspec, &RunOptions::default()).expect("map");
+                let tm = t1.elapsed().as_secs_f64();
+                format!("{} nodes, {tm:.1}", m.nodes.len())
+            }
         };
-        let t1 = Instant::now();
-        let m = map::run(&robot, &mspec, &RunOptions::default()).expect("map");
-        let tm = t1.elapsed().as_secs_f64();
+        let kind = match &set {
+            PoseSet::Path { .. } => "path",
+            _ => "region",
+        };
         println!(
-            "| {name} | {gap:e} | {} | {t:.1} | {} | {} | {} | {} nodes, {tm:.1} |",
+            "| {name} {kind} | {gap:e} | {} | {t:.1} | {} | {} | {} | {map_text} |",
             rep.cells,
             reached.join(", "),
             status.join(", "),
             rep.failed.len(),
-            m.nodes.len()
         );
     }
 }

@@ -73,13 +73,22 @@
 //! does not hold (the maximum may lie in a failed part, beyond the cell's direction), so the
 //! set-aside cells' own bounds count in `upper_proved_part`. The test is tried only where it
 //! may pass: the ratio of the directional derivative's midpoint to its radius at the failing
-//! vertex is kept ([`Cell::slope_hint`]), grown by `2^(1/3)` per split (one coordinate of three
-//! halved), and the test is tried again once it reaches [`SLOPE_HINT`].
+//! vertex is kept ([`Cell::slope_hint`]), grown by `2^(1/d)` per split (one of the `d`
+//! coordinates the cell spans halved), and the test is tried again once it reaches
+//! [`SLOPE_HINT`].
 //!
 //! A *failed part* is a cell whose certificate could not be proved down to the smallest size
 //! (a singularity may lie in it, the branch or the assembly mode could not be isolated there,
 //! or a budget ran out before it was split further): no bound is claimed for it, so none for
 //! the set (`upper` is `None`), and `upper_proved_part` bounds the rest.
+//!
+//! # Any number of pose coordinates
+//! The engine is generic in `N`, the robot's number of joints and pose coordinates (3 for the
+//! planar and spherical families, 6 for `gough-stewart`): cells are boxes in all `N`
+//! coordinates, and a coordinate the set fixes (a spatial set's orientation or a single
+//! height) is a box of width zero or of its value's enclosure, never split. Nothing above
+//! depends on `N`: the single-pose machinery is generic, and the set's limits, faces and
+//! directions are per coordinate ([`super::cells`]).
 //!
 //! # The search
 //! Cells are split at the midpoint of their widest scaled coordinate (lengths divided by
