@@ -284,19 +284,22 @@ fn cli(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-#[test]
-fn cli_region_and_path_of_the_hexapod() {
-    let (code, out, err) = cli(&[
+/// `region` of the hexapod over the 10 mm square at z = 0.5 m, with more arguments.
+fn square(more: &[&str]) -> (i32, String, String) {
+    let mut a = vec![
         "region",
         "--robot",
         "hexapod",
         "--region",
         "box:-5mm,5mm,-5mm,5mm,0.5,0.5",
-        "--gap",
-        "1e-2",
-        "--format",
-        "json",
-    ]);
+    ];
+    a.extend(more);
+    cli(&a)
+}
+
+#[test]
+fn cli_region_and_path_of_the_hexapod() {
+    let (code, out, err) = square(&["--gap", "1e-2", "--format", "json"]);
     assert_eq!(code, 0, "{err}");
     let j: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(j["set"]["kind"], "spatial");
@@ -319,34 +322,17 @@ fn cli_region_and_path_of_the_hexapod() {
     assert!(lo <= corner[0] * (1.0 + SLACK) && corner[0] <= up * (1.0 + SLACK));
     assert!((corner[0] - 24.5387e-6).abs() < 1e-10, "{corner:?}");
     // One measure: only it is certified and reported; an unknown one names --measures.
-    let (code, out, err) = cli(&[
-        "region",
-        "--robot",
-        "hexapod",
-        "--region",
-        "box:-5mm,5mm,-5mm,5mm,0.5,0.5",
-        "--gap",
-        "1e-2",
-        "--measures",
-        "torsion",
-        "--format",
-        "json",
-    ]);
+    let (code, out, err) = square(&["--gap", "1e-2", "--measures", "torsion", "--format", "json"]);
     assert_eq!(code, 0, "{err}");
     let j: serde_json::Value = serde_json::from_str(&out).unwrap();
     let keys: Vec<&String> = j["measures"].as_object().unwrap().keys().collect();
     assert_eq!(keys, ["torsion"]);
-    let (code, out, err) = cli(&[
-        "region",
-        "--robot",
-        "hexapod",
-        "--region",
-        "box:-5mm,5mm,-5mm,5mm,0.5,0.5",
-        "--measures",
-        "orientation",
-    ]);
+    let (code, out, err) = square(&["--measures", "orientation"]);
     assert_eq!(code, 2, "{err}");
-    assert!(out.is_empty() && err.contains("--measures") && err.contains("tilt"), "{err}");
+    assert!(
+        out.is_empty() && err.contains("--measures") && err.contains("tilt"),
+        "{err}"
+    );
     // A line of six-coordinate poses, the table in 100 columns.
     let (code, out, err) = cli(&[
         "path",

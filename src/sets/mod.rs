@@ -153,21 +153,8 @@ impl PoseSet {
                 )));
             }
             let tm = theta_max.ok_or_else(|| spec("theta_max is required (e.g. 60deg)".into()))?;
-            let tm_v = parse_quantity(tm, Kind::Angle)
-                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?;
-            if !(tm_v.iv.inf() > 0.0 && tm_v.iv.sup() < std::f64::consts::PI) {
-                return Err(spec(format!(
-                    "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
-                )));
-            }
-            let sigma = match sigma {
-                Some(t) => parse_range(t, Kind::Angle, "sigma")?,
-                None => [Real::from_f64(0.0); 2],
-            };
-            Ok(PoseSet::Polar {
-                theta_max: tm_v,
-                sigma,
-            })
+            let (theta_max, sigma) = parse_cap(tm, sigma)?;
+            Ok(PoseSet::Polar { theta_max, sigma })
         } else {
             Err(SetError::Robot(format!(
                 "robot {}: worst-case studies are for the planar, spherical and six-coordinate \
@@ -176,6 +163,23 @@ impl PoseSet {
             )))
         }
     }
+}
+
+/// A Tilt-and-Torsion cap's largest tilt (in `(0°, 180°)`) and torsion range (default `0`).
+fn parse_cap(tm: &str, sigma: Option<&str>) -> Result<(Real, [Real; 2]), SetError> {
+    let spec = SetError::Spec;
+    let tm_v =
+        parse_quantity(tm, Kind::Angle).map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?;
+    if !(tm_v.iv.inf() > 0.0 && tm_v.iv.sup() < std::f64::consts::PI) {
+        return Err(spec(format!(
+            "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
+        )));
+    }
+    let sigma = match sigma {
+        Some(t) => parse_range(t, Kind::Angle, "sigma")?,
+        None => [Real::from_f64(0.0); 2],
+    };
+    Ok((tm_v, sigma))
 }
 
 /// The set of a six-coordinate robot (see [`PoseSet::from_texts`]).
@@ -237,21 +241,8 @@ fn spatial_from_texts(
             ))
         }
         (Some(tm), None) => {
-            let tm_v = parse_quantity(tm, Kind::Angle)
-                .map_err(|e| spec(format!("theta_max {tm:?}: {e}")))?;
-            if !(tm_v.iv.inf() > 0.0 && tm_v.iv.sup() < std::f64::consts::PI) {
-                return Err(spec(format!(
-                    "theta_max {tm:?}: the largest tilt must be in (0°, 180°)"
-                )));
-            }
-            let sigma = match sigma {
-                Some(t) => parse_range(t, Kind::Angle, "sigma")?,
-                None => [Real::from_f64(0.0); 2],
-            };
-            Orientation::Cap {
-                theta_max: tm_v,
-                sigma,
-            }
+            let (theta_max, sigma) = parse_cap(tm, sigma)?;
+            Orientation::Cap { theta_max, sigma }
         }
         (None, o) => {
             if sigma.is_some() {
