@@ -945,4 +945,89 @@ mod tests {
         assert_eq!(f[0].1.seg, Some((0, [1.0, 1.0])));
         assert_eq!(f[0].0[0], v[1][0].iv - v[0][0].iv);
     }
+
+    /// A spatial set (six coordinates): the fixed orientation and height are the cells' single
+    /// values and the candidates' exact values; the box's faces and directions are the x and y
+    /// ranges' only; a cap adds the Tilt-and-Torsion limits in coordinates 3..6.
+    #[test]
+    fn spatial_sets_fix_their_single_values_and_face_their_ranges() {
+        let dec = |t: &str| Real::decimal(t).unwrap();
+        let ten_deg = dec("10").scaled(Real::deg());
+        let fixed = PoseSet::Spatial {
+            position: [
+                [dec("-0.05"), dec("0.05")],
+                [dec("0.01"), dec("0.03")],
+                [dec("0.5"), dec("0.5")],
+            ],
+            orientation: Orientation::Fixed([dec("0"), ten_deg, dec("0")]),
+        };
+        let set = Set::<6>::of(&fixed).unwrap();
+        assert!(Set::<3>::of(&fixed).is_none());
+        let cells = initial_cells(&set);
+        // Two parts in x and y, one in z and the orientation.
+        assert_eq!(cells.len(), 4);
+        for c in &cells {
+            assert_eq!((c.lo[2], c.hi[2]), (0.5, 0.5));
+            assert!(c.lo[4] <= ten_deg.iv.inf() && ten_deg.iv.sup() <= c.hi[4]);
+            assert!(c.hi[4] - c.lo[4] <= 2.0 * f64::EPSILON);
+        }
+        // The candidate: the cell's centre in x, y; the exact values elsewhere.
+        let (p, _) = candidate(&set, &cells[0]).unwrap();
+        assert_eq!(p[2], dec("0.5"));
+        assert_eq!(p[4], ten_deg);
+        assert!(p[0].iv.inf() == p[0].iv.sup() && (-0.05..=0.05).contains(&p[0].f));
+        // Outside the box: not proved inside.
+        let mut out = [0.0, 0.02, 0.5, 0.0, 0.17, 0.0];
+        assert!(in_set(&set, &out).is_some());
+        out[0] = 0.06;
+        assert!(in_set(&set, &out).is_none());
+        // A cell inside in x, on the y = 0.03 face: ±x, −y; the face at y = 0.03 only.
+        let c = Cell::new(
+            [-0.01, 0.02, 0.5, 0.0, ten_deg.iv.inf(), 0.0],
+            [0.01, 0.03f64.next_up(), 0.5, 0.0, ten_deg.iv.sup(), 0.0],
+            None,
+        );
+        let d = improving_directions(&set, &c);
+        assert_eq!(d.len(), 3, "{d:?}");
+        assert!(d
+            .iter()
+            .all(|v| v[2] == Interval::ZERO && v[4] == Interval::ZERO));
+        let f = faces(&set, &c);
+        assert_eq!(f.len(), 1, "{f:?}");
+        assert_eq!(f[0].0[1], Interval::ONE);
+        let y1 = dec("0.03");
+        assert!(f[0].1.lo[1] <= y1.iv.inf() && y1.iv.sup() <= f[0].1.hi[1]);
+        // The box's corners are the exact points (z and the orientation once).
+        // A cap at one position: φ ∈ [0, 2π], θ ∈ [0, θmax], σ's range; its limits.
+        let cap = PoseSet::Spatial {
+            position: [
+                [dec("0"), dec("0")],
+                [dec("0"), dec("0")],
+                [dec("0.5"), dec("0.5")],
+            ],
+            orientation: Orientation::Cap {
+                theta_max: dec("0.1"),
+                sigma: [dec("0"), dec("0.2")],
+            },
+        };
+        let set = Set::<6>::of(&cap).unwrap();
+        let cells = initial_cells(&set);
+        assert_eq!(cells.len(), 8 * 2 * 2);
+        assert!(cells
+            .iter()
+            .all(|c| c.lo[..3] == [0.0, 0.0, 0.5] && c.hi[..3] == [0.0, 0.0, 0.5]));
+        let top = cells
+            .iter()
+            .find(|c| c.hi[4] >= 0.1 && c.hi[5] >= 0.2)
+            .unwrap();
+        let f = faces(&set, top);
+        // θ = θmax and σ = 0.2.
+        assert_eq!(f.len(), 2, "{f:?}");
+        assert!(f.iter().any(|(v, _)| v[4] == Interval::ONE));
+        assert!(f.iter().any(|(v, _)| v[5] == Interval::ONE));
+        let d = improving_directions(&set, top);
+        // ±φ, −θ, −σ.
+        assert_eq!(d.len(), 4, "{d:?}");
+        assert!(d.iter().all(|v| v[..3] == [Interval::ZERO; 3]));
+    }
 }
