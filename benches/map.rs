@@ -131,7 +131,7 @@ fn main() {
         .filter(|r| {
             r.measures
                 .iter()
-                .any(|c| c.verdict != robacc_verify::certify::Agreement::CornersExact)
+                .any(|c| c.verdict != Some(robacc_verify::certify::Agreement::CornersExact))
         })
         .count();
     println!(

@@ -121,7 +121,7 @@ fn compare_with_reports(robot: &Robot, spec: &MapSpec) -> (usize, usize) {
                     assert_eq!(bits(c.lower), bits(mr.lower), "{k} {:?}", r.node);
                     assert_eq!(bits(c.upper), bits(mr.upper), "{k} {:?}", r.node);
                     assert_eq!(c.status, mr.status, "{k} {:?}", r.node);
-                    assert_eq!(c.verdict, mr.fast_path.verdict, "{k} {:?}", r.node);
+                    assert_eq!(c.verdict, Some(mr.fast_path.verdict), "{k} {:?}", r.node);
                     assert_eq!(bits(c.corner), bits(mr.corner.as_ref().map(|c| c.value)));
                     let dir = mr.fast_path.direction_variation_deg.as_ref().map(|v| {
                         v.iter()

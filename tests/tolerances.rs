@@ -667,3 +667,298 @@ fn command_line_pose_tolerance_and_errors() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `map` over all sources (library): a 5 × 5 map of the example at φ = 10°. Every node's
+/// certified upper bound contains the maximum of dense independent samples of the whole set
+/// at that node, its lower bound is near that maximum, and it is the `pose` certificate of
+/// the node bit for bit; every node is above the actuator-only map's (the tolerances double
+/// the error here); without the tolerances the map is the built-in 3-RPR's map, node for node.
+#[test]
+fn map_over_all_sources_contains_samples_and_the_actuator_map() {
+    use robacc_verify::sets::Region;
+    use robacc_verify::study::gate::robot_of;
+    use robacc_verify::study::map::{run, Domain, MapSpec, RunOptions};
+    use robacc_verify::{Method, Options, Robot};
+    let design = Design::load(example("3rpr-tolerances.toml")).unwrap();
+    let robot = robot_of(&design).unwrap();
+    let phi = 10f64.to_radians();
+    let spec = |rel_tol: f64| MapSpec {
+        domain: Domain::Planar {
+            region: Region::parse("box:-0.1,0.1,-0.1,0.1").unwrap(),
+            phi: vec![phi],
+        },
+        grid: 5,
+        eps: robot.default_eps_n().unwrap(),
+        options: Options {
+            rel_tol,
+            direction_diagnostic: false,
+            ..Options::default()
+        },
+        method: Method::Both,
+        command: String::new(),
+    };
+    let opts = RunOptions {
+        threads: Some(2),
+        ..Default::default()
+    };
+    let all = run(&robot, &spec(1e-3), &opts).unwrap();
+    assert_eq!(all.nodes.len(), 25);
+    assert!(all.all_certified());
+    let rec = all
+        .params
+        .sources
+        .as_ref()
+        .expect("the sources are recorded");
+    assert_eq!((rec.tolerances.len(), rec.clearances.len()), (12, 3));
+    assert_eq!(rec.tolerances[0].name, "leg.1.base.x");
+    assert_eq!(rec.tolerances[0].value, 20e-6);
+    assert_eq!(rec.clearances[2].name, "leg.3.platform");
+    assert_eq!(all.params.method, "certify");
+    // Actuators alone: the same design without its tables, and the built-in.
+    let act = run(&robot.clone().with_tolerances(None), &spec(1e-6), &opts).unwrap();
+    assert!(act.params.sources.is_none() && act.all_certified());
+    let builtin = run(&Robot::by_name("3rpr", None).unwrap(), &spec(1e-6), &opts).unwrap();
+    assert_eq!(act.nodes, builtin.nodes);
+    // The independent samples.
+    let sources = robot.sources(&robot.default_eps(), None).unwrap();
+    let inner: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let planar = planar_of(&design);
+    let mut rng = Rng(2323);
+    let sopts = SourceOptions {
+        rel_tol: 1e-3,
+        ..SourceOptions::default()
+    };
+    for (n, a) in all.nodes.iter().zip(&act.nodes) {
+        assert_eq!(n.node, a.node);
+        let p0 = n.node.pose;
+        let q0 = planar.ik(&p0).unwrap();
+        let mut max = [0.0f64; 2];
+        for _ in 0..600 {
+            let e = sample(&mut rng, &sources, &inner);
+            let v = errors(&planar, &p0, &q0, &e).expect("independent DK converges");
+            for m in 0..2 {
+                max[m] = max[m].max(v[m]);
+            }
+        }
+        let pose = robot
+            .certify_sources(&p0.map(Real::from_f64), &sources, &sopts)
+            .unwrap();
+        for (m, (c, ca)) in n.measures.iter().zip(&a.measures).enumerate() {
+            let (lo, up) = (c.lower.unwrap(), c.upper.unwrap());
+            assert_eq!(c.status, Status::Certified, "{:?}", n.node);
+            assert!(
+                max[m] <= up * (1.0 + 1e-9),
+                "node {:?} measure {m}: sampled max {} above the upper bound {up}",
+                n.node,
+                max[m]
+            );
+            assert!(lo <= up && up - lo <= 1e-3 * up, "{lo} {up}");
+            assert!(
+                lo >= max[m] * (1.0 - 2e-3),
+                "node {:?} measure {m}: lower {lo} far below the sampled max {}",
+                n.node,
+                max[m]
+            );
+            // No corner method over all sources.
+            assert!(c.verdict.is_none() && c.corner.is_none() && c.direction_deg.is_none());
+            // The certificate of `pose` at the node, bit for bit.
+            let pm = &pose.measures[m];
+            assert_eq!(c.lower.map(f64::to_bits), pm.lower.map(f64::to_bits));
+            assert_eq!(c.upper.map(f64::to_bits), pm.upper.map(f64::to_bits));
+            // Above the actuator-only node: even the all-sources lower bound exceeds the
+            // actuators' certified upper bound.
+            let (alo, aup) = (ca.lower.unwrap(), ca.upper.unwrap());
+            assert!(
+                alo <= aup && aup < lo,
+                "node {:?} measure {m}: {aup} vs {lo}",
+                n.node
+            );
+        }
+    }
+}
+
+/// The columns of `nodes.csv` by name, and its rows.
+fn csv_of(dir: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(dir.join("nodes.csv")).unwrap();
+    let mut lines = text.lines();
+    let head = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (head, rows)
+}
+
+/// `map` on the example from the command line: over all sources (the sources in `map.json`,
+/// the node bounds above the actuators'), `--no-tolerances` gives the files of the same file
+/// without its tables (the old map), shards merge and a run resumes to the same files;
+/// refusals exit 2 with nothing on stdout.
+#[test]
+fn command_line_map_over_all_sources() {
+    let file = "examples/designs/3rpr-tolerances.toml";
+    let dir = std::env::temp_dir().join(format!("robacc-tol-map-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let map = |robot: &str, o: &str, extra: &[&str]| {
+        let mut args = vec![
+            "map",
+            "--robot",
+            robot,
+            "--region",
+            "disk:0.1",
+            "--grid",
+            "5",
+            "--out",
+            o,
+            "--threads",
+            "2",
+        ];
+        args.extend_from_slice(extra);
+        run_cli(&args)
+    };
+    let (code, stdout, err) = map(file, &out("all"), &[]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(
+        lines[0],
+        "all error sources: actuators, 12 tolerances, 3 clearances (--no-tolerances: actuators alone)"
+    );
+    assert!(lines[1].starts_with("position phi=0deg: 13 nodes, 13 certified (100.00%)"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("all/map.json")).unwrap()).unwrap();
+    let s = &v["parameters"]["sources"];
+    assert_eq!(s["included"], "actuators, tolerances, clearances");
+    assert_eq!(s["tolerances"].as_array().unwrap().len(), 12);
+    assert_eq!(s["clearances"][0]["name"], "leg.1.platform");
+    assert_eq!(s["clearances"][0]["value"], "1e-5");
+    assert_eq!(v["parameters"]["rel_tol"], "0.001");
+    assert!(v["command"].as_str().unwrap().contains("--tol '1e-3'"));
+    // Actuators alone: the map of the file without its tables, byte for byte (the command
+    // aside), with no sources recorded.
+    let plain = dir.join("plain.toml");
+    let text = std::fs::read_to_string(file).unwrap();
+    let (a, b) = (
+        text.find("[[tolerance]]").unwrap(),
+        text.find("[[requirement]]").unwrap(),
+    );
+    std::fs::write(&plain, format!("{}{}", &text[..a], &text[b..])).unwrap();
+    let (code, act_out, err) = map(file, &out("act"), &["--no-tolerances"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, old_out, err) = map(plain.to_str().unwrap(), &out("old"), &[]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        act_out.replace(&out("act"), "D"),
+        old_out.replace(&out("old"), "D")
+    );
+    for f in [
+        "nodes.csv",
+        "position_phi0deg.png",
+        "orientation_phi0deg.svg",
+        "journal/chunk-000000.csv",
+    ] {
+        let read = |d: &str| std::fs::read(dir.join(d).join(f)).unwrap();
+        assert!(read("act") == read("old"), "{f} differs");
+    }
+    let json = |d: &str| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(d).join("map.json")).unwrap())
+                .unwrap();
+        v["command"] = serde_json::Value::Null;
+        v["parameters"]["command"] = serde_json::Value::Null;
+        v
+    };
+    assert_eq!(json("act"), json("old"));
+    assert!(json("act")["parameters"].get("sources").is_none());
+    // Every node over all sources is above the actuators' (lower bound over all sources >
+    // the actuators' upper bound), with no corner columns.
+    let (head, all) = csv_of(&dir.join("all"));
+    let (_, act) = csv_of(&dir.join("act"));
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    assert_eq!(all.len(), 13);
+    for (r, a) in all.iter().zip(&act) {
+        for m in ["position", "orientation"] {
+            let u = if m == "position" { "m" } else { "rad" };
+            let f = |row: &Vec<String>, c: &str| row[col(c)].parse::<f64>().unwrap();
+            let (lo, up) = (
+                f(r, &format!("{m}_lower_{u}")),
+                f(r, &format!("{m}_upper_{u}")),
+            );
+            assert!(
+                lo <= up && f(a, &format!("{m}_upper_{u}")) < lo,
+                "{r:?} {a:?}"
+            );
+            assert_eq!(r[col(&format!("{m}_status"))], "certified");
+            assert_eq!(r[col(&format!("{m}_verdict"))], "");
+            assert_eq!(a[col(&format!("{m}_verdict"))], "corners_exact");
+        }
+    }
+    // Shards merge into the same files; a finished run resumes to the same files.
+    for k in ["1/2", "2/2"] {
+        let (code, _, err) = map(file, &out(&format!("s{}", &k[..1])), &["--shard", k]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (code, _, err) = run_cli(&["merge", &out("s1"), &out("s2"), "--out", &out("merged")]);
+    assert_eq!(code, 0, "{err}");
+    let read = |d: &str, f: &str| std::fs::read(dir.join(d).join(f)).unwrap();
+    assert!(read("merged", "nodes.csv") == read("all", "nodes.csv"));
+    assert!(read("merged", "map.json") == read("all", "map.json"));
+    let (code, _, err) = map(file, &out("all"), &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(read("merged", "nodes.csv") == read("all", "nodes.csv"));
+    // Resuming the map over all sources without them is another map: refused.
+    let (code, stdout, err) = map(file, &out("all"), &["--resume", "--no-tolerances"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        stdout.is_empty() && err.contains("parameters or shard differ"),
+        "{err}"
+    );
+    // Refusals: the corner method and the direction diagnostic are the actuators'.
+    for (extra, flag) in [
+        (vec!["--method", "corners"], "--method"),
+        (vec!["--direction"], "--direction"),
+    ] {
+        let (code, stdout, err) = map(file, &out("bad"), &extra);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(stdout.is_empty());
+        assert!(
+            err.contains(flag) && err.contains("--no-tolerances"),
+            "{err}"
+        );
+    }
+    assert!(!dir.join("bad").exists());
+    let (code, _, err) = map(
+        file,
+        &out("corners"),
+        &["--method", "corners", "--no-tolerances"],
+    );
+    assert_eq!(code, 0, "{err}");
+    // A spherical design with tolerances or clearances: refused (exit 2), not mapped without
+    // them.
+    let sph = dir.join("agile-eye-tol.toml");
+    std::fs::write(
+        &sph,
+        "robot = \"agile-eye\"\n[[clearance]]\njoint = \"platform\"\nradius = \"5um\"\n",
+    )
+    .unwrap();
+    let (code, stdout, err) = run_cli(&[
+        "map",
+        "--robot",
+        sph.to_str().unwrap(),
+        "--sigma",
+        "0deg",
+        "--theta-max",
+        "30deg",
+        "--grid",
+        "3",
+        "--out",
+        &out("sph"),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(stdout.is_empty());
+    assert!(
+        err.contains("--robot") && err.contains("not supported for the spherical-3rrr family"),
+        "{err}"
+    );
+    assert!(!dir.join("sph").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -137,6 +137,74 @@ fn unit_of(m: &Measure) -> &'static str {
     }
 }
 
+/// One named radius of a set of sources: a toleranced component of a geometric parameter, or
+/// a clearance.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NamedRadius {
+    /// The component (`leg.1.base.x`, `leg.2.guide_direction`) or the joint
+    /// (`leg.3.platform`).
+    pub name: String,
+    /// The radius (the double nearest the exact value), SI.
+    pub value: f64,
+    /// Its unit, `m` or `rad`.
+    pub unit: &'static str,
+}
+
+/// The sources of a set beyond the actuators, named: every toleranced component of a
+/// geometric parameter (in the model's order) and every joint with a clearance.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NamedSources {
+    /// The tolerances (non-zero only).
+    pub tolerances: Vec<NamedRadius>,
+    /// The clearance radii (non-zero only; metres).
+    pub clearances: Vec<NamedRadius>,
+}
+
+impl NamedSources {
+    /// Whether there is no tolerance and no clearance.
+    pub fn is_empty(&self) -> bool {
+        self.tolerances.is_empty() && self.clearances.is_empty()
+    }
+}
+
+/// The names of the non-zero radii of `sources` on a model of `N` joints.
+fn named_of<M: Model<N>, const N: usize>(model: &M, sources: &Sources) -> NamedSources {
+    let radius = |k: usize| sources.radius.get(k).map_or(0.0, |r| r.f);
+    let mut tolerances = Vec::new();
+    let mut at = N;
+    for p in model.geometric_parameters() {
+        for c in p.components {
+            if radius(at) > 0.0 {
+                tolerances.push(NamedRadius {
+                    name: if c.is_empty() {
+                        p.name.clone()
+                    } else {
+                        format!("{}.{c}", p.name)
+                    },
+                    value: radius(at),
+                    unit: if p.angle { "rad" } else { "m" },
+                });
+            }
+            at += 1;
+        }
+    }
+    let mut clearances = Vec::new();
+    for j in model.clearance_joints() {
+        if radius(at) > 0.0 {
+            clearances.push(NamedRadius {
+                name: j.name.clone(),
+                value: radius(at),
+                unit: "m",
+            });
+        }
+        at += j.dim;
+    }
+    NamedSources {
+        tolerances,
+        clearances,
+    }
+}
+
 fn report_of<M: Model<N>, const N: usize>(
     model: &M,
     robot: &str,
@@ -148,32 +216,17 @@ fn report_of<M: Model<N>, const N: usize>(
 ) -> SourcesReport {
     let params = model.geometric_parameters();
     let joints = model.clearance_joints();
-    // Names of the coordinates of e.
-    let mut comp_names = Vec::new();
-    for p in &params {
-        for c in p.components {
-            comp_names.push(if c.is_empty() {
-                p.name.clone()
-            } else {
-                format!("{}.{c}", p.name)
-            });
-        }
-    }
-    let tolerances: Vec<(String, f64)> = comp_names
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| sources.radius[N + k].f > 0.0)
-        .map(|(k, n)| (n.clone(), sources.radius[N + k].f))
+    let named = named_of(model, sources);
+    let tolerances: Vec<(String, f64)> = named
+        .tolerances
+        .into_iter()
+        .map(|t| (t.name, t.value))
         .collect();
-    let n_comp = comp_names.len();
-    let mut clearances = Vec::new();
-    let mut at = N + n_comp;
-    for j in &joints {
-        if sources.radius[at].f > 0.0 {
-            clearances.push((j.name.clone(), sources.radius[at].f));
-        }
-        at += j.dim;
-    }
+    let clearances: Vec<(String, f64)> = named
+        .clearances
+        .into_iter()
+        .map(|t| (t.name, t.value))
+        .collect();
     let to_measure = |m: &Measure, x: f64| -> f64 {
         if x.is_finite() {
             m.value(Interval::point(x).sqr()).sup()
@@ -275,6 +328,18 @@ impl Robot {
             Kinematics::Rpr3Prismatic(m) => sources_of(m, eps, tol),
             Kinematics::Prr3(m) => sources_of(m, eps, tol),
             Kinematics::Rrr3(m) => sources_of(m, eps, tol),
+            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => return None,
+        })
+    }
+
+    /// The tolerances and clearances of `sources` by name (`None` for the families without
+    /// tolerance support).
+    pub fn named_sources(&self, sources: &Sources) -> Option<NamedSources> {
+        Some(match self.kinematics() {
+            Kinematics::Rpr3(m) => named_of(m, sources),
+            Kinematics::Rpr3Prismatic(m) => named_of(m, sources),
+            Kinematics::Prr3(m) => named_of(m, sources),
+            Kinematics::Rrr3(m) => named_of(m, sources),
             Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => return None,
         })
     }

@@ -26,7 +26,9 @@ Writes DIR/nodes.csv (one row per node, SI units), DIR/map.json (parameters, sum
 reproducing command) and a PNG and SVG heat map per measure and layer. Finished nodes are
 journaled in DIR/journal/ as they complete: after an interruption (Ctrl-C, a kill),
 --resume completes the map without recomputing them. --shard K/N computes a deterministic
-part; `robacc-verify merge` joins the parts.";
+part; `robacc-verify merge` joins the parts. A design file's [[tolerance]] and [[clearance]]
+tables (planar families) are taken: every node is certified over the actuator box × the
+tolerance box × the clearance disks (--no-tolerances: the actuators alone).";
 
 /// The flags of `map`.
 #[derive(Args, Debug)]
@@ -82,14 +84,14 @@ pub struct MapArgs {
     #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
     eps: Option<String>,
 
-    /// Relative tolerance (0 < tol < 1).
-    #[arg(
-        long,
-        value_name = "REL",
-        default_value = "1e-6",
-        allow_hyphen_values = true
-    )]
-    tol: String,
+    /// Relative tolerance (0 < tol < 1). [default: 1e-6; 1e-3 over a design's tolerances and
+    /// clearances]
+    #[arg(long, value_name = "REL", allow_hyphen_values = true)]
+    tol: Option<String>,
+
+    /// Ignore the design's [[tolerance]] and [[clearance]] tables: the actuator errors only.
+    #[arg(long = "no-tolerances")]
+    no_tolerances: bool,
 
     /// Absolute tolerance on upper - lower (SI), >= 0.
     #[arg(
@@ -100,7 +102,8 @@ pub struct MapArgs {
     )]
     abs_tol: String,
 
-    /// Branch-and-bound budget: boxes per measure and node. [default: 200000]
+    /// Branch-and-bound budget: boxes per measure and node. [default: 200000] (Over a design's
+    /// tolerances the certificate's own budget applies: 64 pieces per measure and node.)
     #[arg(long = "max-boxes", value_name = "N", allow_hyphen_values = true)]
     max_boxes: Option<String>,
 
@@ -174,9 +177,25 @@ fn angles(text: &str, arg: &'static str) -> Result<Vec<f64>, InputError> {
         .collect()
 }
 
-/// The canonical command (flags in a fixed order, as written; without --out, --threads,
-/// --shard, --resume, --quiet, --no-plots).
-fn command(a: &MapArgs) -> String {
+/// Whether the map is certified over the design's tolerances and clearances.
+fn uses_sources(a: &MapArgs, robot: &Robot) -> bool {
+    !a.no_tolerances
+        && robot
+            .design()
+            .and_then(|d| d.tolerances.as_ref())
+            .is_some_and(|t| t.any())
+}
+
+/// `--tol` as given, or its default (1e-6; 1e-3 over all sources, as for `pose`).
+fn tol_text(a: &MapArgs, sources: bool) -> String {
+    a.tol
+        .clone()
+        .unwrap_or_else(|| if sources { "1e-3" } else { "1e-6" }.to_string())
+}
+
+/// The canonical command (flags in a fixed order, as written, `--tol` with its default;
+/// without --out, --threads, --shard, --resume, --quiet, --no-plots).
+fn command(a: &MapArgs, sources: bool) -> String {
     let mut c = vec![
         "robacc-verify map".to_string(),
         format!("--robot {}", a.robot.trim()),
@@ -193,7 +212,7 @@ fn command(a: &MapArgs) -> String {
     opt("--theta-max", &a.theta_max);
     opt("--grid", &Some(a.grid.clone()));
     opt("--eps", &a.eps);
-    opt("--tol", &Some(a.tol.clone()));
+    opt("--tol", &Some(tol_text(a, sources)));
     opt("--abs-tol", &Some(a.abs_tol.clone()));
     opt("--max-boxes", &a.max_boxes);
     opt("--max-time", &a.max_time);
@@ -206,12 +225,16 @@ fn command(a: &MapArgs) -> String {
     if a.direction {
         c.push("--direction".into());
     }
+    if a.no_tolerances {
+        c.push("--no-tolerances".into());
+    }
     c.join(" ")
 }
 
-/// The robot, a built-in name or a design file; a map is for the 3-DOF families (planar and
-/// spherical), so a robot with another number of joints is refused here, before anything.
-fn robot_of(name: &str, mode: Option<&str>) -> Result<Robot, InputError> {
+/// The robot, a built-in name or a design file (without its tolerances and clearances with
+/// `--no-tolerances`); a map is for the 3-DOF families (planar and spherical), so a robot with
+/// another number of joints is refused here, before anything.
+fn robot_of(name: &str, mode: Option<&str>, no_tolerances: bool) -> Result<Robot, InputError> {
     let robot = Robot::resolve(name.trim(), mode).map_err(|e| {
         let arg = match e {
             RobotError::WorkingMode(_) | RobotError::NoWorkingModes(_) => "--working-mode",
@@ -219,19 +242,11 @@ fn robot_of(name: &str, mode: Option<&str>) -> Result<Robot, InputError> {
         };
         InputError::new(arg, e)
     })?;
-    if robot
-        .design()
-        .and_then(|d| d.tolerances.as_ref())
-        .is_some_and(|t| t.any())
-    {
-        // A map without them would not be the design's accuracy: refuse rather than ignore.
-        return Err(InputError::new(
-            "--robot",
-            "the design's [[tolerance]] and [[clearance]] tables are not supported by `map` \
-             yet (use `pose` or `check` with a list of poses, or a copy of the file without \
-             them for the actuator errors alone)",
-        ));
-    }
+    let robot = if no_tolerances {
+        robot.with_tolerances(None)
+    } else {
+        robot
+    };
     if robot.dof() != 3 {
         return Err(InputError::new(
             "--robot",
@@ -305,9 +320,13 @@ fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
         )
     })?;
     let defaults = Options::default();
-    let rel_tol = parse_number(&a.tol, "--tol", "a finite number in (0, 1)", |x| {
-        x > 0.0 && x < 1.0
-    })?;
+    let sources = uses_sources(a, robot);
+    let rel_tol = parse_number(
+        &tol_text(a, sources),
+        "--tol",
+        "a finite number in (0, 1)",
+        |x| x > 0.0 && x < 1.0,
+    )?;
     let abs_tol = parse_number(&a.abs_tol, "--abs-tol", "a finite number >= 0", |x| {
         x >= 0.0
     })?;
@@ -332,7 +351,7 @@ fn spec_of(a: &MapArgs, robot: &Robot) -> Result<MapSpec, InputError> {
             ..defaults
         },
         method: a.method.into(),
-        command: command(a),
+        command: command(a, sources),
     })
 }
 
@@ -347,7 +366,15 @@ fn map_failure(e: MapError, arg: &'static str) -> Failure {
 
 /// The flag a message starts with (`--grid must be ...`), and the rest.
 fn flag_of(m: &str) -> (&'static str, String) {
-    for f in ["--grid", "--phi", "--sigma", "--theta-max", "--region"] {
+    for f in [
+        "--grid",
+        "--phi",
+        "--sigma",
+        "--theta-max",
+        "--region",
+        "--method",
+        "--direction",
+    ] {
         if let Some(rest) = m.strip_prefix(f) {
             return (f, rest.trim_start_matches([' ', ':']).to_string());
         }
@@ -362,6 +389,14 @@ fn out_failure(e: OutputError) -> Failure {
 /// One line per measure and layer on stdout, and the outcome.
 fn finish(m: &Map, dir: &std::path::Path) -> Result<Outcome, Failure> {
     let mut text = String::new();
+    if let Some(s) = &m.params.sources {
+        text.push_str(&format!(
+            "all error sources: actuators, {} tolerances, {} clearances (--no-tolerances: \
+             actuators alone)\n",
+            s.tolerances.len(),
+            s.clearances.len()
+        ));
+    }
     let lname = m.params.domain().map(|d| d.layer_name()).unwrap_or("layer");
     for s in m.summary() {
         let (f, u) = if s.measure == "position" {
@@ -406,7 +441,7 @@ fn finish(m: &Map, dir: &std::path::Path) -> Result<Outcome, Failure> {
 }
 
 pub fn run_map(a: &MapArgs) -> Result<Outcome, Failure> {
-    let robot = robot_of(&a.robot, a.working_mode.as_deref())?;
+    let robot = robot_of(&a.robot, a.working_mode.as_deref(), a.no_tolerances)?;
     let spec = spec_of(a, &robot)?;
     let threads = a
         .threads

@@ -14,8 +14,8 @@
 //! | `{m}_lower_{u}` | guaranteed lower bound of the maximum error (empty: none) |
 //! | `{m}_upper_{u}` | guaranteed upper bound of the maximum error (empty: none proved) |
 //! | `{m}_status` | `certified`, `budget_exhausted` (bounds proved, tolerance not met), `not_certified` |
-//! | `{m}_verdict` | fast-path verdict: `corners_exact`, `corners_agree`, `corners_underestimate`, `unverified`, `undecided` |
-//! | `{m}_corner_{u}` | the float corner maximum (the papers' method; an estimate, not a bound) |
+//! | `{m}_verdict` | fast-path verdict: `corners_exact`, `corners_agree`, `corners_underestimate`, `unverified`, `undecided` (empty over all sources: no corner method there) |
+//! | `{m}_corner_{u}` | the float corner maximum (the papers' method; an estimate, not a bound; empty over all sources) |
 //! | `{m}_direction_deg` | direction diagnostic (max over joints, deg; `inf`: unbounded; empty: not computed) |
 
 use std::fmt::Write as _;
@@ -65,28 +65,41 @@ pub(crate) fn columns(params: &Parameters) -> Vec<(String, &'static str, String)
         "",
         "the solution branch was proved".into(),
     ));
+    // Over all sources the bounds say so, and the corner columns are empty.
+    let (over, none) = if params.sources.is_some() {
+        (
+            " over all sources (actuators, tolerances, clearances)",
+            " (empty: no corner method over all sources)",
+        )
+    } else {
+        ("", "")
+    };
     for (m, u) in params.measures.iter().zip(&params.measure_units) {
         let u: &'static str = if u == "m" { "m" } else { "rad" };
         c.push((
             format!("{m}_lower_{u}"),
             u,
-            format!("guaranteed lower bound of the maximum {m} error"),
+            format!("guaranteed lower bound of the maximum {m} error{over}"),
         ));
         c.push((
             format!("{m}_upper_{u}"),
             u,
-            format!("guaranteed upper bound of the maximum {m} error"),
+            format!("guaranteed upper bound of the maximum {m} error{over}"),
         ));
         c.push((
             format!("{m}_status"),
             "",
             "certified, budget_exhausted or not_certified".into(),
         ));
-        c.push((format!("{m}_verdict"), "", "fast-path verdict".into()));
+        c.push((
+            format!("{m}_verdict"),
+            "",
+            format!("fast-path verdict{none}"),
+        ));
         c.push((
             format!("{m}_corner_{u}"),
             u,
-            "float corner maximum (estimate, not a bound)".into(),
+            format!("float corner maximum (estimate, not a bound){none}"),
         ));
         c.push((
             format!("{m}_direction_deg"),
@@ -160,7 +173,9 @@ pub(crate) fn write_row(r: &NodeResult, n_measures: usize, s: &mut String) {
                 s.push(',');
                 s.push_str(c.status.as_str());
                 s.push(',');
-                s.push_str(c.verdict.as_str());
+                if let Some(v) = c.verdict {
+                    s.push_str(v.as_str());
+                }
                 opt(s, c.corner);
                 opt(s, c.direction_deg);
             }
@@ -233,7 +248,11 @@ pub(crate) fn parse_row(line: &str, n_measures: usize) -> Result<NodeResult, Str
             lower: onum(g[0])?,
             upper: onum(g[1])?,
             status: parse_status(g[2]).ok_or_else(|| format!("bad status {:?}", g[2]))?,
-            verdict: parse_verdict(g[3]).ok_or_else(|| format!("bad verdict {:?}", g[3]))?,
+            verdict: if g[3].is_empty() {
+                None
+            } else {
+                Some(parse_verdict(g[3]).ok_or_else(|| format!("bad verdict {:?}", g[3]))?)
+            },
             corner: onum(g[4])?,
             direction_deg: onum(g[5])?,
         });
@@ -313,7 +332,7 @@ mod tests {
                         lower: Some(1.2345678901234567e-5),
                         upper: Some(1.2345678901234568e-5),
                         status: Status::Certified,
-                        verdict: Agreement::CornersExact,
+                        verdict: Some(Agreement::CornersExact),
                         corner: Some(1.2345678901234567e-5),
                         direction_deg: Some(f64::INFINITY),
                     },
@@ -321,7 +340,31 @@ mod tests {
                         lower: None,
                         upper: None,
                         status: Status::NotCertified,
-                        verdict: Agreement::Unverified,
+                        verdict: Some(Agreement::Unverified),
+                        corner: None,
+                        direction_deg: None,
+                    },
+                ],
+            },
+            NodeResult {
+                node: node(2),
+                refused: None,
+                branch_proved: true,
+                measures: vec![
+                    // Over all sources: no verdict, no corner value.
+                    MeasureCell {
+                        lower: Some(1.6087e-4),
+                        upper: Some(1.6088e-4),
+                        status: Status::Certified,
+                        verdict: None,
+                        corner: None,
+                        direction_deg: None,
+                    },
+                    MeasureCell {
+                        lower: Some(1.1e-3),
+                        upper: Some(1.2e-3),
+                        status: Status::BudgetExhausted,
+                        verdict: None,
                         corner: None,
                         direction_deg: None,
                     },
@@ -348,6 +391,7 @@ mod tests {
             assert_eq!(l.split(',').count(), 9 + 12, "{l}");
         }
         assert!(text.contains(",singular,,"));
+        assert!(text.contains(",certified,,,,0.0011,0.0012,budget_exhausted,,,\n"));
         assert!(text.contains("1.2345678901234568e-5"));
     }
 

@@ -562,10 +562,22 @@ fn draw<DB: DrawingBackend>(
          light grey: unreachable ({unreachable}){circle_note}",
         share_pct(certified, nodes_here),
     );
-    let (main, bottom) = root.split_vertically(SIZE.1 as i32 - 50);
+    // A second line below the counts over all sources.
+    let bottom_h = if map.params.sources.is_some() { 68 } else { 50 };
+    let (main, bottom) = root.split_vertically(SIZE.1 as i32 - bottom_h);
     bottom
         .draw(&Label::new(foot, (12, 14), Style::new(13.0)))
         .map_err(&err)?;
+    if let Some(src) = &map.params.sources {
+        let line = format!(
+            "bounds over all error sources: actuators, {} tolerances, {} clearances",
+            src.tolerances.len(),
+            src.clearances.len()
+        );
+        bottom
+            .draw(&Label::new(line, (12, 32), Style::new(13.0)))
+            .map_err(&err)?;
+    }
     // A square plotting area: the left part is as wide as the plot is high, plus the labels.
     let main_h = main.dim_in_pixel().1 as i32;
     let (left, right) = main.split_horizontally((main_h + 20).min(SIZE.0 as i32 - 150));

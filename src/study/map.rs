@@ -29,11 +29,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
+use crate::certify::sources::NamedSources;
 use crate::certify::{Agreement, Method, Request};
 use crate::model::PoseError;
 use crate::sets::{Region, SetError};
 use crate::solve::bnb::{Options, Status};
 use crate::solve::problem::SetupError;
+use crate::solve::sources::{SourceOptions, Sources, SourcesError};
 
 /// Largest grid size (10,001² ≈ 10⁸ nodes per layer: a CSV of some 25 GB).
 pub const MAX_GRID: usize = 10_001;
@@ -224,10 +226,64 @@ pub struct Parameters {
     pub max_time_s: f64,
     /// Whether the direction diagnostic was computed.
     pub direction: bool,
-    /// Method (`corners`, `certify`, `both`).
+    /// Method (`corners`, `certify`, `both`; over all sources always `certify`).
     pub method: String,
     /// The reproducing command.
     pub command: String,
+    /// The error sources beyond the actuator box, when the robot's design has tolerances or
+    /// clearances (then every node is certified over all of them); absent: the actuator box
+    /// alone (the file is then as before the sources existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sources: Option<SourcesRecord>,
+}
+
+/// One named radius of the sources, as stored.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct RadiusRecord {
+    /// The component (`leg.1.base.x`) or the joint (`leg.3.platform`).
+    pub name: String,
+    /// The radius (SI; round-trip text).
+    #[serde(with = "f64_text")]
+    pub value: f64,
+    /// `m` or `rad`.
+    pub unit: String,
+}
+
+/// Which error sources every node of a map is certified over, beyond the actuator box
+/// ([`Parameters::sources`]).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct SourcesRecord {
+    /// Always `actuators, tolerances, clearances`: the node bounds are over the actuator box ×
+    /// the tolerance box × the clearance disks.
+    pub included: String,
+    /// Every toleranced component of a geometric parameter and its tolerance.
+    pub tolerances: Vec<RadiusRecord>,
+    /// Every joint with a clearance and its radius.
+    pub clearances: Vec<RadiusRecord>,
+    /// The branch-and-bound budget of the certificate over all sources (pieces per measure
+    /// and node; `max_boxes` and `max_time` are the actuator-only certificate's).
+    pub max_pieces: usize,
+}
+
+impl SourcesRecord {
+    /// The record of a set of named sources.
+    fn of(named: &NamedSources, max_pieces: usize) -> SourcesRecord {
+        let rec = |v: &[crate::certify::sources::NamedRadius]| {
+            v.iter()
+                .map(|r| RadiusRecord {
+                    name: r.name.clone(),
+                    value: r.value,
+                    unit: r.unit.to_string(),
+                })
+                .collect()
+        };
+        SourcesRecord {
+            included: "actuators, tolerances, clearances".into(),
+            tolerances: rec(&named.tolerances),
+            clearances: rec(&named.clearances),
+            max_pieces,
+        }
+    }
 }
 
 impl Parameters {
@@ -323,6 +379,9 @@ impl MapSpec {
             )));
         }
         let (measures, units) = measures_of(robot);
+        let sources = self
+            .sources(robot)?
+            .map(|(_, opts, named)| SourcesRecord::of(&named, opts.max_pieces));
         Ok(Parameters {
             robot: robot.name().to_string(),
             working_mode: robot.working_mode(),
@@ -337,9 +396,64 @@ impl MapSpec {
             max_boxes: self.options.max_boxes,
             max_time_s: self.options.max_time.as_secs_f64(),
             direction: self.options.direction_diagnostic,
-            method: method_str(self.method).to_string(),
+            // Over all sources a node is certified, never by the corner method.
+            method: if sources.is_some() {
+                method_str(Method::Certify)
+            } else {
+                method_str(self.method)
+            }
+            .to_string(),
             command: self.command.clone(),
+            sources,
         })
+    }
+
+    /// The sources every node is certified over when the robot's design has tolerances or
+    /// clearances (`None`: the actuator box alone), with the options of their certificate
+    /// (the spec's gaps, [`SourceOptions`]' default budget) and their names.
+    fn sources(
+        &self,
+        robot: &Robot,
+    ) -> Result<Option<(Sources, SourceOptions, NamedSources)>, MapError> {
+        let any = robot
+            .design()
+            .and_then(|d| d.tolerances.as_ref())
+            .is_some_and(|t| t.any());
+        if !any {
+            return Ok(None);
+        }
+        let Some((sources, named)) = robot
+            .sources(&self.eps, None)
+            .and_then(|s| robot.named_sources(&s).map(|n| (s, n)))
+        else {
+            return Err(MapError::Robot(format!(
+                "the design's [[tolerance]] and [[clearance]] tables are not supported for the \
+                 {} family yet: a map without them would not be the design's accuracy (the \
+                 command line's --no-tolerances maps the actuator errors alone)",
+                robot.family()
+            )));
+        };
+        if self.method == Method::Corners {
+            return Err(MapError::Spec(
+                "--method corners: the corner method is for the actuator box alone; over the \
+                 design's tolerances and clearances every node is certified (--method certify \
+                 or both), or give --no-tolerances for the actuators' corner map"
+                    .into(),
+            ));
+        }
+        if self.options.direction_diagnostic {
+            return Err(MapError::Spec(
+                "--direction: the direction diagnostic is for the actuator box alone; give \
+                 --no-tolerances for it, or map the design's tolerances without it"
+                    .into(),
+            ));
+        }
+        let opts = SourceOptions {
+            rel_tol: self.options.rel_tol,
+            abs_tol: self.options.abs_tol,
+            ..SourceOptions::default()
+        };
+        Ok(Some((sources, opts, named)))
     }
 }
 
@@ -495,9 +609,10 @@ pub struct MeasureCell {
     pub upper: Option<f64>,
     /// Status of the bound.
     pub status: Status,
-    /// Fast-path verdict.
-    pub verdict: Agreement,
-    /// The float corner maximum (the papers' method; an estimate, not a bound).
+    /// Fast-path verdict (`None` over all sources: no corner method there).
+    pub verdict: Option<Agreement>,
+    /// The float corner maximum (the papers' method; an estimate, not a bound; `None` over
+    /// all sources).
     pub corner: Option<f64>,
     /// Direction diagnostic: the largest over the joints of the certified upper bound of the
     /// variation of the direction of `∂X/∂q_k` (deg); infinite when some joint has none;
@@ -540,16 +655,72 @@ fn refusal_of(e: &SetupError) -> Result<Refusal, MapError> {
     })
 }
 
+/// How the nodes of a map are certified.
+pub(crate) enum Certifier {
+    /// The actuator box alone ([`crate::certify::summary::certify_summary`]).
+    Actuators,
+    /// Every source of the design ([`Robot::certify_sources`]).
+    Sources(Sources, SourceOptions),
+}
+
+impl Certifier {
+    /// The certifier of a map of `robot` (checked by [`MapSpec::parameters`]).
+    pub(crate) fn of(robot: &Robot, spec: &MapSpec) -> Result<Certifier, MapError> {
+        Ok(match spec.sources(robot)? {
+            Some((s, o, _)) => Certifier::Sources(s, o),
+            None => Certifier::Actuators,
+        })
+    }
+}
+
 /// Certifies one node: the lean certificate of [`crate::certify::summary::certify_summary`] (the
-/// bounds, statuses and verdicts of [`Robot::certify`] bit for bit, without its report).
+/// bounds, statuses and verdicts of [`Robot::certify`] bit for bit, without its report), or
+/// over all sources the certificate of [`Robot::certify_sources`] (its bounds and statuses bit
+/// for bit).
 pub(crate) fn certify_node(
     robot: &Robot,
     spec: &MapSpec,
+    certifier: &Certifier,
     measures: &[String],
     node: Node,
 ) -> Result<NodeResult, MapError> {
     use crate::certify::robots::Kinematics;
     use crate::certify::summary::certify_summary;
+    let refused = |r| NodeResult {
+        node,
+        refused: Some(r),
+        branch_proved: false,
+        measures: Vec::new(),
+    };
+    let no_measure =
+        |k: &str| MapError::Robot(format!("robot {} has no measure {k}", robot.name()));
+    if let Certifier::Sources(sources, opts) = certifier {
+        let pose = node.pose.map(Real::from_f64);
+        return Ok(match robot.certify_sources(&pose, sources, opts) {
+            Err(SourcesError::Setup(e)) => refused(refusal_of(&e)?),
+            Err(SourcesError::Invalid(m)) => return Err(MapError::Robot(m)),
+            Ok(rep) => {
+                let mut cells = Vec::with_capacity(measures.len());
+                for k in measures {
+                    let c = rep.measure(k).ok_or_else(|| no_measure(k))?;
+                    cells.push(MeasureCell {
+                        lower: c.lower,
+                        upper: c.upper,
+                        status: c.status_value,
+                        verdict: None,
+                        corner: None,
+                        direction_deg: None,
+                    });
+                }
+                NodeResult {
+                    node,
+                    refused: None,
+                    branch_proved: rep.branch_proved,
+                    measures: cells,
+                }
+            }
+        });
+    }
     let req = Request {
         pose: node.pose.map(Real::from_f64),
         eps: spec.eps,
@@ -569,25 +740,17 @@ pub(crate) fn certify_node(
             found: 3,
         }),
     };
-    let refused = |r| NodeResult {
-        node,
-        refused: Some(r),
-        branch_proved: false,
-        measures: Vec::new(),
-    };
     Ok(match summary {
         Err(e) => refused(refusal_of(&e)?),
         Ok(s) => {
             let mut cells = Vec::with_capacity(measures.len());
             for k in measures {
-                let c = s.measure(k).ok_or_else(|| {
-                    MapError::Robot(format!("robot {} has no measure {k}", robot.name()))
-                })?;
+                let c = s.measure(k).ok_or_else(|| no_measure(k))?;
                 cells.push(MeasureCell {
                     lower: c.lower,
                     upper: c.upper,
                     status: c.status,
-                    verdict: c.verdict,
+                    verdict: Some(c.verdict),
                     corner: c.corner,
                     direction_deg: c.direction_deg,
                 });
@@ -648,12 +811,13 @@ fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, MapError> {
 fn compute_chunk(
     robot: &Robot,
     spec: &MapSpec,
+    certifier: &Certifier,
     measures: &[String],
     chunk: &[Node],
 ) -> Result<Vec<NodeResult>, MapError> {
     chunk
         .par_iter()
-        .map(|n| certify_node(robot, spec, measures, *n))
+        .map(|n| certify_node(robot, spec, certifier, measures, *n))
         .collect()
 }
 
@@ -726,6 +890,7 @@ pub fn run_stored(
     store: &mut dyn ChunkStore,
 ) -> Result<Map, MapError> {
     let params = spec.parameters(robot)?;
+    let certifier = Certifier::of(robot, spec)?;
     let all = nodes(&spec.domain, spec.grid);
     let total_nodes = all.len();
     let mine: Vec<Node> = all
@@ -745,7 +910,8 @@ pub fn run_stored(
                     total: mine.len(),
                 });
             }
-            let rows = pool.install(|| compute_chunk(robot, spec, &params.measures, chunk))?;
+            let rows =
+                pool.install(|| compute_chunk(robot, spec, &certifier, &params.measures, chunk))?;
             pool.install(|| store.store(c, &rows, nm))?;
             out.extend(rows);
         }
@@ -905,11 +1071,12 @@ impl Map {
                         Status::NotCertified => s.not_certified += 1,
                     }
                     match c.verdict {
-                        Agreement::CornersExact => s.corners_exact += 1,
-                        Agreement::CornersAgree => s.corners_agree += 1,
-                        Agreement::CornersUnderestimate => s.corners_underestimate += 1,
-                        Agreement::Unverified => s.unverified += 1,
-                        Agreement::Undecided => s.undecided += 1,
+                        Some(Agreement::CornersExact) => s.corners_exact += 1,
+                        Some(Agreement::CornersAgree) => s.corners_agree += 1,
+                        Some(Agreement::CornersUnderestimate) => s.corners_underestimate += 1,
+                        Some(Agreement::Unverified) => s.unverified += 1,
+                        Some(Agreement::Undecided) => s.undecided += 1,
+                        None => {}
                     }
                     if let Some(u) = c.plotted() {
                         s.upper_min = Some(s.upper_min.map_or(u, |m| m.min(u)));
@@ -1035,6 +1202,77 @@ mod tests {
         assert_eq!(n.len(), 1 + 3 * 4);
         assert_eq!(n[0].pose, [0.0, 0.0, 0.5]);
         assert_eq!(n.last().unwrap().pose[1], 1.0);
+    }
+
+    /// A map of a robot whose design has tolerances is over all sources or refused: never
+    /// the actuator box alone under the design's name.
+    #[test]
+    fn tolerances_are_mapped_or_refused() {
+        use crate::design::Tolerances;
+        let clear = |n: usize| Tolerances {
+            params: Vec::new(),
+            within: Vec::new(),
+            joints: Vec::new(),
+            clearance: vec![Real::from_f64(5e-6); n],
+        };
+        let spec = |domain: Domain| MapSpec {
+            domain,
+            grid: 3,
+            eps: [Real::from_f64(1e-4); 3],
+            options: Options {
+                direction_diagnostic: false,
+                ..Options::default()
+            },
+            method: Method::Both,
+            command: String::new(),
+        };
+        let planar = || Domain::Planar {
+            region: Region::parse("disk:0.05").unwrap(),
+            phi: vec![0.0],
+        };
+        // The spherical family has no tolerance support: refused.
+        let eye = Robot::by_name("agile-eye", None)
+            .unwrap()
+            .with_tolerances(Some(clear(3)));
+        let polar = Domain::Polar {
+            theta_max: 0.3,
+            sigma: vec![0.0],
+        };
+        let e = spec(polar.clone()).parameters(&eye).unwrap_err();
+        assert!(
+            matches!(&e, MapError::Robot(m) if m.contains("spherical-3rrr family")),
+            "{e}"
+        );
+        assert!(run(&eye, &spec(polar.clone()), &RunOptions::default()).is_err());
+        let without = eye.with_tolerances(None);
+        assert!(spec(polar).parameters(&without).unwrap().sources.is_none());
+        // The 3-RPR: recorded; the corner method and the direction diagnostic refused.
+        let rpr = Robot::by_name("3rpr", None).unwrap();
+        let (params, joints) =
+            crate::design::tolerance::source_lists(&rpr.design().unwrap().geometry);
+        let n: usize = params.iter().map(|p| p.components.len()).sum();
+        let tol = Tolerances {
+            within: vec![Real::from_f64(0.0); n],
+            params,
+            clearance: vec![Real::from_f64(5e-6); joints.len()],
+            joints,
+        };
+        let rpr = rpr.with_tolerances(Some(tol));
+        let p = spec(planar()).parameters(&rpr).unwrap();
+        let rec = p.sources.unwrap();
+        assert_eq!(rec.clearances.len(), 3);
+        assert!(rec.tolerances.is_empty());
+        assert_eq!(p.method, "certify");
+        let mut corners = spec(planar());
+        corners.method = Method::Corners;
+        assert!(
+            matches!(corners.parameters(&rpr), Err(MapError::Spec(m)) if m.starts_with("--method"))
+        );
+        let mut dir = spec(planar());
+        dir.options.direction_diagnostic = true;
+        assert!(
+            matches!(dir.parameters(&rpr), Err(MapError::Spec(m)) if m.starts_with("--direction"))
+        );
     }
 
     #[test]
