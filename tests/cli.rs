@@ -1499,6 +1499,7 @@ fn help_is_current_and_fits_100_columns() {
                 "The hexapod (six joints) has no map",
                 "one value for every joint or one per joint",
                 "one sign per leg",
+                "Ignore the design's [[tolerance]] and [[clearance]] tables",
             ],
         ),
         (

@@ -14,6 +14,18 @@
 //! node's bounds are bit for bit the single-pose certificate of that pose. A node whose pose
 //! is refused (unreachable, on a singularity) is recorded as refused, never as a bound.
 //!
+//! When the robot's design has tolerances or clearances (`[[tolerance]]`, `[[clearance]]`;
+//! planar families), every node is certified over all the error sources instead, by
+//! [`Robot::certify_sources`] with the spec's gaps (the bounds of `pose` over all sources at
+//! that pose, bit for bit): the upper bound is proved by interval arithmetic over the
+//! actuator box × the tolerance box × the clearance disks, the lower bound is the measure
+//! verified at a point of that set. The map then records its sources
+//! ([`Parameters::sources`]); it has no corner values and no direction diagnostic (both are
+//! of the actuator box: [`MapSpec::parameters`] refuses `Method::Corners` and the
+//! diagnostic), and a family without tolerance support is refused, never mapped without
+//! them. A robot without its tables ([`Robot::with_tolerances`] `None`) gives the actuator
+//! map as before.
+//!
 //! Determinism: nodes are numbered in a fixed order (layer, then row, then column); results
 //! are collected in that order whatever the number of threads, and no timing enters the
 //! output, so the files are byte-identical for any thread count, shard split or resume. The
