@@ -765,6 +765,10 @@ fn map_over_all_sources_contains_samples_and_the_actuator_map() {
             let pm = &pose.measures[m];
             assert_eq!(c.lower.map(f64::to_bits), pm.lower.map(f64::to_bits));
             assert_eq!(c.upper.map(f64::to_bits), pm.upper.map(f64::to_bits));
+            // Its lower bound is the error at its witness, evaluated independently.
+            let e = witness_vector(&serde_json::to_value(pm.witness.as_ref().unwrap()).unwrap());
+            let at = errors(&planar, &p0, &q0, &e).unwrap()[m];
+            assert!((at - lo).abs() <= 1e-9 * lo + 1e-15, "{at} {lo}");
             // Above the actuator-only node: even the all-sources lower bound exceeds the
             // actuators' certified upper bound.
             let (alo, aup) = (ca.lower.unwrap(), ca.upper.unwrap());
@@ -961,4 +965,119 @@ fn command_line_map_over_all_sources() {
     );
     assert!(!dir.join("sph").exists());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `map` over all sources for every planar family: 3 × 3 maps of the example designs with
+/// every parameter toleranced and every passive joint with a clearance; each node's upper
+/// bound contains dense independent samples there and its lower bound is near their maximum.
+#[test]
+fn map_over_all_sources_every_planar_family() {
+    use robacc_verify::design::tolerance::source_lists;
+    use robacc_verify::design::Tolerances;
+    use robacc_verify::sets::Region;
+    use robacc_verify::study::map::{run, Domain, MapSpec, RunOptions};
+    use robacc_verify::{Method, Options, Robot};
+    let cases = [
+        ("3rpr-prismatic.toml", "box:0.03,0.07,-0.05,-0.01", 10.0),
+        ("3prr.toml", "box:0,0.04,-0.01,0.03", 5.0),
+        ("3rrr.toml", "box:0,0.04,-0.03,0.01", 5.0),
+    ];
+    for (k, (file, region, phi_deg)) in cases.into_iter().enumerate() {
+        let design = Design::load(example(file)).unwrap();
+        let (params, joints) = source_lists(&design.geometry);
+        let within = params
+            .iter()
+            .flat_map(|p| {
+                p.components
+                    .iter()
+                    .map(|_| d(if p.angle { "1e-4" } else { "20e-6" }))
+            })
+            .collect();
+        let clearance = vec![d("5e-6"); joints.len()];
+        let tol = Tolerances {
+            params,
+            within,
+            joints,
+            clearance,
+        };
+        let robot = Robot::from_design(design.clone())
+            .unwrap()
+            .with_tolerances(Some(tol));
+        let spec = MapSpec {
+            domain: Domain::Planar {
+                region: Region::parse(region).unwrap(),
+                phi: vec![f64::to_radians(phi_deg)],
+            },
+            grid: 3,
+            eps: robot.default_eps_n().unwrap(),
+            options: Options {
+                rel_tol: 1e-3,
+                direction_diagnostic: false,
+                ..Options::default()
+            },
+            method: Method::Certify,
+            command: String::new(),
+        };
+        let m = run(&robot, &spec, &RunOptions::default()).unwrap();
+        assert_eq!(m.nodes.len(), 9, "{file}");
+        assert!(m.all_certified(), "{file}");
+        assert!(m.params.sources.is_some());
+        let sources = robot.sources(&robot.default_eps(), None).unwrap();
+        let inner: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+        let planar = planar_of(&design);
+        let mut rng = Rng(400 + k as u64);
+        for n in &m.nodes {
+            let p0 = n.node.pose;
+            let q0 = planar.ik(&p0).unwrap();
+            let mut max = [0.0f64; 2];
+            for _ in 0..500 {
+                let e = sample(&mut rng, &sources, &inner);
+                let v = errors(&planar, &p0, &q0, &e).expect("independent DK converges");
+                for i in 0..2 {
+                    max[i] = max[i].max(v[i]);
+                }
+            }
+            for (i, c) in n.measures.iter().enumerate() {
+                let (lo, up) = (c.lower.unwrap(), c.upper.unwrap());
+                assert!(
+                    max[i] <= up * (1.0 + 1e-9) && lo <= up,
+                    "{file} {:?} measure {i}: sampled {} bounds [{lo}, {up}]",
+                    n.node,
+                    max[i]
+                );
+                assert!(
+                    lo >= max[i] * (1.0 - 5e-3),
+                    "{file} {:?} measure {i}: lower {lo} far below the sampled max {}",
+                    n.node,
+                    max[i]
+                );
+            }
+            // The node's bounds are `pose`'s certificate there, bit for bit, and its lower
+            // bound is the error at its witness, evaluated independently (random samples of
+            // so many coordinates rarely come near the worst case).
+            let rep = robot
+                .certify_sources(&p0.map(Real::from_f64), &sources, &SourceOptions::default())
+                .unwrap();
+            for (i, c) in n.measures.iter().enumerate() {
+                let pm = &rep.measures[i];
+                assert_eq!(c.lower.map(f64::to_bits), pm.lower.map(f64::to_bits));
+                assert_eq!(c.upper.map(f64::to_bits), pm.upper.map(f64::to_bits));
+                let w = serde_json::to_value(pm.witness.as_ref().unwrap()).unwrap();
+                let e = witness_vector(&w);
+                for (j, v) in e.iter().enumerate() {
+                    assert!(
+                        v.abs() <= inner[j] * (1.0 + 1e-12),
+                        "witness outside the set"
+                    );
+                }
+                let at = errors(&planar, &p0, &q0, &e).unwrap()[i];
+                let lo = c.lower.unwrap();
+                assert!(
+                    (at - lo).abs() <= 1e-9 * lo + 1e-15,
+                    "{file} {:?} measure {i}: lower {lo}, independent value {at} at the witness",
+                    n.node
+                );
+            }
+        }
+    }
 }
