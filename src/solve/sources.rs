@@ -993,14 +993,27 @@ fn piece_upper<const N: usize>(
         },
     ];
     let (h, u) = lin.max(a, tol);
-    let r = if lin.dim > 1 {
+    (h, piece_rem(meas, p, lin.dim), u)
+}
+
+/// Upper bound of the norm of the remainder of a piece in the measure's rows (`dim` of
+/// them), as in [`piece_upper`] (without the first-order maximum).
+fn piece_rem<const N: usize>(meas: &Measure, p: &Piece<N>, dim: usize) -> f64 {
+    let off = |i: usize| {
+        meas.offset
+            + if meas.kind == MeasureKind::Torsion {
+                2
+            } else {
+                i
+            }
+    };
+    if dim > 1 {
         (Interval::point(p.rem[off(0)].mag()).sqr() + Interval::point(p.rem[off(1)].mag()).sqr())
             .sqrt()
             .sup()
     } else {
         p.rem[off(0)].mag()
-    };
-    (h, r, u)
+    }
 }
 
 /// A lower bound of the norm whose measure is `m` (the inverse of [`norm_value`], rounded
@@ -1064,7 +1077,7 @@ fn bound_measure<M: Model<N>, const N: usize>(
     }
     let tol = (opts.rel_tol * 0.05).max(1e-9);
     let lin = Linear::of(meas, root, &prep.active, &prep.sources, None);
-    let (h, r, _) = piece_upper(meas, root, &lin, tol);
+    let (h, r, u0) = piece_upper(meas, root, &lin, tol);
     out.first_order = h;
     out.remainder = r;
     out.shares = prep
@@ -1103,7 +1116,8 @@ fn bound_measure<M: Model<N>, const N: usize>(
         )
     };
     let mut live: Vec<(f64, Piece<N>)> = Vec::new();
-    let (v0, u0) = upper_of(root);
+    // The root's bound, as `upper_of` gives it (computed once above).
+    let v0 = norm_value(meas, (Interval::point(h) + Interval::point(r)).sup());
     let mut lower_now = consider(verified_at(prep, meas, root, &lin, u0, x_all));
     let rows: Vec<usize> = if meas.kind == MeasureKind::Position {
         (meas.offset..meas.offset + meas.dim).collect()
@@ -1227,7 +1241,8 @@ fn reduce<M: Model<N>, const N: usize>(
     let mut best: Option<(f64, Vec<f64>)> = None;
     for _round in 0..4 {
         let l = Linear::of(meas, &cur, &prep.active, &prep.sources, None);
-        let (_, r, _) = piece_upper(meas, &cur, &l, tol);
+        // Only the remainder: the first-order maximum is not needed here.
+        let r = piece_rem(meas, &cur, l.dim);
         let a = [
             cur.xc[rows[0]],
             if rows.len() > 1 {
