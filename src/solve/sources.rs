@@ -563,6 +563,10 @@ fn mid(e: &[Interval]) -> Vec<f64> {
 /// A ball's columns `(coordinate, column)` and its radius.
 type Ball = (Vec<(usize, [f64; 2])>, f64);
 
+/// Directions of the first grid of [`Linear::max`] (half those of
+/// [`Linear::directions_above`]).
+const GRID: usize = 32;
+
 /// An arc of directions to refine: angles, end points, upper bounds of `h` there.
 type ArcTodo = (f64, f64, [f64; 2], [f64; 2], f64, f64);
 
@@ -652,15 +656,18 @@ impl Linear {
         s
     }
 
-    /// Upper bound of `max_{‖u‖=1} h(u)` and the best direction found (`dim` 1: `u = ±1`).
-    fn max(&self, a: [Interval; 2], tol: f64) -> (f64, [f64; 2]) {
+    /// Upper bound of `max_{‖u‖=1} h(u)` and the best direction found (`dim` 1: `u = ±1`),
+    /// and the upper ends of `h` at the first grid's [`GRID`] directions `θ_j = 2πj/GRID`
+    /// (`dim` 2; empty for `dim` 1), which [`Linear::directions_above`] takes instead of
+    /// evaluating them again.
+    fn max(&self, a: [Interval; 2], tol: f64) -> (f64, [f64; 2], Vec<f64>) {
         if self.dim == 1 {
             let hp = self.h([1.0, 0.0], a);
             let hm = self.h([-1.0, 0.0], a);
             return if hp.sup() >= hm.sup() {
-                (hp.sup(), [1.0, 0.0])
+                (hp.sup(), [1.0, 0.0], Vec::new())
             } else {
-                (hm.sup(), [-1.0, 0.0])
+                (hm.sup(), [-1.0, 0.0], Vec::new())
             };
         }
         // `h` is convex and positively homogeneous. On the chord `w(λ)` between the float
@@ -673,7 +680,7 @@ impl Linear {
         let pt = |th: f64| [th.cos(), th.sin()];
         let hu = |u: [f64; 2]| self.h(u, a);
         let bound = arc_bound;
-        let m0 = 32usize;
+        let m0 = GRID;
         let tau = std::f64::consts::TAU;
         let mut best = f64::NEG_INFINITY;
         let mut best_u = [1.0, 0.0];
@@ -742,7 +749,7 @@ impl Linear {
             }
         }
         let up = live.iter().map(|l| l.0).fold(best, f64::max);
-        (up, best_u)
+        (up, best_u, hs.iter().map(|h| h.2).collect())
     }
 
     /// Upper bound of `max ‖Σ e_k M_k‖` over the box `|e_k| ≤ r_k` (no balls, no offset):
@@ -765,8 +772,15 @@ impl Linear {
 
     /// A superset of the unit directions `u` with `h(u) ≥ tau`, as chords `(u0, u1)` of arcs
     /// (every such direction is a positive multiple of a point of a chord); `dim` 1: the
-    /// points `±1` as degenerate chords. `None` when too many arcs would be needed.
-    fn directions_above(&self, a: [Interval; 2], tau: f64) -> Option<Vec<([f64; 2], [f64; 2])>> {
+    /// points `±1` as degenerate chords. `None` when too many arcs would be needed. `grid`:
+    /// the upper ends of `h` at `θ_j = 2πj/GRID` from [`Linear::max`] with the same `a` (the
+    /// same doubles as the even points of this grid), or empty.
+    fn directions_above(
+        &self,
+        a: [Interval; 2],
+        tau: f64,
+        grid: &[f64],
+    ) -> Option<Vec<([f64; 2], [f64; 2])>> {
         if self.dim == 1 {
             let mut out = Vec::new();
             for u in [[1.0, 0.0], [-1.0, 0.0]] {
@@ -780,7 +794,15 @@ impl Linear {
         let pt = |th: f64| [th.cos(), th.sin()];
         let hu = |u: [f64; 2]| self.h(u, a).sup();
         let tau_c = std::f64::consts::TAU;
-        let m0 = 64usize;
+        let m0 = 2 * GRID;
+        // `h` at each point of the grid once (`2πj/m0` for even `j` is the double `2π(j/2)/GRID`
+        // of `max`'s grid: scaling by two is exact).
+        let hs: Vec<f64> = (0..m0)
+            .map(|j| match grid.get(j / 2) {
+                Some(&v) if j % 2 == 0 && grid.len() == GRID => v,
+                _ => hu(pt(tau_c * j as f64 / m0 as f64)),
+            })
+            .collect();
         let mut todo: Vec<ArcTodo> = (0..m0)
             .map(|j| {
                 let (t0, t1) = (
@@ -788,7 +810,7 @@ impl Linear {
                     tau_c * (j + 1) as f64 / m0 as f64,
                 );
                 let (u0, u1) = (pt(t0), if j + 1 == m0 { pt(0.0) } else { pt(t1) });
-                (t0, t1, u0, u1, hu(u0), hu(u1))
+                (t0, t1, u0, u1, hs[j], hs[(j + 1) % m0])
             })
             .collect();
         let mut out = Vec::new();
@@ -969,13 +991,14 @@ pub fn certify_sources<M: Model<N>, const N: usize>(
     })
 }
 
-/// Upper bound of the measure's norm over a piece: `(first order, remainder, direction)`.
+/// Upper bound of the measure's norm over a piece: `(first order, remainder, direction,
+/// grid)` (the grid of [`Linear::max`]).
 fn piece_upper<const N: usize>(
     meas: &Measure,
     p: &Piece<N>,
     lin: &Linear,
     tol: f64,
-) -> (f64, f64, [f64; 2]) {
+) -> (f64, f64, [f64; 2], Vec<f64>) {
     let off = |i: usize| {
         meas.offset
             + if meas.kind == MeasureKind::Torsion {
@@ -992,8 +1015,8 @@ fn piece_upper<const N: usize>(
             Interval::ZERO
         },
     ];
-    let (h, u) = lin.max(a, tol);
-    (h, piece_rem(meas, p, lin.dim), u)
+    let (h, u, grid) = lin.max(a, tol);
+    (h, piece_rem(meas, p, lin.dim), u, grid)
 }
 
 /// Upper bound of the norm of the remainder of a piece in the measure's rows (`dim` of
@@ -1077,7 +1100,7 @@ fn bound_measure<M: Model<N>, const N: usize>(
     }
     let tol = (opts.rel_tol * 0.05).max(1e-9);
     let lin = Linear::of(meas, root, &prep.active, &prep.sources, None);
-    let (h, r, u0) = piece_upper(meas, root, &lin, tol);
+    let (h, r, u0, grid0) = piece_upper(meas, root, &lin, tol);
     out.first_order = h;
     out.remainder = r;
     out.shares = prep
@@ -1107,12 +1130,13 @@ fn bound_measure<M: Model<N>, const N: usize>(
         }
         best_lower
     };
-    let upper_of = |p: &Piece<N>| -> (f64, [f64; 2]) {
+    let upper_of = |p: &Piece<N>| -> (f64, [f64; 2], Vec<f64>) {
         let l = Linear::of(meas, p, &prep.active, &prep.sources, None);
-        let (h, r, u) = piece_upper(meas, p, &l, tol);
+        let (h, r, u, grid) = piece_upper(meas, p, &l, tol);
         (
             norm_value(meas, (Interval::point(h) + Interval::point(r)).sup()),
             u,
+            grid,
         )
     };
     let mut live: Vec<(f64, Piece<N>)> = Vec::new();
@@ -1124,7 +1148,16 @@ fn bound_measure<M: Model<N>, const N: usize>(
     } else {
         vec![meas.offset]
     };
-    let (kept, found) = reduce(prep, meas, root.clone(), v0, lower_now, x_all, tol, &rows);
+    let (kept, found) = reduce(
+        prep,
+        meas,
+        (root.clone(), grid0),
+        v0,
+        lower_now,
+        x_all,
+        tol,
+        &rows,
+    );
     lower_now = consider(found);
     if let Some(k) = kept {
         live.push(k);
@@ -1184,10 +1217,19 @@ fn bound_measure<M: Model<N>, const N: usize>(
             break;
         }
         for q in children {
-            let (vq, u) = upper_of(&q);
+            let (vq, u, grid) = upper_of(&q);
             let l = Linear::of(meas, &q, &prep.active, &prep.sources, None);
             lower_now = consider(verified_at(prep, meas, &q, &l, u, x_all));
-            let (kept, found) = reduce(prep, meas, q, vq.min(v), lower_now, x_all, tol, &rows);
+            let (kept, found) = reduce(
+                prep,
+                meas,
+                (q, grid),
+                vq.min(v),
+                lower_now,
+                x_all,
+                tol,
+                &rows,
+            );
             lower_now = consider(found);
             // A piece none of whose points reaches the lower bound is dropped (the maximum
             // is elsewhere, and the upper bound stays at least the lower bound).
@@ -1226,18 +1268,20 @@ fn bound_measure<M: Model<N>, const N: usize>(
 /// Jacobians of the piece, the norm increases towards one end of `e_k`'s interval at each
 /// such point (and the path stays among them): the maximum is on that face. Fixing those
 /// coordinates removes their part of the remainder. `None`: no point of the piece reaches
-/// `L` (the piece can be dropped). Also returns the best verified point found.
+/// `L` (the piece can be dropped). Also returns the best verified point found. `start`: the
+/// piece and the grid of its [`piece_upper`].
 #[allow(clippy::too_many_arguments)]
 fn reduce<M: Model<N>, const N: usize>(
     prep: &Prepared<'_, M, N>,
     meas: &Measure,
-    mut cur: Piece<N>,
+    start: (Piece<N>, Vec<f64>),
     mut v: f64,
     mut lower: f64,
     x_all: &IBox<N>,
     tol: f64,
     rows: &[usize],
 ) -> Reduced<N> {
+    let (mut cur, mut grid) = start;
     let mut best: Option<(f64, Vec<f64>)> = None;
     for _round in 0..4 {
         let l = Linear::of(meas, &cur, &prep.active, &prep.sources, None);
@@ -1253,7 +1297,7 @@ fn reduce<M: Model<N>, const N: usize>(
         ];
         let l_norm = norm_of_measure(meas, lower);
         let tau = (Interval::point(l_norm) - Interval::point(r)).inf();
-        let Some(arcs) = l.directions_above(a, tau) else {
+        let Some(arcs) = l.directions_above(a, tau, &grid) else {
             break;
         };
         if arcs.is_empty() && lower.is_finite() {
@@ -1308,7 +1352,7 @@ fn reduce<M: Model<N>, const N: usize>(
             break;
         };
         let lq = Linear::of(meas, &q, &prep.active, &prep.sources, None);
-        let (h, r, u) = piece_upper(meas, &q, &lq, tol);
+        let (h, r, u, grid_q) = piece_upper(meas, &q, &lq, tol);
         let vq = norm_value(meas, (Interval::point(h) + Interval::point(r)).sup());
         if let Some((lo, pt)) = verified_at(prep, meas, &q, &lq, u, x_all) {
             if best.as_ref().is_none_or(|b| lo > b.0) {
@@ -1318,6 +1362,7 @@ fn reduce<M: Model<N>, const N: usize>(
         }
         v = v.min(vq);
         cur = q;
+        grid = grid_q;
     }
     (Some((v, cur)), best)
 }
@@ -1366,4 +1411,42 @@ fn lin_pred<const N: usize>(
         .zip(active)
         .map(|(col, &k)| col[i] * (pt[k] - centre[k]))
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The grid [`Linear::max`] hands to [`Linear::directions_above`] is what it would
+    /// evaluate itself (the same directions, bit for bit, and values): the arcs are the same
+    /// with and without it.
+    #[test]
+    fn the_shared_grid_changes_nothing() {
+        let tau = std::f64::consts::TAU;
+        for i in 0..GRID {
+            let a = tau * i as f64 / GRID as f64;
+            let b = tau * (2 * i) as f64 / (2 * GRID) as f64;
+            assert_eq!(a.to_bits(), b.to_bits(), "{i}");
+        }
+        let lin = Linear {
+            dim: 2,
+            boxes: vec![
+                (0, [1.0, 0.3], 2e-5),
+                (1, [-0.2, 0.9], 1e-5),
+                (2, [0.5, 0.5], 3e-5),
+            ],
+            balls: vec![(vec![(3, [0.1, -0.4]), (4, [0.7, 0.2])], 1e-5)],
+        };
+        // The offset: the solution at a piece's centre (a point, as enclosed there).
+        let a = [Interval::point(1.5e-6), Interval::point(-1e-6)];
+        let (h, _, grid) = lin.max(a, 5e-5);
+        assert_eq!(grid.len(), GRID);
+        for frac in [0.5, 0.9, 0.99, 0.999] {
+            let with = lin.directions_above(a, frac * h, &grid);
+            let without = lin.directions_above(a, frac * h, &[]);
+            assert_eq!(with, without, "{frac}");
+            // Near the maximum, a few arcs (far below it, too many: `None`).
+            assert!(frac < 0.9 || with.is_some_and(|v| !v.is_empty()), "{frac}");
+        }
+    }
 }
