@@ -133,7 +133,7 @@ impl Journal {
             let old = fs::read_to_string(&head_path).map_err(io_err(&head_path))?;
             if old != head {
                 return Err(MapError::Mismatch(format!(
-                    "--resume: the parameters or shard differ from those of the run in {} \
+                    "the parameters or shard differ from those of the run in {} \
                      (see {})",
                     dir.display(),
                     head_path.display()
