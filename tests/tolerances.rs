@@ -602,6 +602,19 @@ fn command_line_pose_tolerance_and_errors() {
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["measures"]["position"]["upper"].as_f64().unwrap() < fo);
+    // The corner method and the edge samples are of the actuator box alone: refused over
+    // all sources, naming the flag (they work with --no-tolerances).
+    for (flag, value) in [("--method", "corners"), ("--edges", "2")] {
+        let args = ["pose", "--robot", file, "--pose", "0.05,-0.03,10deg", flag, value];
+        let (code, out, err) = run_cli(&args);
+        assert_eq!(code, 2, "{err}");
+        assert!(out.is_empty() && err.contains(&format!("error: {flag}: ")), "{err}");
+        assert!(err.contains("--no-tolerances"), "{err}");
+        let mut args = args.to_vec();
+        args.push("--no-tolerances");
+        let (code, _, err) = run_cli(&args);
+        assert_eq!(code, 0, "{err}");
+    }
     // tolerance: a converged bracket.
     let (code, out, _) = run_cli(&["tolerance", file, "--format", "json"]);
     assert_eq!(code, 0);

@@ -148,6 +148,20 @@ impl PoseConfig {
                 .design()
                 .and_then(|d| d.tolerances.as_ref())
                 .is_some_and(|t| t.any());
+        if sources && matches!(a.method, MethodArg::Corners) {
+            return Err(InputError::new(
+                "--method",
+                "the corner method is for the actuator box alone; over the design's tolerances \
+                 and clearances the bound is certified (--method certify or both), or give \
+                 --no-tolerances for the actuators' corners",
+            ));
+        }
+        if sources && a.edges.is_some() {
+            return Err(InputError::new(
+                "--edges",
+                "the edge samples are of the actuator box alone; give --no-tolerances for them",
+            ));
+        }
         let tol_text = a
             .tol
             .clone()

@@ -1,5 +1,7 @@
 //! The certified worst case over a set of nominal poses: a whole workspace region
-//! ([`PoseSet::Planar`], [`PoseSet::Polar`]) or a continuous path ([`PoseSet::Path`]).
+//! ([`PoseSet::Planar`], [`PoseSet::Polar`], and for six-coordinate robots
+//! [`PoseSet::Spatial`]: a box of positions at one orientation or over a cap of orientations)
+//! or a continuous path ([`PoseSet::Path`]).
 //!
 //! A map ([`crate::study::map`]) certifies its nodes; between nodes nothing is proved.
 //! [`certify_worst`] certifies `[lower, upper]` of each measure's maximum over *every* nominal
@@ -190,8 +192,8 @@ pub fn certify_worst(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, Wor
     engine::run(robot, spec)
 }
 
-/// Parses a path file: CSV with a header naming the robot's pose coordinates (`x,y,phi`, or
-/// `phi,theta,sigma`, in any order), one vertex per line, values with optional unit suffixes
+/// Parses a path file: CSV with a header naming the robot's pose coordinates (`x,y,phi`,
+/// `phi,theta,sigma` or `x,y,z,phi,theta,sigma`, in any order), one vertex per line, values with optional unit suffixes
 /// (bare numbers are SI). Blank lines and lines starting with `#` are skipped. Errors name the
 /// line and the column. At least two vertices are required.
 pub fn parse_path_csv(robot: &Robot, text: &str) -> Result<Vec<Vec<Real>>, WorstError> {
