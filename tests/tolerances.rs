@@ -605,10 +605,21 @@ fn command_line_pose_tolerance_and_errors() {
     // The corner method and the edge samples are of the actuator box alone: refused over
     // all sources, naming the flag (they work with --no-tolerances).
     for (flag, value) in [("--method", "corners"), ("--edges", "2")] {
-        let args = ["pose", "--robot", file, "--pose", "0.05,-0.03,10deg", flag, value];
+        let args = [
+            "pose",
+            "--robot",
+            file,
+            "--pose",
+            "0.05,-0.03,10deg",
+            flag,
+            value,
+        ];
         let (code, out, err) = run_cli(&args);
         assert_eq!(code, 2, "{err}");
-        assert!(out.is_empty() && err.contains(&format!("error: {flag}: ")), "{err}");
+        assert!(
+            out.is_empty() && err.contains(&format!("error: {flag}: ")),
+            "{err}"
+        );
         assert!(err.contains("--no-tolerances"), "{err}");
         let mut args = args.to_vec();
         args.push("--no-tolerances");
