@@ -292,6 +292,14 @@ impl Robot {
         self.design.as_deref()
     }
 
+    /// Whether the design has geometric tolerances or joint clearances (a `[[tolerance]]` or
+    /// `[[clearance]]` table with a non-zero value).
+    pub fn has_tolerances(&self) -> bool {
+        self.design()
+            .and_then(|d| d.tolerances.as_ref())
+            .is_some_and(|t| t.any())
+    }
+
     /// The default ε of each joint (the design's `eps`, or the family's reference value):
     /// [`Robot::dof`] values.
     pub fn default_eps(&self) -> Vec<Real> {

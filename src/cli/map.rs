@@ -179,11 +179,7 @@ fn angles(text: &str, arg: &'static str) -> Result<Vec<f64>, InputError> {
 
 /// Whether the map is certified over the design's tolerances and clearances.
 fn uses_sources(a: &MapArgs, robot: &Robot) -> bool {
-    !a.no_tolerances
-        && robot
-            .design()
-            .and_then(|d| d.tolerances.as_ref())
-            .is_some_and(|t| t.any())
+    !a.no_tolerances && robot.has_tolerances()
 }
 
 /// `--tol` as given, or its default (1e-6; 1e-3 over all sources, as for `pose`).

@@ -143,11 +143,7 @@ impl PoseConfig {
             None => robot.default_eps(),
         };
         let defaults = Options::default();
-        let sources = !a.no_tolerances
-            && robot
-                .design()
-                .and_then(|d| d.tolerances.as_ref())
-                .is_some_and(|t| t.any());
+        let sources = !a.no_tolerances && robot.has_tolerances();
         if sources && matches!(a.method, MethodArg::Corners) {
             return Err(InputError::new(
                 "--method",

@@ -161,11 +161,7 @@ fn robot_of(c: &Common) -> Result<Robot, InputError> {
         };
         InputError::new(arg, e)
     })?;
-    if robot
-        .design()
-        .and_then(|d| d.tolerances.as_ref())
-        .is_some_and(|t| t.any())
-    {
+    if robot.has_tolerances() {
         // A study without them would not be the design's accuracy: refuse rather than ignore.
         return Err(InputError::new(
             "--robot",

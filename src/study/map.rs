@@ -427,10 +427,7 @@ impl MapSpec {
         &self,
         robot: &Robot,
     ) -> Result<Option<(Sources, SourceOptions, NamedSources)>, MapError> {
-        let any = robot
-            .design()
-            .and_then(|d| d.tolerances.as_ref())
-            .is_some_and(|t| t.any());
+        let any = robot.has_tolerances();
         if !any {
             return Ok(None);
         }

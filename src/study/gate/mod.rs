@@ -370,11 +370,7 @@ pub(crate) fn check_one(
             check_poses(robot, req, poses, eps_of::<6>(robot, req)?, &options)?
         }
         (3 | 6, target) => {
-            if robot
-                .design()
-                .and_then(|d| d.tolerances.as_ref())
-                .is_some_and(|t| t.any())
-            {
+            if robot.has_tolerances() {
                 return Err(err(format!(
                     "the design's tolerances and clearances are taken into account for `poses` \
                      targets only (found `{}`); a bound without them would not be the \
@@ -511,10 +507,7 @@ fn check_poses<const N: usize>(
         .collect::<Result<Vec<_>, _>>()?;
     // With the design's tolerances and clearances (planar families): the certificate over
     // all sources at each pose.
-    let tolerances = robot
-        .design()
-        .and_then(|d| d.tolerances.as_ref())
-        .is_some_and(|t| t.any());
+    let tolerances = robot.has_tolerances();
     let pose_err = |k: usize, pose: &[Real; N], e: SetupError| GateError::Pose {
         name: req.name.clone(),
         index: k,
