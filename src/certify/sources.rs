@@ -6,14 +6,15 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::arith::interval::Interval;
 use crate::arith::scalar::Real;
 use crate::certify::robots::{Kinematics, Robot};
 use crate::design::Tolerances;
 use crate::model::measure::{Measure, SiUnit};
 use crate::model::Model;
 use crate::solve::bnb::Status;
-use crate::solve::sources::{certify_sources, SourceOptions, SourceReport, Sources, SourcesError};
+use crate::solve::sources::{
+    certify_sources, norm_to_measure, SourceOptions, SourceReport, Sources, SourcesError,
+};
 
 /// The JSON schema name of [`SourcesReport`].
 pub const SOURCES_SCHEMA: &str = "robacc-verify/pose-sources/1";
@@ -227,13 +228,7 @@ fn report_of<M: Model<N>, const N: usize>(
         .into_iter()
         .map(|t| (t.name, t.value))
         .collect();
-    let to_measure = |m: &Measure, x: f64| -> f64 {
-        if x.is_finite() {
-            m.value(Interval::point(x).sqr()).sup()
-        } else {
-            x
-        }
-    };
+    let to_measure = norm_to_measure;
     let measures: Vec<SourcesMeasure> = rep
         .bounds
         .iter()
@@ -328,7 +323,8 @@ impl Robot {
             Kinematics::Rpr3Prismatic(m) => sources_of(m, eps, tol),
             Kinematics::Prr3(m) => sources_of(m, eps, tol),
             Kinematics::Rrr3(m) => sources_of(m, eps, tol),
-            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => return None,
+            Kinematics::GoughStewart(m) => sources_of(m, eps, tol),
+            Kinematics::Srrr3(_) => return None,
         })
     }
 
@@ -340,7 +336,8 @@ impl Robot {
             Kinematics::Rpr3Prismatic(m) => named_of(m, sources),
             Kinematics::Prr3(m) => named_of(m, sources),
             Kinematics::Rrr3(m) => named_of(m, sources),
-            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => return None,
+            Kinematics::GoughStewart(m) => named_of(m, sources),
+            Kinematics::Srrr3(_) => return None,
         })
     }
 
@@ -362,30 +359,39 @@ impl Robot {
     /// assert_eq!(pos.status, "certified");
     /// assert!(pos.lower.unwrap() <= pos.upper.unwrap());
     /// ```
+    ///
+    /// `pose` has [`Robot::dof`] coordinates (else [`SourcesError::Invalid`]).
     pub fn certify_sources(
         &self,
-        pose: &[Real; 3],
+        pose: &[Real],
         sources: &Sources,
         opts: &SourceOptions,
     ) -> Result<SourcesReport, SourcesError> {
         let start = Instant::now();
         macro_rules! run {
-            ($m:expr) => {{
+            ($m:expr, $n:literal) => {{
+                let pose: &[Real; $n] = pose.try_into().map_err(|_| {
+                    SourcesError::Invalid(format!(
+                        "the pose has {} coordinates; robot {} has {}",
+                        pose.len(),
+                        self.name(),
+                        $n
+                    ))
+                })?;
                 let rep = certify_sources($m, pose, sources, opts)?;
                 Ok(report_of($m, self.name(), pose, sources, rep, opts, start))
             }};
         }
         match self.kinematics() {
-            Kinematics::Rpr3(m) => run!(m),
-            Kinematics::Rpr3Prismatic(m) => run!(m),
-            Kinematics::Prr3(m) => run!(m),
-            Kinematics::Rrr3(m) => run!(m),
-            Kinematics::Srrr3(_) | Kinematics::GoughStewart(_) => {
-                Err(SourcesError::Invalid(format!(
-                    "tolerances and clearances are not supported for the {} family yet",
-                    self.family()
-                )))
-            }
+            Kinematics::Rpr3(m) => run!(m, 3),
+            Kinematics::Rpr3Prismatic(m) => run!(m, 3),
+            Kinematics::Prr3(m) => run!(m, 3),
+            Kinematics::Rrr3(m) => run!(m, 3),
+            Kinematics::GoughStewart(m) => run!(m, 6),
+            Kinematics::Srrr3(_) => Err(SourcesError::Invalid(format!(
+                "tolerances and clearances are not supported for the {} family yet",
+                self.family()
+            ))),
         }
     }
 }

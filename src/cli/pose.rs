@@ -277,7 +277,11 @@ pub fn run_pose(args: &PoseArgs) -> Result<Outcome, Failure> {
 /// `pose` over the design's tolerances and clearances too.
 fn run_sources(cfg: &PoseConfig) -> Result<Outcome, Failure> {
     let r = &cfg.request;
-    let Some(sources) = cfg.robot.sources(&r.eps, None) else {
+    let (pose, eps): (&[Real], &[Real]) = match &cfg.six {
+        Some((p, e)) => (p, e),
+        None => (&r.pose, &r.eps),
+    };
+    let Some(sources) = cfg.robot.sources(eps, None) else {
         return Err(InputError::new(
             "--robot",
             "tolerances and clearances are not supported for this family yet",
@@ -291,7 +295,7 @@ fn run_sources(cfg: &PoseConfig) -> Result<Outcome, Failure> {
     };
     let report = cfg
         .robot
-        .certify_sources(&r.pose, &sources, &opts)
+        .certify_sources(pose, &sources, &opts)
         .map_err(|e| match e {
             SourcesError::Setup(s @ SetupError::Pose(_)) => InputError::new("--pose", s),
             other => InputError::new("--eps", other),

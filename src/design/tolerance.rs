@@ -53,7 +53,11 @@ pub fn source_lists(g: &Geometry) -> (Vec<GeoParam>, Vec<ClearanceJoint>) {
         Geometry::Rpr3Prismatic(m) => (m.geometric_parameters(), m.clearance_joints()),
         Geometry::Prr3(m) => (m.geometric_parameters(), m.clearance_joints()),
         Geometry::Rrr3(m) => (m.geometric_parameters(), m.clearance_joints()),
-        Geometry::Spherical3rrr(_) | Geometry::GoughStewart(_) => (Vec::new(), Vec::new()),
+        Geometry::GoughStewart(_) => (
+            crate::model::gough_stewart::parameters(),
+            crate::model::gough_stewart::clearance_joints(),
+        ),
+        Geometry::Spherical3rrr(_) => (Vec::new(), Vec::new()),
     }
 }
 
@@ -103,7 +107,7 @@ pub(super) fn parse(
             key,
             DesignErrorKind::Requirement(format!(
                 "tolerances and clearances are not supported for the {} family yet (supported: \
-                 3rpr, 3rpr-prismatic, 3prr, 3rrr)",
+                 3rpr, 3rpr-prismatic, 3prr, 3rrr, gough-stewart)",
                 family.name()
             )),
         );
@@ -117,6 +121,8 @@ pub(super) fn parse(
     }
     let mut within = vec![Real::from_f64(0.0); comps.len()];
     let mut clearance = vec![Real::from_f64(0.0); joints.len()];
+    // Legs: the parameters of the first kind, one per leg.
+    let legs = params.iter().filter(|p| p.kind == params[0].kind).count();
     let comp_name = |k: usize| {
         let (p, c) = comps[k];
         let par = &params[p];
@@ -177,8 +183,8 @@ pub(super) fn parse(
                         what: "parameter",
                         found: name.to_string(),
                         expected: format!(
-                            "a kind ({}), a parameter leg.<1-3>.<kind>, or a component such \
-                             as {}",
+                            "a kind ({}), a parameter leg.<1-{legs}>.<kind>, or a component \
+                             such as {}",
                             kinds.join(", "),
                             comp_name(0)
                         ),
@@ -263,7 +269,7 @@ pub(super) fn parse(
                         what: "joint",
                         found: name.to_string(),
                         expected: format!(
-                            "a kind ({}) or a joint leg.<1-3>.<kind>",
+                            "a kind ({}) or a joint leg.<1-{legs}>.<kind>",
                             kinds.join(", ")
                         ),
                         suggestion: nearest(name, &refs),

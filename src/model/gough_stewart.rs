@@ -40,7 +40,7 @@ use crate::model::rotation::{
     cross, dot, gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation_at,
 };
 use crate::model::stroke::{self, LEG_LENGTH};
-use crate::model::{check_pose, Model, PoseError};
+use crate::model::{check_pose, ClearanceJoint, GeoParam, Model, PoseError, XYZ};
 
 /// The pose coordinates of a Gough–Stewart platform.
 pub const HEXAPOD_LABELS: [&str; 6] = ["x", "y", "z", "phi", "theta", "sigma"];
@@ -82,6 +82,9 @@ pub struct GoughStewart {
     params: GoughStewartParams,
     /// Platform joints in the tool frame, `Tᵀ(b_i' − c)`.
     tool_points: [[Real; 3]; 6],
+    /// `Tᵀ` (rows: the tool frame's axes in platform coordinates; the identity for the
+    /// axis z), to turn a platform-frame tolerance into tool coordinates.
+    tool_t: [[Real; 3]; 3],
     name: &'static str,
 }
 
@@ -92,6 +95,8 @@ pub struct GoughStewartNominal<B> {
     r0: [[B; 3]; 3],
     /// `R0 b_i`.
     rb: [[B; 3]; 6],
+    /// `R0 Tᵀ`: a platform-frame vector in base coordinates (rotation only).
+    rt: [[B; 3]; 3],
     /// `L_i0 = p0 + R0 b_i − A_i`.
     l0: [[B; 3]; 6],
     /// `q_i0 = ‖L_i0‖`.
@@ -102,9 +107,9 @@ pub struct GoughStewartNominal<B> {
     r0f: [[f64; 3]; 3],
 }
 
-/// The tool-frame platform points in one number type (`None`: the axis has length zero, or
-/// the helper direction is not certainly independent of it).
-fn tool_points<B: Base>(p: &GoughStewartParams) -> Option<[[B; 3]; 6]> {
+/// The tool-frame platform points and `Tᵀ` in one number type (`None`: the axis has length
+/// zero, or the helper direction is not certainly independent of it).
+fn tool_points<B: Base>(p: &GoughStewartParams) -> Option<([[B; 3]; 6], [[B; 3]; 3])> {
     let a = p.tool_axis.map(B::real);
     let c = p.tool.map(B::real);
     let exact_z = p.tool_axis[0].iv == Interval::ZERO
@@ -136,7 +141,7 @@ fn tool_points<B: Base>(p: &GoughStewartParams) -> Option<[[B; 3]; 6]> {
         let y = cross(&z, &x);
         Some([x, y, z])
     };
-    Some(std::array::from_fn(|i| {
+    let points = std::array::from_fn(|i| {
         let b = p.platform[i].map(B::real);
         let d: [B; 3] = std::array::from_fn(|k| b[k] - c[k]);
         match &frame {
@@ -144,7 +149,9 @@ fn tool_points<B: Base>(p: &GoughStewartParams) -> Option<[[B; 3]; 6]> {
             Some(f) => [dot(&f[0], &d), dot(&f[1], &d), dot(&f[2], &d)],
             None => d,
         }
-    }))
+    });
+    let (o, l) = (B::cst(0.0), B::cst(1.0));
+    Some((points, frame.unwrap_or([[l, o, o], [o, l, o], [o, o, l]])))
 }
 
 impl GoughStewart {
@@ -165,17 +172,24 @@ impl GoughStewart {
         }
         finite(&params.tool, "tool")?;
         finite(&params.tool_axis, "tool_axis")?;
-        let fi = tool_points::<Interval>(&params).ok_or(GeometryError::ZeroAxis)?;
-        let ff = tool_points::<f64>(&params).ok_or(GeometryError::ZeroAxis)?;
+        let (fi, ti) = tool_points::<Interval>(&params).ok_or(GeometryError::ZeroAxis)?;
+        let (ff, tf) = tool_points::<f64>(&params).ok_or(GeometryError::ZeroAxis)?;
         let tool_points = std::array::from_fn(|i| {
             std::array::from_fn(|k| Real {
                 iv: fi[i][k],
                 f: ff[i][k],
             })
         });
+        let tool_t = std::array::from_fn(|i| {
+            std::array::from_fn(|k| Real {
+                iv: ti[i][k],
+                f: tf[i][k],
+            })
+        });
         Ok(GoughStewart {
             params,
             tool_points,
+            tool_t,
             name: "gough-stewart",
         })
     }
@@ -218,6 +232,67 @@ fn leg_increments<S: Scalar>(nom: &GoughStewartNominal<S::Base>, d: &[S; 6]) -> 
     }
 }
 
+/// `ΔL_i` for every leg with the geometry perturbed: `g = (ΔA_1, Δb_1, …, ΔA_6, Δb_6,
+/// c_A1, c_B1, …, c_A6, c_B6)` (3 components each; `Δb_i` in the platform frame, the
+/// clearance displacements `c` of the base and platform joints' centres in the base frame):
+/// with `w_i = R0 Tᵀ Δb_i`, `ΔL_i = Δp + (r_w − I)(R0 b_i + w_i) + w_i − ΔA_i + c_Bi − c_Ai`.
+#[inline]
+fn leg_increments_src<S: Scalar>(
+    nom: &GoughStewartNominal<S::Base>,
+    d: &[S; 6],
+    g: &[S],
+) -> [[S; 3]; 6] {
+    let r0 = nom.r0.map(|row| row.map(S::lift));
+    let rt = nom.rt.map(|row| row.map(S::lift));
+    let gr = [d[3], d[4], d[5]];
+    let gw: [S; 3] =
+        std::array::from_fn(|i| r0[i][0] * gr[0] + r0[i][1] * gr[1] + r0[i][2] * gr[2]);
+    let m = <S::Base as Base>::RIGOROUS.then(|| gibbs_increment_matrix(&gw));
+    std::array::from_fn(|i| {
+        let v3 = |k: usize| [g[k], g[k + 1], g[k + 2]];
+        let (da, db, ca, cb) = (v3(6 * i), v3(6 * i + 3), v3(36 + 6 * i), v3(39 + 6 * i));
+        let w: [S; 3] =
+            std::array::from_fn(|k| rt[k][0] * db[0] + rt[k][1] * db[1] + rt[k][2] * db[2]);
+        let rb = nom.rb[i].map(S::lift);
+        let b: [S; 3] = std::array::from_fn(|k| rb[k] + w[k]);
+        let inc = match &m {
+            Some(m) => std::array::from_fn(|k| m[k][0] * b[0] + m[k][1] * b[1] + m[k][2] * b[2]),
+            None => gibbs_increment(&gw, &b),
+        };
+        std::array::from_fn(|k| d[k] + inc[k] + w[k] - da[k] + cb[k] - ca[k])
+    })
+}
+
+/// The geometric parameters of the `gough-stewart` family, leg by leg: the base joint
+/// `leg.i.base` (base frame) and the platform joint `leg.i.platform` (platform frame), three
+/// length components `x, y, z` each.
+pub(crate) fn parameters() -> Vec<GeoParam> {
+    (1..=6)
+        .flat_map(|i| {
+            ["base", "platform"].map(|kind| GeoParam {
+                name: format!("leg.{i}.{kind}"),
+                kind,
+                components: XYZ,
+                angle: false,
+            })
+        })
+        .collect()
+}
+
+/// The passive joints of the `gough-stewart` family, leg by leg: the base (universal) and
+/// platform (spherical) joints, whose centres a clearance moves in a ball.
+pub(crate) fn clearance_joints() -> Vec<ClearanceJoint> {
+    (1..=6)
+        .flat_map(|i| {
+            ["base", "platform"].map(|kind| ClearanceJoint {
+                name: format!("leg.{i}.{kind}"),
+                kind,
+                dim: 3,
+            })
+        })
+        .collect()
+}
+
 impl Model<6> for GoughStewart {
     type Nominal<B: Base> = GoughStewartNominal<B>;
 
@@ -249,8 +324,14 @@ impl Model<6> for GoughStewart {
         let r0 = tt_rotation_at::<B>(&[pose[3], pose[4], pose[5]], 3);
         let p0: [B; 3] = std::array::from_fn(|k| B::pose_coordinate(pose[k], k));
         let zero = B::cst(0.0);
+        let tt = self.tool_t.map(|row| row.map(B::real));
+        // (R0 Tᵀ)[k][j] = Σ_m R0[k][m] Tᵀ[m][j].
+        let rt = std::array::from_fn(|k| {
+            std::array::from_fn(|j| r0[k][0] * tt[0][j] + r0[k][1] * tt[1][j] + r0[k][2] * tt[2][j])
+        });
         let mut nom = GoughStewartNominal {
             r0,
+            rt,
             rb: [[zero; 3]; 6],
             l0: [[zero; 3]; 6],
             q0: [zero; 6],
@@ -301,6 +382,38 @@ impl Model<6> for GoughStewart {
                 - t[i] * (two * q0 + t[i])
         })
     }
+
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        parameters()
+    }
+
+    fn clearance_joints(&self) -> Vec<ClearanceJoint> {
+        clearance_joints()
+    }
+
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &GoughStewartNominal<S::Base>,
+        d: &[S; 6],
+        t: &[S; 6],
+        g: &[S],
+    ) -> [S; 6] {
+        if g.is_empty() {
+            return self.residual(nom, d, t);
+        }
+        let dl = leg_increments_src(nom, d, g);
+        let two = S::cst(2.0);
+        std::array::from_fn(|i| {
+            let l0 = nom.l0[i].map(S::lift);
+            let q0 = S::lift(nom.q0[i]);
+            let v = dl[i];
+            v[0] * (two * l0[0] + v[0]) + v[1] * (two * l0[1] + v[1]) + v[2] * (two * l0[2] + v[2])
+                - t[i] * (two * q0 + t[i])
+        })
+    }
+
+    // The validity conditions (leg lengths `q_i0 + t_i` positive and within their strokes)
+    // do not depend on the geometry: the default `conditions_src` is `conditions`.
 
     fn conditions<S: Scalar>(
         &self,

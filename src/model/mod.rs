@@ -119,6 +119,9 @@ pub struct ClearanceJoint {
 /// The planar components of a point.
 pub(crate) const XY: &[&str] = &["x", "y"];
 
+/// The spatial components of a point.
+pub(crate) const XYZ: &[&str] = &["x", "y", "z"];
+
 /// A parameter with a single component.
 pub(crate) const ONE: &[&str] = &[""];
 

@@ -651,6 +651,81 @@ fn lines_of(head: &str, items: &[String]) -> String {
     out
 }
 
+/// The tolerances for the table, grouped: the components of a parameter with one value
+/// (`leg.1.base.x`, `.y` → `leg.1.base`), then a kind whose parameters all have one value on
+/// every leg (`leg.1.base` … `leg.6.base` → `base (every leg)`).
+fn grouped_tolerances(tolerances: &[(String, f64)]) -> Vec<(String, f64)> {
+    let mut params: Vec<(String, f64, bool)> = Vec::new();
+    for (name, v) in tolerances {
+        let base = [".x", ".y", ".z", ".a", ".b"]
+            .iter()
+            .find_map(|s| name.strip_suffix(s))
+            .unwrap_or(name)
+            .to_string();
+        match params.last_mut() {
+            Some((n, w, same)) if *n == base => *same &= *w == *v,
+            _ => params.push((base, *v, true)),
+        }
+    }
+    // A parameter whose components differ is listed component by component.
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for (n, v, same) in &params {
+        if *same {
+            out.push((n.clone(), *v));
+        } else {
+            out.extend(
+                tolerances
+                    .iter()
+                    .filter(|(c, _)| c.rsplit_once('.').is_some_and(|(p, _)| p == n))
+                    .cloned(),
+            );
+        }
+    }
+    by_kind(out)
+}
+
+/// Named values of legs grouped by kind when a kind has one value on every leg
+/// (`leg.1.base` … `leg.6.base` → `base (every leg)`).
+fn by_kind(out: Vec<(String, f64)>) -> Vec<(String, f64)> {
+    let leg_of = |n: &str| -> Option<(String, String)> {
+        let rest = n.strip_prefix("leg.")?;
+        let (leg, kind) = rest.split_once('.')?;
+        Some((leg.to_string(), kind.to_string()))
+    };
+    let mut legs: Vec<String> = out
+        .iter()
+        .filter_map(|(n, _)| leg_of(n))
+        .map(|l| l.0)
+        .collect();
+    legs.sort();
+    legs.dedup();
+    if legs.len() < 2 || out.iter().any(|(n, _)| leg_of(n).is_none()) {
+        return out;
+    }
+    let mut kinds: Vec<(String, Vec<f64>)> = Vec::new();
+    for (n, v) in &out {
+        let (_, kind) = leg_of(n).expect("checked");
+        match kinds.iter_mut().find(|(k, _)| *k == kind) {
+            Some((_, vs)) => vs.push(*v),
+            None => kinds.push((kind, vec![*v])),
+        }
+    }
+    let mut grouped = Vec::new();
+    for (n, v) in &out {
+        let (_, kind) = leg_of(n).expect("checked");
+        let vs = &kinds.iter().find(|(k, _)| *k == kind).expect("present").1;
+        if vs.len() == legs.len() && vs.iter().all(|w| w == v) {
+            let label = format!("{kind} (every leg)");
+            if !grouped.iter().any(|(g, _): &(String, f64)| *g == label) {
+                grouped.push((label, *v));
+            }
+        } else {
+            grouped.push((n.clone(), *v));
+        }
+    }
+    grouped
+}
+
 /// The table of a certificate over all error sources: the sources, the bounds, the
 /// breakdown per source and the worst-case point.
 pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
@@ -671,19 +746,7 @@ pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
         .map(|e| format_sig(*e, 6, Round::Nearest))
         .collect();
     out.push_str(&format!("  actuators: eps = ({}) (SI)\n", eps.join(", ")));
-    let mut tols: Vec<(String, f64)> = Vec::new();
-    for (name, v) in &r.tolerances {
-        // Group the components of a parameter: `leg.1.base.x`, `.y` → `leg.1.base`.
-        let base = name
-            .strip_suffix(".x")
-            .or_else(|| name.strip_suffix(".y"))
-            .unwrap_or(name)
-            .to_string();
-        match tols.last_mut() {
-            Some((n, w)) if *n == base => *w = w.max(*v),
-            _ => tols.push((base, *v)),
-        }
-    }
+    let tols = grouped_tolerances(&r.tolerances);
     if !tols.is_empty() {
         let t: Vec<String> = tols
             .iter()
@@ -692,8 +755,7 @@ pub fn sources_table(r: &crate::certify::sources::SourcesReport) -> String {
         out.push_str(&lines_of("  tolerances (SI): ", &t));
     }
     if !r.clearances.is_empty() {
-        let c: Vec<String> = r
-            .clearances
+        let c: Vec<String> = by_kind(r.clearances.clone())
             .iter()
             .map(|(n, v)| format!("{n} {} µm", micrometres().show(*v, 6, Round::Nearest)))
             .collect();

@@ -561,7 +561,7 @@ fn mid(e: &[Interval]) -> Vec<f64> {
 }
 
 /// A ball's columns `(coordinate, column)` and its radius.
-type Ball = (Vec<(usize, [f64; 2])>, f64);
+type Ball = (Vec<(usize, [f64; 3])>, f64);
 
 /// Directions of the first grid of [`Linear::max`] (half those of
 /// [`Linear::directions_above`]).
@@ -573,11 +573,64 @@ type ArcTodo = (f64, f64, [f64; 2], [f64; 2], f64, f64);
 /// A reduced piece with its value, and the best verified point found.
 type Reduced<const N: usize> = (Option<(f64, Piece<N>)>, Option<(f64, Vec<f64>)>);
 
+/// A square of directions on a face of the cube `[−1, 1]³`: the face's axis and sign, and
+/// `(s0, s1, t0, t1)` along the next two axes (dyadic: exact corners).
+type Square = (usize, f64, [f64; 4]);
+
+/// The point of the cube face `(ax, sg)` at `(s, t)`.
+fn cube_point(ax: usize, sg: f64, s: f64, t: f64) -> [f64; 3] {
+    let mut w = [0.0; 3];
+    w[ax] = sg;
+    w[(ax + 1) % 3] = s;
+    w[(ax + 2) % 3] = t;
+    w
+}
+
+/// The four corners of a square.
+fn square_corners(q: &Square) -> [[f64; 3]; 4] {
+    let (ax, sg, [s0, s1, t0, t1]) = *q;
+    [(s0, t0), (s1, t0), (s1, t1), (s0, t1)].map(|(s, t)| cube_point(ax, sg, s, t))
+}
+
+/// The initial squares: each face cut into `m × m`.
+fn initial_squares(m: usize) -> Vec<Square> {
+    let f = |k: usize| -1.0 + 2.0 * k as f64 / m as f64;
+    let mut out = Vec::with_capacity(6 * m * m);
+    for ax in 0..3 {
+        for sg in [1.0, -1.0] {
+            for i in 0..m {
+                for j in 0..m {
+                    out.push((ax, sg, [f(i), f(i + 1), f(j), f(j + 1)]));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The four quarters of a square (`None` when it cannot be halved).
+fn quarters(q: &Square) -> Option<[Square; 4]> {
+    let (ax, sg, [s0, s1, t0, t1]) = *q;
+    let (sm, tm) = (0.5 * (s0 + s1), 0.5 * (t0 + t1));
+    if !(sm > s0 && sm < s1 && tm > t0 && tm < t1) {
+        return None;
+    }
+    Some(
+        [
+            [s0, sm, t0, tm],
+            [sm, s1, t0, tm],
+            [s0, sm, tm, t1],
+            [sm, s1, tm, t1],
+        ]
+        .map(|r| (ax, sg, r)),
+    )
+}
+
 /// The linear image's data for one measure on one piece: columns (rows of the measure) of
 /// the box coordinates and of the balls, with the outer radii.
 struct Linear {
     dim: usize,
-    boxes: Vec<(usize, [f64; 2], f64)>,
+    boxes: Vec<(usize, [f64; 3], f64)>,
     balls: Vec<Ball>,
 }
 
@@ -589,29 +642,15 @@ impl Linear {
         sources: &Sources,
         only: Option<&[usize]>,
     ) -> Linear {
-        let dim = if meas.kind == MeasureKind::Position {
-            meas.dim
-        } else {
-            1
-        };
-        let row = |i: usize| {
-            meas.offset
-                + if meas.kind == MeasureKind::Torsion {
-                    2
-                } else {
-                    i
-                }
-        };
+        let rows = rows_of(meas);
+        let dim = rows.len();
         let mut boxes = Vec::new();
         let mut balls: Vec<Ball> = vec![(Vec::new(), 0.0); sources.balls.len()];
         for (jcol, &k) in active.iter().enumerate() {
             if only.is_some_and(|o| !o.contains(&k)) {
                 continue;
             }
-            let col = [
-                p.j[jcol][row(0)],
-                if dim > 1 { p.j[jcol][row(1)] } else { 0.0 },
-            ];
+            let col: [f64; 3] = std::array::from_fn(|i| rows.get(i).map_or(0.0, |&r| p.j[jcol][r]));
             let r = (p.e[k] - Interval::point(p.centre[k])).mag();
             match sources.ball_of(k) {
                 Some(b) => {
@@ -631,21 +670,25 @@ impl Linear {
     /// `γ₂ (|u₀m₀| + |u₁m₁|)` of the computed one, each product and the sum of the `n`
     /// non-negative terms within `γ_{n+1}` relative; bounded here by `4u` and `(n + 2)u`
     /// with margin, `u = 2⁻⁵³`); the offset and the balls in interval arithmetic.
-    fn h(&self, u: [f64; 2], a: [Interval; 2]) -> Interval {
+    fn h(&self, u: [f64; 3], a: [Interval; 3]) -> Interval {
         const UNIT: f64 = f64::EPSILON * 0.5;
         let (mut sum, mut abs) = (0.0f64, 0.0f64);
         for &(_, m, r) in &self.boxes {
-            let (p0, p1) = (u[0] * m[0], u[1] * m[1]);
-            sum += r * (p0 + p1).abs();
-            abs += r * (p0.abs() + p1.abs());
+            let (p0, p1, p2) = (u[0] * m[0], u[1] * m[1], u[2] * m[2]);
+            sum += r * (p0 + p1 + p2).abs();
+            abs += r * (p0.abs() + p1.abs() + p2.abs());
         }
         let n = self.boxes.len() as f64;
-        let err = (4.0 * UNIT * abs + (n + 2.0) * UNIT * sum) * (1.0 + 1e-9) + f64::MIN_POSITIVE;
+        let err = (5.0 * UNIT * abs + (n + 2.0) * UNIT * sum) * (1.0 + 1e-9) + f64::MIN_POSITIVE;
         let boxes = Interval::new((sum - err).next_down().max(0.0), (sum + err).next_up())
             .unwrap_or(Interval::ENTIRE);
-        let w = [Interval::point(u[0]), Interval::point(u[1])];
-        let dot = |m: [f64; 2]| w[0] * Interval::point(m[0]) + w[1] * Interval::point(m[1]);
-        let mut s = w[0] * a[0] + w[1] * a[1] + boxes;
+        let w = u.map(Interval::point);
+        let dot = |m: [f64; 3]| {
+            w[0] * Interval::point(m[0])
+                + w[1] * Interval::point(m[1])
+                + w[2] * Interval::point(m[2])
+        };
+        let mut s = w[0] * a[0] + w[1] * a[1] + w[2] * a[2] + boxes;
         for (cols, r) in &self.balls {
             let mut q = Interval::ZERO;
             for &(_, m) in cols {
@@ -660,15 +703,19 @@ impl Linear {
     /// and the upper ends of `h` at the first grid's [`GRID`] directions `θ_j = 2πj/GRID`
     /// (`dim` 2; empty for `dim` 1), which [`Linear::directions_above`] takes instead of
     /// evaluating them again.
-    fn max(&self, a: [Interval; 2], tol: f64) -> (f64, [f64; 2], Vec<f64>) {
+    fn max(&self, a: [Interval; 3], tol: f64) -> (f64, [f64; 3], Vec<f64>) {
         if self.dim == 1 {
-            let hp = self.h([1.0, 0.0], a);
-            let hm = self.h([-1.0, 0.0], a);
+            let hp = self.h([1.0, 0.0, 0.0], a);
+            let hm = self.h([-1.0, 0.0, 0.0], a);
             return if hp.sup() >= hm.sup() {
-                (hp.sup(), [1.0, 0.0], Vec::new())
+                (hp.sup(), [1.0, 0.0, 0.0], Vec::new())
             } else {
-                (hm.sup(), [-1.0, 0.0], Vec::new())
+                (hm.sup(), [-1.0, 0.0, 0.0], Vec::new())
             };
+        }
+        if self.dim == 3 {
+            let (h, u) = self.max3(a, tol);
+            return (h, u, Vec::new());
         }
         // `h` is convex and positively homogeneous. On the chord `w(λ)` between the float
         // points `u0`, `u1` of an arc of directions, `h(w(λ)) ≤ max(h(u0), h(u1))`
@@ -678,7 +725,7 @@ impl Linear {
         // ray from the origin, so the largest arc bound bounds the maximum; the arcs near the
         // maximum are halved (the bound's excess is second order in the arc's angle).
         let pt = |th: f64| [th.cos(), th.sin()];
-        let hu = |u: [f64; 2]| self.h(u, a);
+        let hu = |u: [f64; 2]| self.h([u[0], u[1], 0.0], a);
         let bound = arc_bound;
         let m0 = GRID;
         let tau = std::f64::consts::TAU;
@@ -749,7 +796,95 @@ impl Linear {
             }
         }
         let up = live.iter().map(|l| l.0).fold(best, f64::max);
-        (up, best_u, hs.iter().map(|h| h.2).collect())
+        (
+            up,
+            [best_u[0], best_u[1], 0.0],
+            hs.iter().map(|h| h.2).collect(),
+        )
+    }
+
+    /// The bound of `h` over the directions of a square of a cube face (see
+    /// [`Linear::max3`]): the upper bound, the square's normalised centre `c` (`‖c‖ ≤ 1`) and
+    /// a lower value of the maximum, `h(c)/‖c‖`.
+    fn square(&self, a: [Interval; 3], q: &Square) -> (f64, [f64; 3], f64) {
+        let (ax, sg, [s0, s1, t0, t1]) = *q;
+        let cf = cube_point(ax, sg, 0.5 * (s0 + s1), 0.5 * (t0 + t1));
+        let n = cf.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut c = cf.map(|x| x / n);
+        let norm = |c: &[f64; 3]| {
+            c.iter()
+                .map(|&x| Interval::point(x).sqr())
+                .fold(Interval::ZERO, |p, q| p + q)
+                .sqrt()
+        };
+        // ‖c‖ ≤ 1 certainly.
+        while !(norm(&c).sup() <= 1.0) {
+            c = c.map(|x| x * (1.0 - 1e-15));
+        }
+        let lo = (self.h(c, a) / norm(&c)).inf();
+        let mut up = f64::NEG_INFINITY;
+        for w in square_corners(q) {
+            let hw = self.h(w, a).sup();
+            let cw = (0..3)
+                .map(|i| Interval::point(c[i]) * Interval::point(w[i]))
+                .fold(Interval::ZERO, |p, q| p + q)
+                .inf();
+            if !(cw > 0.0) {
+                return (f64::INFINITY, c, lo);
+            }
+            up = up.max((Interval::point(hw) / Interval::point(cw)).sup());
+        }
+        (up, c, lo)
+    }
+
+    /// [`Linear::max`] in three dimensions. Every direction is a positive multiple of a
+    /// point `w` of a face of the cube `[−1, 1]³`; a face is cut into dyadic squares (exact
+    /// corners). On a square `Q` with corners `w_i` and any `c` with `‖c‖ ≤ 1` and
+    /// `c·w_i > 0`: a point `w = Σ λ_i w_i` has `h(w) ≤ Σ λ_i h(w_i)` (convexity) and
+    /// `‖w‖ ≥ c·w = Σ λ_i c·w_i`, so `h(w)/‖w‖ ≤ max_i h(w_i)/(c·w_i)` (the mediant). With
+    /// `c` the normalised centre of the square the excess is second order in its size near
+    /// the maximum; the squares of largest bound are quartered.
+    fn max3(&self, a: [Interval; 3], tol: f64) -> (f64, [f64; 3]) {
+        let mut best = f64::NEG_INFINITY;
+        let mut best_u = [1.0, 0.0, 0.0];
+        let mut live: Vec<(f64, Square)> = Vec::with_capacity(256);
+        let mut add = |q: Square, live: &mut Vec<(f64, Square)>, best: &mut f64| {
+            let (up, c, lo) = self.square(a, &q);
+            if lo > *best {
+                *best = lo;
+                best_u = c;
+            }
+            live.push((up, q));
+        };
+        for q in initial_squares(4) {
+            add(q, &mut live, &mut best);
+        }
+        for _ in 0..1500 {
+            let Some((ix, _)) = live
+                .iter()
+                .enumerate()
+                .max_by(|x, y| x.1 .0.total_cmp(&y.1 .0))
+            else {
+                break;
+            };
+            let (b, q) = live[ix];
+            if b - best <= tol * best.abs().max(1e-300) || !b.is_finite() {
+                break;
+            }
+            let Some(children) = quarters(&q) else {
+                break;
+            };
+            live.swap_remove(ix);
+            for child in children {
+                add(child, &mut live, &mut best);
+            }
+            live.retain(|l| l.0 > best);
+            if live.is_empty() {
+                break;
+            }
+        }
+        let up = live.iter().map(|l| l.0).fold(best, f64::max);
+        (up, best_u)
     }
 
     /// Upper bound of `max ‖Σ e_k M_k‖` over the box `|e_k| ≤ r_k` (no balls, no offset):
@@ -759,13 +894,14 @@ impl Linear {
         let n = self.boxes.len();
         let mut best = 0.0f64;
         for mask in 0..(1usize << n.saturating_sub(1)) {
-            let mut v = [Interval::ZERO; 2];
+            let mut v = [Interval::ZERO; 3];
             for (j, &(_, m, r)) in self.boxes.iter().enumerate() {
                 let s = if mask >> j & 1 == 1 { -r } else { r };
-                v[0] = v[0] + Interval::point(s) * Interval::point(m[0]);
-                v[1] = v[1] + Interval::point(s) * Interval::point(m[1]);
+                for i in 0..3 {
+                    v[i] = v[i] + Interval::point(s) * Interval::point(m[i]);
+                }
             }
-            best = best.max((v[0].sqr() + v[1].sqr()).sqrt().sup());
+            best = best.max((v[0].sqr() + v[1].sqr() + v[2].sqr()).sqrt().sup());
         }
         best
     }
@@ -777,22 +913,25 @@ impl Linear {
     /// same doubles as the even points of this grid), or empty.
     fn directions_above(
         &self,
-        a: [Interval; 2],
+        a: [Interval; 3],
         tau: f64,
         grid: &[f64],
-    ) -> Option<Vec<([f64; 2], [f64; 2])>> {
+    ) -> Option<Vec<Vec<[f64; 3]>>> {
         if self.dim == 1 {
             let mut out = Vec::new();
-            for u in [[1.0, 0.0], [-1.0, 0.0]] {
+            for u in [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]] {
                 let v = self.h(u, a);
                 if v.sup() >= tau {
-                    out.push((u, u));
+                    out.push(vec![u]);
                 }
             }
             return Some(out);
         }
+        if self.dim == 3 {
+            return self.squares_above(a, tau);
+        }
         let pt = |th: f64| [th.cos(), th.sin()];
-        let hu = |u: [f64; 2]| self.h(u, a).sup();
+        let hu = |u: [f64; 2]| self.h([u[0], u[1], 0.0], a).sup();
         let tau_c = std::f64::consts::TAU;
         let m0 = 2 * GRID;
         // `h` at each point of the grid once (`2πj/m0` for even `j` is the double `2π(j/2)/GRID`
@@ -821,7 +960,7 @@ impl Linear {
                 continue;
             }
             if t1 - t0 <= 0.008 || evals > 200 {
-                out.push((u0, u1));
+                out.push(vec![[u0[0], u0[1], 0.0], [u1[0], u1[1], 0.0]]);
                 if out.len() > 256 {
                     return None;
                 }
@@ -837,11 +976,38 @@ impl Linear {
         Some(out)
     }
 
+    /// [`Linear::directions_above`] in three dimensions: the squares of cube faces (their
+    /// corners) whose bound ([`Linear::square`]) reaches `tau`, quartered down to a side of
+    /// 1/32 of a face; `None` beyond 256 of them.
+    fn squares_above(&self, a: [Interval; 3], tau: f64) -> Option<Vec<Vec<[f64; 3]>>> {
+        let mut todo = initial_squares(4);
+        let mut out = Vec::new();
+        let mut evals = 0;
+        while let Some(q) = todo.pop() {
+            let (up, _, _) = self.square(a, &q);
+            evals += 1;
+            if up < tau {
+                continue;
+            }
+            let side = q.2[1] - q.2[0];
+            match quarters(&q) {
+                Some(children) if side > 1.0 / 16.0 && evals < 2000 => todo.extend(children),
+                _ => {
+                    out.push(square_corners(&q).to_vec());
+                    if out.len() > 256 {
+                        return None;
+                    }
+                }
+            }
+        }
+        Some(out)
+    }
+
     /// The point of the piece's sources where the first-order term is largest along `u`
     /// (inside the exact set: inner radii; `base` holds the other coordinates).
-    fn argmax(&self, u: [f64; 2], base: &mut [f64], r_in: &[f64], centre: &[f64], rad: &[f64]) {
+    fn argmax(&self, u: [f64; 3], base: &mut [f64], r_in: &[f64], centre: &[f64], rad: &[f64]) {
         for &(k, m, _) in &self.boxes {
-            let dir = u[0] * m[0] + u[1] * m[1];
+            let dir = u[0] * m[0] + u[1] * m[1] + u[2] * m[2];
             // Inner half-width of the piece along k: within the exact box.
             let h = rad[k].min(r_in[k] - centre[k].abs()).max(0.0);
             base[k] = centre[k] + if dir >= 0.0 { h } else { -h };
@@ -849,7 +1015,7 @@ impl Linear {
         for (cols, _) in &self.balls {
             let v: Vec<f64> = cols
                 .iter()
-                .map(|&(_, m)| u[0] * m[0] + u[1] * m[1])
+                .map(|&(_, m)| u[0] * m[0] + u[1] * m[1] + u[2] * m[2])
                 .collect();
             let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
             let k0 = cols[0].0;
@@ -991,6 +1157,23 @@ pub fn certify_sources<M: Model<N>, const N: usize>(
     })
 }
 
+/// The rows of δ whose Euclidean norm the bound is taken of: the position's coordinates,
+/// the orientation's `τ`, the tilt's `(g1, g2)`, the torsion's `g3`.
+fn rows_of(meas: &Measure) -> Vec<usize> {
+    let o = meas.offset;
+    match meas.kind {
+        MeasureKind::Position => (o..o + meas.dim).collect(),
+        MeasureKind::Orientation => vec![o],
+        MeasureKind::Tilt => vec![o, o + 1],
+        MeasureKind::Torsion => vec![o + 2],
+    }
+}
+
+/// The offset `a` (the solution at a piece's centre) in the measure's rows.
+fn offset_of<const N: usize>(rows: &[usize], xc: &IBox<N>) -> [Interval; 3] {
+    std::array::from_fn(|i| rows.get(i).map_or(Interval::ZERO, |&r| xc[r]))
+}
+
 /// Upper bound of the measure's norm over a piece: `(first order, remainder, direction,
 /// grid)` (the grid of [`Linear::max`]).
 fn piece_upper<const N: usize>(
@@ -998,49 +1181,28 @@ fn piece_upper<const N: usize>(
     p: &Piece<N>,
     lin: &Linear,
     tol: f64,
-) -> (f64, f64, [f64; 2], Vec<f64>) {
-    let off = |i: usize| {
-        meas.offset
-            + if meas.kind == MeasureKind::Torsion {
-                2
-            } else {
-                i
-            }
-    };
-    let a = [
-        p.xc[off(0)],
-        if lin.dim > 1 {
-            p.xc[off(1)]
-        } else {
-            Interval::ZERO
-        },
-    ];
-    let (h, u, grid) = lin.max(a, tol);
-    (h, piece_rem(meas, p, lin.dim), u, grid)
+) -> (f64, f64, [f64; 3], Vec<f64>) {
+    let (h, u, grid) = lin.max(offset_of(&rows_of(meas), &p.xc), tol);
+    (h, piece_rem(meas, p), u, grid)
 }
 
-/// Upper bound of the norm of the remainder of a piece in the measure's rows (`dim` of
-/// them), as in [`piece_upper`] (without the first-order maximum).
-fn piece_rem<const N: usize>(meas: &Measure, p: &Piece<N>, dim: usize) -> f64 {
-    let off = |i: usize| {
-        meas.offset
-            + if meas.kind == MeasureKind::Torsion {
-                2
-            } else {
-                i
-            }
-    };
-    if dim > 1 {
-        (Interval::point(p.rem[off(0)].mag()).sqr() + Interval::point(p.rem[off(1)].mag()).sqr())
-            .sqrt()
-            .sup()
-    } else {
-        p.rem[off(0)].mag()
+/// Upper bound of the Euclidean norm of the remainder of a piece in the measure's rows, as
+/// in [`piece_upper`] (without the first-order maximum).
+fn piece_rem<const N: usize>(meas: &Measure, p: &Piece<N>) -> f64 {
+    let rows = rows_of(meas);
+    if rows.len() == 1 {
+        return p.rem[rows[0]].mag();
     }
+    rows.iter()
+        .map(|&r| Interval::point(p.rem[r].mag()).sqr())
+        .fold(Interval::ZERO, |a, b| a + b)
+        .sqrt()
+        .sup()
 }
 
-/// A lower bound of the norm whose measure is `m` (the inverse of [`norm_value`], rounded
-/// down): `m` itself for positions, `tan(m/2)` for angles.
+/// A lower bound of the norm whose measure is `m` (the inverse of [`norm_to_measure`],
+/// rounded down): `m` itself for positions, `tan(m/2)` for angles (for the tilt,
+/// `α ≤ 2·atan ‖(g1, g2)‖`: see [`norm_to_measure`]).
 fn norm_of_measure(meas: &Measure, m: f64) -> f64 {
     if !(m > 0.0) {
         return 0.0;
@@ -1062,8 +1224,18 @@ fn norm_of_measure(meas: &Measure, m: f64) -> f64 {
     }
 }
 
-fn norm_value(meas: &Measure, norm_up: f64) -> f64 {
-    meas.value(Interval::point(norm_up).sqr()).sup()
+/// Upper bound of the measure where the norm of its rows ([`rows_of`]) is at most `norm_up`:
+/// the position itself, `2·atan` of it for the orientation and the torsion, and for the
+/// tilt `2·atan ‖(g1, g2)‖` too: `sin²(α/2) = a/(1 + a + g3²) ≤ a/(1 + a)` with
+/// `a = g1² + g2²`, and `asin √(a/(1 + a)) = atan √a`.
+pub fn norm_to_measure(meas: &Measure, norm_up: f64) -> f64 {
+    if !norm_up.is_finite() {
+        return norm_up;
+    }
+    match meas.kind {
+        MeasureKind::Tilt => Measure::TORSION.value(Interval::point(norm_up).sqr()).sup(),
+        _ => meas.value(Interval::point(norm_up).sqr()).sup(),
+    }
 }
 
 fn bound_measure<M: Model<N>, const N: usize>(
@@ -1073,11 +1245,6 @@ fn bound_measure<M: Model<N>, const N: usize>(
     x_all: &IBox<N>,
     opts: &SourceOptions,
 ) -> SourceBound {
-    let supported = match meas.kind {
-        MeasureKind::Position => meas.dim == 2,
-        MeasureKind::Orientation => true,
-        _ => false,
-    };
     let mut out = SourceBound {
         measure: *meas,
         lower: None,
@@ -1090,14 +1257,6 @@ fn bound_measure<M: Model<N>, const N: usize>(
         shares: Vec::new(),
         pieces: 1,
     };
-    if !supported {
-        out.reason = Some(format!(
-            "bounds over geometric tolerances and clearances are not implemented for the {} \
-             measure of this family",
-            meas.key()
-        ));
-        return out;
-    }
     let tol = (opts.rel_tol * 0.05).max(1e-9);
     let lin = Linear::of(meas, root, &prep.active, &prep.sources, None);
     let (h, r, u0, grid0) = piece_upper(meas, root, &lin, tol);
@@ -1114,7 +1273,7 @@ fn bound_measure<M: Model<N>, const N: usize>(
             if l.balls.is_empty() && l.boxes.len() <= 8 {
                 l.vertex_max()
             } else {
-                l.max([Interval::ZERO; 2], 1e-4).0
+                l.max([Interval::ZERO; 3], 1e-4).0
             }
         })
         .collect();
@@ -1130,24 +1289,20 @@ fn bound_measure<M: Model<N>, const N: usize>(
         }
         best_lower
     };
-    let upper_of = |p: &Piece<N>| -> (f64, [f64; 2], Vec<f64>) {
+    let upper_of = |p: &Piece<N>| -> (f64, [f64; 3], Vec<f64>) {
         let l = Linear::of(meas, p, &prep.active, &prep.sources, None);
         let (h, r, u, grid) = piece_upper(meas, p, &l, tol);
         (
-            norm_value(meas, (Interval::point(h) + Interval::point(r)).sup()),
+            norm_to_measure(meas, (Interval::point(h) + Interval::point(r)).sup()),
             u,
             grid,
         )
     };
     let mut live: Vec<(f64, Piece<N>)> = Vec::new();
     // The root's bound, as `upper_of` gives it (computed once above).
-    let v0 = norm_value(meas, (Interval::point(h) + Interval::point(r)).sup());
+    let v0 = norm_to_measure(meas, (Interval::point(h) + Interval::point(r)).sup());
     let mut lower_now = consider(verified_at(prep, meas, root, &lin, u0, x_all));
-    let rows: Vec<usize> = if meas.kind == MeasureKind::Position {
-        (meas.offset..meas.offset + meas.dim).collect()
-    } else {
-        vec![meas.offset]
-    };
+    let rows = rows_of(meas);
     let (kept, found) = reduce(
         prep,
         meas,
@@ -1286,15 +1441,8 @@ fn reduce<M: Model<N>, const N: usize>(
     for _round in 0..4 {
         let l = Linear::of(meas, &cur, &prep.active, &prep.sources, None);
         // Only the remainder: the first-order maximum is not needed here.
-        let r = piece_rem(meas, &cur, l.dim);
-        let a = [
-            cur.xc[rows[0]],
-            if rows.len() > 1 {
-                cur.xc[rows[1]]
-            } else {
-                Interval::ZERO
-            },
-        ];
+        let r = piece_rem(meas, &cur);
+        let a = offset_of(rows, &cur.xc);
         let l_norm = norm_of_measure(meas, lower);
         let tau = (Interval::point(l_norm) - Interval::point(r)).inf();
         let Some(arcs) = l.directions_above(a, tau, &grid) else {
@@ -1315,19 +1463,20 @@ fn reduce<M: Model<N>, const N: usize>(
                 continue; // already on a face
             }
             let jk = cur.jhull[jcol];
-            let dot = |u: [f64; 2]| {
-                let mut s = Interval::point(u[0]) * jk[rows[0]];
-                if rows.len() > 1 {
-                    s = s + Interval::point(u[1]) * jk[rows[1]];
-                }
-                s
+            // `u·∂(Pδ)/∂e_k` is linear in `u`: one sign at a polygon's corners (for every
+            // Jacobian of the enclosure) is its sign over the polygon's directions.
+            let dot = |u: &[f64; 3]| {
+                rows.iter()
+                    .enumerate()
+                    .map(|(i, &r)| Interval::point(u[i]) * jk[r])
+                    .fold(Interval::ZERO, |p, q| p + q)
             };
             let pos = arcs
                 .iter()
-                .all(|&(u0, u1)| dot(u0).certainly_positive() && dot(u1).certainly_positive());
+                .all(|poly| poly.iter().all(|u| dot(u).certainly_positive()));
             let neg = arcs
                 .iter()
-                .all(|&(u0, u1)| dot(u0).certainly_negative() && dot(u1).certainly_negative());
+                .all(|poly| poly.iter().all(|u| dot(u).certainly_negative()));
             if !(pos || neg) {
                 continue;
             }
@@ -1353,7 +1502,7 @@ fn reduce<M: Model<N>, const N: usize>(
         };
         let lq = Linear::of(meas, &q, &prep.active, &prep.sources, None);
         let (h, r, u, grid_q) = piece_upper(meas, &q, &lq, tol);
-        let vq = norm_value(meas, (Interval::point(h) + Interval::point(r)).sup());
+        let vq = norm_to_measure(meas, (Interval::point(h) + Interval::point(r)).sup());
         if let Some((lo, pt)) = verified_at(prep, meas, &q, &lq, u, x_all) {
             if best.as_ref().is_none_or(|b| lo > b.0) {
                 best = Some((lo, pt));
@@ -1375,7 +1524,7 @@ fn verified_at<M: Model<N>, const N: usize>(
     meas: &Measure,
     p: &Piece<N>,
     lin: &Linear,
-    u: [f64; 2],
+    u: [f64; 3],
     x_all: &IBox<N>,
 ) -> Option<(f64, Vec<f64>)> {
     let rad: Vec<f64> =
@@ -1431,14 +1580,18 @@ mod tests {
         let lin = Linear {
             dim: 2,
             boxes: vec![
-                (0, [1.0, 0.3], 2e-5),
-                (1, [-0.2, 0.9], 1e-5),
-                (2, [0.5, 0.5], 3e-5),
+                (0, [1.0, 0.3, 0.0], 2e-5),
+                (1, [-0.2, 0.9, 0.0], 1e-5),
+                (2, [0.5, 0.5, 0.0], 3e-5),
             ],
-            balls: vec![(vec![(3, [0.1, -0.4]), (4, [0.7, 0.2])], 1e-5)],
+            balls: vec![(vec![(3, [0.1, -0.4, 0.0]), (4, [0.7, 0.2, 0.0])], 1e-5)],
         };
         // The offset: the solution at a piece's centre (a point, as enclosed there).
-        let a = [Interval::point(1.5e-6), Interval::point(-1e-6)];
+        let a = [
+            Interval::point(1.5e-6),
+            Interval::point(-1e-6),
+            Interval::ZERO,
+        ];
         let (h, _, grid) = lin.max(a, 5e-5);
         assert_eq!(grid.len(), GRID);
         for frac in [0.5, 0.9, 0.99, 0.999] {
@@ -1447,6 +1600,87 @@ mod tests {
             assert_eq!(with, without, "{frac}");
             // Near the maximum, a few arcs (far below it, too many: `None`).
             assert!(frac < 0.9 || with.is_some_and(|v| !v.is_empty()), "{frac}");
+        }
+    }
+
+    /// The three-dimensional maximum of the support function bounds the exact maximum of
+    /// the norm over the image of a box (every vertex, a different method) and of boxes plus
+    /// balls (dense samples of the balls' spheres), and is within the tolerance of it.
+    #[test]
+    fn three_dimensional_maximum_contains_the_vertices_and_samples() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for case in 0..20 {
+            let nb = 2 + case % 6;
+            let boxes: Vec<(usize, [f64; 3], f64)> = (0..nb)
+                .map(|k| (k, [rnd(), rnd(), rnd()], 1e-5 * (1.5 + rnd())))
+                .collect();
+            let lin = Linear {
+                dim: 3,
+                boxes: boxes.clone(),
+                balls: Vec::new(),
+            };
+            let a = [Interval::ZERO; 3];
+            let (h, u, _) = lin.max(a, 1e-6);
+            // The exact maximum over the vertices (floats, compared with a relative margin).
+            let mut exact = 0.0f64;
+            for mask in 0..(1usize << nb) {
+                let mut v = [0.0; 3];
+                for (j, &(_, m, r)) in boxes.iter().enumerate() {
+                    let s = if mask >> j & 1 == 1 { -r } else { r };
+                    for i in 0..3 {
+                        v[i] += s * m[i];
+                    }
+                }
+                exact = exact.max(v.iter().map(|x| x * x).sum::<f64>().sqrt());
+            }
+            assert!(h >= exact * (1.0 - 1e-12), "case {case}: {h} < {exact}");
+            assert!(h <= exact * (1.0 + 2e-6), "case {case}: {h} vs {exact}");
+            let un = u.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!(un > 0.9 && un <= 1.0 + 1e-15, "{u:?}");
+            assert!(
+                (lin.vertex_max() - exact).abs() <= 1e-12 * exact,
+                "case {case}"
+            );
+            // With an offset and a ball: samples of the set's image.
+            let ball = vec![
+                (nb, [rnd(), rnd(), rnd()]),
+                (nb + 1, [rnd(), rnd(), rnd()]),
+                (nb + 2, [rnd(), rnd(), rnd()]),
+            ];
+            let rb = 2e-5;
+            let lin = Linear {
+                dim: 3,
+                boxes: boxes.clone(),
+                balls: vec![(ball.clone(), rb)],
+            };
+            let off = [3e-6 * rnd(), 3e-6 * rnd(), 3e-6 * rnd()];
+            let (h, _, _) = lin.max(off.map(Interval::point), 1e-6);
+            let mut sampled = 0.0f64;
+            for _ in 0..4000 {
+                let mut v = off;
+                for &(_, m, r) in &boxes {
+                    let s = if rnd() > 0.0 { r } else { -r };
+                    for i in 0..3 {
+                        v[i] += s * m[i];
+                    }
+                }
+                let z = [rnd(), rnd(), rnd()];
+                let zn = z.iter().map(|x| x * x).sum::<f64>().sqrt();
+                for (k, &(_, m)) in ball.iter().enumerate() {
+                    for i in 0..3 {
+                        v[i] += rb * z[k] / zn * m[i];
+                    }
+                }
+                sampled = sampled.max(v.iter().map(|x| x * x).sum::<f64>().sqrt());
+            }
+            assert!(h >= sampled * (1.0 - 1e-12), "case {case}: {h} < {sampled}");
+            assert!(h <= sampled * 1.05, "case {case}: {h} far above {sampled}");
         }
     }
 }

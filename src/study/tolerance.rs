@@ -103,7 +103,7 @@ pub fn scale_name(w: ScaleWhat) -> &'static str {
 }
 
 /// The requirements' poses, checked.
-fn targets(reqs: &[Requirement]) -> Result<Vec<(&Requirement, [Real; 3])>, ScaleError> {
+fn targets(reqs: &[Requirement]) -> Result<Vec<(&Requirement, Vec<Real>)>, ScaleError> {
     if reqs.is_empty() {
         return Err(ScaleError::NoRequirements);
     }
@@ -113,10 +113,8 @@ fn targets(reqs: &[Requirement]) -> Result<Vec<(&Requirement, [Real; 3])>, Scale
             return Err(ScaleError::Target(r.name.clone(), r.target.key()));
         };
         for p in poses {
-            if p.len() != 3 {
-                return Err(ScaleError::Family("six-joint".into()));
-            }
-            out.push((r, [p[0], p[1], p[2]]));
+            // The pose's length is checked against the robot by the certificate.
+            out.push((r, p.clone()));
         }
     }
     Ok(out)
@@ -127,7 +125,7 @@ fn decide(
     base: &Sources,
     what: ScaleWhat,
     s: f64,
-    items: &[(&Requirement, [Real; 3])],
+    items: &[(&Requirement, Vec<Real>)],
     rel_tol: f64,
     count: &mut usize,
 ) -> Result<Verdict, ScaleError> {
@@ -135,7 +133,7 @@ fn decide(
     let mut holds = Vec::new();
     let mut undecided = false;
     // One certificate per pose (shared by the requirements there).
-    let mut cache: Vec<([Real; 3], SourcesReport)> = Vec::new();
+    let mut cache: Vec<(Vec<Real>, SourcesReport)> = Vec::new();
     for (req, pose) in items {
         let rep = match cache.iter().find(|(p, _)| p == pose) {
             Some((_, r)) => r.clone(),
@@ -146,7 +144,7 @@ fn decide(
                 };
                 *count += 1;
                 let r = robot.certify_sources(pose, &scaled, &opts)?;
-                cache.push((*pose, r.clone()));
+                cache.push((pose.clone(), r.clone()));
                 r
             }
         };

@@ -505,7 +505,7 @@ fn check_poses<const N: usize>(
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    // With the design's tolerances and clearances (planar families): the certificate over
+    // With the design's tolerances and clearances: the certificate over
     // all sources at each pose.
     let tolerances = robot.has_tolerances();
     let pose_err = |k: usize, pose: &[Real; N], e: SetupError| GateError::Pose {
@@ -520,7 +520,6 @@ fn check_poses<const N: usize>(
         .enumerate()
         .map(|(k, pose)| {
             if tolerances {
-                let p3 = [pose[0], pose[1], pose[2]];
                 let sources = robot
                     .sources(&eps, None)
                     .ok_or_else(|| GateError::Requirement {
@@ -532,7 +531,7 @@ fn check_poses<const N: usize>(
                     ..SourceOptions::default()
                 };
                 let rep = robot
-                    .certify_sources(&p3, &sources, &opts)
+                    .certify_sources(pose, &sources, &opts)
                     .map_err(|e| match e {
                         SourcesError::Setup(s) => pose_err(k, pose, s),
                         other => GateError::Requirement {
