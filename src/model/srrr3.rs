@@ -51,7 +51,7 @@ use crate::model::rotation::{
     cross, dot, gibbs_increment, gibbs_increment_matrix, lift3, tt_actual_pose, tt_rotation,
 };
 use crate::model::srrr3_params::{Srrr3Leg, Srrr3Params};
-use crate::model::{check_pose, Model, PoseError};
+use crate::model::{check_pose, leg_params, GeoParam, Model, PoseError, ONE};
 
 /// Largest accepted `|x̂_S·ŷ_S|`, `|x̂_S·ẑ_S|`, `|ŷ_S·ẑ_S|` of the normalised frame axes.
 pub const FRAME_TOLERANCE: f64 = 1e-9;
@@ -167,6 +167,22 @@ struct LegConstants {
     v: [Real; 3],
     /// `cos α2`.
     cos2: Real,
+    /// For the tolerances: `Fᵀû`, `Fᵀx̂`, `Fᵀ(û × x̂)` (unscaled), `cos α1`, `sin α1`,
+    /// `sin α2`, and the platform axis's tangent directions `e1`, `e2` (tool frame).
+    tol: TolConstants,
+}
+
+/// The constants the tolerances use (module docs, "Tolerances"), as [`Real`]s.
+#[derive(Clone, Debug)]
+struct TolConstants {
+    u: [Real; 3],
+    x: [Real; 3],
+    y: [Real; 3],
+    cos1: Real,
+    sin1: Real,
+    sin2: Real,
+    e1: [Real; 3],
+    e2: [Real; 3],
 }
 
 /// A spherical 3-RRR with actuated base revolutes.
@@ -195,9 +211,28 @@ pub struct Srrr3Nominal<B> {
     a0: [[B; 3]; 3],
     /// `s_i`.
     sign: [B; 3],
+    /// Per leg, the data of the perturbed constraint ([`Model::residual_src`]).
+    tol: [TolNominal<B>; 3],
     /// Nominal `R_S0` (estimate, for reports).
     rs0: [[f64; 3]; 3],
     q0: [f64; 3],
+}
+
+/// One leg's nominal data for the tolerances: `U = M0ᵀû`, `X = M0ᵀx̂`, `Y = M0ᵀ(û × x̂)`
+/// (frame-S coordinates at the nominal pose, orthonormal and right-handed), `cos α1`,
+/// `sin α1`, `cos α2`, `sin α2`, and the platform axis's tangent directions `e1`, `e2` (tool
+/// frame).
+#[derive(Clone, Copy, Debug)]
+struct TolNominal<B> {
+    u: [B; 3],
+    x: [B; 3],
+    y: [B; 3],
+    c1: B,
+    s1: B,
+    c2: B,
+    s2: B,
+    e1: [B; 3],
+    e2: [B; 3],
 }
 
 /// `Mᵀ a`.
@@ -230,6 +265,112 @@ fn normalised<B: Base>(v: &[B; 3]) -> Option<[B; 3]> {
     Some(v.map(|x| x / n))
 }
 
+/// The components of a tilted axis: the tangents of its tilt toward the two directions
+/// orthogonal to it.
+const AB: &[&str] = &["a", "b"];
+
+/// The number of components of `g` per leg: base axis `(a, b)`, proximal, distal, platform
+/// axis `(a, b)`.
+const PER_LEG: usize = 6;
+
+/// `(cos(α + Δ) − cos α, sin(α + Δ) − sin α)` from `(cos α, sin α)`, with no cancellation
+/// for small `Δ` ([`Scalar::sin_vers_small`]).
+#[inline]
+fn angle_increment<S: Scalar>(c: S, s: S, delta: S) -> (S, S) {
+    let (sn, vr) = delta.sin_vers_small();
+    (c * vr - s * sn, s * vr + c * sn)
+}
+
+/// `(n, 1/n − 1)` for `n = √(1 + k)`, `k ≥ 0` small: `1/n − 1 = −k/(n(1 + n))`.
+#[inline]
+fn inv_norm_increment<S: Scalar>(k: S) -> (S, S) {
+    let one = S::cst(1.0);
+    let n = (one + k).sqrt();
+    (n, -k / (n * (one + n)))
+}
+
+/// `Σ_j c_j·a_j` over three vectors.
+#[inline]
+fn comb3<S: Scalar>(c: [S; 3], a: [&[S; 3]; 3]) -> [S; 3] {
+    std::array::from_fn(|j| c[0] * a[0][j] + c[1] * a[1][j] + c[2] * a[2][j])
+}
+
+/// The increments of the tilted base-axis frame of a leg: for `û' = (û + a x̂ + b ŷ)/n`
+/// (`n = √(1 + a² + b²)`), `x̂' = normalised(x̂ − (x̂·û')û')` and `ŷ' = û' × x̂'`, in the
+/// orthonormal frame `(û, x̂, ŷ)` (`û × x̂ = ŷ`) with `m = √(1 + b²)`:
+/// `û' = (û + a x̂ + b ŷ)/n`, `x̂' = (m² x̂ − a û − ab ŷ)/(nm)`, `ŷ' = (ŷ − b û)/m`.
+/// Returns `(û' − û, x̂' − x̂, ŷ' − ŷ)` with the differences `1/n − 1 = −(a² + b²)/(n(1 + n))`,
+/// `m/n − 1 = −a²/(n(m + n))`, `1/m − 1 = −b²/(m(1 + m))` (no cancellation).
+#[inline]
+fn base_frame_increments<S: Scalar>(u: &[S; 3], x: &[S; 3], y: &[S; 3], a: S, b: S) -> [[S; 3]; 3] {
+    let one = S::cst(1.0);
+    let (a2, b2) = (a.sqr(), b.sqr());
+    let (n, n_m1) = inv_norm_increment(a2 + b2);
+    let m = (one + b2).sqrt();
+    let nm = n * m;
+    let du = comb3([n_m1, a / n, b / n], [u, x, y]);
+    let dx = comb3([-(a / nm), -(a2 / (n * (m + n))), -(a * b / nm)], [u, x, y]);
+    let dy: [S; 3] = std::array::from_fn(|j| -(b / m) * u[j] - (b2 / (m * (one + m))) * y[j]);
+    [du, dx, dy]
+}
+
+/// The perturbed data of leg `k` shared by [`Model::residual_src`] and
+/// [`Model::conditions_src`].
+struct LegSrc<S> {
+    /// `û' − û`, `x̂' − x̂`, `ŷ' − ŷ` (frame S at the nominal pose).
+    dframe: [[S; 3]; 3],
+    /// `cos α1' − cos α1`, `sin α1' − sin α1`.
+    dc1: S,
+    ds1: S,
+    /// `ΔV = r v̂' − v̂` and `V' = r v̂'` (tool frame).
+    dv: [S; 3],
+    vv: [S; 3],
+}
+
+/// Leg `k`'s perturbed vectors for the perturbation `g` (layout of
+/// [`Model::geometric_parameters`]); `rot` applies `r − I`.
+#[inline]
+fn leg_src<S: Scalar>(
+    nom: &Srrr3Nominal<S::Base>,
+    k: usize,
+    g: &[S],
+    rot: &impl Fn(&[S; 3]) -> [S; 3],
+) -> LegSrc<S> {
+    let tn = &nom.tol[k];
+    let gk = &g[PER_LEG * k..PER_LEG * (k + 1)];
+    let (u, x, y) = (lift3::<S>(&tn.u), lift3::<S>(&tn.x), lift3::<S>(&tn.y));
+    let dframe = base_frame_increments(&u, &x, &y, gk[0], gk[1]);
+    let (dc1, ds1) = angle_increment(S::lift(tn.c1), S::lift(tn.s1), gk[2]);
+    // v̂' − v̂ = (1/n − 1) v̂ + (a e1 + b e2)/n.
+    let v = lift3::<S>(&nom.v[k]);
+    let (e1, e2) = (lift3::<S>(&tn.e1), lift3::<S>(&tn.e2));
+    let (pa, pb) = (gk[4], gk[5]);
+    let (n, n_m1) = inv_norm_increment(pa.sqr() + pb.sqr());
+    let dvh = comb3([n_m1, pa / n, pb / n], [&v, &e1, &e2]);
+    let vh: [S; 3] = std::array::from_fn(|j| v[j] + dvh[j]);
+    let dr = rot(&vh);
+    let dv: [S; 3] = std::array::from_fn(|j| dvh[j] + dr[j]);
+    let vv = std::array::from_fn(|j| v[j] + dv[j]);
+    LegSrc {
+        dframe,
+        dc1,
+        ds1,
+        dv,
+        vv,
+    }
+}
+
+/// `r − I` applied to a vector: over intervals through the matrix of
+/// [`gibbs_increment_matrix`] (as [`axis_increments`]), in floating point directly.
+#[inline]
+fn rotation_increment<S: Scalar>(d: &[S; 3]) -> impl Fn(&[S; 3]) -> [S; 3] + '_ {
+    let rm = <S::Base as Base>::RIGOROUS.then(|| gibbs_increment_matrix(d));
+    move |v: &[S; 3]| match &rm {
+        Some(m) => std::array::from_fn(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2]),
+        None => gibbs_increment(d, v),
+    }
+}
+
 /// One leg's derived constants in one number type (as in [`LegConstants`]).
 #[derive(Clone, Copy)]
 struct DerivedLeg<B> {
@@ -238,6 +379,24 @@ struct DerivedLeg<B> {
     sy: [B; 3],
     v: [B; 3],
     cos2: B,
+    /// `Fᵀû`, `Fᵀx̂`, `Fᵀŷ`, `cos α1`, `sin α1`, `sin α2`, `e1`, `e2` ([`TolConstants`]).
+    fu: [B; 3],
+    fx: [B; 3],
+    fy: [B; 3],
+    cos1: B,
+    sin1: B,
+    sin2: B,
+    e1: [B; 3],
+    e2: [B; 3],
+}
+
+/// The index of the base vector `e` of a platform axis's tangent directions: `e = (1, 0, 0)`
+/// unless `|v̂_x| > 0.9`, then `e = (0, 1, 0)`. Decided on the float estimate of the given
+/// axis, so that the float and interval constants use the same `e`.
+fn tangent_reference(v: &[Real; 3]) -> usize {
+    let f = v.map(|r| r.f);
+    let n = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+    usize::from((f[0] / n).abs() > 0.9)
 }
 
 /// The design's derived constants in one number type.
@@ -306,16 +465,39 @@ fn derive<B: Base>(p: &Srrr3Params) -> Result<Derived<B>, GeometryError> {
             }
             sc[k] = B::real(a).sin_cos();
         }
-        let [(s1, c1), (_, c2)] = sc;
+        let [(s1, c1), (s2, c2)] = sc;
+        let fu0: [B; 3] = std::array::from_fn(|r| dot(&ft[r], &u));
+        let fx0: [B; 3] = std::array::from_fn(|r| dot(&ft[r], &x));
+        let fy0: [B; 3] = std::array::from_fn(|r| dot(&ft[r], &y));
         let fu = std::array::from_fn(|r| c1 * dot(&ft[r], &u));
         let fx = std::array::from_fn(|r| s1 * dot(&ft[r], &x));
         let fy = std::array::from_fn(|r| s1 * dot(&ft[r], &y));
+        // The platform axis's tangent directions: e1 = normalised(e − (e·v̂)v̂), e2 = v̂ × e1.
+        let j = tangent_reference(&l.platform_axis);
+        let ev = v[j];
+        let ep: [B; 3] = std::array::from_fn(|r| {
+            let e = B::cst(if r == j { 1.0 } else { 0.0 });
+            e - ev * v[r]
+        });
+        let e1 = normalised(&ep).ok_or(GeometryError::ZeroVector {
+            leg: Some(i),
+            key: "platform_axis",
+        })?;
+        let e2 = cross(&v, &e1);
         let d = DerivedLeg {
             cu: fu,
             sx: fx,
             sy: fy,
             v,
             cos2: c2,
+            fu: fu0,
+            fx: fx0,
+            fy: fy0,
+            cos1: c1,
+            sin1: s1,
+            sin2: s2,
+            e1,
+            e2,
         };
         Ok((d, zero_sine))
     };
@@ -383,6 +565,25 @@ impl Srrr3 {
                 cos2: Real {
                     iv: fi.cos2,
                     f: ff.cos2,
+                },
+                tol: TolConstants {
+                    u: pair3(ff.fu, fi.fu),
+                    x: pair3(ff.fx, fi.fx),
+                    y: pair3(ff.fy, fi.fy),
+                    cos1: Real {
+                        iv: fi.cos1,
+                        f: ff.cos1,
+                    },
+                    sin1: Real {
+                        iv: fi.sin1,
+                        f: ff.sin1,
+                    },
+                    sin2: Real {
+                        iv: fi.sin2,
+                        f: ff.sin2,
+                    },
+                    e1: pair3(ff.e1, fi.e1),
+                    e2: pair3(ff.e2, fi.e2),
                 },
             }
         });
@@ -505,6 +706,17 @@ impl Model<3> for Srrr3 {
             cs0: [[zero; 2]; 3],
             a0: [[zero; 3]; 3],
             sign: [zero; 3],
+            tol: [TolNominal {
+                u: [zero; 3],
+                x: [zero; 3],
+                y: [zero; 3],
+                c1: zero,
+                s1: zero,
+                c2: zero,
+                s2: zero,
+                e1: [zero; 3],
+                e2: [zero; 3],
+            }; 3],
             rs0: std::array::from_fn(|i| std::array::from_fn(|j| rs0[i][j].estimate())),
             q0: [0.0; 3],
         };
@@ -544,6 +756,18 @@ impl Model<3> for Srrr3 {
             nom.q[k] = q;
             nom.cs0[k] = [c0, s0];
             nom.sign[k] = sign;
+            let tc = &l.tol;
+            nom.tol[k] = TolNominal {
+                u: mat_t_vec(&rs0, &tc.u.map(B::real)),
+                x: mat_t_vec(&rs0, &tc.x.map(B::real)),
+                y: mat_t_vec(&rs0, &tc.y.map(B::real)),
+                c1: B::real(tc.cos1),
+                s1: B::real(tc.sin1),
+                c2: B::real(l.cos2),
+                s2: B::real(tc.sin2),
+                e1: tc.e1.map(B::real),
+                e2: tc.e2.map(B::real),
+            };
             nom.q0[k] = s0.estimate().atan2(c0.estimate());
         }
         Ok(nom)
@@ -584,6 +808,93 @@ impl Model<3> for Srrr3 {
                 let s = s0 + s0 * vt + c0 * st;
                 let a = dot(&vv, &lift3::<S>(&nom.p[k]));
                 let b = dot(&vv, &lift3::<S>(&nom.q[k]));
+                S::lift(nom.sign[k]) * (s * a - c * b)
+            })
+            .collect()
+    }
+
+    fn geometric_parameters(&self) -> Vec<GeoParam> {
+        leg_params(&[
+            ("base_axis", AB, true),
+            ("proximal", ONE, true),
+            ("distal", ONE, true),
+            ("platform_axis", AB, true),
+        ])
+    }
+
+    /// `G_i = a_i0·ΔV_i + ΔW_i·V_i' − (cos α2' − cos α2)` (module docs, "Tolerances").
+    fn residual_src<S: Scalar>(
+        &self,
+        nom: &Srrr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> [S; 3] {
+        if g.is_empty() {
+            return self.residual(nom, d, t);
+        }
+        let rot = rotation_increment(d);
+        std::array::from_fn(|k| {
+            let tn = &nom.tol[k];
+            let ls = leg_src(nom, k, g, &rot);
+            let [du, dx, dy] = ls.dframe;
+            let (c0, s0) = (S::lift(nom.cs0[k][0]), S::lift(nom.cs0[k][1]));
+            let (st, vt) = t[k].sin_vers_small();
+            let dc = c0 * vt - s0 * st;
+            let ds = s0 * vt + c0 * st;
+            let (c, s) = (c0 + dc, s0 + ds);
+            let (u, x, y) = (lift3::<S>(&tn.u), lift3::<S>(&tn.x), lift3::<S>(&tn.y));
+            let p = lift3::<S>(&nom.p[k]);
+            let q = lift3::<S>(&nom.q[k]);
+            let (c1, s1) = (S::lift(tn.c1), S::lift(tn.s1));
+            // W' − a0 = (cos α1' − cos α1) û' + cos α1 (û' − û) + (sin α1' − sin α1) P'
+            //   + sin α1 (C (x̂' − x̂) + S (ŷ' − ŷ)) + (C − c0) sin α1 x̂ + (S − s0) sin α1 ŷ,
+            // P' = C x̂' + S ŷ'.
+            let dw: [S; 3] = std::array::from_fn(|j| {
+                let pp = c * (x[j] + dx[j]) + s * (y[j] + dy[j]);
+                let extra = ls.dc1 * (u[j] + du[j])
+                    + c1 * du[j]
+                    + ls.ds1 * pp
+                    + s1 * (c * dx[j] + s * dy[j]);
+                extra + (dc * p[j] + ds * q[j])
+            });
+            let (dc2, _) = angle_increment(S::lift(tn.c2), S::lift(tn.s2), g[PER_LEG * k + 3]);
+            dot(&lift3::<S>(&nom.a0[k]), &ls.dv) + dot(&dw, &ls.vv) - dc2
+        })
+    }
+
+    /// `s_i sin α1' (sin q (x̂'·V') − cos q (ŷ'·V'))`.
+    fn conditions_src<S: Scalar>(
+        &self,
+        nom: &Srrr3Nominal<S::Base>,
+        d: &[S; 3],
+        t: &[S; 3],
+        g: &[S],
+    ) -> Vec<S> {
+        if g.is_empty() {
+            return self.conditions(nom, d, t);
+        }
+        let rot = rotation_increment(d);
+        (0..3)
+            .map(|k| {
+                let tn = &nom.tol[k];
+                let ls = leg_src(nom, k, g, &rot);
+                let [_, dx, dy] = ls.dframe;
+                let (x, y) = (lift3::<S>(&tn.x), lift3::<S>(&tn.y));
+                let s1 = S::lift(tn.s1);
+                let p = lift3::<S>(&nom.p[k]);
+                let q = lift3::<S>(&nom.q[k]);
+                // sin α1' x̂' = sin α1 x̂ + (sin α1' − sin α1) x̂' + sin α1 (x̂' − x̂), as ŷ'.
+                let pp: [S; 3] =
+                    std::array::from_fn(|j| p[j] + (ls.ds1 * (x[j] + dx[j]) + s1 * dx[j]));
+                let qq: [S; 3] =
+                    std::array::from_fn(|j| q[j] + (ls.ds1 * (y[j] + dy[j]) + s1 * dy[j]));
+                let (c0, s0) = (S::lift(nom.cs0[k][0]), S::lift(nom.cs0[k][1]));
+                let (st, vt) = t[k].sin_vers_small();
+                let c = c0 + c0 * vt - s0 * st;
+                let s = s0 + s0 * vt + c0 * st;
+                let a = dot(&ls.vv, &pp);
+                let b = dot(&ls.vv, &qq);
                 S::lift(nom.sign[k]) * (s * a - c * b)
             })
             .collect()
@@ -762,6 +1073,220 @@ mod tests {
             Srrr3::new(p),
             Err(GeometryError::FrameNotOrthogonal { .. })
         ));
+    }
+
+    // ------------------------------------------------------------------ tolerances ---
+
+    /// A fixed pseudo-random generator (splitmix64), uniform in `[-1, 1)`.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            2.0 * ((z >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+        }
+        fn vec<const K: usize>(&mut self, r: f64) -> [f64; K] {
+            std::array::from_fn(|_| r * self.next())
+        }
+    }
+
+    /// A non-symmetric design (link angles, tilted base axes, a skew platform axis, mixed
+    /// modes) and a pose it reaches, for the tolerance tests; and the Agile Eye.
+    fn designs() -> Vec<(Srrr3, [Real; 3])> {
+        let mut p = Srrr3Params::agile_eye_in_mode([1, -1, 1]);
+        let r = |x: f64| Real::from_f64(x);
+        p.legs[0].proximal = Real::degrees(80.0);
+        p.legs[1].distal = Real::degrees(97.0);
+        p.legs[2].proximal = Real::degrees(95.0);
+        p.legs[0].base_axis = [r(1.0), r(0.1), r(-0.05)];
+        p.legs[1].zero = [r(0.3), r(0.2), r(1.0)];
+        p.legs[2].platform_axis = [r(0.75), r(0.2), r(-0.6)];
+        let skew = Srrr3::new(p).unwrap();
+        vec![
+            (ae(), [deg("30"), deg("20"), deg("60")]),
+            (skew, [deg("10"), deg("15"), deg("50")]),
+        ]
+    }
+
+    /// The parameters, their names, components, kinds and the layout of `g` (6 per leg), as
+    /// the module docs give them; no clearance joints.
+    #[test]
+    fn tolerance_parameters_and_layout() {
+        let m = ae();
+        let ps = m.geometric_parameters();
+        let names: Vec<&str> = ps.iter().map(|p| p.name.as_str()).collect();
+        let mut want = Vec::new();
+        for i in 1..=3 {
+            for k in ["base_axis", "proximal", "distal", "platform_axis"] {
+                want.push(format!("leg.{i}.{k}"));
+            }
+        }
+        assert_eq!(names, want);
+        for p in &ps {
+            assert!(p.angle, "{}", p.name);
+            let want: &[&str] = if p.kind.ends_with("axis") {
+                &["a", "b"]
+            } else {
+                &[""]
+            };
+            assert_eq!(p.components, want, "{}", p.name);
+        }
+        assert_eq!(ps.iter().map(|p| p.components.len()).sum::<usize>(), 18);
+        assert!(m.clearance_joints().is_empty());
+    }
+
+    /// With `g = 0` (all 18 components), `residual_src` is `residual` and `conditions_src` is
+    /// `conditions`, bit for bit in floats and in intervals (points and boxes of `d`, `t`);
+    /// `G(0, 0, 0) = 0` exactly in floats.
+    #[test]
+    fn zero_perturbation_is_the_nominal_path() {
+        let mut rng = Lcg(7);
+        for (m, pose) in designs() {
+            let nf = m.nominal::<f64>(&pose).unwrap();
+            let ni = m.nominal::<Interval>(&pose).unwrap();
+            let g0 = [0.0; 18];
+            let gi = [Interval::ZERO; 18];
+            let z = m.residual_src(&nf, &[0.0; 3], &[0.0; 3], &g0);
+            assert!(z.iter().all(|v| *v == 0.0), "{z:?}");
+            for _ in 0..50 {
+                let d: [f64; 3] = rng.vec(1e-3);
+                let t: [f64; 3] = rng.vec(1e-3);
+                assert_eq!(m.residual_src(&nf, &d, &t, &g0), m.residual(&nf, &d, &t));
+                assert_eq!(m.residual_src(&nf, &d, &t, &[]), m.residual(&nf, &d, &t));
+                assert_eq!(
+                    m.conditions_src(&nf, &d, &t, &g0),
+                    m.conditions(&nf, &d, &t)
+                );
+                let di = d.map(|x| Interval::point(x).inflate(1e-5));
+                let ti = t.map(|x| Interval::point(x).inflate(2e-5));
+                for (di, ti) in [(di, ti), (d.map(Interval::point), t.map(Interval::point))] {
+                    assert_eq!(
+                        m.residual_src(&ni, &di, &ti, &gi),
+                        m.residual(&ni, &di, &ti)
+                    );
+                    assert_eq!(
+                        m.conditions_src(&ni, &di, &ti, &gi),
+                        m.conditions(&ni, &di, &ti)
+                    );
+                }
+            }
+        }
+    }
+
+    /// Over a box of `(d, t, g)` the interval `residual_src` and `conditions_src` contain the
+    /// float values at random points of the box (and at its centre, for a point box); the
+    /// first derivatives in `g` (float duals) agree with central differences of the float
+    /// residual, and the interval duals at the point contain them.
+    #[test]
+    fn perturbed_residual_enclosures_and_derivatives() {
+        use crate::arith::ad::Dual;
+        let mut rng = Lcg(11);
+        for (m, pose) in designs() {
+            let nf = m.nominal::<f64>(&pose).unwrap();
+            let ni = m.nominal::<Interval>(&pose).unwrap();
+            for _ in 0..10 {
+                let gc: [f64; 18] = rng.vec(1e-3);
+                let dc: [f64; 3] = rng.vec(1e-3);
+                let tc: [f64; 3] = rng.vec(1e-3);
+                let (rg, rd, rt) = (1e-4, 2e-5, 3e-5);
+                let gi = gc.map(|x| Interval::point(x).inflate(rg));
+                let di = dc.map(|x| Interval::point(x).inflate(rd));
+                let ti = tc.map(|x| Interval::point(x).inflate(rt));
+                let ri = m.residual_src(&ni, &di, &ti, &gi);
+                let ci = m.conditions_src(&ni, &di, &ti, &gi);
+                for _ in 0..40 {
+                    let g: [f64; 18] = std::array::from_fn(|k| gc[k] + rg * rng.next());
+                    let d: [f64; 3] = std::array::from_fn(|k| dc[k] + rd * rng.next());
+                    let t: [f64; 3] = std::array::from_fn(|k| tc[k] + rt * rng.next());
+                    let rf = m.residual_src(&nf, &d, &t, &g);
+                    let cf = m.conditions_src(&nf, &d, &t, &g);
+                    for k in 0..3 {
+                        assert!(ri[k].inflate(1e-15).contains(rf[k]), "{} {}", ri[k], rf[k]);
+                        assert!(ci[k].inflate(1e-14).contains(cf[k]), "{} {}", ci[k], cf[k]);
+                    }
+                }
+                // At a point: the enclosure is tight and contains the float value.
+                let rp = m.residual_src(
+                    &ni,
+                    &dc.map(Interval::point),
+                    &tc.map(Interval::point),
+                    &gc.map(Interval::point),
+                );
+                let rf = m.residual_src(&nf, &dc, &tc, &gc);
+                for k in 0..3 {
+                    assert!(rp[k].inflate(1e-16).contains(rf[k]), "{} {}", rp[k], rf[k]);
+                    assert!(rp[k].wid() < 1e-15, "{}", rp[k]);
+                }
+                // Derivatives in g: float duals against central differences.
+                let dd = dc.map(Dual::<f64, 18>::constant);
+                let td = tc.map(Dual::<f64, 18>::constant);
+                let gd: Vec<Dual<f64, 18>> = (0..18).map(|k| Dual::var(gc[k], k)).collect();
+                let rdual = m.residual_src(&nf, &dd, &td, &gd);
+                let ddi = dc.map(|x| Dual::<Interval, 18>::constant(Interval::point(x)));
+                let tdi = tc.map(|x| Dual::<Interval, 18>::constant(Interval::point(x)));
+                let gdi: Vec<Dual<Interval, 18>> = (0..18)
+                    .map(|k| Dual::var(Interval::point(gc[k]), k))
+                    .collect();
+                let rduali = m.residual_src(&ni, &ddi, &tdi, &gdi);
+                let h = 1e-6;
+                for j in 0..18 {
+                    let (mut gp, mut gm) = (gc, gc);
+                    gp[j] += h;
+                    gm[j] -= h;
+                    let (fp, fm) = (
+                        m.residual_src(&nf, &dc, &tc, &gp),
+                        m.residual_src(&nf, &dc, &tc, &gm),
+                    );
+                    for k in 0..3 {
+                        let fd = (fp[k] - fm[k]) / (2.0 * h);
+                        let ad = rdual[k].d[j];
+                        assert!((fd - ad).abs() < 1e-8, "leg {k}, g[{j}]: {fd} vs {ad}");
+                        assert!(rduali[k].d[j].inflate(1e-14).contains(ad));
+                        // Only leg k's own six components move G_k.
+                        if j / 6 != k {
+                            assert_eq!(ad, 0.0, "leg {k}, g[{j}]");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The perturbed working-mode condition is `−s_i ∂G_i/∂q_i` of the perturbed residual
+    /// (float duals in `t`), positive (the mode's sign) for small perturbations, in every
+    /// working mode; at a mode's opposite sign the residual's derivative changes sign.
+    #[test]
+    fn perturbed_conditions_are_the_mode_derivative() {
+        use crate::arith::ad::Dual;
+        let mut rng = Lcg(5);
+        let pose = [deg("60"), deg("25"), deg("45")];
+        for mode in [[1, 1, 1], [1, -1, 1], [-1, -1, 1]] {
+            let m = Srrr3::new(Srrr3Params::agile_eye_in_mode(mode)).unwrap();
+            let nf = m.nominal::<f64>(&pose).unwrap();
+            let ni = m.nominal::<Interval>(&pose).unwrap();
+            for _ in 0..20 {
+                let g: [f64; 18] = rng.vec(1e-3);
+                let d: [f64; 3] = rng.vec(1e-3);
+                let t: [f64; 3] = rng.vec(1e-3);
+                let c = m.conditions_src(&nf, &d, &t, &g);
+                let dd = d.map(Dual::<f64, 3>::constant);
+                let td: [Dual<f64, 3>; 3] = std::array::from_fn(|k| Dual::var(t[k], k));
+                let gd: Vec<Dual<f64, 3>> = g.iter().map(|&x| Dual::constant(x)).collect();
+                let r = m.residual_src(&nf, &dd, &td, &gd);
+                for k in 0..3 {
+                    let want = -f64::from(mode[k]) * r[k].d[k];
+                    assert!((c[k] - want).abs() < 1e-14, "{} vs {want}", c[k]);
+                    assert!(c[k] > 0.1, "{c:?}");
+                }
+                let gi = g.map(|x| Interval::point(x).inflate(1e-4));
+                let ci =
+                    m.conditions_src(&ni, &d.map(Interval::point), &t.map(Interval::point), &gi);
+                assert!(ci.iter().all(|v| v.inf() > 0.1), "{ci:?}");
+            }
+        }
     }
 
     /// A pose that a leg cannot reach: link angles of 30° cannot bring `v` to 90° from `u`.
