@@ -41,6 +41,40 @@
 //! over the branch, the joint keeps the root `s_i` it has at the nominal pose. Reachability
 //! (`|C| < ρ`) is checked at the nominal pose; along the branch the constraint holds, so the
 //! leg is assembled.
+//!
+//! # Tolerances
+//! [`Model::geometric_parameters`]: per leg `i` (legs counted from 1), in this order, all
+//! angles (rad):
+//! - `leg.i.base_axis`, components `a`, `b`: the base axis becomes
+//!   `û' = normalised(û + a x̂ + b ŷ)` (`x̂` the leg's normalised zero direction, `ŷ = û × x̂`,
+//!   base frame; `a`, `b` are the tangents of the axis's tilt toward `x̂`, `ŷ`). The joint's
+//!   zero direction becomes `x̂' = normalised(x̂ − (x̂·û')û')`, the design's rule applied to
+//!   the same zero vector `x̂` (an actuator zero stays where the design put it), and
+//!   `ŷ' = û' × x̂'`;
+//! - `leg.i.proximal` (one component): `α1' = α1 + Δ`;
+//! - `leg.i.distal` (one component): `α2' = α2 + Δ`;
+//! - `leg.i.platform_axis`, components `a`, `b`: `v̂' = normalised(v̂ + a e1 + b e2)` in
+//!   tool-frame coordinates, with `e1 = normalised(e − (e·v̂)v̂)`, `e = (1, 0, 0)` unless
+//!   `|v̂_x| > 0.9` (then `(0, 1, 0)`), `e2 = v̂ × e1` (fixed once per design).
+//!
+//! So `g` has 6 components per leg, 18 in all: `g[6i..6i+2]` the base axis `(a, b)`,
+//! `g[6i+2]` proximal, `g[6i+3]` distal, `g[6i+4..6i+6]` the platform axis `(a, b)` (`i`
+//! 0-based here). The perturbed constraint is `G_i = w_i'(q_i0 + t_i)·(R1 v̂_i') − cos α2_i'`,
+//! `w'(q) = cos α1' û' + sin α1' (cos q x̂' + sin q ŷ')`, `R1 = F R_S0 r`, in the frame-S
+//! coordinates of the residual: with `U, X, Y = M0ᵀ(û, x̂, ŷ)` (orthonormal, `U × X = Y`),
+//! exactly `U' = (U + aX + bY)/n`, `X' = (m²X − aU − abY)/(nm)`, `Y' = (Y − bU)/m`
+//! (`n = √(1 + a² + b²)`, `m = √(1 + b²)`), and
+//! `G_i = a_i0·ΔV + (W' − a_i0)·(v̂ + ΔV) − (cos α2' − cos α2)` with `ΔV = r v̂' − v̂` and
+//! `W' − a_i0` written term by term from the increments `U' − U`, `X' − X`, `Y' − Y` (the
+//! differences `1/n − 1 = −(a² + b²)/(n(1 + n))`, `m/n − 1 = −a²/(n(m + n))`,
+//! `1/m − 1 = −b²/(m(1 + m))`), the angle increments by [`Scalar::sin_vers_small`]: every
+//! term is small and `G(0, 0, 0) = 0` exactly. With `g = 0` the values are those of the
+//! residual, bit for bit. The working-mode condition is `−s_i ∂G_i/∂q_i` of the perturbed
+//! constraint, `s_i sin α1' (sin q (x̂'·R v̂') − cos q (ŷ'·R v̂'))`.
+//!
+//! No clearance joints ([`Model::clearance_joints`] is empty): a clearance would displace a
+//! joint's centre, and in this model every axis passes through the one centre of rotation;
+//! tilting an axis (the parameters above) is what keeps them concurrent.
 
 use thiserror::Error;
 

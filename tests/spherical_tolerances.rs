@@ -1,0 +1,407 @@
+//! Geometric tolerances of the general spherical 3-RRR (`spherical-3rrr`, `model::srrr3`):
+//!
+//! - the perturbed residual `residual_src` equals the constraint `w_i'(q_i0 + t_i)·(F R_S0 r
+//!   v̂_i') − cos α2_i'` of the perturbed design computed directly in floats (normalised
+//!   perturbed axes, cross products, cosines of the perturbed angles; the rotation of the
+//!   Gibbs vector by Rodrigues' formula), for the Agile Eye and random designs;
+//! - the bounds of `certify_sources` over the actuator box × tolerances contain the tilt and
+//!   torsion of dense samples of perturbed designs, by the independent forward kinematics of
+//!   `common/spherical.rs`.
+
+// Negated comparisons are deliberate: a NaN must fail every check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod common;
+#[path = "common/spherical.rs"]
+mod sph;
+
+use common::{deg, Rng};
+use robacc_verify::model::rotation::tt_rotation;
+use robacc_verify::model::srrr3::Srrr3;
+use robacc_verify::model::srrr3_params::{Srrr3Leg, Srrr3Params};
+use robacc_verify::model::Model;
+use robacc_verify::solve::sources::{certify_sources, SourceOptions, Sources};
+use robacc_verify::Real;
+use sph::{FDesign, FLeg, M3, V3};
+
+const TAU: f64 = 2.0 * std::f64::consts::PI;
+
+fn add(a: &V3, b: &V3, s: f64) -> V3 {
+    std::array::from_fn(|j| a[j] + s * b[j])
+}
+
+/// The float design of exact parameters (their estimates).
+fn float_design(p: &Srrr3Params) -> FDesign {
+    let f3 = |v: &[Real; 3]| v.map(|r| r.f);
+    FDesign {
+        frame: p.frame.each_ref().map(f3),
+        legs: p.legs.each_ref().map(|l| FLeg {
+            u: f3(&l.base_axis),
+            x: f3(&l.zero),
+            a1: l.proximal.f,
+            a2: l.distal.f,
+            v: f3(&l.platform_axis),
+            mode: f64::from(l.mode),
+        }),
+    }
+}
+
+/// The orthonormal frame of a leg's base axis: `û`, `x̂ = unit(x − (x·û)û)`, `ŷ = û × x̂`.
+fn base_frame(u: &V3, x: &V3) -> (V3, V3, V3) {
+    let u = sph::unit(u);
+    let x = sph::unit(&add(x, &u, -sph::dot(x, &u)));
+    let y = sph::cross(&u, &x);
+    (u, x, y)
+}
+
+/// The tangent directions of a platform axis (the module docs' rule): `e = (1, 0, 0)` unless
+/// `|v̂_x| > 0.9`, then `(0, 1, 0)`; `e1 = unit(e − (e·v̂)v̂)`, `e2 = v̂ × e1`.
+fn tangents(v: &V3) -> (V3, V3, V3) {
+    let v = sph::unit(v);
+    let e = if v[0].abs() > 0.9 {
+        [0.0, 1.0, 0.0]
+    } else {
+        [1.0, 0.0, 0.0]
+    };
+    let e1 = sph::unit(&add(&e, &v, -sph::dot(&e, &v)));
+    (v, e1, sph::cross(&v, &e1))
+}
+
+/// The design perturbed by `g` (per leg: base axis `(a, b)`, proximal, distal, platform axis
+/// `(a, b)`), as an independent float design: `u' = û + a x̂ + b ŷ`, the zero direction `x̂`
+/// (its component orthogonal to `u'` is used: the rule of the module docs), `α + Δ`,
+/// `v' = unit(v̂ + a e1 + b e2)`.
+fn perturbed(fd: &FDesign, g: &[f64]) -> FDesign {
+    let mut out = fd.clone();
+    for (i, l) in out.legs.iter_mut().enumerate() {
+        let gk = &g[6 * i..6 * i + 6];
+        let (u, x, y) = base_frame(&l.u, &l.x);
+        l.u = sph::unit(&add(&add(&u, &x, gk[0]), &y, gk[1]));
+        l.x = x;
+        l.a1 += gk[2];
+        l.a2 += gk[3];
+        let (v, e1, e2) = tangents(&l.v);
+        l.v = sph::unit(&add(&add(&v, &e1, gk[4]), &e2, gk[5]));
+    }
+    out
+}
+
+/// `F = [x̂_S ŷ_S ẑ_S]` (columns), the Gram–Schmidt rotation of the given frame.
+fn frame_rotation(fd: &FDesign) -> M3 {
+    let z = sph::unit(&fd.frame[2]);
+    let x = sph::unit(&add(&fd.frame[0], &z, -sph::dot(&fd.frame[0], &z)));
+    let y = sph::cross(&z, &x);
+    std::array::from_fn(|i| [x[i], y[i], z[i]])
+}
+
+/// The rotation of a Gibbs vector `d`: angle `2 atan |d|` about `d/|d|` (Rodrigues).
+fn gibbs_rotation(d: &V3) -> M3 {
+    let n = sph::dot(d, d).sqrt();
+    if n == 0.0 {
+        return sph::rodrigues(&[0.0; 3]);
+    }
+    let th = 2.0 * n.atan();
+    sph::rodrigues(&d.map(|x| x * th / n))
+}
+
+/// `w_i'(q_i0 + t_i)·(F R_S0 r v̂_i') − cos α2_i'` of the design perturbed by `g`, computed
+/// directly from the perturbed vectors.
+fn independent_residual(fd: &FDesign, rs0: &M3, q0: &V3, d: &V3, t: &V3, g: &[f64]) -> V3 {
+    let f = frame_rotation(fd);
+    let r1 = sph::mul(&sph::mul(&f, rs0), &gibbs_rotation(d));
+    std::array::from_fn(|i| {
+        let l = &fd.legs[i];
+        let gk = &g[6 * i..6 * i + 6];
+        let (u, x, y) = base_frame(&l.u, &l.x);
+        let u1 = sph::unit(&add(&add(&u, &x, gk[0]), &y, gk[1]));
+        let x1 = sph::unit(&add(&x, &u1, -sph::dot(&x, &u1)));
+        let y1 = sph::cross(&u1, &x1);
+        let (a1, a2) = (l.a1 + gk[2], l.a2 + gk[3]);
+        let q = q0[i] + t[i];
+        let w: V3 = std::array::from_fn(|j| {
+            a1.cos() * u1[j] + a1.sin() * (q.cos() * x1[j] + q.sin() * y1[j])
+        });
+        let (v, e1, e2) = tangents(&l.v);
+        let v1 = sph::unit(&add(&add(&v, &e1, gk[4]), &e2, gk[5]));
+        sph::dot(&w, &sph::mv(&r1, &v1)) - a2.cos()
+    })
+}
+
+/// A uniformly random unit vector.
+fn rand_unit(rng: &mut Rng) -> V3 {
+    loop {
+        let v: V3 = std::array::from_fn(|_| rng.range(-1.0, 1.0));
+        let n2 = sph::dot(&v, &v);
+        if n2 > 0.01 && n2 <= 1.0 {
+            return sph::unit(&v);
+        }
+    }
+}
+
+/// A random design with a reachable pose (as in `tests/spherical.rs`): random frame, axes,
+/// link angles in [40°, 140°]; each platform axis is built from a random joint value at the
+/// pose, the mode is the IK root that gives it.
+fn random_design(rng: &mut Rng) -> (Srrr3Params, [f64; 3]) {
+    let a = rand_unit(rng);
+    let th = rng.range(0.0, TAU);
+    let f = sph::rodrigues(&a.map(|x| x * th));
+    let frame: [V3; 3] = std::array::from_fn(|j| [f[0][j], f[1][j], f[2][j]]);
+    let pose = [
+        rng.range(0.0, TAU),
+        rng.range(0.0, 80f64.to_radians()),
+        rng.range(0.0, TAU),
+    ];
+    let rs = sph::tt(&pose);
+    let fr = sph::mul(&f, &rs);
+    let mut legs: Vec<FLeg> = Vec::new();
+    for _ in 0..3 {
+        let mut leg = FLeg {
+            u: rand_unit(rng),
+            x: rand_unit(rng),
+            a1: rng.range(40f64, 140.0).to_radians(),
+            a2: rng.range(40f64, 140.0).to_radians(),
+            v: [0.0, 0.0, 1.0],
+            mode: 1.0,
+        };
+        let qi = rng.range(-3.0, 3.0);
+        let one = |leg: &FLeg| FDesign {
+            frame,
+            legs: [leg.clone(), leg.clone(), leg.clone()],
+        };
+        let w = one(&leg).w(0, qi);
+        let n = sph::unit(&sph::cross(&w, &rand_unit(rng)));
+        let vb: V3 = std::array::from_fn(|j| leg.a2.cos() * w[j] + leg.a2.sin() * n[j]);
+        leg.v = sph::mv(&sph::tr(&fr), &vb);
+        let mut best = (f64::INFINITY, 1.0);
+        for s in [1.0, -1.0] {
+            leg.mode = s;
+            if let Some(q) = one(&leg).ik(&rs) {
+                let e = (q[0] - qi).rem_euclid(TAU);
+                let e = e.min(TAU - e);
+                if e < best.0 {
+                    best = (e, s);
+                }
+            }
+        }
+        leg.mode = best.1;
+        legs.push(leg);
+    }
+    let r3 = |v: &V3| v.map(Real::from_f64);
+    let params = Srrr3Params {
+        frame: frame.each_ref().map(r3),
+        legs: std::array::from_fn(|i| {
+            let l = &legs[i];
+            Srrr3Leg {
+                base_axis: r3(&l.u),
+                zero: r3(&l.x),
+                proximal: Real::from_f64(l.a1),
+                distal: Real::from_f64(l.a2),
+                platform_axis: r3(&l.v),
+                mode: l.mode as i8,
+            }
+        }),
+    };
+    (params, pose)
+}
+
+fn vec_of<const K: usize>(rng: &mut Rng, r: f64) -> [f64; K] {
+    std::array::from_fn(|_| rng.range(-r, r))
+}
+
+/// `residual_src::<f64>` equals the independent perturbed constraint within 1e-12, for the
+/// Agile Eye (two poses and modes; no platform axis with `|v̂_x| > 0.9`) and random designs
+/// (which cover both tangent rules); `g = 0` gives the nominal
+/// constraint (near zero at `d = t = 0`).
+#[test]
+fn residual_src_matches_the_independent_perturbed_constraint() {
+    let mut rng = Rng(0x5eed_0001);
+    let mut cases: Vec<(Srrr3Params, [Real; 3])> = vec![
+        (Srrr3Params::agile_eye(), [deg("30"), deg("20"), deg("60")]),
+        (
+            Srrr3Params::agile_eye_in_mode([1, -1, -1]),
+            [deg("-40"), deg("35"), deg("10")],
+        ),
+    ];
+    while cases.len() < 14 {
+        let (p, pose) = random_design(&mut rng);
+        cases.push((p, pose.map(Real::from_f64)));
+    }
+    let mut checked = 0;
+    let mut both_rules = [false; 2];
+    for (p, pose) in cases {
+        let Ok(m) = Srrr3::new(p.clone()) else {
+            continue;
+        };
+        let Ok(nom) = m.nominal::<f64>(&pose) else {
+            continue;
+        };
+        let fd = float_design(&p);
+        for l in &fd.legs {
+            both_rules[usize::from(sph::unit(&l.v)[0].abs() > 0.9)] = true;
+        }
+        let rs0: M3 = tt_rotation::<f64>(&pose);
+        let q0 = m.nominal_joints(&nom);
+        let z = independent_residual(&fd, &rs0, &q0, &[0.0; 3], &[0.0; 3], &[0.0; 18]);
+        assert!(z.iter().all(|v| v.abs() < 1e-13), "{z:?}");
+        for trial in 0..60 {
+            let scale = if trial < 30 { 1e-3 } else { 1e-5 };
+            let g: [f64; 18] = vec_of(&mut rng, scale);
+            let d: V3 = vec_of(&mut rng, scale);
+            let t: V3 = vec_of(&mut rng, scale);
+            let got = m.residual_src(&nom, &d, &t, &g);
+            let want = independent_residual(&fd, &rs0, &q0, &d, &t, &g);
+            for k in 0..3 {
+                assert!(
+                    (got[k] - want[k]).abs() < 1e-12,
+                    "leg {k}: {} vs {} (g = {g:?})",
+                    got[k],
+                    want[k]
+                );
+            }
+            // Each component alone (a wrong sign or axis in one component shows here).
+            for j in 0..18 {
+                let mut g1 = [0.0; 18];
+                g1[j] = g[j];
+                let got = m.residual_src(&nom, &[0.0; 3], &[0.0; 3], &g1);
+                let want = independent_residual(&fd, &rs0, &q0, &[0.0; 3], &[0.0; 3], &g1);
+                for k in 0..3 {
+                    assert!((got[k] - want[k]).abs() < 1e-13, "g[{j}], leg {k}");
+                }
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 10, "only {checked} designs checked");
+    assert!(both_rules[0], "no platform axis with |v_x| <= 0.9");
+    assert!(both_rules[1], "no platform axis with |v_x| > 0.9");
+}
+
+/// The working-mode condition of the perturbed design, `−s_i ∂G_i/∂q_i`, by central
+/// differences of the independent perturbed constraint.
+#[test]
+fn conditions_src_match_the_independent_joint_derivative() {
+    let mut rng = Rng(0x5eed_0002);
+    let mut checked = 0;
+    while checked < 6 {
+        let (p, pose) = random_design(&mut rng);
+        let pose = pose.map(Real::from_f64);
+        let Ok(m) = Srrr3::new(p.clone()) else {
+            continue;
+        };
+        let Ok(nom) = m.nominal::<f64>(&pose) else {
+            continue;
+        };
+        let fd = float_design(&p);
+        let rs0: M3 = tt_rotation::<f64>(&pose);
+        let q0 = m.nominal_joints(&nom);
+        for _ in 0..20 {
+            let g: [f64; 18] = vec_of(&mut rng, 1e-3);
+            let d: V3 = vec_of(&mut rng, 1e-3);
+            let t: V3 = vec_of(&mut rng, 1e-3);
+            let c = m.conditions_src(&nom, &d, &t, &g);
+            let h = 1e-6;
+            for k in 0..3 {
+                let (mut tp, mut tm) = (t, t);
+                tp[k] += h;
+                tm[k] -= h;
+                let gp = independent_residual(&fd, &rs0, &q0, &d, &tp, &g);
+                let gm = independent_residual(&fd, &rs0, &q0, &d, &tm, &g);
+                let want = -fd.legs[k].mode * (gp[k] - gm[k]) / (2.0 * h);
+                assert!((c[k] - want).abs() < 1e-8, "leg {k}: {} vs {want}", c[k]);
+            }
+        }
+        checked += 1;
+    }
+}
+
+/// Bounds over the actuator box × tolerances against dense independent samples: perturbed
+/// designs (tolerance box corners and interior points) at joints `q0 + t` (ε box corners and
+/// interior points), tilt and torsion by the independent forward kinematics.
+///
+/// On the branch that adds the tolerances, the solver does not yet bound tilt and torsion
+/// over geometric sources (`upper: None`, "not implemented"): the test then checks only the
+/// branch proof and that each missing bound says why. Once the solver's tilt/torsion support
+/// (being added on main) is merged, every bound has an `upper`, and this test is expected to
+/// exercise it: `upper ≥` every sample, `lower ≤ upper`.
+#[test]
+fn source_bounds_contain_independent_samples() {
+    let model = Srrr3::new(Srrr3Params::agile_eye()).unwrap();
+    let pose = [deg("30"), deg("20"), deg("60")];
+    let eps_r = Real::decimal("0.0001").unwrap();
+    let eps = [eps_r; 3];
+    let params = model.geometric_parameters();
+    // Tolerances: 2e-4 on the axis tilts, 1e-4 on the link angles; leg 3's distal exact.
+    let mut within = Vec::new();
+    for p in &params {
+        let w = if p.kind.ends_with("axis") {
+            "0.0002"
+        } else {
+            "0.0001"
+        };
+        for _ in p.components {
+            within.push(Real::decimal(w).unwrap());
+        }
+    }
+    within[6 * 2 + 3] = Real::from_f64(0.0);
+    let sources = Sources::new(&eps, &params, &within, &[], &[]);
+    let rep = certify_sources(&model, &pose, &sources, &SourceOptions::default()).unwrap();
+    assert!(rep.branch.is_ok(), "{:?}", rep.branch);
+    assert_eq!(rep.bounds.len(), 2);
+
+    // Dense independent samples.
+    let fd = float_design(model.params());
+    let rs0 = sph::tt(&pose.map(|r| r.f));
+    let q0 = fd.ik(&rs0).expect("reachable");
+    let e = eps_r.iv.inf();
+    let wg: Vec<f64> = within.iter().map(|r| r.iv.inf()).collect();
+    let mut rng = Rng(0x5eed_0003);
+    let mut max = [0.0f64; 2];
+    for s in 0..3000 {
+        let corner = s % 3 != 2;
+        let pick = |rng: &mut Rng, r: f64| {
+            if corner {
+                if rng.unit() < 0.5 {
+                    -r
+                } else {
+                    r
+                }
+            } else {
+                rng.range(-r, r)
+            }
+        };
+        let g: Vec<f64> = wg.iter().map(|&r| pick(&mut rng, r)).collect();
+        let t: V3 = std::array::from_fn(|_| pick(&mut rng, e));
+        let pd = perturbed(&fd, &g);
+        let m = pd
+            .measures(&q0, &rs0, &t)
+            .expect("forward kinematics converges");
+        for k in 0..2 {
+            max[k] = max[k].max(m[k]);
+        }
+    }
+    // The samples see the tolerances: well above the actuator errors alone.
+    assert!(max[0] > 2.0 * e, "{max:?}");
+    for (k, b) in rep.bounds.iter().enumerate() {
+        match b.upper {
+            Some(up) => {
+                assert!(
+                    up >= max[k] * (1.0 - 1e-9),
+                    "{}: upper {up:e} below sample {:e}",
+                    b.measure.key(),
+                    max[k]
+                );
+                if let Some(lo) = b.lower {
+                    assert!(lo <= up, "{}: lower {lo:e} > upper {up:e}", b.measure.key());
+                }
+            }
+            None => {
+                // Expected on this branch until the solver's tilt/torsion support is merged.
+                assert!(
+                    b.reason.is_some(),
+                    "{}: no upper and no reason",
+                    b.measure.key()
+                );
+            }
+        }
+    }
+}
