@@ -20,6 +20,7 @@ use robacc_verify::model::rotation::tt_rotation;
 use robacc_verify::model::srrr3::Srrr3;
 use robacc_verify::model::srrr3_params::{Srrr3Leg, Srrr3Params};
 use robacc_verify::model::Model;
+use robacc_verify::solve::bnb::Status;
 use robacc_verify::solve::sources::{certify_sources, SourceOptions, Sources};
 use robacc_verify::Real;
 use sph::{FDesign, FLeg, M3, V3};
@@ -379,29 +380,31 @@ fn source_bounds_contain_independent_samples() {
             max[k] = max[k].max(m[k]);
         }
     }
-    // The samples see the tolerances: well above the actuator errors alone.
+    // The samples see the tolerances: well above the actuator errors alone. The bounds are
+    // certified (tilt: ‖(g1, g2)‖ in the solver; torsion: |g3|).
     assert!(max[0] > 2.0 * e, "{max:?}");
     for (k, b) in rep.bounds.iter().enumerate() {
-        match b.upper {
-            Some(up) => {
-                assert!(
-                    up >= max[k] * (1.0 - 1e-9),
-                    "{}: upper {up:e} below sample {:e}",
-                    b.measure.key(),
-                    max[k]
-                );
-                if let Some(lo) = b.lower {
-                    assert!(lo <= up, "{}: lower {lo:e} > upper {up:e}", b.measure.key());
-                }
-            }
-            None => {
-                // Expected on this branch until the solver's tilt/torsion support is merged.
-                assert!(
-                    b.reason.is_some(),
-                    "{}: no upper and no reason",
-                    b.measure.key()
-                );
-            }
-        }
+        let key = b.measure.key();
+        assert_eq!(b.status, Status::Certified, "{key}: {:?}", b.reason);
+        let (lo, up) = (b.lower.unwrap(), b.upper.unwrap());
+        assert!(
+            up >= max[k] * (1.0 - 1e-9),
+            "{key}: upper {up:e} below sample {:e}",
+            max[k]
+        );
+        assert!(lo <= up && up - lo <= 1e-3 * up, "{key}: [{lo:e}, {up:e}]");
+        // The witness `e = (t, g)`, independently: it attains the lower bound.
+        let w = b.witness.as_ref().unwrap();
+        let t: V3 = [w[0], w[1], w[2]];
+        assert!(t.iter().all(|x| x.abs() <= e), "{key}: {t:?}");
+        assert!(
+            w[3..].iter().zip(&wg).all(|(x, r)| x.abs() <= *r),
+            "{key}: {w:?}"
+        );
+        let at = perturbed(&fd, &w[3..]).measures(&q0, &rs0, &t).unwrap()[k];
+        assert!(
+            at >= lo * (1.0 - 1e-9) && at <= up,
+            "{key}: the witness gives {at:e}, bounds [{lo:e}, {up:e}]"
+        );
     }
 }

@@ -492,7 +492,16 @@ fn bad_tolerances_are_clear_errors() {
     let e =
         err_of("robot = \"agile-eye\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n");
     assert!(
-        e.contains("not supported for the spherical-3rrr family"),
+        e.contains("unknown parameter \"base\"")
+            && e.contains("(base_axis, distal, platform_axis, proximal)"),
+        "{e}"
+    );
+    let e =
+        err_of("robot = \"agile-eye\"\n[[clearance]]\njoint = \"platform\"\nradius = \"5um\"\n");
+    assert!(
+        e.starts_with(
+            "line 2, column 1: clearance: the spherical-3rrr family has no joints with a clearance"
+        ),
         "{e}"
     );
 }
@@ -960,8 +969,8 @@ fn command_line_map_over_all_sources() {
         &["--method", "corners", "--no-tolerances"],
     );
     assert_eq!(code, 0, "{err}");
-    // A spherical design with tolerances or clearances: refused (exit 2), not mapped without
-    // them.
+    // A spherical design with clearances: refused (exit 2; the family has none), not mapped
+    // without them; with tolerances, mapped over them.
     let sph = dir.join("agile-eye-tol.toml");
     std::fs::write(
         &sph,
@@ -984,10 +993,34 @@ fn command_line_map_over_all_sources() {
     assert_eq!(code, 2, "{err}");
     assert!(stdout.is_empty());
     assert!(
-        err.contains("--robot") && err.contains("not supported for the spherical-3rrr family"),
+        err.contains("--robot")
+            && err.contains("the spherical-3rrr family has no joints with a clearance"),
         "{err}"
     );
     assert!(!dir.join("sph").exists());
+    std::fs::write(
+        &sph,
+        "robot = \"agile-eye\"\n[[tolerance]]\nparameter = \"base_axis\"\nwithin = \"0.01deg\"\n",
+    )
+    .unwrap();
+    let (code, stdout, err) = run_cli(&[
+        "map",
+        "--robot",
+        sph.to_str().unwrap(),
+        "--sigma",
+        "0deg",
+        "--theta-max",
+        "30deg",
+        "--grid",
+        "3",
+        "--out",
+        &out("sph"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.starts_with("all error sources: actuators, 6 tolerances"),
+        "{stdout}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

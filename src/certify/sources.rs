@@ -324,7 +324,7 @@ impl Robot {
             Kinematics::Prr3(m) => sources_of(m, eps, tol),
             Kinematics::Rrr3(m) => sources_of(m, eps, tol),
             Kinematics::GoughStewart(m) => sources_of(m, eps, tol),
-            Kinematics::Srrr3(_) => return None,
+            Kinematics::Srrr3(m) => sources_of(m, eps, tol),
         })
     }
 
@@ -337,7 +337,7 @@ impl Robot {
             Kinematics::Prr3(m) => named_of(m, sources),
             Kinematics::Rrr3(m) => named_of(m, sources),
             Kinematics::GoughStewart(m) => named_of(m, sources),
-            Kinematics::Srrr3(_) => return None,
+            Kinematics::Srrr3(m) => named_of(m, sources),
         })
     }
 
@@ -388,10 +388,7 @@ impl Robot {
             Kinematics::Prr3(m) => run!(m, 3),
             Kinematics::Rrr3(m) => run!(m, 3),
             Kinematics::GoughStewart(m) => run!(m, 6),
-            Kinematics::Srrr3(_) => Err(SourcesError::Invalid(format!(
-                "tolerances and clearances are not supported for the {} family yet",
-                self.family()
-            ))),
+            Kinematics::Srrr3(m) => run!(m, 3),
         }
     }
 }

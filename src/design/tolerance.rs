@@ -57,7 +57,9 @@ pub fn source_lists(g: &Geometry) -> (Vec<GeoParam>, Vec<ClearanceJoint>) {
             crate::model::gough_stewart::parameters(),
             crate::model::gough_stewart::clearance_joints(),
         ),
-        Geometry::Spherical3rrr(_) => (Vec::new(), Vec::new()),
+        Geometry::Spherical3rrr(p) => crate::model::srrr3::Srrr3::new(p.clone())
+            .map(|m| (m.geometric_parameters(), m.clearance_joints()))
+            .unwrap_or_default(),
     }
 }
 
@@ -107,7 +109,7 @@ pub(super) fn parse(
             key,
             DesignErrorKind::Requirement(format!(
                 "tolerances and clearances are not supported for the {} family yet (supported: \
-                 3rpr, 3rpr-prismatic, 3prr, 3rrr, gough-stewart)",
+                 3rpr, 3rpr-prismatic, 3prr, 3rrr, spherical-3rrr, gough-stewart)",
                 family.name()
             )),
         );
@@ -226,6 +228,18 @@ pub(super) fn parse(
     }
     // Clearances.
     let mut clear_m = Vec::new();
+    if let (Some(node), true) = (clear, joints.is_empty()) {
+        return fail(
+            &node.span,
+            "clearance",
+            DesignErrorKind::Requirement(format!(
+                "the {} family has no joints with a clearance (its joint axes all pass through \
+                 the centre of rotation; a displaced joint is not modelled): give its \
+                 tolerances only",
+                family.name()
+            )),
+        );
+    }
     if let Some(node) = clear {
         let V::Array(tables) = &node.v else {
             return expected(node, "clearance", "[[clearance]] tables");
