@@ -108,6 +108,7 @@ fn main() {
             },
             measures: None,
             threshold: None,
+            sources: None,
         };
         let t0 = Instant::now();
         let rep = certify_worst(&robot, &spec).expect("study");

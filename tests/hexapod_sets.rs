@@ -40,6 +40,7 @@ fn spec(set: PoseSet, gap: f64, cells: usize) -> WorstSpec {
         },
         measures: None,
         threshold: None,
+        sources: None,
     }
 }
 

@@ -124,6 +124,7 @@ fn study(robot: &Robot, set: PoseSet, gap: f64, cells: usize) -> WorstReport {
         },
         measures: None,
         threshold: None,
+        sources: None,
     };
     certify_worst(robot, &spec).expect("a study")
 }

@@ -670,33 +670,74 @@ fn command_line_pose_tolerance_and_errors() {
     let (code, _, err) = run_cli(&["tolerance", file, "--ratio", "1,0,1"]);
     assert_eq!(code, 2);
     assert!(err.contains("--ratio"), "{err}");
-    // A region requirement with tolerances is refused, not decided without them.
+    // A region requirement with tolerances is decided over them (`check`); `tolerance`
+    // takes `poses` targets only.
     let region = dir.join("region.toml");
     std::fs::write(
         &region,
         "robot = \"3rpr\"\n[[tolerance]]\nparameter = \"base\"\nwithin = \"5um\"\n\
          [[requirement]]\nname = \"r\"\nmeasure = \"position\"\nmax = \"1mm\"\n\
+         region = \"disk:10mm\"\nphi = \"0deg\"\n\
+         [[requirement]]\nname = \"tight\"\nmeasure = \"position\"\nmax = \"10um\"\n\
          region = \"disk:10mm\"\nphi = \"0deg\"\n",
     )
     .unwrap();
-    let (code, _, err) = run_cli(&["check", region.to_str().unwrap()]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("`poses` targets only"), "{err}");
+    let (code, out, err) = run_cli(&["check", region.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        out.contains("PASSED     r ") && out.contains("VIOLATED   tight "),
+        "{out}"
+    );
     let (code, _, err) = run_cli(&["tolerance", region.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
-    // `region` and `path` refuse a design with tolerances (an actuator-only bound would not
-    // be its accuracy).
+    assert!(err.contains("only `poses` targets"), "{err}");
+    // `region` and `path` over every source, or the actuators alone with --no-tolerances.
     for args in [
-        vec!["region", "--robot", file, "--region", "disk:10mm"],
-        vec!["path", "--robot", file, "--line", "0,0,0..10mm,0,0"],
+        vec![
+            "region",
+            "--robot",
+            file,
+            "--region",
+            "disk:10mm",
+            "--gap",
+            "1e-2",
+        ],
+        vec![
+            "path",
+            "--robot",
+            file,
+            "--line",
+            "0,0,0..10mm,0,0",
+            "--gap",
+            "1e-3",
+        ],
     ] {
-        let (code, out, err) = run_cli(&args);
-        assert_eq!(code, 2, "{args:?}: {err}");
-        assert!(out.is_empty());
-        assert!(
-            err.contains("--robot") && err.contains("[[tolerance]]"),
-            "{err}"
+        let json = |extra: &[&str]| -> serde_json::Value {
+            let mut a = args.clone();
+            a.extend_from_slice(&["--format", "json", "--max-time", "20s"]);
+            a.extend_from_slice(extra);
+            let (code, out, err) = run_cli(&a);
+            assert!(code == 0 || code == 3, "{a:?}: {err}");
+            serde_json::from_str(&out).unwrap()
+        };
+        let all = json(&[]);
+        let alone = json(&["--no-tolerances"]);
+        let n = all["sources"]["tolerances"].as_array().unwrap().len();
+        assert_eq!(n, 12, "{all}");
+        assert_eq!(all["sources"]["clearances"].as_array().unwrap().len(), 3);
+        assert!(alone["sources"].is_null());
+        let w = &all["measures"]["position"]["witness"];
+        assert_eq!(
+            w["sources"]["parameters"].as_array().unwrap().len(),
+            6,
+            "{w}"
         );
+        assert!(alone["measures"]["position"]["witness"]["sources"].is_null());
+        // The sources add to the error: the lower bound over all of them is above the
+        // actuators' upper bound.
+        let lo_all = all["measures"]["position"]["lower"].as_f64().unwrap();
+        let up_alone = alone["measures"]["position"]["upper"].as_f64().unwrap();
+        assert!(lo_all > up_alone, "{args:?}: {lo_all} vs {up_alone}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -1137,4 +1178,161 @@ fn map_over_all_sources_every_planar_family() {
             }
         }
     }
+}
+
+/// Region and path studies over every source: each upper bound is at least the independent
+/// error (perturbed float kinematics) at random nominal poses of the set × random points of
+/// the sources, and the witness (a pose of the set and a point of the sources) attains the
+/// lower bound independently.
+#[test]
+fn region_and_path_over_all_sources_contain_samples() {
+    use robacc_verify::certify::robots::Robot;
+    use robacc_verify::sets::{PoseSet, Region};
+    use robacc_verify::solve::bnb::Options;
+    use robacc_verify::study::worst::{certify_worst, WorstSpec};
+    let text = std::fs::read_to_string(example("3rpr-tolerances.toml")).unwrap();
+    let design = Design::from_toml_str(&text).unwrap();
+    let robot = Robot::from_design(design.clone()).unwrap();
+    let eps = robot.default_eps();
+    let sources = robot.sources(&eps, None).unwrap();
+    let planar = planar_of(&design);
+    let inner: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let deg = |x: &str| d(x).scaled(Real::deg());
+    let path = [
+        [d("0.05"), d("-0.03"), deg("10")],
+        [d("0.06"), d("-0.02"), deg("12")],
+    ];
+    let sets = [
+        (
+            PoseSet::Path {
+                vertices: path.iter().map(|v| v.to_vec()).collect(),
+            },
+            1e-3,
+        ),
+        (
+            PoseSet::Planar {
+                region: Region::parse("box:0.04,0.05,-0.03,-0.02").unwrap(),
+                phi: [deg("10"), deg("11")],
+            },
+            3e-2,
+        ),
+    ];
+    let mut rng = Rng(0x7017_2026);
+    for (set, gap) in sets {
+        let spec = WorstSpec {
+            set: set.clone(),
+            eps: eps.clone(),
+            gap,
+            options: Options {
+                max_boxes: 3000,
+                max_time: std::time::Duration::from_secs(60),
+                ..Options::default()
+            },
+            measures: None,
+            threshold: None,
+            sources: Some(sources.clone()),
+        };
+        let rep = certify_worst(&robot, &spec).unwrap();
+        assert!(rep.failed.is_empty(), "{:?}", rep.failed);
+        let mut max = [0.0f64; 2];
+        for _ in 0..60 {
+            let u = rng.unit();
+            let p0: [f64; 3] = match &set {
+                PoseSet::Path { .. } => {
+                    std::array::from_fn(|k| path[0][k].f + u * (path[1][k].f - path[0][k].f))
+                }
+                _ => [
+                    0.04 + 0.01 * u,
+                    rng.range(-0.03, -0.02),
+                    rng.range(10f64.to_radians(), 11f64.to_radians()),
+                ],
+            };
+            let q0 = planar.ik(&p0).unwrap();
+            for _ in 0..40 {
+                let e = sample(&mut rng, &sources, &inner);
+                let v = errors(&planar, &p0, &q0, &e).unwrap();
+                for m in 0..2 {
+                    max[m] = max[m].max(v[m]);
+                }
+            }
+        }
+        for (m, wm) in rep.measures.iter().enumerate() {
+            let up = wm.upper.unwrap();
+            assert!(
+                max[m] <= up,
+                "{} {}: sampled {} > upper {up}",
+                wm.key,
+                m,
+                max[m]
+            );
+            let w = wm.witness.as_ref().unwrap();
+            let e = w.sources.as_ref().expect("the whole point of the sources");
+            assert_eq!(e.len(), sources.radius.len());
+            assert_eq!(&e[..3], &w.offsets[..]);
+            let p0: [f64; 3] = std::array::from_fn(|k| w.pose[k]);
+            let q0 = planar.ik(&p0).unwrap();
+            let at = errors(&planar, &p0, &q0, e).unwrap()[m];
+            let lo = wm.lower.unwrap();
+            assert!(
+                (at - lo).abs() <= 1e-9 * lo && at <= up,
+                "{}: the witness gives {at}, bounds [{lo}, {up}]",
+                wm.key
+            );
+            assert!(up - lo <= gap * up * 1.5 || wm.status != Status::Certified);
+        }
+    }
+}
+
+/// The wide-pose argument over every source: a certificate with a cell of nominal poses as
+/// its interval pose bounds the error at every pose of the cell, here at the cell's corners
+/// at their own worst points of the sources (the witnesses of point certificates there,
+/// re-evaluated independently). Fails if the cell is replaced by its midpoint.
+#[test]
+fn a_cell_of_poses_bounds_every_pose_over_all_sources() {
+    use robacc_verify::arith::interval::Interval;
+    use robacc_verify::certify::robots::Robot;
+    let text = std::fs::read_to_string(example("3rpr-tolerances.toml")).unwrap();
+    let design = Design::from_toml_str(&text).unwrap();
+    let robot = Robot::from_design(design.clone()).unwrap();
+    let sources = robot.sources(&robot.default_eps(), None).unwrap();
+    let planar = planar_of(&design);
+    let opts = SourceOptions::default();
+    let (lo, hi) = (
+        [0.045, -0.035, 9f64.to_radians()],
+        [0.055, -0.025, 11f64.to_radians()],
+    );
+    let cell: Vec<Real> = (0..3)
+        .map(|k| {
+            let iv = Interval::new(lo[k], hi[k]).unwrap();
+            Real { iv, f: iv.mid() }
+        })
+        .collect();
+    let rep = robot.certify_sources(&cell, &sources, &opts).unwrap();
+    assert!(rep.branch_proved, "{:?}", rep.branch_reason);
+    for mask in 0..8 {
+        let p0: [f64; 3] = std::array::from_fn(|k| if mask >> k & 1 == 1 { hi[k] } else { lo[k] });
+        let pose: Vec<Real> = p0.iter().map(|&x| Real::from_f64(x)).collect();
+        let at = robot.certify_sources(&pose, &sources, &opts).unwrap();
+        let q0 = planar.ik(&p0).unwrap();
+        for (m, key) in ["position", "orientation"].iter().enumerate() {
+            let w = at.measure(key).unwrap().witness.as_ref().unwrap();
+            let e: Vec<f64> = w.joints.iter().copied().chain(witness_params(w)).collect();
+            let v = errors(&planar, &p0, &q0, &e).unwrap()[m];
+            let up = rep.measure(key).unwrap().upper.unwrap();
+            assert!(
+                v <= up,
+                "corner {mask} {key}: {v} above the cell's upper {up}"
+            );
+        }
+    }
+}
+
+/// The perturbations of a witness in the model's layout (every parameter toleranced: the
+/// components in order, then the clearances).
+fn witness_params(w: &robacc_verify::certify::sources::SourcesWitness) -> Vec<f64> {
+    w.parameters
+        .iter()
+        .chain(&w.clearances)
+        .flat_map(|(_, v)| v.iter().copied())
+        .collect()
 }

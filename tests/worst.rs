@@ -648,6 +648,7 @@ fn spec(set: PoseSet, robot: &Robot, gap: f64, cells: usize) -> WorstSpec {
         },
         measures: None,
         threshold: None,
+        sources: None,
     }
 }
 

@@ -206,6 +206,38 @@ fn named_of<M: Model<N>, const N: usize>(model: &M, sources: &Sources) -> NamedS
     }
 }
 
+/// The point `w = (t, g)` of a model's sources by name: the joints, each toleranced
+/// parameter, each joint with a clearance.
+fn witness_of<M: Model<N>, const N: usize>(
+    model: &M,
+    sources: &Sources,
+    w: &[f64],
+) -> SourcesWitness {
+    let mut parameters = Vec::new();
+    let mut k = N;
+    let radius = |i: usize| sources.radius.get(i).map_or(0.0, |r| r.f);
+    let part = |a: usize, n: usize| w.get(a..a + n).map_or_else(Vec::new, <[f64]>::to_vec);
+    for p in model.geometric_parameters() {
+        let n = p.components.len();
+        if (k..k + n).any(|i| radius(i) > 0.0) {
+            parameters.push((p.name.clone(), part(k, n)));
+        }
+        k += n;
+    }
+    let mut clearances = Vec::new();
+    for j in model.clearance_joints() {
+        if radius(k) > 0.0 {
+            clearances.push((j.name.clone(), part(k, j.dim)));
+        }
+        k += j.dim;
+    }
+    SourcesWitness {
+        joints: part(0, N.min(w.len())),
+        parameters,
+        clearances,
+    }
+}
+
 fn report_of<M: Model<N>, const N: usize>(
     model: &M,
     robot: &str,
@@ -215,8 +247,6 @@ fn report_of<M: Model<N>, const N: usize>(
     opts: &SourceOptions,
     start: Instant,
 ) -> SourcesReport {
-    let params = model.geometric_parameters();
-    let joints = model.clearance_joints();
     let named = named_of(model, sources);
     let tolerances: Vec<(String, f64)> = named
         .tolerances
@@ -233,29 +263,7 @@ fn report_of<M: Model<N>, const N: usize>(
         .bounds
         .iter()
         .map(|b| {
-            let witness = b.witness.as_ref().map(|w| {
-                let mut parameters = Vec::new();
-                let mut k = N;
-                for p in &params {
-                    let v: Vec<f64> = w[k..k + p.components.len()].to_vec();
-                    if (k..k + p.components.len()).any(|i| sources.radius[i].f > 0.0) {
-                        parameters.push((p.name.clone(), v));
-                    }
-                    k += p.components.len();
-                }
-                let mut cl = Vec::new();
-                for j in &joints {
-                    if sources.radius[k].f > 0.0 {
-                        cl.push((j.name.clone(), w[k..k + j.dim].to_vec()));
-                    }
-                    k += j.dim;
-                }
-                SourcesWitness {
-                    joints: w[..N].to_vec(),
-                    parameters,
-                    clearances: cl,
-                }
-            });
+            let witness = b.witness.as_ref().map(|w| witness_of(model, sources, w));
             let breakdown = b.first_order.is_finite().then(|| {
                 let fo = to_measure(&b.measure, b.first_order);
                 Breakdown {
@@ -338,6 +346,19 @@ impl Robot {
             Kinematics::Rrr3(m) => named_of(m, sources),
             Kinematics::GoughStewart(m) => named_of(m, sources),
             Kinematics::Srrr3(m) => named_of(m, sources),
+        })
+    }
+
+    /// A point `w = (t, g)` of `sources` by name (`None` for the families without tolerance
+    /// support), as in a certificate's witness.
+    pub fn sources_witness(&self, sources: &Sources, w: &[f64]) -> Option<SourcesWitness> {
+        Some(match self.kinematics() {
+            Kinematics::Rpr3(m) => witness_of(m, sources, w),
+            Kinematics::Rpr3Prismatic(m) => witness_of(m, sources, w),
+            Kinematics::Prr3(m) => witness_of(m, sources, w),
+            Kinematics::Rrr3(m) => witness_of(m, sources, w),
+            Kinematics::GoughStewart(m) => witness_of(m, sources, w),
+            Kinematics::Srrr3(m) => witness_of(m, sources, w),
         })
     }
 

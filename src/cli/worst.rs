@@ -78,6 +78,10 @@ pub struct Common {
     #[arg(long, value_name = "KEYS")]
     measures: Option<String>,
 
+    /// Ignore the design's [[tolerance]] and [[clearance]] tables: the actuator errors only.
+    #[arg(long = "no-tolerances")]
+    no_tolerances: bool,
+
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -151,8 +155,7 @@ fn set_arg(e: &SetError) -> &'static str {
     "--region"
 }
 
-/// The robot, a built-in name or a design file (one with tolerances is refused, naming
-/// `--robot`).
+/// The robot, a built-in name or a design file.
 fn robot_of(c: &Common) -> Result<Robot, InputError> {
     let robot = Robot::resolve(c.robot.trim(), c.working_mode.as_deref()).map_err(|e| {
         let arg = match e {
@@ -161,15 +164,6 @@ fn robot_of(c: &Common) -> Result<Robot, InputError> {
         };
         InputError::new(arg, e)
     })?;
-    if robot.has_tolerances() {
-        // A study without them would not be the design's accuracy: refuse rather than ignore.
-        return Err(InputError::new(
-            "--robot",
-            "the design's [[tolerance]] and [[clearance]] tables are not supported by `region` \
-             and `path` yet (use `pose` or `check` with a list of poses, or a copy of the file \
-             without them for the actuator errors alone)",
-        ));
-    }
     Ok(robot)
 }
 
@@ -183,6 +177,17 @@ fn spec_of(c: &Common, robot: &Robot, set: PoseSet) -> Result<WorstSpec, InputEr
     })?;
     let max_boxes = parse_count(&c.max_cells, "--max-cells", usize::MAX)?;
     let max_time = parse_duration(&c.max_time)?;
+    // With the design's tolerances and clearances: over every source.
+    let sources = if robot.has_tolerances() && !c.no_tolerances {
+        Some(robot.sources(&eps, None).ok_or_else(|| {
+            InputError::new(
+                "--robot",
+                "tolerances and clearances are not supported for this family",
+            )
+        })?)
+    } else {
+        None
+    };
     Ok(WorstSpec {
         set,
         eps,
@@ -197,6 +202,7 @@ fn spec_of(c: &Common, robot: &Robot, set: PoseSet) -> Result<WorstSpec, InputEr
             .as_ref()
             .map(|t| t.split(',').map(|k| k.trim().to_string()).collect()),
         threshold: None,
+        sources,
     })
 }
 

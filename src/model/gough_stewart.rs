@@ -107,9 +107,12 @@ pub struct GoughStewartNominal<B> {
     r0f: [[f64; 3]; 3],
 }
 
+/// The platform joints in tool coordinates and `Tᵀ`.
+type ToolPoints<B> = ([[B; 3]; 6], [[B; 3]; 3]);
+
 /// The tool-frame platform points and `Tᵀ` in one number type (`None`: the axis has length
 /// zero, or the helper direction is not certainly independent of it).
-fn tool_points<B: Base>(p: &GoughStewartParams) -> Option<([[B; 3]; 6], [[B; 3]; 3])> {
+fn tool_points<B: Base>(p: &GoughStewartParams) -> Option<ToolPoints<B>> {
     let a = p.tool_axis.map(B::real);
     let c = p.tool.map(B::real);
     let exact_z = p.tool_axis[0].iv == Interval::ZERO

@@ -113,10 +113,13 @@ fn enclosure_json(labels: &[&str], p: &[Real]) -> Value {
 ///          "sigma"} | {"kind": "spatial", "position": {"x": [a, b], "y", "z"},
 ///          "orientation": {"kind": "fixed", "phi", "theta", "sigma"} | {"kind": "cap",
 ///          "theta_max", "phi", "sigma"}} | {"kind": "path", "vertices": [{"x": .., ..}, ..]},
-///   "eps": [..], "gap": 1e-4, "status": "certified" | "budget_exhausted" | "not_certified",
+///   "eps": [..], "sources": {"tolerances": [{"name", "value", "unit"}], "clearances": [..]}
+///   | null (the design's tolerances and clearances, when the study is over them),
+///   "gap": 1e-4, "status": "certified" | "budget_exhausted" | "not_certified",
 ///   "measures": {"<key>": {"unit", "lower", "upper", "gap", "rel_gap", "status", "reason",
 ///       "witness": {"pose": {"x": ..}, "pose_enclosure": {"x": [lo, hi], ..},
-///                   "offset": [..], "value",
+///                   "offset": [..], "sources": {"joints", "parameters", "clearances"}
+///                   | null (with tolerances: the whole point of the sources), "value",
 ///                   "along": {"segment", "fraction"} | null} | null}},
 ///   "failed": [{"extent": {"x": [lo, hi], ..}, "along": {"segment", "fraction": [f0, f1]}
 ///               | null, "reason"}],
@@ -148,10 +151,15 @@ pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
             _ => (None, None),
         };
         let witness = m.witness.as_ref().map(|w| {
+            let sources = match (&spec.sources, &w.sources) {
+                (Some(s), Some(e)) => robot.sources_witness(s, e),
+                _ => None,
+            };
             json!({
                 "pose": pose_json(&labels, &w.pose),
                 "pose_enclosure": enclosure_json(&labels, &w.exact),
                 "offset": w.offsets,
+                "sources": sources,
                 "value": w.value,
                 "along": w.along.as_ref().map(|a| json!({
                     "segment": a.segment, "fraction": a.fraction,
@@ -197,6 +205,7 @@ pub fn json(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> Value {
         "units": {"pose": pose_units, "joints": joints, "measures": munits},
         "set": set_json(robot, &spec.set),
         "eps": spec.eps.iter().map(|e| e.f).collect::<Vec<f64>>(),
+        "sources": spec.sources.as_ref().and_then(|s| robot.named_sources(s)),
         "gap": spec.gap,
         "status": overall_status(r),
         "measures": measures,
@@ -343,7 +352,16 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
             }
         })
         .collect();
-    out.push_str(&format!("eps: {}\n\n", ej.join(", ")));
+    out.push_str(&format!("eps: {}\n", ej.join(", ")));
+    if let Some(n) = spec.sources.as_ref().and_then(|s| robot.named_sources(s)) {
+        out.push_str(&format!(
+            "all error sources: actuators, {} tolerances, {} clearances (--no-tolerances: \
+             actuators alone)\n",
+            n.tolerances.len(),
+            n.clearances.len()
+        ));
+    }
+    out.push('\n');
     out.push_str(&format!(
         "{:<12} {:<18} {:<18} {:<10} {}\n",
         "measure", "lower", "upper", "rel gap", "status"
@@ -387,9 +405,14 @@ pub fn table(robot: &Robot, spec: &WorstSpec, r: &WorstReport) -> String {
                 .zip(&spec.eps)
                 .map(|(t, e)| format_sig(t / e.f, 4, Round::Nearest))
                 .collect();
+            let more = if w.sources.is_some() {
+                "; perturbations in the JSON"
+            } else {
+                ""
+            };
             out.push_str(&wrap(
                 &format!(
-                    "worst {}: at {}{along}; joint offsets ({}) eps",
+                    "worst {}: at {}{along}; joint offsets ({}) eps{more}",
                     m.key,
                     p.join(", "),
                     t.join(", ")

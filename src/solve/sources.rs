@@ -731,11 +731,15 @@ impl Linear {
         let tau = std::f64::consts::TAU;
         let mut best = f64::NEG_INFINITY;
         let mut best_u = [1.0, 0.0];
+        // The width of the enclosures of `h` (the offset `a` is an interval): an excess that
+        // no refinement of the directions removes, so the search stops within it.
+        let mut slack = 0.0f64;
         let mut hs: Vec<(f64, [f64; 2], f64)> = Vec::with_capacity(m0);
         for j in 0..m0 {
             let th = tau * j as f64 / m0 as f64;
             let u = pt(th);
             let v = hu(u);
+            slack = slack.max(v.wid());
             // A lower value of the maximum: h(u)/‖u‖ at a point.
             let n = (Interval::point(u[0]).sqr() + Interval::point(u[1]).sqr()).sqrt();
             let lo = (v / n).inf();
@@ -758,6 +762,7 @@ impl Linear {
                 (bound(u0, u1, h0, h1), t0, t1, u0, u1, h0, h1)
             })
             .collect();
+        let mut frozen = f64::NEG_INFINITY;
         for _ in 0..2000 {
             let (ix, arc) = live
                 .iter()
@@ -765,16 +770,23 @@ impl Linear {
                 .max_by(|x, y| x.1 .0.total_cmp(&y.1 .0))
                 .map(|(i, a)| (i, *a))
                 .expect("non-empty");
-            if arc.0 - best <= tol * best.abs().max(1e-300) || !arc.0.is_finite() {
+            if arc.0 - best <= tol * best.abs().max(1e-300) + slack || !arc.0.is_finite() {
                 break;
             }
             let (_, t0, t1, u0, u1, h0, h1) = arc;
             let tm = 0.5 * (t0 + t1);
             if !(tm > t0 && tm < t1) {
-                break;
+                // Not to be halved any more: its bound stays in the result.
+                frozen = frozen.max(arc.0);
+                live.swap_remove(ix);
+                if live.is_empty() {
+                    break;
+                }
+                continue;
             }
             let um = pt(tm);
             let v = hu(um);
+            slack = slack.max(v.wid());
             let n = (Interval::point(um[0]).sqr() + Interval::point(um[1]).sqr()).sqrt();
             let lo = (v / n).inf();
             if lo > best {
@@ -795,7 +807,7 @@ impl Linear {
                 break;
             }
         }
-        let up = live.iter().map(|l| l.0).fold(best, f64::max);
+        let up = live.iter().map(|l| l.0).fold(best.max(frozen), f64::max);
         (
             up,
             [best_u[0], best_u[1], 0.0],
@@ -806,7 +818,7 @@ impl Linear {
     /// The bound of `h` over the directions of a square of a cube face (see
     /// [`Linear::max3`]): the upper bound, the square's normalised centre `c` (`‖c‖ ≤ 1`) and
     /// a lower value of the maximum, `h(c)/‖c‖`.
-    fn square(&self, a: [Interval; 3], q: &Square) -> (f64, [f64; 3], f64) {
+    fn square(&self, a: [Interval; 3], q: &Square) -> (f64, [f64; 3], f64, f64) {
         let (ax, sg, [s0, s1, t0, t1]) = *q;
         let cf = cube_point(ax, sg, 0.5 * (s0 + s1), 0.5 * (t0 + t1));
         let n = cf.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -821,7 +833,9 @@ impl Linear {
         while !(norm(&c).sup() <= 1.0) {
             c = c.map(|x| x * (1.0 - 1e-15));
         }
-        let lo = (self.h(c, a) / norm(&c)).inf();
+        let hc = self.h(c, a);
+        let lo = (hc / norm(&c)).inf();
+        let wid = hc.wid();
         let mut up = f64::NEG_INFINITY;
         for w in square_corners(q) {
             let hw = self.h(w, a).sup();
@@ -830,11 +844,11 @@ impl Linear {
                 .fold(Interval::ZERO, |p, q| p + q)
                 .inf();
             if !(cw > 0.0) {
-                return (f64::INFINITY, c, lo);
+                return (f64::INFINITY, c, lo, wid);
             }
             up = up.max((Interval::point(hw) / Interval::point(cw)).sup());
         }
-        (up, c, lo)
+        (up, c, lo, wid)
     }
 
     /// [`Linear::max`] in three dimensions. Every direction is a positive multiple of a
@@ -848,17 +862,22 @@ impl Linear {
         let mut best = f64::NEG_INFINITY;
         let mut best_u = [1.0, 0.0, 0.0];
         let mut live: Vec<(f64, Square)> = Vec::with_capacity(256);
-        let mut add = |q: Square, live: &mut Vec<(f64, Square)>, best: &mut f64| {
-            let (up, c, lo) = self.square(a, &q);
-            if lo > *best {
-                *best = lo;
-                best_u = c;
-            }
-            live.push((up, q));
-        };
+        // As in two dimensions: the width of `h`'s enclosures bounds what refining can remove.
+        let mut slack = 0.0f64;
+        let mut add =
+            |q: Square, live: &mut Vec<(f64, Square)>, best: &mut f64, slack: &mut f64| {
+                let (up, c, lo, wid) = self.square(a, &q);
+                if lo > *best {
+                    *best = lo;
+                    best_u = c;
+                }
+                *slack = slack.max(wid);
+                live.push((up, q));
+            };
         for q in initial_squares(4) {
-            add(q, &mut live, &mut best);
+            add(q, &mut live, &mut best, &mut slack);
         }
+        let mut frozen = f64::NEG_INFINITY;
         for _ in 0..1500 {
             let Some((ix, _)) = live
                 .iter()
@@ -868,22 +887,26 @@ impl Linear {
                 break;
             };
             let (b, q) = live[ix];
-            if b - best <= tol * best.abs().max(1e-300) || !b.is_finite() {
+            if b - best <= tol * best.abs().max(1e-300) + slack || !b.is_finite() {
                 break;
             }
-            let Some(children) = quarters(&q) else {
-                break;
-            };
             live.swap_remove(ix);
+            let Some(children) = quarters(&q) else {
+                frozen = frozen.max(b);
+                if live.is_empty() {
+                    break;
+                }
+                continue;
+            };
             for child in children {
-                add(child, &mut live, &mut best);
+                add(child, &mut live, &mut best, &mut slack);
             }
             live.retain(|l| l.0 > best);
             if live.is_empty() {
                 break;
             }
         }
-        let up = live.iter().map(|l| l.0).fold(best, f64::max);
+        let up = live.iter().map(|l| l.0).fold(best.max(frozen), f64::max);
         (up, best_u)
     }
 
@@ -984,7 +1007,7 @@ impl Linear {
         let mut out = Vec::new();
         let mut evals = 0;
         while let Some(q) = todo.pop() {
-            let (up, _, _) = self.square(a, &q);
+            let (up, _, _, _) = self.square(a, &q);
             evals += 1;
             if up < tau {
                 continue;
@@ -1681,6 +1704,54 @@ mod tests {
             }
             assert!(h >= sampled * (1.0 - 1e-12), "case {case}: {h} < {sampled}");
             assert!(h <= sampled * 1.05, "case {case}: {h} far above {sampled}");
+        }
+    }
+
+    /// An interval offset (a piece's centre solution over a cell of poses) widens the bound by
+    /// about its width, not by the unrefined grid's excess: the search stops within the width
+    /// of `h`'s enclosures, and an arc that cannot be halved keeps its bound without ending
+    /// the search (two dimensions, and the same in three).
+    #[test]
+    fn wide_offsets_widen_the_maximum_by_their_width() {
+        let lin = Linear {
+            dim: 2,
+            boxes: vec![],
+            balls: vec![(vec![(3, [0.5, -0.4, 0.0]), (4, [0.7, 0.2, 0.0])], 1e-5)],
+        };
+        for w in [0.0, 1e-9, 3e-8] {
+            let a = [
+                Interval::new(7.61e-5, 7.61e-5 + w).unwrap(),
+                Interval::new(-1.308e-4 - w, -1.308e-4).unwrap(),
+                Interval::ZERO,
+            ];
+            let (h, _, _) = lin.max(a, 5e-6);
+            let (h0, _, _) = lin.max(
+                [
+                    Interval::point(7.61e-5),
+                    Interval::point(-1.308e-4),
+                    Interval::ZERO,
+                ],
+                5e-6,
+            );
+            assert!(
+                h >= h0 && h <= h0 * (1.0 + 1e-5) + 3.0 * w,
+                "{w:e}: {h:e} vs {h0:e}"
+            );
+            let lin3 = Linear {
+                dim: 3,
+                boxes: vec![(0, [0.2, 0.1, -0.3], 2e-5)],
+                balls: vec![(vec![(3, [0.5, -0.4, 0.1]), (4, [0.7, 0.2, 0.3])], 1e-5)],
+            };
+            let a3 = [a[0], a[1], Interval::new(2e-5, 2e-5 + w).unwrap()];
+            let (g, _, _) = lin3.max(a3, 5e-6);
+            let (g0, _, _) = lin3.max(
+                [a3[0].inf(), a3[1].sup(), a3[2].inf()].map(Interval::point),
+                5e-6,
+            );
+            assert!(
+                g >= g0 * (1.0 - 1e-12) && g <= g0 * (1.0 + 1e-5) + 4.0 * w,
+                "{w:e}: {g:e} vs {g0:e}"
+            );
         }
     }
 }

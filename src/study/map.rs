@@ -1218,12 +1218,6 @@ mod tests {
     #[test]
     fn tolerances_are_mapped_or_refused() {
         use crate::design::Tolerances;
-        let clear = |n: usize| Tolerances {
-            params: Vec::new(),
-            within: Vec::new(),
-            joints: Vec::new(),
-            clearance: vec![Real::from_f64(5e-6); n],
-        };
         let spec = |domain: Domain| MapSpec {
             domain,
             grid: 3,
@@ -1239,20 +1233,30 @@ mod tests {
             region: Region::parse("disk:0.05").unwrap(),
             phi: vec![0.0],
         };
-        // The spherical family has no tolerance support: refused.
-        let eye = Robot::by_name("agile-eye", None)
-            .unwrap()
-            .with_tolerances(Some(clear(3)));
+        // The spherical family: its axis and link-angle tolerances are recorded.
+        let base = Robot::by_name("agile-eye", None).unwrap();
+        let (params, joints) =
+            crate::design::tolerance::source_lists(&base.design().unwrap().geometry);
+        assert!(joints.is_empty());
+        let n: usize = params.iter().map(|p| p.components.len()).sum();
+        assert_eq!(n, 18);
+        let eye = base.with_tolerances(Some(Tolerances {
+            within: vec![Real::from_f64(1e-4); n],
+            params,
+            clearance: Vec::new(),
+            joints,
+        }));
         let polar = Domain::Polar {
             theta_max: 0.3,
             sigma: vec![0.0],
         };
-        let e = spec(polar.clone()).parameters(&eye).unwrap_err();
-        assert!(
-            matches!(&e, MapError::Robot(m) if m.contains("spherical-3rrr family")),
-            "{e}"
-        );
-        assert!(run(&eye, &spec(polar.clone()), &RunOptions::default()).is_err());
+        let rec = spec(polar.clone())
+            .parameters(&eye)
+            .unwrap()
+            .sources
+            .unwrap();
+        assert_eq!(rec.tolerances.len(), 18);
+        assert!(rec.clearances.is_empty());
         let without = eye.with_tolerances(None);
         assert!(spec(polar).parameters(&without).unwrap().sources.is_none());
         // The 3-RPR: recorded; the corner method and the direction diagnostic refused.

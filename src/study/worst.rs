@@ -17,6 +17,7 @@ use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
 use crate::sets::{PoseSet, SetError};
 use crate::solve::bnb::{Options, Status};
+use crate::solve::sources::Sources;
 
 mod cells;
 mod engine;
@@ -66,6 +67,10 @@ pub struct WorstSpec {
     /// `BudgetExhausted` with the reason "stopped once decided against the threshold".
     /// `None`: run to the gap.
     pub threshold: Option<Interval>,
+    /// Every error source: the actuator box × the design's tolerance box × its clearance
+    /// balls ([`crate::certify::robots::Robot::sources`]; its joints' radii must be `eps`).
+    /// `None`: the actuator box alone.
+    pub sources: Option<Sources>,
 }
 
 /// Where along a path ([`PoseSet::Path`]) a witness lies.
@@ -92,6 +97,11 @@ pub struct WorstWitness {
     pub exact: Vec<Real>,
     /// The joint offsets `t = q − q0` (SI), inside their boxes, one per joint.
     pub offsets: Vec<f64>,
+    /// With every error source ([`WorstSpec::sources`]): the whole point `e = (t, g)` of the
+    /// sources where `value` is attained (the joint offsets, then the perturbations in the
+    /// model's layout, [`crate::model::Model::residual_src`]; named by
+    /// [`crate::certify::robots::Robot::sources_witness`]).
+    pub sources: Option<Vec<f64>>,
     /// The certified lower end of the error at that point (the measure's `lower`).
     pub value: f64,
     /// Where along the path, for paths.
@@ -181,6 +191,7 @@ pub struct WorstReport {
 ///     options: Options::default(),
 ///     measures: Some(vec!["position".into()]),
 ///     threshold: None,
+///     sources: None,
 /// };
 /// let report = certify_worst(&robot, &spec).unwrap();
 /// let position = &report.measures[0];

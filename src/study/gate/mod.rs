@@ -370,14 +370,6 @@ pub(crate) fn check_one(
             check_poses(robot, req, poses, eps_of::<6>(robot, req)?, &options)?
         }
         (3 | 6, target) => {
-            if robot.has_tolerances() {
-                return Err(err(format!(
-                    "the design's tolerances and clearances are taken into account for `poses` \
-                     targets only (found `{}`); a bound without them would not be the \
-                     design's: remove the target or the tolerances",
-                    target.key()
-                )));
-            }
             let eps = if dof == 3 {
                 eps_of::<3>(robot, req)?.to_vec()
             } else {
@@ -678,6 +670,19 @@ fn check_set(
         measures: Some(vec![req.measure.to_string()]),
         // Stop as soon as the requirement is decided.
         threshold: Some(req.max.iv),
+        // With the design's tolerances and clearances: over every source.
+        sources: if robot.has_tolerances() {
+            Some(
+                robot
+                    .sources(&eps, None)
+                    .ok_or_else(|| GateError::Requirement {
+                        name: req.name.clone(),
+                        message: "tolerances are not supported for this family".into(),
+                    })?,
+            )
+        } else {
+            None
+        },
     };
     let rep = certify_worst(robot, &spec).map_err(|e| GateError::Requirement {
         name: req.name.clone(),

@@ -82,6 +82,26 @@
 //! or a budget ran out before it was split further): no bound is claimed for it, so none for
 //! the set (`upper` is `None`), and `upper_proved_part` bounds the rest.
 //!
+//! # Every error source
+//! With [`super::WorstSpec::sources`] (a design's geometric tolerances and joint clearances
+//! beside the actuator box), a cell's certificate is [`certify_sources`] with the cell as its
+//! interval pose, and a point certificate is [`certify_sources`] at the point pose. The cell's
+//! bound is uniform over its poses for the reasons above, step by step in
+//! `solve/sources.rs`: the parametric Krawczyk test over the whole set of sources and the
+//! validity conditions are interval evaluations from `nom_i` (every pose's nominal data); a
+//! piece's solution enclosure at its centre, the Jacobian enclosures and so the mean-value
+//! remainder are computed from `nom_i` (for each pose `p` of the cell the mean-value theorem
+//! applies to `δ_p`, whose derivative lies in the enclosure; the float Jacobian and solutions
+//! only choose centres); the first-order maximum takes the supremum over the centre's
+//! enclosure (the offset `a`); its monotonicity test fixes a coordinate only when the sign
+//! holds for every Jacobian of the enclosure (so at every pose), and it drops a piece only
+//! below a lower end computed from `nom_i`, which the error reaches at every pose of the cell.
+//! Such a cell-wide lower end is not a lower bound of the set (the cell may stick out of it):
+//! the set's lower bounds and witnesses come from point certificates only, as above, and the
+//! witness then carries the whole point of the sources ([`WorstWitness::sources`]). The
+//! monotonicity in the pose, the faces and the second-order cells are proved for the actuator
+//! box alone and are not used with other sources: every cell is first order.
+//!
 //! # Any number of pose coordinates
 //! The engine is generic in `N`, the robot's number of joints and pose coordinates (3 for the
 //! planar and spherical families, 6 for `gough-stewart`): cells are boxes in all `N`
@@ -122,6 +142,7 @@ use crate::solve::bnb::{maximise, Options, Status};
 use crate::solve::pose_cell::{corner_cell_bounds, PoseCell};
 use crate::solve::pose_slope::PoseSlope;
 use crate::solve::problem::{Problem, SetupError};
+use crate::solve::sources::{certify_sources, SourceOptions, Sources, SourcesError};
 
 /// The length that counts as one radian when choosing the coordinate to split (m).
 pub(crate) const LENGTH_SCALE: f64 = 0.1;
@@ -163,18 +184,18 @@ const SLOPE_HINT: f64 = 0.7;
 /// Branch-and-bound nodes per measure of a point certificate (lower bounds).
 const POINT_BOXES: usize = 20_000;
 
-/// Lower bound, witness pose (the pose certified), offsets and path position of one measure.
-type Best<const N: usize> = Option<(f64, [Real; N], [f64; N], Option<PathPosition>)>;
+/// Lower bound, witness pose (the pose certified), the point of the error box (the joint
+/// offsets; with every source, the whole point `e = (t, g)`) and path position of one
+/// measure.
+type Best<const N: usize> = Option<(f64, [Real; N], Vec<f64>, Option<PathPosition>)>;
 
-/// Per measure, a point certificate's lower bound and its joint offsets.
-type PointLowers<const N: usize> = Vec<Option<(f64, [f64; N])>>;
+/// Per measure, a point certificate's lower bound and its point of the error box (as in
+/// [`Best`]).
+type PointLowers = Vec<Option<(f64, Vec<f64>)>>;
 
 /// An evaluated cell: the cell (with its upper bounds), and the point lowers at its candidate
 /// poses with those poses (and their path positions).
-type Evaluated<const N: usize> = (
-    Cell<N>,
-    Vec<(PointLowers<N>, [Real; N], Option<PathPosition>)>,
-);
+type Evaluated<const N: usize> = (Cell<N>, Vec<(PointLowers, [Real; N], Option<PathPosition>)>);
 
 /// The result of a cell certificate.
 enum CellCert<const N: usize> {
@@ -254,6 +275,13 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
                 joint + 1,
                 e.f
             )));
+        }
+    }
+    if let Some(src) = &spec.sources {
+        if src.joints != spec.eps.len() || src.radius.get(..src.joints) != Some(&spec.eps[..]) {
+            return Err(WorstError::Spec(
+                "the sources' joint radii must be the eps values".into(),
+            ));
         }
     }
     let angles = robot.pose_is_angle();
@@ -357,15 +385,20 @@ fn check_spec(robot: &Robot, spec: &WorstSpec) -> Result<(), WorstError> {
 /// `lower` (per measure, the current verified lower bound of the set's maximum, 0 when none):
 /// the first-order certificate then also runs the monotonicity test in the pose on every
 /// measure it leaves open.
+#[allow(clippy::too_many_arguments)]
 fn certify_cell<M: Model<N>, const N: usize>(
     model: &M,
     set: &Set<N>,
     c: &Cell<N>,
     eps: &[Real; N],
+    sources: Option<&Sources>,
     measures: &[Measure],
     gap: f64,
     lower: &[f64],
 ) -> CellCert<N> {
+    if let Some(src) = sources {
+        return sources_cell(model, c, src, measures, gap);
+    }
     if let Some(pc) = pose_cell_of(set, c) {
         let r = corner_cell_bounds(model, &pc, eps, measures);
         if let Ok(b) = r {
@@ -382,6 +415,78 @@ fn certify_cell<M: Model<N>, const N: usize>(
     let directions = improving_directions(set, c);
     let faces = faces(set, c);
     first_order_cell(model, c, eps, measures, gap, lower, &directions, &faces)
+}
+
+/// A cell's pose as [`Real`]s whose enclosures are the cell (estimates: the midpoints).
+fn cell_pose<const N: usize>(c: &Cell<N>) -> [Real; N] {
+    std::array::from_fn(|k| match Interval::new(c.lo[k], c.hi[k]) {
+        Some(iv) => Real { iv, f: iv.mid() },
+        None => Real::from_f64(f64::NAN),
+    })
+}
+
+/// Budget of pieces per measure of a cell's certificate over every source. Measured
+/// (2026-12-22, 3-RPR with 12 tolerances and 3 clearances, one thread, AMD EPYC without
+/// AVX-512): the path (50, −30 mm, 10°) → (60, −20 mm, 10°) at gap 1e-3 is certified in 87
+/// cells (0.27 s) with 4 pieces and not in 1 000 cells with 1 (each cell's bound then keeps
+/// the remainder of the whole box of sources); on the disk 0.05 m, φ 0..5°, 3 000 cells
+/// give the same gap (0.10) with 1, 4 or 16 pieces in 4.8, 11.9 and 41 s (there the cells'
+/// width dominates).
+const CELL_PIECES: usize = 4;
+/// Budget of pieces per measure of a point certificate over every source.
+const POINT_PIECES: usize = 64;
+
+/// The certificate of a cell over every error source: [`certify_sources`] with the cell as
+/// its interval pose (the argument of the module documentation, "Every error source"); no
+/// monotonicity in the pose or faces (they are proved for the actuator box alone).
+fn sources_cell<M: Model<N>, const N: usize>(
+    model: &M,
+    c: &Cell<N>,
+    sources: &Sources,
+    measures: &[Measure],
+    gap: f64,
+) -> CellCert<N> {
+    let opts = SourceOptions {
+        rel_tol: gap / 4.0,
+        abs_tol: 0.0,
+        max_pieces: CELL_PIECES,
+    };
+    let rep = match certify_sources(model, &cell_pose(c), sources, &opts) {
+        Ok(r) => r,
+        Err(SourcesError::Setup(SetupError::Pose(e))) => {
+            return CellCert::Failed(match e {
+                PoseError::Unreachable(w) => format!("some poses may be unreachable: {w}"),
+                PoseError::Singular(w) => format!("a singularity may be within the cell: {w}"),
+                PoseError::NotFinite { .. } => e.to_string(),
+            })
+        }
+        Err(e) => return CellCert::Failed(e.to_string()),
+    };
+    if let Err(why) = &rep.branch {
+        return CellCert::Failed(why.clone());
+    }
+    let mut out = Vec::with_capacity(measures.len());
+    for m in measures {
+        let Some(b) = rep.bounds.iter().find(|b| b.measure == *m) else {
+            return CellCert::Failed(format!("no bound of the {} measure", m.key()));
+        };
+        match b.upper {
+            Some(u) if u.is_finite() && b.status != Status::NotCertified => out.push(u),
+            _ => {
+                return CellCert::Failed(
+                    b.reason
+                        .clone()
+                        .unwrap_or_else(|| "no bound could be proved".into()),
+                )
+            }
+        }
+    }
+    CellCert::Upper(
+        out,
+        None,
+        vec![false; measures.len()],
+        (c.slope_hint.clone(), c.face_hint),
+    )
 }
 
 /// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions as boxes around
@@ -457,10 +562,7 @@ fn first_order_cell<M: Model<N>, const N: usize>(
     directions: &[[Interval; N]],
     faces: &[([Interval; N], Cell<N>)],
 ) -> CellCert<N> {
-    let pose: [Real; N] = std::array::from_fn(|k| match Interval::new(c.lo[k], c.hi[k]) {
-        Some(iv) => Real { iv, f: iv.mid() },
-        None => Real::from_f64(f64::NAN),
-    });
+    let pose = cell_pose(c);
     let p = match Problem::new(model, &pose, eps) {
         Ok(p) => p,
         Err(SetupError::Pose(e)) => {
@@ -667,9 +769,27 @@ fn certify_point<M: Model<N>, const N: usize>(
     model: &M,
     pose: [Real; N],
     eps: &[Real; N],
+    sources: Option<&Sources>,
     measures: &[Measure],
     gap: f64,
-) -> PointLowers<N> {
+) -> PointLowers {
+    if let Some(src) = sources {
+        let opts = SourceOptions {
+            rel_tol: gap / 8.0,
+            abs_tol: 0.0,
+            max_pieces: POINT_PIECES,
+        };
+        let Ok(rep) = certify_sources(model, &pose, src, &opts) else {
+            return vec![None; measures.len()];
+        };
+        return measures
+            .iter()
+            .map(|m| {
+                let b = rep.bounds.iter().find(|b| b.measure == *m)?;
+                Some((b.lower?, b.witness.clone()?))
+            })
+            .collect();
+    }
     let req = Request {
         pose,
         eps: *eps,
@@ -694,7 +814,7 @@ fn certify_point<M: Model<N>, const N: usize>(
             }
             let w = r.witness.as_ref()?;
             let l = r.lower?;
-            Some((l, std::array::from_fn(|k| w.offset[k])))
+            Some((l, w.offset[..N].to_vec()))
         })
         .collect()
 }
@@ -736,6 +856,8 @@ struct Study<'a, M: Model<N>, const N: usize> {
     model: &'a M,
     set: &'a Set<N>,
     eps: [Real; N],
+    /// Every error source (`None`: the actuator box `eps` alone).
+    sources: Option<Sources>,
     measures: Vec<Measure>,
     gap: f64,
     threshold: Option<Interval>,
@@ -758,11 +880,12 @@ impl<M: Model<N>, const N: usize> Study<'_, M, N> {
     /// and a witness even when a threshold settles everything at once.
     fn evaluate(&self, batch: Vec<Cell<N>>, lower: &[f64], first: bool) -> Vec<Evaluated<N>> {
         let (model, eps, measures, gap) = (self.model, &self.eps, &self.measures, self.gap);
+        let src = self.sources.as_ref();
         batch
             .into_par_iter()
             .map(|mut c| {
                 let mut guesses = Vec::new();
-                let mut cert = certify_cell(model, self.set, &c, eps, measures, gap, lower);
+                let mut cert = certify_cell(model, self.set, &c, eps, src, measures, gap, lower);
                 // The maximiser lies on a face: the cell is the face from now on (a face of a
                 // face too, each coordinate once).
                 let mut reductions = 0;
@@ -770,7 +893,7 @@ impl<M: Model<N>, const N: usize> Study<'_, M, N> {
                     c = *face;
                     reductions += 1;
                     let lower = if reductions < 4 { lower } else { &[] };
-                    cert = certify_cell(model, self.set, &c, eps, measures, gap, lower);
+                    cert = certify_cell(model, self.set, &c, eps, src, measures, gap, lower);
                 }
                 match cert {
                     CellCert::Face(_) => unreachable!("the loop above takes every face"),
@@ -808,7 +931,11 @@ impl<M: Model<N>, const N: usize> Study<'_, M, N> {
                 let pts = tries
                     .into_iter()
                     .map(|(pose, along)| {
-                        (certify_point(model, pose, eps, measures, gap), pose, along)
+                        (
+                            certify_point(model, pose, eps, src, measures, gap),
+                            pose,
+                            along,
+                        )
                     })
                     .collect();
                 (c, pts)
@@ -908,7 +1035,7 @@ impl<M: Model<N>, const N: usize> Study<'_, M, N> {
 /// Keeps, per measure, the larger verified lower bound: `pts` at `pose`.
 fn offer<const N: usize>(
     best: &mut [Best<N>],
-    pts: PointLowers<N>,
+    pts: PointLowers,
     pose: [Real; N],
     along: &Option<PathPosition>,
 ) {
@@ -980,6 +1107,7 @@ fn run_model<M: Model<N>, const N: usize>(
         model,
         set,
         eps,
+        sources: spec.sources.clone(),
         measures,
         gap,
         threshold,
@@ -1001,9 +1129,12 @@ fn run_model<M: Model<N>, const N: usize>(
     let first = study.evaluate(std::mem::take(&mut open), &vec![0.0; nm], true);
     open = absorb(first, &mut best);
     let exact = study.exact_points();
-    let pts: Vec<PointLowers<N>> = exact
+    let pts: Vec<PointLowers> = exact
         .par_iter()
-        .map(|(p, _)| certify_point(model, *p, &study.eps, &study.measures, gap))
+        .map(|(p, _)| {
+            let src = study.sources.as_ref();
+            certify_point(model, *p, &study.eps, src, &study.measures, gap)
+        })
         .collect();
     for ((pose, along), pt) in exact.iter().zip(pts) {
         offer(&mut best, pt, *pose, along);
@@ -1141,7 +1272,8 @@ fn measure_result<const N: usize>(
     let witness = best.as_ref().map(|(l, pose, t, along)| WorstWitness {
         pose: pose.iter().map(|r| r.f).collect(),
         exact: pose.to_vec(),
-        offsets: t.to_vec(),
+        offsets: t[..N].to_vec(),
+        sources: (t.len() > N).then(|| t.clone()),
         value: *l,
         along: along.clone(),
     });
