@@ -1247,9 +1247,10 @@ fn norm_of_measure(meas: &Measure, m: f64) -> f64 {
     }
 }
 
-/// Upper bound of the measure where the norm of its rows ([`rows_of`]) is at most `norm_up`:
-/// the position itself, `2·atan` of it for the orientation and the torsion, and for the
-/// tilt `2·atan ‖(g1, g2)‖` too: `sin²(α/2) = a/(1 + a + g3²) ≤ a/(1 + a)` with
+/// Upper bound of the measure where the Euclidean norm of its rows of `δ` (the position's
+/// coordinates, the orientation's `τ`, the tilt's `(g1, g2)`, the torsion's `g3`) is at
+/// most `norm_up`: the position itself, `2·atan` of it for the orientation and the torsion,
+/// and for the tilt `2·atan ‖(g1, g2)‖` too: `sin²(α/2) = a/(1 + a + g3²) ≤ a/(1 + a)` with
 /// `a = g1² + g2²`, and `asin √(a/(1 + a)) = atan √a`.
 pub fn norm_to_measure(meas: &Measure, norm_up: f64) -> f64 {
     if !norm_up.is_finite() {
