@@ -670,8 +670,7 @@ fn command_line_pose_tolerance_and_errors() {
     let (code, _, err) = run_cli(&["tolerance", file, "--ratio", "1,0,1"]);
     assert_eq!(code, 2);
     assert!(err.contains("--ratio"), "{err}");
-    // A region requirement with tolerances is decided over them (`check`); `tolerance`
-    // takes `poses` targets only.
+    // A region requirement with tolerances is decided over them (`check`, `tolerance`).
     let region = dir.join("region.toml");
     std::fs::write(
         &region,
@@ -688,9 +687,13 @@ fn command_line_pose_tolerance_and_errors() {
         out.contains("PASSED     r ") && out.contains("VIOLATED   tight "),
         "{out}"
     );
-    let (code, _, err) = run_cli(&["tolerance", region.to_str().unwrap()]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("only `poses` targets"), "{err}");
+    // `tolerance` brackets the scale over the region (both requirements).
+    let (code, out, err) = run_cli(&["tolerance", region.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.starts_with("largest scale of all meeting every requirement: s in ["),
+        "{out}"
+    );
     // `region` and `path` over every source, or the actuators alone with --no-tolerances.
     for args in [
         vec![
@@ -1335,4 +1338,72 @@ fn witness_params(w: &robacc_verify::certify::sources::SourcesWitness) -> Vec<f6
         .chain(&w.clearances)
         .flat_map(|(_, v)| v.iter().copied())
         .collect()
+}
+
+/// `tolerance` over a set of poses (a line requirement): at `s_ok` the study's certified
+/// upper bound is within the max and independent samples along the line agree; at `s_fail`
+/// the reported pose and point of the sources violate it, independently.
+#[test]
+fn tolerance_over_a_line_is_certified_at_both_ends() {
+    use robacc_verify::solve::sources::ScaleWhat;
+    use robacc_verify::study::gate::robot_of;
+    use robacc_verify::study::tolerance::tolerance_bracket;
+    let text = std::fs::read_to_string(example("3rpr-tolerances.toml")).unwrap();
+    let head = text.split("[[requirement]]").next().unwrap();
+    let design = Design::from_toml_str(&format!(
+        "{head}[[requirement]]\nname = \"line\"\nmeasure = \"position\"\nmax = \"200um\"\n\
+         line = \"50mm,-30mm,10deg..60mm,-20mm,10deg\"\n"
+    ))
+    .unwrap();
+    let robot = robot_of(&design).unwrap();
+    let base = robot.sources(&robot.default_eps(), None).unwrap();
+    let b = tolerance_bracket(
+        &robot,
+        &base,
+        &design.requirements,
+        ScaleWhat::Tolerances,
+        0.01,
+    )
+    .unwrap();
+    let (ok, fail) = (b.s_ok.unwrap(), b.s_fail.unwrap());
+    assert!(b.converged && ok < fail && fail - ok <= 0.01 * ok, "{b:?}");
+    let max = 200e-6;
+    assert!(b.at_ok[0].upper.unwrap() <= max, "{b:?}");
+    let planar = planar_of(&design);
+    let sources = base.scaled(ScaleWhat::Tolerances, Real::from_f64(ok));
+    let inner: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
+    let mut rng = Rng(4242);
+    for _ in 0..40 {
+        let f = rng.unit();
+        let p0 = [0.05 + 0.01 * f, -0.03 + 0.01 * f, 10f64.to_radians()];
+        let q0 = planar.ik(&p0).unwrap();
+        for _ in 0..50 {
+            let e = sample(&mut rng, &sources, &inner);
+            let v = errors(&planar, &p0, &q0, &e).unwrap()[0];
+            assert!(v <= max, "s_ok {ok}: {v} at {p0:?}");
+        }
+    }
+    // At s_fail: the pose of the line and the point of the sources, independently.
+    let w = b.fail_witness.as_ref().unwrap();
+    let pose: Vec<f64> = w["pose"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let e = witness_vector(&w["sources"]);
+    let scaled = base.scaled(ScaleWhat::Tolerances, Real::from_f64(fail));
+    for (k, v) in e.iter().enumerate() {
+        assert!(
+            v.abs() <= scaled.radius[k].iv.inf() * (1.0 + 1e-12),
+            "outside the set"
+        );
+    }
+    let p0 = [pose[0], pose[1], pose[2]];
+    assert!((p0[0] - 0.05 - (p0[1] + 0.03)).abs() < 1e-12 && (0.05..=0.06).contains(&p0[0]));
+    let q0 = planar.ik(&p0).unwrap();
+    let v = errors(&planar, &p0, &q0, &e).unwrap()[0];
+    let d = b.at_fail.as_ref().unwrap();
+    assert!(v > max, "the point at s_fail gives {v}");
+    assert!((v - d.lower.unwrap()).abs() <= 1e-9 * v);
 }

@@ -8,7 +8,11 @@
 //! (a verified lower bound `> max`, attained at a reported point), the largest admissible
 //! scale lies in `[s_ok, s_fail]`. Bisection over certificates narrows the bracket; a scale
 //! where neither is proved is certified again with a tighter gap, and if still undecided
-//! the bracket stops there.
+//! the bracket stops there. A requirement over a set of poses (a region, a path) is decided
+//! at each scale by the study over every source ([`certify_worst`] with the scaled sources
+//! and the requirement's max as threshold): proved to hold when its upper bound over the
+//! whole set is within the max, violated when a verified lower bound (a pose of the set and
+//! a point of the sources) is above it.
 
 use serde::Serialize;
 
@@ -16,7 +20,11 @@ use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
 use crate::certify::sources::SourcesReport;
 use crate::design::{Requirement, Target};
+use crate::sets::PoseSet;
+use crate::solve::bnb::Options;
 use crate::solve::sources::{ScaleWhat, SourceOptions, Sources, SourcesError};
+use crate::study::worst::{certify_worst, set_of_target, WorstSpec};
+use std::time::Duration;
 
 /// Why a bracket cannot be computed.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
@@ -24,11 +32,9 @@ pub enum ScaleError {
     /// No requirement to meet.
     #[error("the design has no [[requirement]] tables: nothing to meet")]
     NoRequirements,
-    /// A requirement whose target is not a list of poses.
-    #[error(
-        "requirement \"{0}\": only `poses` targets are supported by `tolerance` (found `{1}`)"
-    )]
-    Target(String, &'static str),
+    /// A requirement whose set of poses cannot be read or studied.
+    #[error("requirement \"{0}\": {1}")]
+    Target(String, String),
     /// The robot's family has no tolerance support.
     #[error("tolerances and clearances are not supported for the {0} family yet")]
     Family(String),
@@ -102,19 +108,38 @@ pub fn scale_name(w: ScaleWhat) -> &'static str {
     }
 }
 
-/// The requirements' poses, checked.
-fn targets(reqs: &[Requirement]) -> Result<Vec<(&Requirement, Vec<Real>)>, ScaleError> {
+/// What one requirement is decided over: a nominal pose, or a set of them.
+enum Item<'a> {
+    Pose(&'a Requirement, Vec<Real>),
+    Set(&'a Requirement, PoseSet),
+}
+
+/// Cells of a set's study at one scale ([`certify_worst`]; its bounds are sound whatever
+/// the budget, an undecided scale ends the bracket).
+const SET_CELLS: usize = 20_000;
+/// Wall time of a set's study at one scale.
+const SET_TIME: Duration = Duration::from_secs(60);
+
+/// The requirements' poses and sets, checked.
+fn targets<'a>(robot: &Robot, reqs: &'a [Requirement]) -> Result<Vec<Item<'a>>, ScaleError> {
     if reqs.is_empty() {
         return Err(ScaleError::NoRequirements);
     }
     let mut out = Vec::new();
     for r in reqs {
-        let Target::Poses(poses) = &r.target else {
-            return Err(ScaleError::Target(r.name.clone(), r.target.key()));
-        };
-        for p in poses {
-            // The pose's length is checked against the robot by the certificate.
-            out.push((r, p.clone()));
+        match &r.target {
+            Target::Poses(poses) => {
+                for p in poses {
+                    // The pose's length is checked against the robot by the certificate.
+                    out.push(Item::Pose(r, p.clone()));
+                }
+            }
+            t => {
+                let set = set_of_target(robot, t)
+                    .map_err(|m| ScaleError::Target(r.name.clone(), m))?
+                    .ok_or_else(|| ScaleError::Target(r.name.clone(), "no set".into()))?;
+                out.push(Item::Set(r, set));
+            }
         }
     }
     Ok(out)
@@ -125,7 +150,7 @@ fn decide(
     base: &Sources,
     what: ScaleWhat,
     s: f64,
-    items: &[(&Requirement, Vec<Real>)],
+    items: &[Item<'_>],
     rel_tol: f64,
     count: &mut usize,
 ) -> Result<Verdict, ScaleError> {
@@ -134,7 +159,18 @@ fn decide(
     let mut undecided = false;
     // One certificate per pose (shared by the requirements there).
     let mut cache: Vec<(Vec<Real>, SourcesReport)> = Vec::new();
-    for (req, pose) in items {
+    for item in items {
+        let (req, pose) = match item {
+            Item::Pose(req, pose) => (*req, pose),
+            Item::Set(req, set) => {
+                match decide_set(robot, &scaled, req, set, rel_tol, count)? {
+                    Verdict::Holds(d) => holds.extend(d),
+                    Verdict::Undecided => undecided = true,
+                    v @ Verdict::Violated(..) => return Ok(v),
+                }
+                continue;
+            }
+        };
         let rep = match cache.iter().find(|(p, _)| p == pose) {
             Some((_, r)) => r.clone(),
             None => {
@@ -181,6 +217,60 @@ fn decide(
     })
 }
 
+/// A requirement over a set of poses at the scaled sources: the study over every source
+/// ([`certify_worst`], stopping once decided against the requirement's max).
+fn decide_set(
+    robot: &Robot,
+    sources: &Sources,
+    req: &Requirement,
+    set: &PoseSet,
+    rel_tol: f64,
+    count: &mut usize,
+) -> Result<Verdict, ScaleError> {
+    let spec = WorstSpec {
+        set: set.clone(),
+        eps: sources.radius[..sources.joints].to_vec(),
+        gap: rel_tol,
+        options: Options {
+            max_boxes: SET_CELLS,
+            max_time: SET_TIME,
+            ..Options::default()
+        },
+        measures: Some(vec![req.measure.to_string()]),
+        threshold: Some(req.max.iv),
+        sources: Some(sources.clone()),
+    };
+    *count += 1;
+    let rep = certify_worst(robot, &spec)
+        .map_err(|e| ScaleError::Target(req.name.clone(), e.to_string()))?;
+    let Some(m) = rep.measures.iter().find(|m| m.key == req.measure) else {
+        return Ok(Verdict::Undecided);
+    };
+    let witness = m.witness.as_ref();
+    let d = Decided {
+        requirement: req.name.clone(),
+        measure: req.measure,
+        pose: witness.map_or_else(Vec::new, |w| w.pose.clone()),
+        max: req.max.f,
+        lower: m.lower,
+        upper: m.upper,
+    };
+    if m.lower.is_some_and(|l| l > req.max.iv.sup()) {
+        let w = witness.map(|w| {
+            serde_json::json!({
+                "pose": w.pose,
+                "sources": w.sources.as_ref().and_then(|e| robot.sources_witness(sources, e)),
+            })
+        });
+        return Ok(Verdict::Violated(d, w));
+    }
+    Ok(if m.upper.is_some_and(|u| u <= req.max.iv.inf()) {
+        Verdict::Holds(vec![d])
+    } else {
+        Verdict::Undecided
+    })
+}
+
 /// The certified bracket `[s_ok, s_fail]` of the largest scale of `what` (applied to the
 /// sources `base`, e.g. [`Robot::sources`]) such that every requirement holds, to a relative
 /// width `rel` (e.g. 0.01).
@@ -191,7 +281,7 @@ pub fn tolerance_bracket(
     what: ScaleWhat,
     rel: f64,
 ) -> Result<ScaleBracket, ScaleError> {
-    let items = targets(reqs)?;
+    let items = targets(robot, reqs)?;
     let mut count = 0;
     let mut out = ScaleBracket {
         scale: scale_name(what),

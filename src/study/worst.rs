@@ -15,6 +15,8 @@ use crate::arith::interval::Interval;
 use crate::arith::quantity::{parse_quantity, Kind};
 use crate::arith::scalar::Real;
 use crate::certify::robots::Robot;
+use crate::design::requirement::parse_path;
+use crate::design::{Family, Target};
 use crate::sets::{PoseSet, SetError};
 use crate::solve::bnb::{Options, Status};
 use crate::solve::sources::Sources;
@@ -295,6 +297,47 @@ pub fn path_pose(vertices: &[Vec<Real>], at: &PathPosition) -> Option<Vec<f64>> 
 pub fn path_pose_exact(vertices: &[Vec<Real>], at: &PathPosition) -> Option<Vec<Real>> {
     (at.segment + 1 < vertices.len() && (0.0..=1.0).contains(&at.fraction))
         .then(|| cells::path_point_dyn(vertices, at.segment, at.fraction))
+}
+
+/// The set of nominal poses of a requirement's target (`None` for a list of poses, which is
+/// not a set): the texts read by [`PoseSet::from_texts`] / [`PoseSet::from_texts_oriented`],
+/// a path file read and parsed. Errors are messages for the requirement.
+pub fn set_of_target(robot: &Robot, target: &Target) -> Result<Option<PoseSet>, String> {
+    let set = match target {
+        Target::Poses(_) => return Ok(None),
+        Target::Region { region, phi } => {
+            PoseSet::from_texts(robot, Some(region), phi.as_deref(), None, None)
+        }
+        Target::Spatial {
+            region,
+            orientation,
+            theta_max,
+            sigma,
+        } => PoseSet::from_texts_oriented(
+            robot,
+            Some(region),
+            None,
+            theta_max.as_deref(),
+            sigma.as_deref(),
+            orientation.as_deref(),
+        ),
+        Target::Tilt { theta_max, sigma } => {
+            PoseSet::from_texts(robot, None, None, Some(theta_max), sigma.as_deref())
+        }
+        Target::Path { file, resolved } => {
+            let family = Family::from_name(robot.family())
+                .ok_or_else(|| format!("unknown family {}", robot.family()))?;
+            let text = std::fs::read_to_string(resolved)
+                .map_err(|e| format!("path {file:?}: cannot read the file: {e}"))?;
+            let vertices = parse_path(&text, family)
+                .map_err(|e| format!("path {}: {e}", resolved.display()))?;
+            Ok(PoseSet::Path { vertices })
+        }
+        Target::Line { from, to } => Ok(PoseSet::Path {
+            vertices: vec![from.clone(), to.clone()],
+        }),
+    };
+    set.map(Some).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -44,13 +44,13 @@ use crate::arith::quantity::Kind;
 use crate::arith::scalar::Real;
 use crate::certify::robots::{Robot, RobotError};
 use crate::certify::{Method, Request};
-use crate::design::requirement::{count_word, parse_path};
-use crate::design::{Design, Family, Requirement, Target};
+use crate::design::requirement::count_word;
+use crate::design::{Design, Requirement, Target};
 use crate::sets::PoseSet;
 use crate::solve::bnb::{Options, Status};
 use crate::solve::problem::SetupError;
 use crate::solve::sources::{SourceOptions, SourcesError};
-use crate::study::worst::{certify_worst, FailedPart, WorstSpec};
+use crate::study::worst::{certify_worst, set_of_target, FailedPart, WorstSpec};
 
 /// The JSON schema identifier of [`crate::output::gate::json`]; bumped on any incompatible change.
 pub const CHECK_SCHEMA: &str = "robacc-verify/check/1";
@@ -375,41 +375,9 @@ pub(crate) fn check_one(
             } else {
                 eps_of::<6>(robot, req)?.to_vec()
             };
-            let set = match target {
-                Target::Region { region, phi } => {
-                    PoseSet::from_texts(robot, Some(region), phi.as_deref(), None, None)
-                }
-                Target::Spatial {
-                    region,
-                    orientation,
-                    theta_max,
-                    sigma,
-                } => PoseSet::from_texts_oriented(
-                    robot,
-                    Some(region),
-                    None,
-                    theta_max.as_deref(),
-                    sigma.as_deref(),
-                    orientation.as_deref(),
-                ),
-                Target::Tilt { theta_max, sigma } => {
-                    PoseSet::from_texts(robot, None, None, Some(theta_max), sigma.as_deref())
-                }
-                Target::Path { file, resolved } => {
-                    let family = Family::from_name(robot.family())
-                        .ok_or_else(|| err(format!("unknown family {}", robot.family())))?;
-                    let text = std::fs::read_to_string(resolved)
-                        .map_err(|e| err(format!("path {file:?}: cannot read the file: {e}")))?;
-                    let vertices = parse_path(&text, family)
-                        .map_err(|e| err(format!("path {}: {e}", resolved.display())))?;
-                    Ok(PoseSet::Path { vertices })
-                }
-                Target::Line { from, to } => Ok(PoseSet::Path {
-                    vertices: vec![from.clone(), to.clone()],
-                }),
-                Target::Poses(_) => unreachable!("handled above"),
-            }
-            .map_err(|e| err(e.to_string()))?;
+            let set = set_of_target(robot, target)
+                .map_err(err)?
+                .ok_or_else(|| err("expected a set of poses".into()))?;
             check_set(robot, req, set, eps, options)?
         }
         _ => {
