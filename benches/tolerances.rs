@@ -8,7 +8,12 @@
 //!   baseline;
 //! - `all_sources_gap_1e-3`: [`Robot::certify_sources`] at a relative gap of 1e-3;
 //! - `bracket_1pc`: [`tolerance_bracket`] of all sources to 1 % (the file's two requirements
-//!   at the reference pose).
+//!   at the reference pose);
+//! - `hexapod_actuators_only` / `hexapod_all_sources`: the hexapod at home
+//!   (0, 0, 500 mm, 0, 0, 0) with the 36 tolerance coordinates and 12 clearance balls of
+//!   `examples/designs/hexapod-tolerances.toml`, against its actuator-only certificate;
+//! - `agile_eye_actuators_only` / `agile_eye_all_sources`: the Agile Eye at (30°, 20°, 60°)
+//!   with the 18 tolerances of `examples/designs/agile-eye-tolerances.toml`.
 //!
 //! Clock: per-thread CPU time on 64-bit Linux (as `benches/certify.rs`);
 //! `ROBACC_BENCH_CLOCK=wall` for wall time. Run with `cargo bench --bench tolerances`.
@@ -75,6 +80,55 @@ fn run<M: Measurement + 'static>(c: Criterion<M>) {
             )
         })
     });
+    // Six joints and the spherical family, each against its own actuator-only certificate.
+    let others: [(&str, &str, Vec<Real>); 2] = [
+        (
+            "hexapod",
+            include_str!("../examples/designs/hexapod-tolerances.toml"),
+            vec![d("0"), d("0"), d("0.5"), d("0"), d("0"), d("0")],
+        ),
+        (
+            "agile_eye",
+            include_str!("../examples/designs/agile-eye-tolerances.toml"),
+            ["30", "20", "60"].map(|a| d(a).scaled(Real::deg())).to_vec(),
+        ),
+    ];
+    for (name, text, pose) in others {
+        let design = Design::from_toml_str(text).expect("example");
+        let robot = robot_of(&design).expect("robot");
+        let eps = robot.default_eps();
+        let sources = robot.sources(&eps, None).expect("sources");
+        let rep = robot
+            .certify_sources(&pose, &sources, &opts)
+            .expect("certificate");
+        for m in &rep.measures {
+            eprintln!(
+                "[{name} all sources] {}: [{:?}, {:?}] {} ({} pieces)",
+                m.key, m.lower, m.upper, m.status, m.pieces
+            );
+        }
+        let actuators = |bch: &mut criterion::Bencher<'_, M>| {
+            if pose.len() == 6 {
+                let p: [Real; 6] = pose.clone().try_into().expect("six");
+                let e: [Real; 6] = eps.clone().try_into().expect("six");
+                let req = Request::new(p, e);
+                bch.iter(|| black_box(robot.certify(black_box(&req)).expect("certificate")))
+            } else {
+                let req = Request::new([pose[0], pose[1], pose[2]], [eps[0], eps[1], eps[2]]);
+                bch.iter(|| black_box(robot.certify(black_box(&req)).expect("certificate")))
+            }
+        };
+        g.bench_function(format!("{name}_actuators_only"), actuators);
+        g.bench_function(format!("{name}_all_sources"), |bch| {
+            bch.iter(|| {
+                black_box(
+                    robot
+                        .certify_sources(black_box(&pose), &sources, &opts)
+                        .expect("certificate"),
+                )
+            })
+        });
+    }
     g.finish();
     c.final_summary();
 }
