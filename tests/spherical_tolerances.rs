@@ -6,7 +6,8 @@
 //!   Gibbs vector by Rodrigues' formula), for the Agile Eye and random designs;
 //! - the bounds of `certify_sources` over the actuator box × tolerances contain the tilt and
 //!   torsion of dense samples of perturbed designs, by the independent forward kinematics of
-//!   `common/spherical.rs`.
+//!   `common/spherical.rs`, for the Agile Eye and for random designs (with independent
+//!   near-worst points that make the upper bounds' checks tight).
 
 // Negated comparisons are deliberate: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -407,4 +408,212 @@ fn source_bounds_contain_independent_samples() {
             "{key}: the witness gives {at:e}, bounds [{lo:e}, {up:e}]"
         );
     }
+}
+
+/// The rotation error `ω` (small-angle rotation vector of `r = R_S0ᵀR_S1`) of the design
+/// perturbed by `g` at joints `q0 + t`: its `(x, y)` norm is the tilt, `|ω_z|` the torsion.
+fn rotation_error(fd: &FDesign, q0: &V3, rs0: &M3, e: &[f64]) -> Option<V3> {
+    let q = [q0[0] + e[0], q0[1] + e[1], q0[2] + e[2]];
+    let r = perturbed(fd, &e[3..]).dk_relative(&q, rs0)?;
+    Some([
+        0.5 * (r[2][1] - r[1][2]),
+        0.5 * (r[0][2] - r[2][0]),
+        0.5 * (r[1][0] - r[0][1]),
+    ])
+}
+
+/// Near-worst points of the box `|e_c| ≤ radius_c` for tilt and torsion, independently of the
+/// library: the Jacobian of `ω` by central differences over each coordinate's full radius,
+/// then for tilt the iteration `e ← radius·sign(J_Sᵀu)`, `u ← J_S e/‖J_S e‖` (`S = (x, y)`)
+/// from several random starts, for torsion the two sign patterns of `±J_z`.
+fn near_worst_box(
+    fd: &FDesign,
+    q0: &V3,
+    rs0: &M3,
+    radius: &[f64],
+    rng: &mut Rng,
+) -> Option<[Vec<Vec<f64>>; 2]> {
+    let n = radius.len();
+    let mut jac = Vec::with_capacity(n);
+    for c in 0..n {
+        if radius[c] == 0.0 {
+            jac.push([0.0; 3]);
+            continue;
+        }
+        let (mut p, mut m) = (vec![0.0; n], vec![0.0; n]);
+        p[c] = radius[c];
+        m[c] = -radius[c];
+        let (wp, wm) = (
+            rotation_error(fd, q0, rs0, &p)?,
+            rotation_error(fd, q0, rs0, &m)?,
+        );
+        jac.push(std::array::from_fn(|j| (wp[j] - wm[j]) / (2.0 * radius[c])));
+    }
+    let signs = |u: &[f64], sel: &[usize]| -> Vec<f64> {
+        (0..n)
+            .map(|c| {
+                let d: f64 = sel.iter().zip(u).map(|(&s, w)| w * jac[c][s]).sum();
+                radius[c] * d.signum()
+            })
+            .collect()
+    };
+    let mut tilt = Vec::new();
+    for _ in 0..8 {
+        let mut u = vec![rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
+        let mut e = signs(&u, &[0, 1]);
+        for _ in 0..30 {
+            let v: Vec<f64> = [0, 1]
+                .iter()
+                .map(|&s| (0..n).map(|c| jac[c][s] * e[c]).sum())
+                .collect();
+            let nv = v[0].hypot(v[1]);
+            u = v.iter().map(|x| x / nv).collect();
+            e = signs(&u, &[0, 1]);
+        }
+        tilt.push(e);
+    }
+    let torsion = vec![signs(&[1.0], &[2]), signs(&[-1.0], &[2])];
+    Some([tilt, torsion])
+}
+
+/// Random `spherical-3rrr` designs (random frame, axes and link angles, as for the residual
+/// tests) at their random reachable poses, with tolerances on every parameter (each
+/// component its own width, 2e-5..1e-4 rad) and ε = 1e-4 rad, through `certify_sources`:
+/// where the branch is proved (at least half the cases), every bound is certified or says
+/// why; every upper bound contains the tilt and torsion of dense independent samples (box
+/// corners and interior points) and of independent near-worst points (which come within
+/// the solver's gap of the maximum, so a bound a little too low fails); where certified,
+/// `lower ≤ upper`, the gap is met, and the witness `e = (t, g)`, re-evaluated by the
+/// independent forward kinematics of the perturbed design, gives the lower bound (within
+/// 1e-9 relative: the float kinematics is good to about 1e-12, so it may exceed a tight
+/// upper bound by that much).
+#[test]
+fn random_designs_source_bounds_contain_independent_samples() {
+    let mut rng = Rng(0x5eed_0004);
+    let eps_r = Real::decimal("0.0001").unwrap();
+    let e = eps_r.iv.inf();
+    let (mut cases, mut proved, mut certified) = (0, 0, 0);
+    while cases < 8 {
+        let (p, pose_f) = random_design(&mut rng);
+        let pose = pose_f.map(Real::from_f64);
+        let Ok(model) = Srrr3::new(p.clone()) else {
+            continue;
+        };
+        if model.nominal::<f64>(&pose).is_err() {
+            continue;
+        }
+        let fd = float_design(&p);
+        let rs0 = sph::tt(&pose.map(|r| r.f));
+        let Some(q0) = fd.ik(&rs0) else {
+            continue;
+        };
+        cases += 1;
+        let params = model.geometric_parameters();
+        let mut within = Vec::new();
+        for gp in &params {
+            for _ in gp.components {
+                let w = (rng.range(2e-5, 1e-4) * 1e7).round() / 1e7;
+                within.push(Real::from_f64(w));
+            }
+        }
+        assert_eq!(within.len(), 18);
+        let sources = Sources::new(&[eps_r; 3], &params, &within, &[], &[]);
+        let rep = certify_sources(&model, &pose, &sources, &SourceOptions::default()).unwrap();
+        let ctx = format!("case {cases}: pose {pose_f:?}, design {p:?}");
+        if let Err(why) = &rep.branch {
+            eprintln!("case {cases}: branch not proved: {why}");
+            continue;
+        }
+        proved += 1;
+        assert_eq!(rep.bounds.len(), 2, "{ctx}");
+        let wg: Vec<f64> = within.iter().map(|r| r.iv.inf()).collect();
+        let radius: Vec<f64> = [e; 3].iter().chain(&wg).copied().collect();
+        let mut max = [0.0f64; 2];
+        let mut take = |m: [f64; 2]| {
+            for k in 0..2 {
+                max[k] = max[k].max(m[k]);
+            }
+        };
+        for s in 0..1500 {
+            let corner = s % 3 != 2;
+            let x: Vec<f64> = radius
+                .iter()
+                .map(|&r| {
+                    if corner {
+                        if rng.unit() < 0.5 {
+                            -r
+                        } else {
+                            r
+                        }
+                    } else {
+                        rng.range(-r, r)
+                    }
+                })
+                .collect();
+            let t: V3 = [x[0], x[1], x[2]];
+            let m = perturbed(&fd, &x[3..])
+                .measures(&q0, &rs0, &t)
+                .unwrap_or_else(|| panic!("{ctx}: forward kinematics at {x:?}"));
+            take(m);
+        }
+        let worst = near_worst_box(&fd, &q0, &rs0, &radius, &mut rng)
+            .unwrap_or_else(|| panic!("{ctx}: forward kinematics (Jacobian)"));
+        for (k, pts) in worst.iter().enumerate() {
+            for x in pts {
+                let t: V3 = [x[0], x[1], x[2]];
+                let m = perturbed(&fd, &x[3..]).measures(&q0, &rs0, &t).unwrap();
+                max[k] = max[k].max(m[k]);
+            }
+        }
+        for (k, b) in rep.bounds.iter().enumerate() {
+            let key = b.measure.key();
+            assert!(
+                b.status == Status::Certified || b.reason.is_some(),
+                "{ctx} {key}: {:?} without a reason",
+                b.status
+            );
+            if let Some(up) = b.upper {
+                assert!(
+                    up >= max[k] * (1.0 - 1e-9),
+                    "{ctx} {key}: upper {up:e} below sample {:e}",
+                    max[k]
+                );
+            }
+            if b.status != Status::Certified {
+                continue;
+            }
+            certified += 1;
+            let (lo, up) = (b.lower.unwrap(), b.upper.unwrap());
+            assert!(
+                lo <= up && up - lo <= 1e-3 * up,
+                "{ctx} {key}: [{lo:e}, {up:e}]"
+            );
+            let w = b.witness.as_ref().unwrap();
+            assert_eq!(w.len(), 21, "{ctx} {key}: {w:?}");
+            assert!(
+                w.iter().zip(&radius).all(|(x, r)| x.abs() <= *r),
+                "{ctx} {key}: {w:?}"
+            );
+            let t: V3 = [w[0], w[1], w[2]];
+            let at = perturbed(&fd, &w[3..]).measures(&q0, &rs0, &t).unwrap()[k];
+            assert!(
+                (at - lo).abs() <= 1e-9 * lo && at <= up * (1.0 + 1e-9),
+                "{ctx} {key}: the witness gives {at:e}, bounds [{lo:e}, {up:e}]"
+            );
+            // The near-worst samples reach the certified maximum: the check above bites.
+            assert!(
+                max[k] >= lo * (1.0 - 2e-3),
+                "{ctx} {key}: samples reach only {:e} of lower {lo:e}",
+                max[k]
+            );
+        }
+    }
+    assert!(
+        2 * proved >= cases,
+        "only {proved} of {cases} branches proved"
+    );
+    assert!(
+        certified >= proved,
+        "only {certified} bounds certified in {proved} cases"
+    );
 }
