@@ -90,7 +90,9 @@ fn run<M: Measurement + 'static>(c: Criterion<M>) {
         (
             "agile_eye",
             include_str!("../examples/designs/agile-eye-tolerances.toml"),
-            ["30", "20", "60"].map(|a| d(a).scaled(Real::deg())).to_vec(),
+            ["30", "20", "60"]
+                .map(|a| d(a).scaled(Real::deg()))
+                .to_vec(),
         ),
     ];
     for (name, text, pose) in others {

@@ -683,20 +683,39 @@ impl Linear {
         let boxes = Interval::new((sum - err).next_down().max(0.0), (sum + err).next_up())
             .unwrap_or(Interval::ENTIRE);
         let w = u.map(Interval::point);
-        let dot = |m: [f64; 3]| {
-            w[0] * Interval::point(m[0])
-                + w[1] * Interval::point(m[1])
-                + w[2] * Interval::point(m[2])
-        };
-        let mut s = w[0] * a[0] + w[1] * a[1] + w[2] * a[2] + boxes;
-        for (cols, r) in &self.balls {
-            let mut q = Interval::ZERO;
-            for &(_, m) in cols {
-                q = q + dot(m).sqr();
-            }
-            s = s + Interval::point(*r) * q.sqrt();
+        let s = w[0] * a[0] + w[1] * a[1] + w[2] * a[2] + boxes;
+        if self.balls.is_empty() {
+            return s;
         }
-        s
+        // The balls' terms `r_B ‖M_Bᵀ u‖` in floats with a priori bounds: each `u·m` is within
+        // `e = 4u·Σ|u_i m_i|` of the computed `d` (the standard `γ₃` bound, with margin), so
+        // `‖M_Bᵀ u‖` lies between the norms of `max(|d| − e, 0)` and `|d| + e`; the sums of
+        // squares, the square roots, the products by `r_B` and the sum over the balls then
+        // round with relative errors below `(2k + 2n + 12)u` (`k` columns, `n` balls), bounded
+        // by `2(k + n + 8)u`, and one more ulp outward.
+        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        let mut kmax = 0usize;
+        for (cols, r) in &self.balls {
+            let (mut ql, mut qh) = (0.0f64, 0.0f64);
+            for &(_, m) in cols {
+                let (p0, p1, p2) = (u[0] * m[0], u[1] * m[1], u[2] * m[2]);
+                let d = (p0 + p1 + p2).abs();
+                let e = 4.0 * UNIT * (p0.abs() + p1.abs() + p2.abs()) + f64::MIN_POSITIVE;
+                let (dl, dh) = ((d - e).max(0.0), d + e);
+                ql += dl * dl;
+                qh += dh * dh;
+            }
+            kmax = kmax.max(cols.len());
+            lo += r * ql.sqrt();
+            hi += r * qh.sqrt();
+        }
+        let rel = 2.0 * (kmax + self.balls.len() + 8) as f64 * UNIT;
+        let balls = Interval::new(
+            ((lo * (1.0 - rel)).next_down() - f64::MIN_POSITIVE).max(0.0),
+            (hi * (1.0 + rel)).next_up() + f64::MIN_POSITIVE,
+        )
+        .unwrap_or(Interval::ENTIRE);
+        s + balls
     }
 
     /// Upper bound of `max_{‖u‖=1} h(u)` and the best direction found (`dim` 1: `u = ±1`),
@@ -1752,6 +1771,57 @@ mod tests {
             assert!(
                 g >= g0 * (1.0 - 1e-12) && g <= g0 * (1.0 + 1e-5) + 4.0 * w,
                 "{w:e}: {g:e} vs {g0:e}"
+            );
+        }
+    }
+
+    /// The balls' terms of `h`, bounded in floats with a priori error bounds, contain their
+    /// interval evaluation (the former method), and are tight (relative 1e-13).
+    #[test]
+    fn float_ball_terms_contain_the_interval_evaluation() {
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for case in 0..200 {
+            let nb = 1 + case % 12;
+            let balls: Vec<Ball> = (0..nb)
+                .map(|b| {
+                    let cols = (0..3)
+                        .map(|j| (3 * b + j, [rnd(), rnd() * 1e-3, rnd() * 10.0]))
+                        .collect();
+                    (cols, 1e-5 * (1.1 + rnd()))
+                })
+                .collect();
+            let lin = Linear {
+                dim: 3,
+                boxes: Vec::new(),
+                balls: balls.clone(),
+            };
+            let u = [rnd(), rnd(), rnd()];
+            let f = lin.h(u, [Interval::ZERO; 3]);
+            let w = u.map(Interval::point);
+            let mut iv = Interval::ZERO;
+            for (cols, r) in &balls {
+                let mut q = Interval::ZERO;
+                for &(_, m) in cols {
+                    let d = w[0] * Interval::point(m[0])
+                        + w[1] * Interval::point(m[1])
+                        + w[2] * Interval::point(m[2]);
+                    q = q + d.sqr();
+                }
+                iv = iv + Interval::point(*r) * q.sqrt();
+            }
+            assert!(
+                f.inf() <= iv.inf() && iv.sup() <= f.sup(),
+                "case {case}: {f} does not contain {iv}"
+            );
+            assert!(
+                f.wid() <= 1e-13 * iv.sup() + 1e-300,
+                "case {case}: {f} vs {iv}"
             );
         }
     }
