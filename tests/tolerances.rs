@@ -1407,3 +1407,40 @@ fn tolerance_over_a_line_is_certified_at_both_ends() {
     assert!(v > max, "the point at s_fail gives {v}");
     assert!((v - d.lower.unwrap()).abs() <= 1e-9 * v);
 }
+
+/// Every example file with tolerances is read, certified at the pose its header names, and
+/// passes its requirements (`check`, exit 0); the header's command is the one run here.
+#[test]
+fn every_example_with_tolerances_is_certified_and_passes() {
+    for file in [
+        "3rpr-tolerances.toml",
+        "3prr-tolerances.toml",
+        "agile-eye-tolerances.toml",
+        "hexapod-tolerances.toml",
+    ] {
+        let path = example(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let cmd = text
+            .lines()
+            .find_map(|l| l.strip_prefix("# `robacc-verify "))
+            .and_then(|l| l.strip_suffix('`'))
+            .unwrap_or_else(|| panic!("{file}: no command in the header"));
+        let args: Vec<&str> = cmd.split_whitespace().collect();
+        let full: Vec<String> = args
+            .iter()
+            .map(|a| {
+                if a.starts_with("examples/") {
+                    format!("{}/{a}", env!("CARGO_MANIFEST_DIR"))
+                } else {
+                    a.to_string()
+                }
+            })
+            .collect();
+        let refs: Vec<&str> = full.iter().map(String::as_str).collect();
+        let (code, out, err) = run_cli(&refs);
+        assert_eq!(code, 0, "{file}: {cmd}: {err}");
+        assert!(out.contains("all error sources:"), "{file}: {out}");
+        let (code, out, err) = run_cli(&["check", &path]);
+        assert_eq!(code, 0, "{file}: check: {err}\n{out}");
+    }
+}
