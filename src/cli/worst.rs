@@ -25,14 +25,17 @@ and --phi a..b; spherical robots: --theta-max and --sigma a..b (phi over [0, 360
 six pose coordinates (hexapod, gough-stewart): --region box:x0,x1,y0,y1,z0,z1 (x0 = x1 for
 one value) with --orientation phi,theta,sigma (default 0,0,0) or --theta-max and --sigma.
 Parts of the region where the assembly branch or the absence of singularities cannot be
-proved are reported with their extent; no bound is claimed for them (status not certified).";
+proved are reported with their extent; no bound is claimed for them (status not certified).
+A design file's [[tolerance]] and [[clearance]] tables are included (--no-tolerances: the
+actuator errors alone).";
 
 pub const PATH_ABOUT: &str = "\
 Certify the worst case along a continuous path of nominal poses: a polyline given as a CSV
 file (--path: a header naming the pose coordinates, e.g. x,y,phi, then one vertex per line,
 values with optional units) or one segment (--line POSE..POSE, poses written as for
 `pose --pose`; six coordinates x,y,z,phi,theta,sigma for the hexapod). The witness says
-where along the path (segment and fraction).";
+where along the path (segment and fraction). A design file's [[tolerance]] and [[clearance]]
+tables are included (--no-tolerances: the actuator errors alone).";
 
 /// Flags shared by `region` and `path`.
 #[derive(Args, Debug)]
