@@ -235,6 +235,24 @@ fn leg_increments<S: Scalar>(nom: &GoughStewartNominal<S::Base>, d: &[S; 6]) -> 
     }
 }
 
+/// The residuals `‖L_i‖² − q_i²` written `ΔL_i·(2 L_i0 + ΔL_i) − t_i (2 q_i0 + t_i)` from the
+/// leg increments `ΔL_i`.
+#[inline]
+fn leg_residuals<S: Scalar>(
+    nom: &GoughStewartNominal<S::Base>,
+    dl: &[[S; 3]; 6],
+    t: &[S; 6],
+) -> [S; 6] {
+    let two = S::cst(2.0);
+    std::array::from_fn(|i| {
+        let l0 = nom.l0[i].map(S::lift);
+        let q0 = S::lift(nom.q0[i]);
+        let v = dl[i];
+        v[0] * (two * l0[0] + v[0]) + v[1] * (two * l0[1] + v[1]) + v[2] * (two * l0[2] + v[2])
+            - t[i] * (two * q0 + t[i])
+    })
+}
+
 /// `ΔL_i` for every leg with the geometry perturbed: `g = (ΔA_1, Δb_1, …, ΔA_6, Δb_6,
 /// c_A1, c_B1, …, c_A6, c_B6)` (3 components each; `Δb_i` in the platform frame, the
 /// clearance displacements `c` of the base and platform joints' centres in the base frame):
@@ -375,15 +393,7 @@ impl Model<6> for GoughStewart {
         d: &[S; 6],
         t: &[S; 6],
     ) -> [S; 6] {
-        let dl = leg_increments(nom, d);
-        let two = S::cst(2.0);
-        std::array::from_fn(|i| {
-            let l0 = nom.l0[i].map(S::lift);
-            let q0 = S::lift(nom.q0[i]);
-            let v = dl[i];
-            v[0] * (two * l0[0] + v[0]) + v[1] * (two * l0[1] + v[1]) + v[2] * (two * l0[2] + v[2])
-                - t[i] * (two * q0 + t[i])
-        })
+        leg_residuals(nom, &leg_increments(nom, d), t)
     }
 
     fn geometric_parameters(&self) -> Vec<GeoParam> {
@@ -404,15 +414,7 @@ impl Model<6> for GoughStewart {
         if g.is_empty() {
             return self.residual(nom, d, t);
         }
-        let dl = leg_increments_src(nom, d, g);
-        let two = S::cst(2.0);
-        std::array::from_fn(|i| {
-            let l0 = nom.l0[i].map(S::lift);
-            let q0 = S::lift(nom.q0[i]);
-            let v = dl[i];
-            v[0] * (two * l0[0] + v[0]) + v[1] * (two * l0[1] + v[1]) + v[2] * (two * l0[2] + v[2])
-                - t[i] * (two * q0 + t[i])
-        })
+        leg_residuals(nom, &leg_increments_src(nom, d, g), t)
     }
 
     // The validity conditions (leg lengths `q_i0 + t_i` positive and within their strokes)
