@@ -1021,19 +1021,22 @@ fn command_line_map_over_all_sources() {
         "robot = \"agile-eye\"\n[[clearance]]\njoint = \"platform\"\nradius = \"5um\"\n",
     )
     .unwrap();
-    let (code, stdout, err) = run_cli(&[
-        "map",
-        "--robot",
-        sph.to_str().unwrap(),
-        "--sigma",
-        "0deg",
-        "--theta-max",
-        "30deg",
-        "--grid",
-        "3",
-        "--out",
-        &out("sph"),
-    ]);
+    let map_sph = || {
+        run_cli(&[
+            "map",
+            "--robot",
+            sph.to_str().unwrap(),
+            "--sigma",
+            "0deg",
+            "--theta-max",
+            "30deg",
+            "--grid",
+            "3",
+            "--out",
+            &out("sph"),
+        ])
+    };
+    let (code, stdout, err) = map_sph();
     assert_eq!(code, 2, "{err}");
     assert!(stdout.is_empty());
     assert!(
@@ -1047,19 +1050,7 @@ fn command_line_map_over_all_sources() {
         "robot = \"agile-eye\"\n[[tolerance]]\nparameter = \"base_axis\"\nwithin = \"0.01deg\"\n",
     )
     .unwrap();
-    let (code, stdout, err) = run_cli(&[
-        "map",
-        "--robot",
-        sph.to_str().unwrap(),
-        "--sigma",
-        "0deg",
-        "--theta-max",
-        "30deg",
-        "--grid",
-        "3",
-        "--out",
-        &out("sph"),
-    ]);
+    let (code, stdout, err) = map_sph();
     assert_eq!(code, 0, "{err}");
     assert!(
         stdout.starts_with("all error sources: actuators, 6 tolerances"),

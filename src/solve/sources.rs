@@ -1092,6 +1092,18 @@ pub fn certify_sources<M: Model<N>, const N: usize>(
     sources: &Sources,
     opts: &SourceOptions,
 ) -> Result<SourceReport<N>, SourcesError> {
+    certify_sources_of(model, pose, sources, opts, model.measures())
+}
+
+/// [`certify_sources`] for the given measures of the model only (in that order): the branch
+/// proof is the same, the bounds of the others are not computed.
+pub fn certify_sources_of<M: Model<N>, const N: usize>(
+    model: &M,
+    pose: &[Real; N],
+    sources: &Sources,
+    opts: &SourceOptions,
+    measures: &[Measure],
+) -> Result<SourceReport<N>, SourcesError> {
     let n_geo: usize = model
         .geometric_parameters()
         .iter()
@@ -1125,7 +1137,6 @@ pub fn certify_sources<M: Model<N>, const N: usize>(
     let r_in: Vec<f64> = sources.radius.iter().map(|r| r.iv.inf()).collect();
     let active: Vec<usize> = (0..r_out.len()).filter(|&k| r_out[k] > 0.0).collect();
     let zero_e = vec![0.0; r_out.len()];
-    let measures = model.measures();
     let refuse = |why: String| SourceReport {
         branch: Err(why.clone()),
         bounds: measures

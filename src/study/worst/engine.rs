@@ -84,8 +84,8 @@
 //!
 //! # Every error source
 //! With [`super::WorstSpec::sources`] (a design's geometric tolerances and joint clearances
-//! beside the actuator box), a cell's certificate is [`certify_sources`] with the cell as its
-//! interval pose, and a point certificate is [`certify_sources`] at the point pose. The cell's
+//! beside the actuator box), a cell's certificate is [`certify_sources_of`] (the study's measures) with the cell as its
+//! interval pose, and a point certificate is [`certify_sources_of`] at the point pose. The cell's
 //! bound is uniform over its poses for the reasons above, step by step in
 //! `solve/sources.rs`: the parametric Krawczyk test over the whole set of sources and the
 //! validity conditions are interval evaluations from `nom_i` (every pose's nominal data); a
@@ -142,7 +142,7 @@ use crate::solve::bnb::{maximise, Options, Status};
 use crate::solve::pose_cell::{corner_cell_bounds, PoseCell};
 use crate::solve::pose_slope::PoseSlope;
 use crate::solve::problem::{Problem, SetupError};
-use crate::solve::sources::{certify_sources, SourceOptions, Sources, SourcesError};
+use crate::solve::sources::{certify_sources_of, SourceOptions, Sources, SourcesError};
 
 /// The length that counts as one radian when choosing the coordinate to split (m).
 pub(crate) const LENGTH_SCALE: f64 = 0.1;
@@ -436,7 +436,7 @@ const CELL_PIECES: usize = 4;
 /// Budget of pieces per measure of a point certificate over every source.
 const POINT_PIECES: usize = 64;
 
-/// The certificate of a cell over every error source: [`certify_sources`] with the cell as
+/// The certificate of a cell over every error source: [`certify_sources_of`] with the cell as
 /// its interval pose (the argument of the module documentation, "Every error source"); no
 /// monotonicity in the pose or faces (they are proved for the actuator box alone).
 fn sources_cell<M: Model<N>, const N: usize>(
@@ -451,7 +451,7 @@ fn sources_cell<M: Model<N>, const N: usize>(
         abs_tol: 0.0,
         max_pieces: CELL_PIECES,
     };
-    let rep = match certify_sources(model, &cell_pose(c), sources, &opts) {
+    let rep = match certify_sources_of(model, &cell_pose(c), sources, &opts, measures) {
         Ok(r) => r,
         Err(SourcesError::Setup(SetupError::Pose(e))) => {
             return CellCert::Failed(match e {
@@ -779,7 +779,7 @@ fn certify_point<M: Model<N>, const N: usize>(
             abs_tol: 0.0,
             max_pieces: POINT_PIECES,
         };
-        let Ok(rep) = certify_sources(model, &pose, src, &opts) else {
+        let Ok(rep) = certify_sources_of(model, &pose, src, &opts, measures) else {
             return vec![None; measures.len()];
         };
         return measures
