@@ -22,6 +22,7 @@ use crate::solve::bnb::{Options, Status};
 use crate::solve::sources::Sources;
 
 mod cells;
+mod charts;
 mod engine;
 #[doc(hidden)]
 pub use engine::{cell_upper, cell_upper_second_order};

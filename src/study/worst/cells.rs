@@ -6,6 +6,7 @@
 //! spherical families, 6 for the hexapod); the set is taken once into [`Set`], the engine's
 //! form of a [`PoseSet`] with its path vertices as arrays.
 
+use super::charts::{cell_box, chart, cover, Chart, ChartCell};
 use super::PathPosition;
 use crate::arith::interval::Interval;
 use crate::arith::scalar::Real;
@@ -68,6 +69,10 @@ pub(super) struct Cell<const N: usize> {
     pub(super) hi: [f64; N],
     /// For paths: the segment and the fraction range.
     pub(super) seg: Option<(usize, [f64; 2])>,
+    /// For disks near their circle: the cell in polar coordinates; for a polygon's edge
+    /// face: the piece of the edge (the pose box `lo`, `hi` encloses its image:
+    /// [`super::charts`]).
+    pub(super) chart: Option<ChartCell>,
     /// Upper bound per measure (`None`: not proved).
     pub(super) upper: Option<Vec<f64>>,
     /// Why the certificate failed.
@@ -93,6 +98,7 @@ impl<const N: usize> Cell<N> {
             lo,
             hi,
             seg,
+            chart: None,
             upper: None,
             reason: None,
             dominated: Vec::new(),
@@ -121,6 +127,7 @@ impl<const N: usize> Cell<N> {
             2f64.powf(1.0 / d as f64)
         };
         Cell {
+            chart: parent.chart,
             upper: parent.upper.clone(),
             slope_hint: parent.slope_hint.iter().map(|h| h * grow).collect(),
             face_hint: parent.face_hint * grow,
@@ -135,10 +142,59 @@ impl<const N: usize> Cell<N> {
     }
 }
 
-/// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width.
+/// The cell of the chart cell `ch` of `region` with the φ range `phi`, child of `parent` (a
+/// starting cell when `None`); `None` when its box cannot be enclosed.
+fn chart_child<const N: usize>(
+    parent: Option<&Cell<N>>,
+    region: &Region,
+    ch: ChartCell,
+    phi: [f64; 2],
+) -> Option<Cell<N>> {
+    let (lo, hi) = cell_box(&chart(region, ch.piece)?, &ch, phi)?;
+    let lo: [f64; N] = std::array::from_fn(|k| lo[k]);
+    let hi: [f64; N] = std::array::from_fn(|k| hi[k]);
+    let mut c = match parent {
+        Some(p) => Cell::child(p, lo, hi, None),
+        None => Cell::new(lo, hi, None),
+    };
+    c.chart = Some(ch);
+    Some(c)
+}
+
+/// A Cartesian cell that meets a disk's circle, once it is small against the disk
+/// ([`CHART_FROM`]), as the polar cell covering its part in the disk
+/// ([`super::charts::cover`]), so that the circle is its face; `None` to split it as a box.
+fn to_polar<const N: usize>(region: &Region, c: &Cell<N>) -> Option<Cell<N>> {
+    let Region::Disk { r, .. } = region else {
+        return None;
+    };
+    let (lo, hi) = ([c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]);
+    if (hi[0] - lo[0]).max(hi[1] - lo[1]) > CHART_FROM * r.f || region.certainly_contains_box(lo, hi)
+    {
+        return None;
+    }
+    chart_child(Some(c), region, cover(region, lo, hi)?, [c.lo[2], c.hi[2]])
+}
+
+/// A Cartesian cell meeting a disk's circle goes to polar coordinates once its widest side
+/// is at most this fraction of the radius. Measured (3-RPR, AMD EPYC without AVX-512,
+/// 2026-12-22): polar cells from the start cross the interior at every angle, and their
+/// boxes, larger than their area, took 1.2× the cells on the disk 0.05 m at a gap of 0.1;
+/// from 1/32 of the radius on, the interior is Cartesian and the cells along the circle
+/// become faces (the disk 10 mm about (0, −0.2 m), φ 0..2°, gap 1e-2: 11 133 → 4 600 cells).
+const CHART_FROM: f64 = 1.0 / 32.0;
+
+/// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width; for chart
+/// cells, the lengths along the radius and around in place of x and y.
 pub(super) fn scaled_widths<const N: usize>(c: &Cell<N>, angles: [bool; N]) -> [f64; N] {
     if let Some((_, s)) = c.seg {
         return std::array::from_fn(|k| if k == 0 { s[1] - s[0] } else { 0.0 });
+    }
+    if let Some(ch) = &c.chart {
+        return std::array::from_fn(|k| match k {
+            0 | 1 => ch.lengths[k] / LENGTH_SCALE,
+            _ => c.hi[k] - c.lo[k],
+        });
     }
     std::array::from_fn(|k| {
         let w = c.hi[k] - c.lo[k];
@@ -323,6 +379,34 @@ pub(super) fn candidate<const N: usize>(
         ));
     }
     let mid: [f64; N] = std::array::from_fn(|k| 0.5 * (c.lo[k] + c.hi[k]));
+    if let (Some(cc), Set::Planar { region, .. }) = (&c.chart, set) {
+        // The chart's point at the middle parameters, or (on the boundary, which cannot be
+        // proved inside) a hair inside it: toward the disk's centre, or the polygon's
+        // vertices' mean.
+        let ch = chart(region, cc.piece)?;
+        let (um, vm) = (0.5 * (cc.u[0] + cc.u[1]), 0.5 * (cc.v[0] + cc.v[1]));
+        let q0 = ch.point(um, vm);
+        let inner = match region {
+            Region::Polygon(p) => {
+                let n = p.len() as f64;
+                p.iter()
+                    .fold([0.0, 0.0], |s, v| [s[0] + v[0].f / n, s[1] + v[1].f / n])
+            }
+            _ => ch.point(0.0, vm),
+        };
+        let nudged = std::array::from_fn(|i| q0[i] + 1e-9 * (inner[i] - q0[i]));
+        for q in [q0, nudged] {
+            let mut p = mid;
+            p[0] = q[0];
+            p[1] = q[1];
+            let in_cell = (0..2).all(|i| c.lo[i] <= p[i] && p[i] <= c.hi[i]);
+            if in_cell {
+                if let Some(p) = in_set(set, &p) {
+                    return Some((p, None));
+                }
+            }
+        }
+    }
     if let Some(p) = in_set(set, &mid) {
         return Some((p, None));
     }
@@ -401,6 +485,37 @@ fn cap_directions<const N: usize>(
     range_directions(c, k + 2, sigma, out);
 }
 
+/// The directions of a chart cell (see [`improving_directions`]): a polar cell's outward
+/// radius while the cell ends inside the circle, its inward radius and both ways around the
+/// circle away from the centre; an edge's both ways along it inside its ends
+/// ([`Chart::can_go_around`]).
+fn chart_directions<const N: usize>(
+    region: &Region,
+    cc: &ChartCell,
+    out: &mut Vec<[Interval; N]>,
+) {
+    let (Some(ch), Some(v)) = (chart(region, cc.piece), Interval::new(cc.v[0], cc.v[1])) else {
+        return;
+    };
+    let lift = |d: [Interval; 2], sign: f64| -> [Interval; N] {
+        std::array::from_fn(|k| if k < 2 { d[k] * Interval::point(sign) } else { Interval::ZERO })
+    };
+    if let Chart::Polar { r, .. } = ch {
+        let radial = ch.radial(v);
+        if cc.u[1].next_up() <= r.iv.inf() {
+            out.push(lift(radial, 1.0));
+        }
+        if cc.u[0] > 0.0 {
+            out.push(lift(radial, -1.0));
+        }
+    }
+    let around = ch.around(v);
+    for (forward, sign) in [(true, 1.0), (false, -1.0)] {
+        if ch.can_go_around(cc, forward) {
+            out.push(lift(around, sign));
+        }
+    }
+}
 /// The directions `v` (in pose coordinates, enclosed) along which every pose of the set in the
 /// cell can move a little and stay in the set (for the monotonicity test: see the engine's
 /// documentation), each proved in interval arithmetic on the limits' enclosures:
@@ -421,6 +536,9 @@ pub(super) fn improving_directions<const N: usize>(
     let mut out = Vec::new();
     match (set, c.seg) {
         (Set::Planar { region, phi }, None) => {
+            if let Some(ch) = &c.chart {
+                chart_directions(region, ch, &mut out);
+            }
             if let Region::Rect { x0, x1, y0, y1 } = region {
                 // One coordinate at a time: a pose of the set keeps the other in its range.
                 range_directions(c, 0, &[*x0, *x1], &mut out);
@@ -531,6 +649,10 @@ pub(super) fn faces<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Vec<Face<N>> {
                 range(0, &[*x0, *x1], &mut out);
                 range(1, &[*y0, *y1], &mut out);
             }
+            match &c.chart {
+                Some(cc) => polar_face(region, c, cc, &mut out),
+                None => edge_face(region, c, &mut out),
+            }
             range(2, phi, &mut out);
         }
         (Set::Polar { theta_max, sigma }, None) => {
@@ -570,6 +692,102 @@ pub(super) fn faces<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Vec<Face<N>> {
     out
 }
 
+/// Bit of [`Cell::on_face`] for a chart cell's outer face.
+const CHART_FACE: u8 = 1 << 7;
+
+/// The face of a polar cell on the disk's circle `u = r`, toward it along the radius, when
+/// the cell's `u` range holds `r`'s enclosure.
+fn polar_face<const N: usize>(
+    region: &Region,
+    c: &Cell<N>,
+    cc: &ChartCell,
+    out: &mut Vec<Face<N>>,
+) {
+    let (Some(ch @ Chart::Polar { r, .. }), Some(v)) =
+        (chart(region, cc.piece), Interval::new(cc.v[0], cc.v[1]))
+    else {
+        return;
+    };
+    let (l, h) = (r.iv.inf(), r.iv.sup());
+    if c.on_face & CHART_FACE != 0 || !(cc.u[0] < l && h <= cc.u[1]) {
+        return;
+    }
+    let Some(mut face) = chart_child(Some(c), region, ch.cell(0, [l, h], cc.v), [c.lo[2], c.hi[2]])
+    else {
+        return;
+    };
+    face.slope_hint = c.slope_hint.clone();
+    face.on_face |= CHART_FACE;
+    let d = ch.radial(v);
+    out.push((
+        std::array::from_fn(|k| if k < 2 { d[k] } else { Interval::ZERO }),
+        face,
+    ));
+}
+
+/// The face of a Cartesian cell of a polygon on the one edge `k` that crosses it from side
+/// to side: when every other edge certainly misses the box and edge `k` meets both sides
+/// `x_j = lo_j`, `x_j = hi_j` strictly inside the box's range in the other coordinate `i`,
+/// the edge cuts the box in two parts, one in the polygon and one outside (decided at the
+/// middle of a side `x_i = lo_i` or `hi_i` by the even-odd rule, certain or no face). From
+/// every pose of the polygon in the cell, the motion along `±e_i` toward the edge stays in
+/// the box and the polygon up to the edge, where it meets it at a parameter of the edge
+/// within the hull of those at the two sides: the face is that piece of the edge (a chart
+/// cell [`Chart::Edge`]).
+fn edge_face<const N: usize>(region: &Region, c: &Cell<N>, out: &mut Vec<Face<N>>) {
+    let Region::Polygon(p) = region else {
+        return;
+    };
+    if std::env::var_os("ROBACC_NO_EDGE").is_some() {
+        return;
+    }
+    if c.on_face & CHART_FACE != 0 {
+        return;
+    }
+    let (lo, hi) = ([c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]);
+    let n = p.len();
+    let mut meets = (0..n).filter(|&k| !segment_misses_box(p[k], p[(k + 1) % n], lo, hi));
+    let (Some(k), None) = (meets.next(), meets.next()) else {
+        return;
+    };
+    let (a, b) = (p[k], p[(k + 1) % n]);
+    for j in 0..2 {
+        let i = 1 - j;
+        let dj = b[j].iv - a[j].iv;
+        if dj.contains(0.0) {
+            continue;
+        }
+        let t_at = |x: f64| (Interval::point(x) - a[j].iv) / dj;
+        let (t0, t1) = (t_at(lo[j]), t_at(hi[j]));
+        let t = t0.hull(t1);
+        let other = |t: Interval| a[i].iv + t * (b[i].iv - a[i].iv);
+        let strictly_in = |y: Interval| y.inf() > lo[i] && y.sup() < hi[i];
+        if !(t.inf() > 0.0 && t.sup() < 1.0 && strictly_in(other(t0)) && strictly_in(other(t1))) {
+            continue;
+        }
+        let side = |y: f64| {
+            let mut q = [0.0; 2];
+            q[j] = 0.5 * (lo[j] + hi[j]);
+            q[i] = y;
+            polygon_parity(p, q[0], q[1])
+        };
+        let sign = match (side(lo[i]), side(hi[i])) {
+            (Some(true), Some(false)) => 1.0,
+            (Some(false), Some(true)) => -1.0,
+            _ => return,
+        };
+        let ch = Chart::Edge { a, b };
+        let Some(mut face) =
+            chart_child(Some(c), region, ch.cell(k, [0.0, 0.0], [t.inf(), t.sup()]), [c.lo[2], c.hi[2]])
+        else {
+            return;
+        };
+        face.slope_hint = c.slope_hint.clone();
+        face.on_face |= CHART_FACE;
+        out.push((unit(i, sign), face));
+        return;
+    }
+}
 /// The cells of a grid of `n[k]` parts per coordinate over `[lo, hi]` (the ends exact).
 fn grid<const N: usize>(lo: [f64; N], hi: [f64; N], n: [usize; N]) -> Vec<Cell<N>> {
     let at = |k: usize, j: usize| {
@@ -692,6 +910,30 @@ pub(super) fn split<const N: usize>(set: &Set<N>, c: &Cell<N>, angles: [bool; N]
     }
     let w = scaled_widths(c, angles);
     let k = (0..N).fold(0, |b, k| if w[k] > w[b] { k } else { b });
+    if let (Some(cc), Set::Planar { region, .. }) = (&c.chart, set) {
+        let Some(ch) = chart(region, cc.piece) else {
+            return out;
+        };
+        for half in 0..2 {
+            let (mut u, mut v, mut phi) = (cc.u, cc.v, [c.lo[2], c.hi[2]]);
+            let r = match k {
+                0 => &mut u,
+                1 => &mut v,
+                _ => &mut phi,
+            };
+            let m = 0.5 * (r[0] + r[1]);
+            r[1 - half] = m;
+            if let Some(child) = chart_child(Some(c), region, ch.cell(cc.piece, u, v), phi) {
+                out.push(child);
+            }
+        }
+        return out;
+    }
+    if let (None, Set::Planar { region, .. }) = (&c.chart, set) {
+        if let Some(polar) = to_polar(region, c) {
+            return vec![polar];
+        }
+    }
     let m = 0.5 * (c.lo[k] + c.hi[k]);
     for half in 0..2 {
         let (mut lo, mut hi) = (c.lo, c.hi);
@@ -1029,5 +1271,20 @@ mod tests {
         // ±φ, −θ, −σ.
         assert_eq!(d.len(), 4, "{d:?}");
         assert!(d.iter().all(|v| v[..3] == [Interval::ZERO; 3]));
+    }
+}
+#[cfg(test)]
+mod dbg_edge {
+    use super::*;
+    #[test]
+    fn dbg_edge_face() {
+        let set = PoseSet::Planar {
+            region: Region::parse("polygon:-0.01,-0.21;0.01,-0.21;0,-0.19").unwrap(),
+            phi: [Real::from_f64(0.0), Real::from_f64(0.03)],
+        };
+        let s = Set::<3>::of(&set).unwrap();
+        let c = Cell::new([-0.002, -0.2105, 0.0], [0.0, -0.2095, 0.01], None);
+        let f = faces(&s, &c);
+        eprintln!("{f:?}");
     }
 }

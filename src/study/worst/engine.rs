@@ -120,7 +120,7 @@
 //! smaller of its own and its parent's. A cell whose certificate fails is split down to
 //! [`FAIL_DEPTH`] halvings of the widest starting coordinate; then it is reported failed.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
@@ -219,13 +219,74 @@ enum CellCert<const N: usize> {
 /// Runs the study (see the module documentation).
 pub(super) fn run(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstError> {
     match robot.kinematics() {
-        Kinematics::Rpr3(m) => run_model(m, robot, spec),
-        Kinematics::Rpr3Prismatic(m) => run_model(m, robot, spec),
-        Kinematics::Prr3(m) => run_model(m, robot, spec),
-        Kinematics::Rrr3(m) => run_model(m, robot, spec),
-        Kinematics::Srrr3(m) => run_model(m, robot, spec),
-        Kinematics::GoughStewart(m) => run_model(m, robot, spec),
+        Kinematics::Rpr3(m) => run_measures(m, robot, spec),
+        Kinematics::Rpr3Prismatic(m) => run_measures(m, robot, spec),
+        Kinematics::Prr3(m) => run_measures(m, robot, spec),
+        Kinematics::Rrr3(m) => run_measures(m, robot, spec),
+        Kinematics::Srrr3(m) => run_measures(m, robot, spec),
+        Kinematics::GoughStewart(m) => run_measures(m, robot, spec),
     }
+}
+
+/// The budgets of one measure's study: cells and wall time (its share of the spec's).
+#[derive(Clone, Copy, Debug)]
+struct Share {
+    cells: usize,
+    time: Duration,
+}
+
+/// One study per measure, in the model's order, each with the whole cell budget (the cell
+/// budget is per measure) and the time left divided by the measures left (a measure that
+/// finishes early leaves its rest to the next), merged into one report: the measures' maximisers lie in different places, and a joint study refines
+/// every cell where any measure is open, for all of them, and takes a face of the set only
+/// when every measure improves toward it. Measured (2026-12-22, AMD EPYC without AVX-512,
+/// release, 2 threads): the 3-PRR triangle 5 mm inside its edges, φ 0°..10°, 20 s: a gap of
+/// 0.0045 on position alone against 0.17 for both measures studied jointly.
+fn run_measures<M: Model<N>, const N: usize>(
+    model: &M,
+    robot: &Robot,
+    spec: &WorstSpec,
+) -> Result<WorstReport, WorstError> {
+    let measures = selected(model.measures(), &spec.measures)?;
+    let total = Share {
+        cells: spec.options.max_boxes.max(1),
+        time: spec.options.max_time,
+    };
+    if measures.len() <= 1 {
+        return run_model(model, robot, spec, total);
+    }
+    let start = Instant::now();
+    let mut merged: Option<WorstReport> = None;
+    let n = measures.len();
+    for (i, m) in measures.iter().enumerate() {
+        let share = Share {
+            cells: total.cells,
+            time: total.time.saturating_sub(start.elapsed()) / (n - i) as u32,
+        };
+        let one = WorstSpec {
+            measures: Some(vec![m.key().to_string()]),
+            ..spec.clone()
+        };
+        let r = run_model(model, robot, &one, share)?;
+        merged = Some(match merged {
+            None => r,
+            Some(mut acc) => {
+                acc.measures.extend(r.measures);
+                for f in r.failed {
+                    if !acc.failed.contains(&f) {
+                        acc.failed.push(f);
+                    }
+                }
+                acc.cells += r.cells;
+                acc.discarded += r.discarded;
+                acc.faces += r.faces;
+                acc
+            }
+        });
+    }
+    let mut report = merged.expect("at least two measures");
+    report.elapsed_s = start.elapsed().as_secs_f64();
+    Ok(report)
 }
 
 /// The measures selected by the spec, in the model's order.
@@ -1084,6 +1145,7 @@ fn run_model<M: Model<N>, const N: usize>(
     model: &M,
     robot: &Robot,
     spec: &WorstSpec,
+    share: Share,
 ) -> Result<WorstReport, WorstError> {
     let start = Instant::now();
     check_spec(robot, spec)?;
@@ -1102,7 +1164,7 @@ fn run_model<M: Model<N>, const N: usize>(
         ))
     })?;
     let (gap, threshold) = (spec.gap, spec.threshold);
-    let max_cells = spec.options.max_boxes.max(1);
+    let max_cells = share.cells.max(1);
     let mut study = Study {
         model,
         set,
@@ -1166,11 +1228,16 @@ fn run_model<M: Model<N>, const N: usize>(
             budget = Some(format!("cell budget of {max_cells} exhausted"));
             break;
         }
-        if start.elapsed() >= spec.options.max_time {
-            budget = Some(format!(
-                "time budget of {:?} exhausted",
-                spec.options.max_time
-            ));
+        if start.elapsed() >= share.time {
+            // The spec's budget, and this measure's share of it when the measures share it.
+            budget = Some(if share.time == spec.options.max_time {
+                format!("time budget of {:?} exhausted", spec.options.max_time)
+            } else {
+                format!(
+                    "time budget of {:?} exhausted (this measure's share: {:.1?})",
+                    spec.options.max_time, share.time
+                )
+            });
             break;
         }
         let mut order: Vec<(f64, usize)> = open
