@@ -119,6 +119,78 @@ pub(crate) fn gibbs_increment<S: Scalar>(g: &[S; 3], v: &[S; 3]) -> [S; 3] {
     std::array::from_fn(|i| k * (gv[i] + ggv[i]))
 }
 
+/// `tan(x/2) = sin x / (2 + (cos x − 1))`, with no cancellation for small `x`
+/// ([`Scalar::sin_vers_small`]).
+#[inline]
+fn half_tan<S: Scalar>(x: S) -> S {
+    let (sn, vers) = x.sin_vers_small();
+    sn / (S::cst(2.0) + vers)
+}
+
+/// The Gibbs vector of `rot(a)·rot(b)` (`rot` as in [`gibbs_increment_matrix`]): the
+/// quaternions `(1, a)`, `(1, b)` multiply to `(1 − a·b, a + b + a×b)`, so it is
+/// `(a + b + a×b)/(1 − a·b)`.
+#[inline]
+pub(crate) fn gibbs_compose<S: Scalar>(a: &[S; 3], b: &[S; 3]) -> [S; 3] {
+    let c = cross(a, b);
+    let den = S::cst(1.0) - dot(a, b);
+    std::array::from_fn(|i| (a[i] + b[i] + c[i]) / den)
+}
+
+/// The Gibbs vector of `rot(u)ᵀ·rot(u + d)` (the increment relative to `rot(u)` of
+/// `rot(u + d)`): [`gibbs_compose`] of `−u` and `u + d`, `(d − u×d)/(1 + u·(u + d))`, with `d`
+/// explicit (its derivatives in `u` carry the factor `d`).
+#[inline]
+pub(crate) fn gibbs_relative_increment<S: Scalar>(u: &[S; 3], d: &[S; 3]) -> [S; 3] {
+    let c = cross(u, d);
+    let ud: [S; 3] = std::array::from_fn(|i| u[i] + d[i]);
+    let den = S::cst(1.0) + dot(u, &ud);
+    std::array::from_fn(|i| (d[i] - c[i]) / den)
+}
+
+/// The Gibbs vector `u` of `R_S(p0)ᵀ R_S(p0 + s)` for Tilt-and-Torsion angles
+/// `p0 = (φ0, θ0, σ0)` and an offset `s`, from `(sin(θ0/2), cos(θ0/2))` and
+/// `(sin ψ0, cos ψ0)`, `ψ0 = σ0 − φ0`. Exact (no estimate): over an interval `s` it encloses
+/// every increment.
+///
+/// With `R_S = Rz(φ) Ry(θ) Rz(σ − φ)`:
+/// `R_S(p0)ᵀ R_S(p0 + s) = Rz(−ψ0) · [Ry(−θ0) · Rz(s1) Ry(θ0 + s2) Rz(−s1)] · Rz(ψ0) · Rz(s3)`.
+/// The bracket is the composition of the tilts `Ry(−θ0)` (Gibbs `−τ e_y`, `τ = tan(θ0/2)`) and
+/// `Rz(s1) Ry(θ0 + s2) Rz(−s1)` (Gibbs `τ'(−sin s1, cos s1, 0)`, `τ' = tan((θ0 + s2)/2)`):
+/// `g = (−τ' sin s1, (τ' − τ) + τ'(cos s1 − 1), −τ τ' sin s1)/(1 + τ τ' cos s1)`, with
+/// `τ' − τ = sin(s2/2)/(cos(θ0/2) cos((θ0 + s2)/2))`: every part of the numerator small
+/// explicitly (of the size of `s`; of the size of `θ0·s1` in `φ`, so a wide azimuth range at a
+/// small tilt stays narrow). The conjugation by `Rz(−ψ0)` rotates `g`, and
+/// `u =` [`gibbs_compose`]`(Rz(−ψ0) g, tan(s3/2) e_z)`.
+pub(crate) fn tt_pose_offset<S: Scalar>(
+    half_tilt: [S::Base; 2],
+    psi: [S::Base; 2],
+    s: &[S; 3],
+) -> [S; 3] {
+    let one = S::cst(1.0);
+    let (sh0, ch0) = (S::lift(half_tilt[0]), S::lift(half_tilt[1]));
+    let (sp, cp) = (S::lift(psi[0]), S::lift(psi[1]));
+    // (θ0 + s2)/2 from θ0/2 and s2/2 (halving is exact).
+    let (sh, vh) = (s[1] * S::cst(0.5)).sin_vers_small();
+    let ch = one + vh;
+    let cb = ch0 * ch - sh0 * sh;
+    let sb = sh0 * ch + ch0 * sh;
+    let tau = sh0 / ch0;
+    let tau1 = sb / cb;
+    let dtau = sh / (ch0 * cb);
+    let (s1, v1) = s[0].sin_vers_small();
+    let den = one + tau * tau1 * (one + v1);
+    let g = [
+        -(tau1 * s1) / den,
+        (dtau + tau1 * v1) / den,
+        -(tau * tau1 * s1) / den,
+    ];
+    let h = [cp * g[0] + sp * g[1], cp * g[1] - sp * g[0], g[2]];
+    let t3 = half_tan(s[2]);
+    let zero = S::cst(0.0);
+    gibbs_compose(&h, &[zero, zero, t3])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

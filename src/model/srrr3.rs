@@ -82,7 +82,8 @@ use crate::arith::interval::Interval;
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::measure::Measure;
 use crate::model::rotation::{
-    cross, dot, gibbs_increment, gibbs_increment_matrix, lift3, tt_actual_pose, tt_rotation,
+    cross, dot, gibbs_increment, gibbs_increment_matrix, gibbs_relative_increment, lift3,
+    tt_actual_pose, tt_pose_offset, tt_rotation,
 };
 use crate::model::srrr3_params::{Srrr3Leg, Srrr3Params};
 use crate::model::{check_pose, leg_params, GeoParam, Model, PoseError, ONE};
@@ -247,6 +248,10 @@ pub struct Srrr3Nominal<B> {
     sign: [B; 3],
     /// Per leg, the data of the perturbed constraint ([`Model::residual_src`]).
     tol: [TolNominal<B>; 3],
+    /// `(sin(θ0/2), cos(θ0/2))` and `(sin ψ0, cos ψ0)`, `ψ0 = σ0 − φ0`, of the nominal pose
+    /// (for [`Model::pose_offset`]).
+    half_tilt: [B; 2],
+    psi: [B; 2],
     /// Nominal `R_S0` (estimate, for reports).
     rs0: [[f64; 3]; 3],
     q0: [f64; 3],
@@ -733,6 +738,10 @@ impl Model<3> for Srrr3 {
         check_pose(pose, self.pose_labels(), self.pose_is_angle())?;
         let rs0 = tt_rotation::<B>(pose);
         let zero = B::cst(0.0);
+        // θ0/2 exactly (as in `tt_rotation`), ψ0 = σ0 − φ0.
+        let (sh, ch) = (B::pose_coordinate(pose[1], 1) * B::cst(0.5)).sin_cos();
+        let psi = B::pose_coordinate(pose[2], 2) - B::pose_coordinate(pose[0], 0);
+        let (sp, cp) = psi.sin_cos();
         let mut nom = Srrr3Nominal {
             v: [[zero; 3]; 3],
             p: [[zero; 3]; 3],
@@ -751,6 +760,8 @@ impl Model<3> for Srrr3 {
                 e1: [zero; 3],
                 e2: [zero; 3],
             }; 3],
+            half_tilt: [sh, ch],
+            psi: [sp, cp],
             rs0: std::array::from_fn(|i| std::array::from_fn(|j| rs0[i][j].estimate())),
             q0: [0.0; 3],
         };
@@ -947,6 +958,21 @@ impl Model<3> for Srrr3 {
 
     fn actual_pose(&self, nom: &Srrr3Nominal<f64>, d: &[f64; 3]) -> [f64; 3] {
         tt_actual_pose(&nom.rs0, d)
+    }
+
+    /// The Gibbs vector of `R_S0ᵀ R_S(p0 + s)` ([`tt_pose_offset`]).
+    fn pose_offset<S: Scalar>(&self, nom: &Srrr3Nominal<S::Base>, s: &[S; 3]) -> Option<[S; 3]> {
+        Some(tt_pose_offset(nom.half_tilt, nom.psi, s))
+    }
+
+    /// The Gibbs vector of `rot(u)ᵀ rot(u + d)` ([`gibbs_relative_increment`]).
+    fn relative_increment<S: Scalar>(
+        &self,
+        _nom: &Srrr3Nominal<S::Base>,
+        u: &[S; 3],
+        d: &[S; 3],
+    ) -> Option<[S; 3]> {
+        Some(gibbs_relative_increment(u, d))
     }
 }
 
@@ -1336,5 +1362,252 @@ mod tests {
         assert!(matches!(e, Err(PoseError::Unreachable(_))), "{e:?}");
         let e = m.nominal::<f64>(&[deg("0"), deg("0"), deg("60")]);
         assert!(matches!(e, Err(PoseError::Unreachable(_))), "{e:?}");
+    }
+
+    // ------------------------------------------------- second-order cells: the hooks ---
+
+    type M3 = [[f64; 3]; 3];
+
+    fn mul3(a: &M3, b: &M3) -> M3 {
+        std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+    }
+
+    fn tr3(a: &M3) -> M3 {
+        std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
+    }
+
+    /// `Rz(φ) Ry(θ) Rz(σ − φ)` as the plain product of elementary rotations.
+    fn tt_product(p: &[f64; 3]) -> M3 {
+        let rz = |a: f64| {
+            [
+                [a.cos(), -a.sin(), 0.0],
+                [a.sin(), a.cos(), 0.0],
+                [0.0, 0.0, 1.0],
+            ]
+        };
+        let ry = |a: f64| {
+            [
+                [a.cos(), 0.0, a.sin()],
+                [0.0, 1.0, 0.0],
+                [-a.sin(), 0.0, a.cos()],
+            ]
+        };
+        mul3(&mul3(&rz(p[0]), &ry(p[1])), &rz(p[2] - p[0]))
+    }
+
+    /// The Gibbs vector of a rotation matrix: `(m32 − m23, m13 − m31, m21 − m12)/(1 + tr M)`.
+    fn gibbs_of(m: &M3) -> [f64; 3] {
+        let den = 1.0 + m[0][0] + m[1][1] + m[2][2];
+        [
+            (m[2][1] - m[1][2]) / den,
+            (m[0][2] - m[2][0]) / den,
+            (m[1][0] - m[0][1]) / den,
+        ]
+    }
+
+    /// `rot(g) = I + 2([g]× + [g]×²)/(1 + |g|²)`, the crate's convention
+    /// ([`gibbs_increment_matrix`]).
+    fn rot_of(g: &[f64; 3]) -> M3 {
+        let m = gibbs_increment_matrix(g);
+        std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] + f64::from(u8::from(i == j))))
+    }
+
+    /// The offset `s` (user coordinates) of random sizes: 1e-7 .. 0.5 rad.
+    fn random_offset(rng: &mut Lcg) -> [f64; 3] {
+        let size = 10f64.powf(-0.3 - 6.7 * (0.5 + 0.5 * rng.next()));
+        rng.vec(size)
+    }
+
+    fn half_tilt_psi(p: &[f64; 3]) -> ([f64; 2], [f64; 2]) {
+        let (sh, ch) = (0.5 * p[1]).sin_cos();
+        let (sp, cp) = (p[2] - p[0]).sin_cos();
+        ([sh, ch], [sp, cp])
+    }
+
+    /// `gibbs_of` recovers `g` from `rot(g)` (the sign convention of the matrix formula), and
+    /// the composition rule `(a + b + a×b)/(1 − a·b)` is the Gibbs vector of `rot(a)·rot(b)`
+    /// (its sign determined numerically: the other sign fails).
+    #[test]
+    fn gibbs_composition_sign() {
+        use crate::model::rotation::gibbs_compose;
+        let mut rng = Lcg(71);
+        for _ in 0..200 {
+            let (a, b): ([f64; 3], [f64; 3]) = (rng.vec(0.8), rng.vec(0.8));
+            let g = gibbs_of(&rot_of(&a));
+            assert!((0..3).all(|i| (g[i] - a[i]).abs() < 1e-14), "{g:?} {a:?}");
+            let want = gibbs_of(&mul3(&rot_of(&a), &rot_of(&b)));
+            let got = gibbs_compose(&a, &b);
+            let scale = 1.0 + dot(&want, &want);
+            assert!(
+                (0..3).all(|i| (got[i] - want[i]).abs() < 1e-12 * scale),
+                "{got:?} {want:?}"
+            );
+            // The other sign of the cross product is wrong (when a×b is not tiny).
+            let c = cross(&a, &b);
+            let den = 1.0 - dot(&a, &b);
+            let wrong: [f64; 3] = std::array::from_fn(|i| (a[i] + b[i] - c[i]) / den);
+            if dot(&c, &c) > 1e-4 {
+                assert!((0..3).any(|i| (wrong[i] - want[i]).abs() > 1e-6));
+            }
+        }
+    }
+
+    /// `pose_offset` (the Gibbs vector of `R_S0ᵀ R_S(p0 + s)`) and `relative_increment` (that of
+    /// `rot(u)ᵀ rot(u + d)`) against the matrix products in f64, at random poses (tilts up to
+    /// 170°) and offsets of every size, to 1e-12; through the model's hooks at reachable poses.
+    #[test]
+    fn pose_offset_and_relative_increment_match_matrix_products() {
+        use crate::model::rotation::{gibbs_relative_increment, tt_pose_offset};
+        let mut rng = Lcg(72);
+        for _ in 0..2000 {
+            let p0 = [
+                std::f64::consts::PI * rng.next(),
+                1.5 + 1.45 * rng.next(),
+                std::f64::consts::PI * rng.next(),
+            ];
+            let s = random_offset(&mut rng);
+            let p1: [f64; 3] = std::array::from_fn(|k| p0[k] + s[k]);
+            let want = gibbs_of(&mul3(&tr3(&tt_product(&p0)), &tt_product(&p1)));
+            let (ht, psi) = half_tilt_psi(&p0);
+            let got = tt_pose_offset::<f64>(ht, psi, &s);
+            assert!(
+                (0..3).all(|i| (got[i] - want[i]).abs() < 1e-12),
+                "p0 {p0:?} s {s:?}: {got:?} vs {want:?}"
+            );
+            let u: [f64; 3] = rng.vec(0.6);
+            let d: [f64; 3] = random_offset(&mut rng);
+            let ud: [f64; 3] = std::array::from_fn(|i| u[i] + d[i]);
+            let want = gibbs_of(&mul3(&tr3(&rot_of(&u)), &rot_of(&ud)));
+            let got = gibbs_relative_increment(&u, &d);
+            assert!(
+                (0..3).all(|i| (got[i] - want[i]).abs() < 1e-12),
+                "u {u:?} d {d:?}: {got:?} vs {want:?}"
+            );
+        }
+        // Through the model, at reachable poses of the Agile Eye and the skew design.
+        for (m, pose) in designs() {
+            let p0 = pose.map(|r| r.f);
+            let nom = m.nominal::<f64>(&pose).unwrap();
+            let nom_i = m.nominal::<Interval>(&pose).unwrap();
+            for _ in 0..200 {
+                let s = random_offset(&mut rng).map(|x| 0.1 * x);
+                let p1: [f64; 3] = std::array::from_fn(|k| p0[k] + s[k]);
+                let want = gibbs_of(&mul3(&tr3(&tt_product(&p0)), &tt_product(&p1)));
+                let got = m.pose_offset(&nom, &s).unwrap();
+                let enc = m.pose_offset(&nom_i, &s.map(Interval::point)).unwrap();
+                for i in 0..3 {
+                    assert!((got[i] - want[i]).abs() < 1e-12, "{s:?}: {got:?} {want:?}");
+                    assert!(enc[i].inflate(1e-15).contains(want[i]) && enc[i].wid() < 1e-14);
+                }
+                let u = m.pose_offset(&nom, &s).unwrap();
+                let d: [f64; 3] = rng.vec(1e-3);
+                let ud: [f64; 3] = std::array::from_fn(|i| u[i] + d[i]);
+                let want = gibbs_of(&mul3(&tr3(&rot_of(&u)), &rot_of(&ud)));
+                let got = m.relative_increment(&nom, &u, &d).unwrap();
+                assert!((0..3).all(|i| (got[i] - want[i]).abs() < 1e-12));
+            }
+        }
+    }
+
+    /// Over an interval offset `s`, `pose_offset` encloses the matrix-product value at the
+    /// vertices and random points of the box, small and wide boxes, a wide azimuth range at a
+    /// small tilt too (narrow there: of the size of `θ0·Δφ`); its derivatives (`Dual`) agree
+    /// with central differences; and `relative_increment` over interval `u`, `d` encloses its
+    /// point values.
+    #[test]
+    fn pose_offset_encloses_every_increment_of_an_interval_offset() {
+        use crate::arith::ad::Dual;
+        use crate::model::rotation::{gibbs_relative_increment, tt_pose_offset};
+        let mut rng = Lcg(73);
+        let check = |p0: [f64; 3], lo: [f64; 3], hi: [f64; 3], rng: &mut Lcg| {
+            // Enclosures of the exact constants at the double pose p0 (as the model's nominal).
+            let (sh, ch) = (Interval::point(p0[1]) * Interval::point(0.5)).sin_cos();
+            let (sp, cp) = (Interval::point(p0[2]) - Interval::point(p0[0])).sin_cos();
+            let (hti, psii) = ([sh, ch], [sp, cp]);
+            let sbox: [Interval; 3] = std::array::from_fn(|k| Interval::new(lo[k], hi[k]).unwrap());
+            let enc = tt_pose_offset::<Interval>(hti, psii, &sbox);
+            let mut pts: Vec<[f64; 3]> = (0..8)
+                .map(|m| std::array::from_fn(|k| if m >> k & 1 == 1 { hi[k] } else { lo[k] }))
+                .collect();
+            for _ in 0..20 {
+                pts.push(std::array::from_fn(|k| {
+                    lo[k] + (hi[k] - lo[k]) * (0.5 + 0.5 * rng.next())
+                }));
+            }
+            for s in &pts {
+                let p1: [f64; 3] = std::array::from_fn(|k| p0[k] + s[k]);
+                let want = gibbs_of(&mul3(&tr3(&tt_product(&p0)), &tt_product(&p1)));
+                for i in 0..3 {
+                    assert!(
+                        enc[i].inflate(1e-13).contains(want[i]),
+                        "p0 {p0:?} s {s:?}: {} not in {}",
+                        want[i],
+                        enc[i]
+                    );
+                }
+            }
+            enc
+        };
+        for _ in 0..300 {
+            let p0 = [
+                std::f64::consts::PI * rng.next(),
+                1.2 + 1.1 * rng.next(),
+                std::f64::consts::PI * rng.next(),
+            ];
+            let c = random_offset(&mut rng);
+            let w: [f64; 3] =
+                std::array::from_fn(|_| 10f64.powf(-2.0 - 5.0 * (0.5 + 0.5 * rng.next())));
+            let lo: [f64; 3] = std::array::from_fn(|k| c[k] - w[k]);
+            let hi: [f64; 3] = std::array::from_fn(|k| c[k] + w[k]);
+            let enc = check(p0, lo, hi, &mut rng);
+            assert!(enc
+                .iter()
+                .all(|v| v.wid() < 100.0 * (w[0] + w[1] + w[2]) + 1e-13));
+        }
+        // A wide azimuth range at a small tilt: the enclosure is of the size of θ0·Δφ.
+        let enc = check(
+            [0.3, 1e-3, 0.5],
+            [-0.3, 0.0, 0.0],
+            [0.3, 1e-5, 1e-5],
+            &mut rng,
+        );
+        assert!(enc[0].mag() < 1e-3 && enc[1].mag() < 1e-3, "{enc:?}");
+        // Derivatives: Dual against central differences.
+        for _ in 0..200 {
+            let p0 = [rng.next(), 0.9 + 0.8 * rng.next(), rng.next()];
+            let (ht, psi) = half_tilt_psi(&p0);
+            let s = random_offset(&mut rng).map(|x| 0.1 * x);
+            let sd: [Dual<f64, 3>; 3] = std::array::from_fn(|k| Dual::var(s[k], k));
+            let u = tt_pose_offset::<Dual<f64, 3>>(ht, psi, &sd);
+            let h = 1e-6;
+            for k in 0..3 {
+                let (mut a, mut b) = (s, s);
+                a[k] += h;
+                b[k] -= h;
+                let (ua, ub) = (
+                    tt_pose_offset::<f64>(ht, psi, &a),
+                    tt_pose_offset::<f64>(ht, psi, &b),
+                );
+                for i in 0..3 {
+                    let fd = (ua[i] - ub[i]) / (2.0 * h);
+                    assert!((u[i].d[k] - fd).abs() < 1e-7, "{p0:?} {s:?} ∂u{i}/∂s{k}");
+                }
+            }
+        }
+        // The relative increment over boxes.
+        for _ in 0..300 {
+            let (uc, dc): ([f64; 3], [f64; 3]) = (rng.vec(0.5), rng.vec(1e-3));
+            let (wu, wd) = (1e-4, 1e-5);
+            let ub: [Interval; 3] = uc.map(|x| Interval::new(x - wu, x + wu).unwrap());
+            let db: [Interval; 3] = dc.map(|x| Interval::new(x - wd, x + wd).unwrap());
+            let enc = gibbs_relative_increment(&ub, &db);
+            for _ in 0..10 {
+                let u: [f64; 3] = std::array::from_fn(|i| uc[i] + wu * rng.next());
+                let d: [f64; 3] = std::array::from_fn(|i| dc[i] + wd * rng.next());
+                let ud: [f64; 3] = std::array::from_fn(|i| u[i] + d[i]);
+                let want = gibbs_of(&mul3(&tr3(&rot_of(&u)), &rot_of(&ud)));
+                assert!((0..3).all(|i| enc[i].inflate(1e-15).contains(want[i])));
+            }
+        }
     }
 }

@@ -489,9 +489,9 @@ fn sources_cell<M: Model<N>, const N: usize>(
     )
 }
 
-/// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions as boxes around
-/// the cell's midpoint, path cells as the sub-segment around its middle fraction; `None`
-/// for other sets.
+/// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions and
+/// Tilt-and-Torsion caps (boxes in `(φ, θ, σ)`) as boxes around the cell's midpoint, path
+/// cells as the sub-segment around its middle fraction; `None` for other sets.
 fn pose_cell_of<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Option<PoseCell<N>> {
     let hull: [Interval; N] =
         std::array::from_fn(|k| Interval::new(c.lo[k], c.hi[k]).unwrap_or(Interval::EMPTY));
@@ -499,7 +499,7 @@ fn pose_cell_of<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Option<PoseCell<N>
         return None;
     }
     match (set, c.seg) {
-        (Set::Planar { .. }, None) => {
+        (Set::Planar { .. } | Set::Polar { .. }, None) => {
             let centre: [f64; N] = std::array::from_fn(|k| 0.5 * c.lo[k] + 0.5 * c.hi[k]);
             let xi: Vec<Interval> = (0..3)
                 .map(|k| hull[k] - Interval::point(centre[k]))
@@ -735,7 +735,8 @@ fn ascent_candidates<const N: usize>(
 }
 
 /// [`cell_upper`] with the second-order bound of [`corner_cell_bounds`] (the cell a box of
-/// planar poses): per measure the upper bound, or why it could not be proved. For tests.
+/// planar poses, or of Tilt-and-Torsion angles for the spherical family): per measure the
+/// upper bound, or why it could not be proved. For tests.
 pub fn cell_upper_second_order(
     robot: &Robot,
     lo: [f64; 3],
@@ -746,13 +747,19 @@ pub fn cell_upper_second_order(
         corner_cell_bounds(m, pc, eps, m.measures()).map(|b| b.iter().map(|b| b.upper).collect())
     }
     let c = Cell::new(lo, hi, None);
-    let set = Set::<3>::Planar {
-        region: crate::sets::Region::Disk {
-            r: Real::from_f64(1.0),
-            cx: Real::from_f64(0.0),
-            cy: Real::from_f64(0.0),
+    let set = match robot.kinematics() {
+        Kinematics::Srrr3(_) => Set::<3>::Polar {
+            theta_max: Real::from_f64(hi[1]),
+            sigma: [Real::from_f64(lo[2]), Real::from_f64(hi[2])],
         },
-        phi: [Real::from_f64(lo[2]), Real::from_f64(hi[2])],
+        _ => Set::<3>::Planar {
+            region: crate::sets::Region::Disk {
+                r: Real::from_f64(1.0),
+                cx: Real::from_f64(0.0),
+                cy: Real::from_f64(0.0),
+            },
+            phi: [Real::from_f64(lo[2]), Real::from_f64(hi[2])],
+        },
     };
     let pc = pose_cell_of(&set, &c).ok_or("expected lo ≤ hi in every coordinate")?;
     match robot.kinematics() {
@@ -760,7 +767,10 @@ pub fn cell_upper_second_order(
         Kinematics::Rpr3Prismatic(m) => go(m, &pc, eps),
         Kinematics::Prr3(m) => go(m, &pc, eps),
         Kinematics::Rrr3(m) => go(m, &pc, eps),
-        _ => Err("second-order cells are for the planar families".into()),
+        Kinematics::Srrr3(m) => go(m, &pc, eps),
+        Kinematics::GoughStewart(_) => {
+            Err("second-order cells here are for robots of three joints".into())
+        }
     }
 }
 
