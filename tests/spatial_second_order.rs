@@ -175,8 +175,8 @@ fn independent_errors(robot: &Robot) -> impl Fn(&V3, &V3) -> Option<[f64; 2]> {
 
 /// Checks upper bounds of a cell against dense independent samples (every vertex of the cell
 /// and random poses inside, times the corners, edges, faces and interior of the error box);
-/// returns the number of samples.
-fn check_upper(robot: &Robot, lo: V3, hi: V3, upper: &[f64], rng: &mut Rng) -> usize {
+/// returns the number of samples and the largest sampled error over the bound, per measure.
+fn check_upper(robot: &Robot, lo: V3, hi: V3, upper: &[f64], rng: &mut Rng) -> (usize, [f64; 2]) {
     let errors = independent_errors(robot);
     let eps = robot.default_eps_n::<3>().unwrap().map(|e| e.iv.inf());
     let mut poses: Vec<V3> = (0..8)
@@ -186,6 +186,7 @@ fn check_upper(robot: &Robot, lo: V3, hi: V3, upper: &[f64], rng: &mut Rng) -> u
         poses.push(std::array::from_fn(|k| rng.range(lo[k], hi[k])));
     }
     let mut n = 0;
+    let mut ratio = [0.0f64; 2];
     for p in &poses {
         for t in box_points(&eps, 2, 2, 4, rng) {
             let Some(e) = errors(p, &t) else {
@@ -199,11 +200,12 @@ fn check_upper(robot: &Robot, lo: V3, hi: V3, upper: &[f64], rng: &mut Rng) -> u
                     e[i],
                     upper[i]
                 );
+                ratio[i] = ratio[i].max(e[i] / upper[i]);
             }
             n += 1;
         }
     }
-    n
+    (n, ratio)
 }
 
 /// The essential soundness test: over random small cells of Agile Eye poses (θ in 10°..50°,
@@ -226,7 +228,13 @@ fn spherical_second_order_cells_bound_dense_samples() {
         match cell_upper_second_order(&robot, lo, hi, &eps) {
             Ok(upper) => {
                 proved += 1;
-                samples += check_upper(&robot, lo, hi, &upper, &mut rng);
+                let (n, ratio) = check_upper(&robot, lo, hi, &upper, &mut rng);
+                samples += n;
+                eprintln!(
+                    "cell around {c:?} (half {half:.1e}): largest sample / bound {:.8} (tilt), \
+                     {:.8} (torsion)",
+                    ratio[0], ratio[1]
+                );
             }
             Err(why) => eprintln!("cell around {c:?} (half {half:e}) not proved: {why}"),
         }
