@@ -6,16 +6,25 @@
 //! (`tests/common`, `AeDd`: never the crate's solver) at the cell's vertices and random poses
 //! inside, times the corners, edges, faces and interior of the joint-error box.
 //!
+//! The same for the hexapod (`gough-stewart`, module `hexapod`), against the independent
+//! kinematics of `tests/common/hexapod.rs`.
+//!
 //! Mutations checked by hand (2026-12-22): the `u×d` term of the relative increment dropped
 //! (fails `spherical_hooks_match_independent_rotations`); the relative increment replaced by
 //! `d` (fails `spherical_hooks_match_independent_rotations`); the `τ' − τ` term of the pose
 //! offset dropped (fails `spherical_hooks_match_independent_rotations` and
-//! `spherical_pose_offset_encloses_sampled_increments`).
+//! `spherical_pose_offset_encloses_sampled_increments`, and the dense samples of
+//! `spherical_second_order_cells_bound_dense_samples`); the hexapod's orientation offset
+//! replaced by `s/2` (fails `hexapod_hooks_match_independent_rotations`). The dense-sample
+//! tests do not see the first two nor the last: those errors move the bound by less than what
+//! the samples resolve (the largest sample is within 1e-4 to 1e-6 of the bound).
 
 // Negated comparisons are deliberate: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod common;
+#[path = "common/hexapod.rs"]
+mod hx;
 #[path = "common/spherical.rs"]
 mod sph;
 
@@ -270,6 +279,258 @@ fn spherical_second_order_cells_are_tighter_than_first_order_ones() {
                 e2 < 0.5 * e1,
                 "{c:?} measure {i}: excess {e2:e} vs first order {e1:e}"
             );
+        }
+    }
+}
+
+// ------------------------------------------------------------------------ the hexapod ---
+
+mod hexapod {
+    //! The same for the six-joint hexapod (`gough-stewart`): pose `(x, y, z, φ, θ, σ)`,
+    //! increment (position increment in the base frame, Gibbs vector of `R0ᵀR1`), cells as
+    //! boxes in the six coordinates (orientation fixed: width zero), against the independent
+    //! kinematics of `tests/common/hexapod.rs` (Newton on `(p, R)`).
+
+    use super::{gibbs_of, hx, rot_of, V3};
+    use robacc_verify::certify::robots::{Kinematics, Robot};
+    use robacc_verify::certify::{Method, Request};
+    use robacc_verify::model::gough_stewart::GoughStewart;
+    use robacc_verify::model::Model;
+    use robacc_verify::solve::bnb::Options;
+    use robacc_verify::solve::pose_cell::{corner_cell_bounds, PoseCell};
+    use robacc_verify::{Interval, Real};
+
+    const SLACK: f64 = super::SLACK;
+
+    fn hexapod() -> (Robot, GoughStewart) {
+        let robot = Robot::by_name("hexapod", None).unwrap();
+        let Kinematics::GoughStewart(m) = robot.kinematics() else {
+            unreachable!("the hexapod is a Gough–Stewart platform")
+        };
+        let m = m.clone();
+        (robot, m)
+    }
+
+    fn mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+        std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+    }
+
+    fn tr(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+        std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
+    }
+
+    fn random_pose(rng: &mut hx::Rng) -> [f64; 6] {
+        [
+            rng.range(-0.03, 0.03),
+            rng.range(-0.03, 0.03),
+            rng.range(0.45, 0.55),
+            rng.range(0.0, std::f64::consts::TAU),
+            rng.range(0.0, 15f64.to_radians()),
+            rng.range(-15f64.to_radians(), 15f64.to_radians()),
+        ]
+    }
+
+    /// The box cell `centre ± half` (parameters: the six coordinates, `W = I`).
+    fn box_cell(centre: [f64; 6], half: [f64; 6]) -> PoseCell<6> {
+        let hull: [Interval; 6] = std::array::from_fn(|k| {
+            Interval::new(centre[k] - half[k], centre[k] + half[k]).unwrap()
+        });
+        PoseCell {
+            centre,
+            e: [Interval::ZERO; 6],
+            w: (0..6)
+                .map(|j| std::array::from_fn(|i| Interval::point(if i == j { 1.0 } else { 0.0 })))
+                .collect(),
+            xi: (0..6)
+                .map(|k| hull[k] - Interval::point(centre[k]))
+                .collect(),
+            hull,
+        }
+    }
+
+    /// The hooks of the hexapod against the independent rotations (`hx::tt`, Rodrigues), to
+    /// 1e-12: the position parts are the offsets themselves.
+    #[test]
+    fn hexapod_hooks_match_independent_rotations() {
+        let (_, m) = hexapod();
+        let mut rng = hx::Rng(0x5053);
+        let mut n = 0;
+        for _ in 0..200 {
+            let p0 = random_pose(&mut rng);
+            let Ok(nom) = m.nominal::<f64>(&p0.map(Real::from_f64)) else {
+                continue;
+            };
+            let size = 10f64.powf(rng.range(-7.0, -1.0));
+            let s: [f64; 6] = std::array::from_fn(|_| rng.range(-size, size));
+            let r0 = hx::tt(p0[3], p0[4], p0[5]);
+            let r1 = hx::tt(p0[3] + s[3], p0[4] + s[4], p0[5] + s[5]);
+            let g = gibbs_of(&mul(&tr(&r0), &r1));
+            let want = [s[0], s[1], s[2], g[0], g[1], g[2]];
+            let got = m.pose_offset(&nom, &s).unwrap();
+            assert!(
+                (0..6).all(|i| (got[i] - want[i]).abs() < 1e-12),
+                "{p0:?} {s:?}: {got:?} vs {want:?}"
+            );
+            // Over an interval offset: encloses the vertices' values.
+            let sbox: [Interval; 6] =
+                std::array::from_fn(|k| Interval::new(s[k].min(0.0), s[k].max(0.0)).unwrap());
+            let nom_i = m.nominal::<Interval>(&p0.map(Real::from_f64)).unwrap();
+            let enc = m.pose_offset(&nom_i, &sbox).unwrap();
+            for v in 0..64usize {
+                let sv: [f64; 6] =
+                    std::array::from_fn(|k| if v >> k & 1 == 1 { s[k] } else { 0.0 });
+                let r1 = hx::tt(p0[3] + sv[3], p0[4] + sv[4], p0[5] + sv[5]);
+                let g = gibbs_of(&mul(&tr(&r0), &r1));
+                let want = [sv[0], sv[1], sv[2], g[0], g[1], g[2]];
+                assert!((0..6).all(|i| enc[i].inflate(1e-14).contains(want[i])));
+            }
+            let u: [f64; 6] = std::array::from_fn(|_| rng.range(-0.1, 0.1));
+            let d: [f64; 6] = std::array::from_fn(|_| rng.range(-1e-3, 1e-3));
+            let (ug, dg): (V3, V3) = ([u[3], u[4], u[5]], [d[3], d[4], d[5]]);
+            let udg: V3 = std::array::from_fn(|i| ug[i] + dg[i]);
+            let g = gibbs_of(&mul(&tr(&rot_of(&ug)), &rot_of(&udg)));
+            let want = [d[0], d[1], d[2], g[0], g[1], g[2]];
+            let got = m.relative_increment(&nom, &u, &d).unwrap();
+            assert!((0..6).all(|i| (got[i] - want[i]).abs() < 1e-12));
+            n += 1;
+        }
+        assert!(n > 150, "{n}");
+    }
+
+    /// The independent errors (position, tilt, torsion) at nominal pose `p` and offsets `t`.
+    fn errors(h: &hx::Hexa, p: &[f64; 6], t: &[f64; 6]) -> Option<[f64; 3]> {
+        let x0 = hx::pose(*p);
+        let q0 = h.ik(&x0);
+        let q: [f64; 6] = std::array::from_fn(|i| q0[i] + t[i]);
+        Some(hx::errors(&x0, &h.dk(&q, &x0)?))
+    }
+
+    /// The second-order bound over random small cells of hexapod poses (half-widths 1e-6 to
+    /// 3e-5 m and rad; positions and orientations free, or the orientation fixed: width zero)
+    /// against the independent errors
+    /// at 16 random vertices and 4 interior poses of the cell × the 64 corners, points on the
+    /// edges and interior points of the joint box; at least half the cells proved.
+    #[test]
+    fn hexapod_second_order_cells_bound_dense_samples() {
+        let (robot, m) = hexapod();
+        let eps = robot.default_eps_n::<6>().unwrap();
+        let eps_f = eps[0].iv.inf();
+        let h = hx::reference();
+        let mut rng = hx::Rng(0x5054);
+        let pts = hx::box_points(eps_f, 1, 8, &mut rng);
+        let (mut proved, mut samples) = (0, 0);
+        let cases = 12;
+        for case in 0..cases {
+            let c = random_pose(&mut rng);
+            let hp = 10f64.powf(rng.range(-6.0, -4.5));
+            let ho = if case % 3 == 0 {
+                0.0
+            } else {
+                10f64.powf(rng.range(-6.0, -4.5))
+            };
+            let half: [f64; 6] =
+                std::array::from_fn(|k| (if k < 3 { hp } else { ho }) * rng.range(0.3, 1.0));
+            let cell = box_cell(c, half);
+            let b = match corner_cell_bounds(&m, &cell, &eps, m.measures()) {
+                Ok(b) => b,
+                Err(why) => {
+                    eprintln!("cell around {c:?} (half {hp:.1e} m, {ho:.1e} rad): {why}");
+                    continue;
+                }
+            };
+            proved += 1;
+            let upper: Vec<f64> = b.iter().map(|b| b.upper).collect();
+            let mut poses: Vec<[f64; 6]> = (0..16)
+                .map(|_| {
+                    let v = (rng.unit() * 64.0) as usize;
+                    std::array::from_fn(|k| c[k] + if v >> k & 1 == 1 { half[k] } else { -half[k] })
+                })
+                .collect();
+            for _ in 0..4 {
+                poses.push(std::array::from_fn(|k| {
+                    c[k] + half[k] * rng.range(-1.0, 1.0)
+                }));
+            }
+            let mut ratio = [0.0f64; 3];
+            for p in &poses {
+                for t in &pts {
+                    let e = errors(&h, p, t).expect("independent DK in a proved cell");
+                    for i in 0..3 {
+                        assert!(
+                            e[i] <= upper[i] * (1.0 + SLACK),
+                            "measure {i} at {p:?}, t {t:?}: {:e} > second-order upper {:e}",
+                            e[i],
+                            upper[i]
+                        );
+                        ratio[i] = ratio[i].max(e[i] / upper[i]);
+                    }
+                    samples += 1;
+                }
+            }
+            eprintln!(
+                "cell around {c:?} (half {hp:.1e} m, {ho:.1e} rad): largest sample / bound \
+                 {:.8} {:.8} {:.8}",
+                ratio[0], ratio[1], ratio[2]
+            );
+        }
+        eprintln!("hexapod: {proved}/{cases} cells proved, {samples} samples");
+        assert!(
+            proved * 2 >= cases,
+            "too few cells proved: {proved}/{cases}"
+        );
+    }
+
+    /// The second-order bound against the first-order one (the branch and bound over the cell
+    /// as an interval pose) on small cells: its excess over the centre's value is less than
+    /// half.
+    #[test]
+    fn hexapod_second_order_cells_are_tighter_than_first_order_ones() {
+        let (robot, m) = hexapod();
+        let eps = robot.default_eps_n::<6>().unwrap();
+        let upper_of = |pose: [Real; 6]| -> Vec<f64> {
+            let req = Request {
+                pose,
+                eps,
+                options: Options {
+                    rel_tol: 1e-7,
+                    max_time: std::time::Duration::from_secs(60),
+                    ..Options::default()
+                },
+                method: Method::Certify,
+                edges: None,
+            };
+            let rep = robot.certify(&req).unwrap();
+            rep.measures.iter().map(|r| r.upper.unwrap()).collect()
+        };
+        for (c, h) in [
+            (
+                [0.01, -0.02, 0.5, 0.3, 0.1, 0.05],
+                [2e-6, 2e-6, 2e-6, 2e-6, 2e-6, 2e-6],
+            ),
+            (
+                [-0.02, 0.01, 0.48, 2.0, 0.2, -0.1],
+                [3e-6, 3e-6, 3e-6, 0.0, 0.0, 0.0],
+            ),
+        ] {
+            let point = upper_of(c.map(Real::from_f64));
+            let cell_pose: [Real; 6] = std::array::from_fn(|k| {
+                Real::from_interval(Interval::new(c[k] - h[k], c[k] + h[k]).unwrap())
+            });
+            let first = upper_of(cell_pose);
+            let second: Vec<f64> = corner_cell_bounds(&m, &box_cell(c, h), &eps, m.measures())
+                .unwrap()
+                .iter()
+                .map(|b| b.upper)
+                .collect();
+            for i in 0..3 {
+                assert!(second[i] >= point[i], "{c:?}: below the centre's value");
+                let (e1, e2) = (first[i] - point[i], second[i] - point[i]);
+                eprintln!("{c:?} measure {i}: excess {e2:e} (second) vs {e1:e} (first)");
+                assert!(
+                    e2 < 0.5 * e1,
+                    "{c:?} measure {i}: excess {e2:e} vs first order {e1:e}"
+                );
+            }
         }
     }
 }

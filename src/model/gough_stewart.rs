@@ -37,7 +37,8 @@ use crate::arith::interval::Interval;
 use crate::arith::scalar::{Base, Real, Scalar};
 use crate::model::measure::Measure;
 use crate::model::rotation::{
-    cross, dot, gibbs_increment, gibbs_increment_matrix, tt_angles, tt_rotation_at,
+    cross, dot, gibbs_increment, gibbs_increment_matrix, gibbs_relative_increment, tt_angles,
+    tt_pose_offset, tt_rotation_at,
 };
 use crate::model::stroke::{self, LEG_LENGTH};
 use crate::model::{check_pose, ClearanceJoint, GeoParam, Model, PoseError, XYZ};
@@ -102,6 +103,10 @@ pub struct GoughStewartNominal<B> {
     /// `q_i0 = ‖L_i0‖`.
     q0: [B; 6],
     stroke: [Option<[B; 2]>; 6],
+    /// `(sin(θ0/2), cos(θ0/2))` and `(sin ψ0, cos ψ0)`, `ψ0 = σ0 − φ0`, of the nominal
+    /// orientation (for [`Model::pose_offset`]).
+    half_tilt: [B; 2],
+    psi: [B; 2],
     /// Nominal position and `R0` (estimates, for reports).
     p0: [f64; 3],
     r0f: [[f64; 3]; 3],
@@ -350,9 +355,15 @@ impl Model<6> for GoughStewart {
         let rt = std::array::from_fn(|k| {
             std::array::from_fn(|j| r0[k][0] * tt[0][j] + r0[k][1] * tt[1][j] + r0[k][2] * tt[2][j])
         });
+        // θ0/2 exactly (as in `tt_rotation_at`), ψ0 = σ0 − φ0.
+        let (sh, ch) = (B::pose_coordinate(pose[4], 4) * B::cst(0.5)).sin_cos();
+        let psi = B::pose_coordinate(pose[5], 5) - B::pose_coordinate(pose[3], 3);
+        let (sp, cp) = psi.sin_cos();
         let mut nom = GoughStewartNominal {
             r0,
             rt,
+            half_tilt: [sh, ch],
+            psi: [sp, cp],
             rb: [[zero; 3]; 6],
             l0: [[zero; 3]; 6],
             q0: [zero; 6],
@@ -454,6 +465,29 @@ impl Model<6> for GoughStewart {
             theta,
             sigma,
         ]
+    }
+
+    /// `(s_x, s_y, s_z, u_g)`: the position increment is the offset of the tool centre point
+    /// (base frame), `u_g` the Gibbs vector of `R0ᵀ R(p0 + s)` ([`tt_pose_offset`]).
+    fn pose_offset<S: Scalar>(
+        &self,
+        nom: &GoughStewartNominal<S::Base>,
+        s: &[S; 6],
+    ) -> Option<[S; 6]> {
+        let g = tt_pose_offset(nom.half_tilt, nom.psi, &[s[3], s[4], s[5]]);
+        Some([s[0], s[1], s[2], g[0], g[1], g[2]])
+    }
+
+    /// `(d_p, g)`: positions subtract (base frame), `g` the Gibbs vector of
+    /// `rot(u_g)ᵀ rot(u_g + d_g)` ([`gibbs_relative_increment`]).
+    fn relative_increment<S: Scalar>(
+        &self,
+        _nom: &GoughStewartNominal<S::Base>,
+        u: &[S; 6],
+        d: &[S; 6],
+    ) -> Option<[S; 6]> {
+        let g = gibbs_relative_increment(&[u[3], u[4], u[5]], &[d[3], d[4], d[5]]);
+        Some([d[0], d[1], d[2], g[0], g[1], g[2]])
     }
 }
 

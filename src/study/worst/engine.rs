@@ -489,9 +489,10 @@ fn sources_cell<M: Model<N>, const N: usize>(
     )
 }
 
-/// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions and
-/// Tilt-and-Torsion caps (boxes in `(φ, θ, σ)`) as boxes around the cell's midpoint, path
-/// cells as the sub-segment around its middle fraction; `None` for other sets.
+/// The parametrisation of a cell for [`corner_cell_bounds`]: planar regions, Tilt-and-Torsion
+/// caps (boxes in `(φ, θ, σ)`) and spatial sets (boxes in the six pose coordinates; a fixed
+/// coordinate a box of width zero or of its enclosure's width) as boxes around the cell's
+/// midpoint, path cells as the sub-segment around its middle fraction.
 fn pose_cell_of<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Option<PoseCell<N>> {
     let hull: [Interval; N] =
         std::array::from_fn(|k| Interval::new(c.lo[k], c.hi[k]).unwrap_or(Interval::EMPTY));
@@ -499,12 +500,12 @@ fn pose_cell_of<const N: usize>(set: &Set<N>, c: &Cell<N>) -> Option<PoseCell<N>
         return None;
     }
     match (set, c.seg) {
-        (Set::Planar { .. } | Set::Polar { .. }, None) => {
+        (Set::Planar { .. } | Set::Polar { .. } | Set::Spatial { .. }, None) => {
             let centre: [f64; N] = std::array::from_fn(|k| 0.5 * c.lo[k] + 0.5 * c.hi[k]);
-            let xi: Vec<Interval> = (0..3)
+            let xi: Vec<Interval> = (0..N)
                 .map(|k| hull[k] - Interval::point(centre[k]))
                 .collect();
-            let w = (0..3)
+            let w = (0..N)
                 .map(|j| {
                     std::array::from_fn(|i| {
                         if i == j {
