@@ -875,6 +875,91 @@ fn faces_of_the_set_keep_the_maximum() {
     assert!(r.faces > 0, "no cell reduced to a face");
 }
 
+/// Polar cells: with φ fixed (no φ face), the only faces on the disk near the Type 2 circle
+/// are arcs of the circle, where the maximum is; the bounds still hold every dense sample.
+#[test]
+fn polar_faces_keep_the_maximum_on_the_circle() {
+    let r = near_circle_disk_against_samples([1f64.to_radians(), 1f64.to_radians()], 1e-3);
+    assert!(r.faces > 5, "{} faces", r.faces);
+}
+
+/// Polygon edges: a 3-PRR triangle along the edge of its workspace's triangle where the
+/// position error peaks inside the edge (not at a vertex); with φ fixed the only faces are
+/// pieces of the polygon's edges. The bound holds dense independent samples (on the edges, a
+/// hair inside, and inside) and stays within 1e-3 of their maximum; the witness is inside
+/// and reproduced.
+#[test]
+fn edge_faces_keep_the_maximum_on_a_polygon_edge() {
+    let robot = Robot::by_name("3prr", None).unwrap();
+    let v = [[0.113, 0.0943], [0.1507, 0.029], [0.09, 0.04]];
+    let text = format!(
+        "polygon:{},{};{},{};{},{}",
+        v[0][0], v[0][1], v[1][0], v[1][1], v[2][0], v[2][1]
+    );
+    let region = Region::parse(&text).unwrap();
+    let mut s = spec(
+        PoseSet::Planar {
+            region: region.clone(),
+            phi: [Real::from_f64(0.0); 2],
+        },
+        &robot,
+        1e-3,
+        20_000,
+    );
+    s.measures = Some(vec!["position".into()]);
+    let r = certify_worst(&robot, &s).unwrap();
+    let m = &r.measures[0];
+    assert_eq!(m.status, Status::Certified, "{m:?}");
+    assert!(r.faces > 100, "{} faces", r.faces);
+    check_witnesses(&robot, &s, &r);
+    let errors = independent(&robot);
+    let eps = eps_f(&robot);
+    let mut rng = Rng(0xed6e);
+    let mut poses = Vec::new();
+    let centre = [
+        (v[0][0] + v[1][0] + v[2][0]) / 3.0,
+        (v[0][1] + v[1][1] + v[2][1]) / 3.0,
+    ];
+    for k in 0..3 {
+        let (a, b) = (v[k], v[(k + 1) % 3]);
+        for j in 0..=100 {
+            let t = j as f64 / 100.0;
+            let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+            let q = [
+                p[0] + 1e-9 * (centre[0] - p[0]),
+                p[1] + 1e-9 * (centre[1] - p[1]),
+            ];
+            poses.push([q[0], q[1], 0.0]);
+        }
+    }
+    while poses.len() < 600 {
+        let (a, b) = (rng.range(0.0, 1.0), rng.range(0.0, 1.0));
+        let (a, b) = if a + b > 1.0 {
+            (1.0 - a, 1.0 - b)
+        } else {
+            (a, b)
+        };
+        poses.push([
+            v[0][0] + a * (v[1][0] - v[0][0]) + b * (v[2][0] - v[0][0]),
+            v[0][1] + a * (v[1][1] - v[0][1]) + b * (v[2][1] - v[0][1]),
+            0.0,
+        ]);
+    }
+    let u = m.upper.unwrap();
+    let mut top = 0.0f64;
+    for p in &poses {
+        for t in box_points(&eps, 0, 0, 1, &mut rng) {
+            let e = errors(p, &t).unwrap()[0];
+            top = top.max(e);
+            assert!(e <= u * (1.0 + SLACK), "{p:?} {t:?}: {e:e} > {u:e}");
+        }
+    }
+    // The lower bound is a verified value at the witness (re-evaluated independently above),
+    // which the samples may miss: the bound is near the larger of the two.
+    let (l, top) = (m.lower.unwrap(), top.max(m.lower.unwrap()));
+    assert!(l <= u && u <= top * (1.0 + 2e-3), "{m:?} vs {top:e}");
+}
+
 #[test]
 fn a_small_region_is_certified() {
     let robot = Robot::by_name("3rpr", None).unwrap();

@@ -169,7 +169,8 @@ fn to_polar<const N: usize>(region: &Region, c: &Cell<N>) -> Option<Cell<N>> {
         return None;
     };
     let (lo, hi) = ([c.lo[0], c.lo[1]], [c.hi[0], c.hi[1]]);
-    if (hi[0] - lo[0]).max(hi[1] - lo[1]) > CHART_FROM * r.f || region.certainly_contains_box(lo, hi)
+    if (hi[0] - lo[0]).max(hi[1] - lo[1]) > CHART_FROM * r.f
+        || region.certainly_contains_box(lo, hi)
     {
         return None;
     }
@@ -489,16 +490,18 @@ fn cap_directions<const N: usize>(
 /// radius while the cell ends inside the circle, its inward radius and both ways around the
 /// circle away from the centre; an edge's both ways along it inside its ends
 /// ([`Chart::can_go_around`]).
-fn chart_directions<const N: usize>(
-    region: &Region,
-    cc: &ChartCell,
-    out: &mut Vec<[Interval; N]>,
-) {
+fn chart_directions<const N: usize>(region: &Region, cc: &ChartCell, out: &mut Vec<[Interval; N]>) {
     let (Some(ch), Some(v)) = (chart(region, cc.piece), Interval::new(cc.v[0], cc.v[1])) else {
         return;
     };
     let lift = |d: [Interval; 2], sign: f64| -> [Interval; N] {
-        std::array::from_fn(|k| if k < 2 { d[k] * Interval::point(sign) } else { Interval::ZERO })
+        std::array::from_fn(|k| {
+            if k < 2 {
+                d[k] * Interval::point(sign)
+            } else {
+                Interval::ZERO
+            }
+        })
     };
     if let Chart::Polar { r, .. } = ch {
         let radial = ch.radial(v);
@@ -516,12 +519,18 @@ fn chart_directions<const N: usize>(
         }
     }
 }
+
 /// The directions `v` (in pose coordinates, enclosed) along which every pose of the set in the
-/// cell can move a little and stay in the set (for the monotonicity test: see the engine's
-/// documentation), each proved in interval arithmetic on the limits' enclosures:
+/// cell can move a little and stay in the set, along a straight line or a curve leaving the
+/// pose with the velocity `v` (for the monotonicity test: see the engine's documentation), each
+/// proved in interval arithmetic on the limits' enclosures:
 /// - planar regions: `±x`, `±y` when the cell's box pushed one double further that way lies in
 ///   the region (for a box region: when the cell's range in that coordinate ends, one double
-///   further, inside the box's); `±φ` when the cell's φ range ends so inside the set's;
+///   further, inside the box's); `±φ` when the cell's φ range ends so inside the set's; for a
+///   polar cell of a disk, the outward radius `(cos θ, sin θ)` (enclosed over the cell's θ)
+///   when the cell ends inside the circle, the inward radius and the tangents `±(−sin θ,
+///   cos θ)` (the circle through the pose) away from the centre; for a piece of a polygon's
+///   edge, both ways along the edge inside its ends;
 /// - the Tilt-and-Torsion set: `±φ` always (every azimuth is in the set), `+θ` below θ_max,
 ///   `−θ` above 0, `±σ` inside the σ range;
 /// - spatial sets: `±x`, `±y`, `±z` as a box region's (not for a single value), and a cap's
@@ -603,8 +612,10 @@ pub(super) type Face<const N: usize> = ([Interval; N], Cell<N>);
 /// pose coordinates) and the face as a cell (the limit's enclosure in that coordinate). A cell
 /// has a face on a limit when the limit lies within the cell's range in that coordinate and
 /// moving along `v` from any pose of the set keeps it in the set up to the limit:
-/// - planar sets: the φ range's ends; a box region's edges (not a disk's or a polygon's, which
-///   are not coordinate planes);
+/// - planar sets: the φ range's ends; a box region's edges; a polar cell's arc on a disk's
+///   circle (toward it along the radius, [`polar_face`]); a Cartesian cell's piece of the one
+///   polygon edge that crosses it from side to side (toward it along `±x` or `±y`,
+///   [`edge_face`]);
 /// - the Tilt-and-Torsion set: `θ = θ_max` and the σ range's ends;
 /// - spatial sets: the position box's faces, a cap's as the Tilt-and-Torsion set's;
 /// - paths: the segment's ends (the face is the vertex, `f = 0` or `1`).
@@ -712,8 +723,12 @@ fn polar_face<const N: usize>(
     if c.on_face & CHART_FACE != 0 || !(cc.u[0] < l && h <= cc.u[1]) {
         return;
     }
-    let Some(mut face) = chart_child(Some(c), region, ch.cell(0, [l, h], cc.v), [c.lo[2], c.hi[2]])
-    else {
+    let Some(mut face) = chart_child(
+        Some(c),
+        region,
+        ch.cell(0, [l, h], cc.v),
+        [c.lo[2], c.hi[2]],
+    ) else {
         return;
     };
     face.slope_hint = c.slope_hint.clone();
@@ -738,9 +753,6 @@ fn edge_face<const N: usize>(region: &Region, c: &Cell<N>, out: &mut Vec<Face<N>
     let Region::Polygon(p) = region else {
         return;
     };
-    if std::env::var_os("ROBACC_NO_EDGE").is_some() {
-        return;
-    }
     if c.on_face & CHART_FACE != 0 {
         return;
     }
@@ -777,9 +789,12 @@ fn edge_face<const N: usize>(region: &Region, c: &Cell<N>, out: &mut Vec<Face<N>
             _ => return,
         };
         let ch = Chart::Edge { a, b };
-        let Some(mut face) =
-            chart_child(Some(c), region, ch.cell(k, [0.0, 0.0], [t.inf(), t.sup()]), [c.lo[2], c.hi[2]])
-        else {
+        let Some(mut face) = chart_child(
+            Some(c),
+            region,
+            ch.cell(k, [0.0, 0.0], [t.inf(), t.sup()]),
+            [c.lo[2], c.hi[2]],
+        ) else {
             return;
         };
         face.slope_hint = c.slope_hint.clone();
@@ -1271,20 +1286,5 @@ mod tests {
         // ±φ, −θ, −σ.
         assert_eq!(d.len(), 4, "{d:?}");
         assert!(d.iter().all(|v| v[..3] == [Interval::ZERO; 3]));
-    }
-}
-#[cfg(test)]
-mod dbg_edge {
-    use super::*;
-    #[test]
-    fn dbg_edge_face() {
-        let set = PoseSet::Planar {
-            region: Region::parse("polygon:-0.01,-0.21;0.01,-0.21;0,-0.19").unwrap(),
-            phi: [Real::from_f64(0.0), Real::from_f64(0.03)],
-        };
-        let s = Set::<3>::of(&set).unwrap();
-        let c = Cell::new([-0.002, -0.2105, 0.0], [0.0, -0.2095, 0.01], None);
-        let f = faces(&s, &c);
-        eprintln!("{f:?}");
     }
 }

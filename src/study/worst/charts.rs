@@ -38,7 +38,6 @@ pub(super) enum Chart {
     Edge { a: [Real; 2], b: [Real; 2] },
 }
 
-
 /// The chart of piece `piece` of the region: the disk's polar chart (piece 0), or a polygon's
 /// edge `piece`.
 pub(super) fn chart(region: &Region, piece: usize) -> Option<Chart> {
@@ -168,7 +167,11 @@ pub(super) fn cover(region: &Region, lo: [f64; 2], hi: [f64; 2]) -> Option<Chart
 
 /// The pose box of a chart cell with the φ range `phi`: the chart's image of the parameter
 /// box (outward) and `phi`; `None` when a range is not an interval.
-pub(super) fn cell_box(ch: &Chart, cell: &ChartCell, phi: [f64; 2]) -> Option<([f64; 3], [f64; 3])> {
+pub(super) fn cell_box(
+    ch: &Chart,
+    cell: &ChartCell,
+    phi: [f64; 2],
+) -> Option<([f64; 3], [f64; 3])> {
     let u = Interval::new(cell.u[0], cell.u[1])?;
     let v = Interval::new(cell.v[0], cell.v[1])?;
     let p = ch.image(u, v);
@@ -231,7 +234,10 @@ mod tests {
                     cc.u[0] - m <= u && u <= cc.u[1] + m && cc.v[0] - m <= v && v <= cc.v[1] + m,
                     "box {lo:?} {hi:?} point {p:?} ({u}, {v}): {cc:?}"
                 );
-                assert!((0..2).all(|i| blo[i] <= p[i] && p[i] <= bhi[i]), "{p:?} {blo:?} {bhi:?}");
+                assert!(
+                    (0..2).all(|i| blo[i] <= p[i] && p[i] <= bhi[i]),
+                    "{p:?} {blo:?} {bhi:?}"
+                );
             }
         }
         assert!(checked > 2000 && covered > 500, "{checked} {covered}");
@@ -244,7 +250,10 @@ mod tests {
         for k in 0..=10 {
             let t = 0.25 + 0.025 * k as f64;
             let p = [-0.08 + t * 0.17, -0.05 + t * 0.01];
-            assert!((0..2).all(|i| blo[i] <= p[i] + 1e-15 && p[i] - 1e-15 <= bhi[i]), "{p:?}");
+            assert!(
+                (0..2).all(|i| blo[i] <= p[i] + 1e-15 && p[i] - 1e-15 <= bhi[i]),
+                "{p:?}"
+            );
         }
         assert!(bhi[0] - blo[0] < 0.0426 && bhi[1] - blo[1] < 0.0026);
     }

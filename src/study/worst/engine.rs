@@ -65,9 +65,11 @@
 //! reach `L` is one where the error increases strictly along one of those directions, with `t`
 //! fixed. Let `(p*, t*)` maximise the error over the set × the joint box (it exists when every
 //! part is proved: the set is compact and the error continuous on the proved branch). Its
-//! error is at least `L`, so if `p*` were in the cell, `p* + h·v` would be a pose of the set
-//! with a larger error for a small `h > 0` (the joint box is the same at every pose): no
-//! maximiser lies in the cell. The cell is then *set aside* for that measure (`Cell::dominated`):
+//! error is at least `L`, so if `p*` were in the cell, moving it a little along the straight
+//! line or curve `γ` of the set with `γ(0) = p*`, `γ'(0) = v` (a circle through a disk's pose
+//! for a tangent) would give a pose of the set with a larger error (the error is smooth in
+//! the pose with `t` fixed, and its derivative along `v` at `p*` is positive; the joint box is
+//! the same at every pose): no maximiser lies in the cell. The cell is then *set aside* for that measure (`Cell::dominated`):
 //! it is not refined, and with every part proved its bound is left out of `upper` (the maximum
 //! is attained in another cell, whose bound covers it). When some part failed, the argument
 //! does not hold (the maximum may lie in a failed part, beyond the cell's direction), so the
@@ -109,6 +111,29 @@
 //! height) is a box of width zero or of its value's enclosure, never split. Nothing above
 //! depends on `N`: the single-pose machinery is generic, and the set's limits, faces and
 //! directions are per coordinate ([`super::cells`]).
+//!
+//! # Faces of the set
+//! A cell reaching a limit of the set (`cells::faces`: a φ, σ or θ_max limit, a box region's
+//! edge, a disk's circle, a polygon's edge, a path's vertex) has a face there and a direction
+//! `v` such that from every pose of the set in the cell the motion along `v` stays in the
+//! cell and the set until it meets the face. When the monotonicity test passes along `v` for
+//! every measure (every point of the cell that may reach `L` improves along `v`), a maximiser
+//! of the set in the cell would be beaten by a pose further along `v`, up to the face: the
+//! cell's maximum over the set is at most the face's, and the cell is replaced by the face
+//! (one dimension less). Disks: Cartesian cells meeting the circle, once small, become *polar
+//! cells* about the exact centre (`r` from the box's distance to the centre to the radius, `θ`
+//! the enclosure of the box's angles, so they cover the box's part of the disk); their box
+//! is the interval image of the polar ranges, and their face on the circle is an arc. Polygons:
+//! a Cartesian cell crossed from side to side by exactly one edge (every other edge certainly
+//! misses it) is cut by it into a part inside (decided by the even-odd rule at a side's
+//! middle) and a part outside; the motion along `±x` or `±y` from the inside part reaches the
+//! edge inside the box, and the face is that piece of the edge (`study/worst/charts.rs`).
+//!
+//! # One study per measure
+//! With several measures, each is studied on its own (the whole cell budget each, the time
+//! left shared among the measures left) and the reports merged: the measures' maximisers lie
+//! in different places, and one joint study refines every cell where any measure is open,
+//! for all of them, and takes a face only when every measure improves toward it.
 //!
 //! # The search
 //! Cells are split at the midpoint of their widest scaled coordinate (lengths divided by
