@@ -68,7 +68,8 @@ pub struct Common {
     )]
     gap: String,
 
-    /// Budget: cells of nominal poses processed (the result is deterministic given it).
+    /// Budget: cells of nominal poses processed per measure (each measure is studied on its
+    /// own; the result is deterministic given it).
     #[arg(long = "max-cells", value_name = "N", default_value = "20000")]
     max_cells: String,
 

@@ -56,8 +56,9 @@ pub struct WorstSpec {
     pub eps: Vec<Real>,
     /// Relative gap: certified when `upper − lower ≤ gap · upper` (default 1e-4).
     pub gap: f64,
-    /// Budgets (`max_boxes` counts the cells of nominal poses processed, `max_time` the wall
-    /// time of the whole study) and the options of the single-pose machinery.
+    /// Budgets (`max_boxes` counts the cells of nominal poses processed per measure: each
+    /// measure is studied on its own; `max_time` the wall time of the whole study, shared
+    /// among the measures) and the options of the single-pose machinery.
     pub options: Options,
     /// The measure keys to certify (`None`: every measure of the robot).
     pub measures: Option<Vec<String>>,
@@ -174,9 +175,10 @@ pub struct WorstReport {
 /// of the cell, and how the cells are chosen: see the `engine` module's source documentation
 /// (`cargo doc --document-private-items`).
 ///
-/// Budgets: `spec.options.max_boxes` counts cells (the run is deterministic given it; the
-/// cells are certified in parallel on the current rayon pool), `spec.options.max_time` the
-/// wall time. Bad input (a gap outside `(0, 1)`, ε not positive, a set that does not fit the
+/// Budgets: `spec.options.max_boxes` counts cells per measure (each measure is studied on its
+/// own and the reports merged; the run is deterministic given it; the cells are certified in
+/// parallel on the current rayon pool), `spec.options.max_time` the wall time of the whole
+/// study (the time left is shared among the measures left). Bad input (a gap outside `(0, 1)`, ε not positive, a set that does not fit the
 /// robot, an unknown measure) is an error; a part of the set that cannot be proved is a
 /// report ([`WorstReport::failed`], status `NotCertified`).
 ///

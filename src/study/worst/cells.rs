@@ -186,8 +186,32 @@ fn to_polar<const N: usize>(region: &Region, c: &Cell<N>) -> Option<Cell<N>> {
 const CHART_FROM: f64 = 1.0 / 32.0;
 
 /// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width; for chart
-/// cells, the lengths along the radius and around in place of x and y.
-pub(super) fn scaled_widths<const N: usize>(c: &Cell<N>, angles: [bool; N]) -> [f64; N] {
+/// cells, the lengths along the radius and around in place of x and y; for a
+/// Tilt-and-Torsion cap, the azimuth's width times `sin θ` at the cell's largest tilt (the
+/// arc the symmetry axis sweeps: near the pole every azimuth is nearly one orientation, and
+/// the rotation is enclosed in axis–angle form, narrow there, so splitting φ gains little).
+pub(super) fn scaled_widths<const N: usize>(
+    set: &Set<N>,
+    c: &Cell<N>,
+    angles: [bool; N],
+) -> [f64; N] {
+    let mut w = box_widths(c, angles);
+    let azimuth = match set {
+        Set::Polar { .. } => Some(0),
+        Set::Spatial {
+            orientation: Orientation::Cap { .. },
+            ..
+        } => Some(3),
+        _ => None,
+    };
+    if let (Some(k), None) = (azimuth, c.seg) {
+        w[k] *= c.hi[k + 1].min(std::f64::consts::FRAC_PI_2).sin();
+    }
+    w
+}
+
+/// [`scaled_widths`] without the caps' weighting.
+fn box_widths<const N: usize>(c: &Cell<N>, angles: [bool; N]) -> [f64; N] {
     if let Some((_, s)) = c.seg {
         return std::array::from_fn(|k| if k == 0 { s[1] - s[0] } else { 0.0 });
     }
@@ -923,7 +947,7 @@ pub(super) fn split<const N: usize>(set: &Set<N>, c: &Cell<N>, angles: [bool; N]
         }
         return out;
     }
-    let w = scaled_widths(c, angles);
+    let w = scaled_widths(set, c, angles);
     let k = (0..N).fold(0, |b, k| if w[k] > w[b] { k } else { b });
     if let (Some(cc), Set::Planar { region, .. }) = (&c.chart, set) {
         let Some(ch) = chart(region, cc.piece) else {

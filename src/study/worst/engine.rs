@@ -966,7 +966,7 @@ struct Study<'a, M: Model<N>, const N: usize> {
 impl<M: Model<N>, const N: usize> Study<'_, M, N> {
     /// The largest scaled width of a cell.
     fn width(&self, c: &Cell<N>) -> f64 {
-        scaled_widths(c, self.angles)
+        scaled_widths(self.set, c, self.angles)
             .into_iter()
             .fold(0.0, f64::max)
     }
