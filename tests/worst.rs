@@ -17,7 +17,8 @@
 //! second-order bound, the linear term dropped (`second_order_cells_bound_dense_samples`), the
 //! Hessian terms of `∂D/∂a` or `∂a/∂s` dropped, or the Krawczyk test of the joint offsets made
 //! at the centre (`second_order_slopes_contain_finite_differences`); the monotonicity test's
-//! sign flipped (`monotonicity_proves_true_directions_only`).
+//! sign flipped (`monotonicity_proves_true_directions_only`); the side of a polygon edge's face
+//! flipped (`edge_faces_keep_the_maximum_on_a_polygon_edge`).
 
 // Negated comparisons are deliberate: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
