@@ -192,34 +192,38 @@ pub(crate) fn tt_pose_offset<S: Scalar>(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+
+    /// `Rz(φ) Ry(θ) Rz(σ − φ)` as the plain product of elementary rotations (floats).
+    pub(crate) fn tt_product(p: &[f64; 3]) -> [[f64; 3]; 3] {
+        let rz = |a: f64| {
+            [
+                [a.cos(), -a.sin(), 0.0],
+                [a.sin(), a.cos(), 0.0],
+                [0.0, 0.0, 1.0],
+            ]
+        };
+        let ry = |a: f64| {
+            [
+                [a.cos(), 0.0, a.sin()],
+                [0.0, 1.0, 0.0],
+                [-a.sin(), 0.0, a.cos()],
+            ]
+        };
+        let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())
+            })
+        };
+        mul(mul(rz(p[0]), ry(p[1])), rz(p[2] - p[0]))
+    }
+
     use crate::arith::interval::Interval;
 
     #[test]
     fn tt_rotation_encloses_the_product_and_keeps_the_phi_cancellation() {
-        fn product(p: [f64; 3]) -> [[f64; 3]; 3] {
-            let rz = |a: f64| {
-                [
-                    [a.cos(), -a.sin(), 0.0],
-                    [a.sin(), a.cos(), 0.0],
-                    [0.0, 0.0, 1.0],
-                ]
-            };
-            let ry = |a: f64| {
-                [
-                    [a.cos(), 0.0, a.sin()],
-                    [0.0, 1.0, 0.0],
-                    [-a.sin(), 0.0, a.cos()],
-                ]
-            };
-            let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
-                std::array::from_fn(|i| {
-                    std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum())
-                })
-            };
-            mul(mul(rz(p[0]), ry(p[1])), rz(p[2] - p[0]))
-        }
+        let product = |p: [f64; 3]| tt_product(&p);
         let boxes: [([f64; 3], [f64; 3]); 4] = [
             ([0.3, 0.2, 1.0], [0.3, 0.2, 1.0]),
             ([-2.0, 1.0, -0.5], [-1.9, 1.05, -0.45]),

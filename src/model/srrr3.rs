@@ -1376,24 +1376,7 @@ mod tests {
         std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
     }
 
-    /// `Rz(φ) Ry(θ) Rz(σ − φ)` as the plain product of elementary rotations.
-    fn tt_product(p: &[f64; 3]) -> M3 {
-        let rz = |a: f64| {
-            [
-                [a.cos(), -a.sin(), 0.0],
-                [a.sin(), a.cos(), 0.0],
-                [0.0, 0.0, 1.0],
-            ]
-        };
-        let ry = |a: f64| {
-            [
-                [a.cos(), 0.0, a.sin()],
-                [0.0, 1.0, 0.0],
-                [-a.sin(), 0.0, a.cos()],
-            ]
-        };
-        mul3(&mul3(&rz(p[0]), &ry(p[1])), &rz(p[2] - p[0]))
-    }
+    use crate::model::rotation::tests::tt_product;
 
     /// The Gibbs vector of a rotation matrix: `(m32 − m23, m13 − m31, m21 − m12)/(1 + tr M)`.
     fn gibbs_of(m: &M3) -> [f64; 3] {
