@@ -2,7 +2,8 @@
 //! the 3-PRR triangle, the Agile Eye's cap, the hexapod's box, the 3-RPR path): cells, wall
 //! time and the relative gap reached within the budget, beside the time of a dense map (no
 //! guarantee between its nodes; none for the hexapod's box and the path). Not a timed test: it prints a table. Budgets: `WORST_MAX_TIME` (s,
-//! default 60) and `WORST_MAX_CELLS` (default 200000) per case; `MAP_GRID` (default 41).
+//! default 60, per case) and `WORST_MAX_CELLS` (default 200000, per case and measure: each
+//! measure is studied on its own); `MAP_GRID` (default 41).
 //! Run: `cargo bench --bench worst`.
 
 use std::time::{Duration, Instant};
