@@ -182,7 +182,9 @@ fn to_polar<const N: usize>(region: &Region, c: &Cell<N>) -> Option<Cell<N>> {
 /// 2026-12-22): polar cells from the start cross the interior at every angle, and their
 /// boxes, larger than their area, took 1.2× the cells on the disk 0.05 m at a gap of 0.1;
 /// from 1/32 of the radius on, the interior is Cartesian and the cells along the circle
-/// become faces (the disk 10 mm about (0, −0.2 m), φ 0..2°, gap 1e-2: 11 133 → 4 600 cells).
+/// become faces (the disk 10 mm about (0, −0.2 m), φ 0..2°, gap 1e-2, one joint study of both
+/// measures: 11 133 → 6 847 cells; 1/8 gave 3 518 there but 1.2× the cells on the disk
+/// 0.05 m; 1/128 changed nothing).
 const CHART_FROM: f64 = 1.0 / 32.0;
 
 /// Scaled widths of a cell (see [`LENGTH_SCALE`]); for paths, the fraction width; for chart
