@@ -415,22 +415,37 @@ pub fn certify_pose<M: Model<N>, const N: usize>(
     model: &M,
     req: &Request<N>,
 ) -> Result<PoseReport, SetupError> {
-    certify_pose_in(model, req, &ReportContext::of_model(model))
+    certify_pose_in(
+        model,
+        req,
+        &ReportContext::of_model(model),
+        model.measures(),
+    )
+}
+
+/// [`certify_pose`] for the given measures of the model only (in that order): the report
+/// holds those; the others are not computed.
+pub(crate) fn certify_pose_of<M: Model<N>, const N: usize>(
+    model: &M,
+    req: &Request<N>,
+    measures: &[Measure],
+) -> Result<PoseReport, SetupError> {
+    certify_pose_in(model, req, &ReportContext::of_model(model), measures)
 }
 
 /// [`certify_pose`] with the robot's report fields made beforehand (`ctx`, shared by every
-/// report of the robot).
+/// report of the robot), for the measures `measures` of the model.
 pub(crate) fn certify_pose_in<M: Model<N>, const N: usize>(
     model: &M,
     req: &Request<N>,
     ctx: &ReportContext,
+    measures: &[Measure],
 ) -> Result<PoseReport, SetupError> {
     let start = Instant::now();
-    let measures = model.measures();
     let p = match Problem::new(model, &req.pose, &req.eps) {
         Ok(p) => p,
         Err(SetupError::Pose(PoseError::Singular(why))) => {
-            return Ok(singular_report(model, req, ctx, &why, start));
+            return Ok(singular_report(measures, req, ctx, &why, start));
         }
         Err(e) => return Err(e),
     };
@@ -724,16 +739,15 @@ fn base_report<const N: usize>(
 
 /// The report of a pose exactly on a singularity (or within rounding of one): no inverse
 /// kinematics, no branch, no bound; every measure `not_certified` with the reason.
-fn singular_report<M: Model<N>, const N: usize>(
-    model: &M,
+fn singular_report<const N: usize>(
+    measures: &[Measure],
     req: &Request<N>,
     ctx: &ReportContext,
     why: &str,
     start: Instant,
 ) -> PoseReport {
     let reason = format!("the nominal pose is on a singularity: {why}");
-    let measures = model
-        .measures()
+    let measures = measures
         .iter()
         .map(|m| {
             let mut r = empty_measure(m, None);

@@ -411,7 +411,12 @@ impl Robot {
         };
         macro_rules! run {
             ($m:expr, $n:literal) => {
-                certify_pose_in($m, &recast::<N, $n>(req).ok_or_else(wrong)?, &self.report)
+                certify_pose_in(
+                    $m,
+                    &recast::<N, $n>(req).ok_or_else(wrong)?,
+                    &self.report,
+                    $m.measures(),
+                )
             };
         }
         match &self.kinematics {

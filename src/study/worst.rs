@@ -178,9 +178,10 @@ pub struct WorstReport {
 /// Budgets: `spec.options.max_boxes` counts cells per measure (each measure is studied on its
 /// own and the reports merged; the run is deterministic given it; the cells are certified in
 /// parallel on the current rayon pool), `spec.options.max_time` the wall time of the whole
-/// study (the time left is shared among the measures left). Bad input (a gap outside `(0, 1)`, ε not positive, a set that does not fit the
-/// robot, an unknown measure) is an error; a part of the set that cannot be proved is a
-/// report ([`WorstReport::failed`], status `NotCertified`).
+/// study (the time left is shared among the measures left). Bad input (a gap outside
+/// `(0, 1)`, ε not positive, a set that does not fit the robot, an unknown measure) is an
+/// error; a part of the set that cannot be proved is a report ([`WorstReport::failed`],
+/// status `NotCertified`).
 ///
 /// ```
 /// use robacc_verify::sets::PoseSet;

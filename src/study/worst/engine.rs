@@ -159,7 +159,7 @@ use super::{
 use crate::arith::interval::Interval;
 use crate::arith::scalar::Real;
 use crate::certify::robots::{Kinematics, Robot};
-use crate::certify::{certify_pose, Method, Request};
+use crate::certify::{certify_pose_of, Method, Request};
 use crate::model::measure::Measure;
 use crate::model::{Model, PoseError};
 use crate::sets::{Orientation, PoseSet};
@@ -899,7 +899,7 @@ fn certify_point<M: Model<N>, const N: usize>(
         method: Method::Both,
         edges: None,
     };
-    let Ok(rep) = certify_pose(model, &req) else {
+    let Ok(rep) = certify_pose_of(model, &req, measures) else {
         return vec![None; measures.len()];
     };
     measures
