@@ -69,8 +69,8 @@
 //! line or curve `γ` of the set with `γ(0) = p*`, `γ'(0) = v` (a circle through a disk's pose
 //! for a tangent) would give a pose of the set with a larger error (the error is smooth in
 //! the pose with `t` fixed, and its derivative along `v` at `p*` is positive; the joint box is
-//! the same at every pose): no maximiser lies in the cell. The cell is then *set aside* for that measure (`Cell::dominated`):
-//! it is not refined, and with every part proved its bound is left out of `upper` (the maximum
+//! the same at every pose): no maximiser lies in the cell. The cell is then *set aside* for
+//! that measure (`Cell::dominated`): it is not refined, and with every part proved its bound is left out of `upper` (the maximum
 //! is attained in another cell, whose bound covers it). When some part failed, the argument
 //! does not hold (the maximum may lie in a failed part, beyond the cell's direction), so the
 //! set-aside cells' own bounds count in `upper_proved_part`. The test is tried only where it
@@ -86,8 +86,9 @@
 //!
 //! # Every error source
 //! With [`super::WorstSpec::sources`] (a design's geometric tolerances and joint clearances
-//! beside the actuator box), a cell's certificate is [`certify_sources_of`] (the study's measures) with the cell as its
-//! interval pose, and a point certificate is [`certify_sources_of`] at the point pose. The cell's
+//! beside the actuator box), a cell's certificate is [`certify_sources_of`] (the study's
+//! measures) with the cell as its interval pose, and a point certificate is
+//! [`certify_sources_of`] at the point pose. The cell's
 //! bound is uniform over its poses for the reasons above, step by step in
 //! `solve/sources.rs`: the parametric Krawczyk test over the whole set of sources and the
 //! validity conditions are interval evaluations from `nom_i` (every pose's nominal data); a
@@ -253,18 +254,12 @@ pub(super) fn run(robot: &Robot, spec: &WorstSpec) -> Result<WorstReport, WorstE
     }
 }
 
-/// The budgets of one measure's study: cells and wall time (its share of the spec's).
-#[derive(Clone, Copy, Debug)]
-struct Share {
-    cells: usize,
-    time: Duration,
-}
-
 /// One study per measure, in the model's order, each with the whole cell budget (the cell
 /// budget is per measure) and the time left divided by the measures left (a measure that
-/// finishes early leaves its rest to the next), merged into one report: the measures' maximisers lie in different places, and a joint study refines
-/// every cell where any measure is open, for all of them, and takes a face of the set only
-/// when every measure improves toward it. Measured (2026-12-22, AMD EPYC without AVX-512,
+/// finishes early leaves its rest to the next), merged into one report: the measures'
+/// maximisers lie in different places, and a joint study refines every cell where any
+/// measure is open, for all of them, and takes a face of the set only when every measure
+/// improves toward it. Measured (2026-12-22, AMD EPYC without AVX-512,
 /// release, 2 threads): the 3-PRR triangle 5 mm inside its edges, φ 0°..10°, 20 s: a gap of
 /// 0.0045 on position alone against 0.17 for both measures studied jointly.
 fn run_measures<M: Model<N>, const N: usize>(
@@ -273,21 +268,14 @@ fn run_measures<M: Model<N>, const N: usize>(
     spec: &WorstSpec,
 ) -> Result<WorstReport, WorstError> {
     let measures = selected(model.measures(), &spec.measures)?;
-    let total = Share {
-        cells: spec.options.max_boxes.max(1),
-        time: spec.options.max_time,
-    };
     if measures.len() <= 1 {
-        return run_model(model, robot, spec, total);
+        return run_model(model, robot, spec, spec.options.max_time);
     }
     let start = Instant::now();
     let mut merged: Option<WorstReport> = None;
     let n = measures.len();
     for (i, m) in measures.iter().enumerate() {
-        let share = Share {
-            cells: total.cells,
-            time: total.time.saturating_sub(start.elapsed()) / (n - i) as u32,
-        };
+        let share = spec.options.max_time.saturating_sub(start.elapsed()) / (n - i) as u32;
         let one = WorstSpec {
             measures: Some(vec![m.key().to_string()]),
             ..spec.clone()
@@ -1181,7 +1169,7 @@ fn run_model<M: Model<N>, const N: usize>(
     model: &M,
     robot: &Robot,
     spec: &WorstSpec,
-    share: Share,
+    time: Duration,
 ) -> Result<WorstReport, WorstError> {
     let start = Instant::now();
     check_spec(robot, spec)?;
@@ -1200,7 +1188,7 @@ fn run_model<M: Model<N>, const N: usize>(
         ))
     })?;
     let (gap, threshold) = (spec.gap, spec.threshold);
-    let max_cells = share.cells.max(1);
+    let max_cells = spec.options.max_boxes.max(1);
     let mut study = Study {
         model,
         set,
@@ -1264,14 +1252,14 @@ fn run_model<M: Model<N>, const N: usize>(
             budget = Some(format!("cell budget of {max_cells} exhausted"));
             break;
         }
-        if start.elapsed() >= share.time {
+        if start.elapsed() >= time {
             // The spec's budget, and this measure's share of it when the measures share it.
-            budget = Some(if share.time == spec.options.max_time {
+            budget = Some(if time == spec.options.max_time {
                 format!("time budget of {:?} exhausted", spec.options.max_time)
             } else {
                 format!(
                     "time budget of {:?} exhausted (this measure's share: {:.1?})",
-                    spec.options.max_time, share.time
+                    spec.options.max_time, time
                 )
             });
             break;
